@@ -1,0 +1,1 @@
+"""The robot world (Pioneer 2, sensors, arenas) in MuJoCo MJX."""

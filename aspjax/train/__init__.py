@@ -1,0 +1,1 @@
+"""The touch-only reflex network and its backprop training."""

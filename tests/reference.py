@@ -1,0 +1,51 @@
+"""Plain-NumPy ASP written straight from the paper's equations, loop by loop.
+
+Deliberately independent of aspjax: it is what the JAX code is checked against.
+"""
+
+import numpy as np
+
+
+def ref_target_weights(w_us, s):
+    """Eq. 5 with explicit loops: w''_ij = sum_k s_jk w_ik."""
+    H, p = w_us.shape
+    q = s.shape[0]
+    out = np.zeros((H, q))
+    for i in range(H):
+        for j in range(q):
+            out[i, j] = sum(s[j, k] * w_us[i, k] for k in range(p))
+    return out
+
+
+def ref_asp_update(w, w1, w2, u, c, s, alpha):
+    """Eqs. 2, 3, 4, 6, 7 evaluated separately (not the combined Eq. 8)."""
+    H, q = w.shape
+    p = s.shape[1]
+    alpha = np.broadcast_to(np.asarray(alpha, dtype=np.float64), (q,))
+    new = np.array(w, dtype=np.float64)
+    for j in range(q):
+        row = sum(s[j, k] for k in range(p))
+        s_norm = [s[j, k] / row if row > 0 else 0.0 for k in range(p)]
+        weighted_u = sum(s_norm[k] * u[k] for k in range(p))
+        assoc = c[j] * weighted_u  # Eq. 6
+        dissoc = (1.0 - c[j]) * weighted_u  # Eq. 7
+        for i in range(H):
+            da = (w2[i, j] - w[i, j]) * assoc  # Eq. 3
+            dd = (w[i, j] - w1[i, j]) * dissoc  # Eq. 4
+            new[i, j] = w[i, j] + alpha[j] * (da - dd)  # Eq. 2
+    return new
+
+
+def ref_net_bounds(w1, b, x_min, x_max):
+    """Eq. 9: underline/overline of x_j w'_ij over x_j in [x_min_j, x_max_j]."""
+    H, n = w1.shape
+    x_min = np.broadcast_to(x_min, (n,))
+    x_max = np.broadcast_to(x_max, (n,))
+    lo = np.array(b, dtype=np.float64)
+    hi = np.array(b, dtype=np.float64)
+    for i in range(H):
+        for j in range(n):
+            a, z = x_min[j] * w1[i, j], x_max[j] * w1[i, j]
+            lo[i] += min(a, z)
+            hi[i] += max(a, z)
+    return lo, hi
