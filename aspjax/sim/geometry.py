@@ -1,0 +1,95 @@
+"""Planar geometry of the sensors against capsule walls.
+
+Everything in the arena lies in one horizontal plane (docs/modelling.md), where a capsule
+wall is a "stadium": the points within ``radius`` of its centre segment. A ray in that
+plane meets it exactly where MuJoCo's ``mj_ray`` meets the 3-D capsule (tested).
+
+The functions take an ``xp`` module (``jax.numpy`` by default, ``numpy`` for host code)
+so that host-side baselines use the same formulas.
+"""
+
+from __future__ import annotations
+
+import jax.numpy as jnp
+
+_NO_HIT = 1e6  # a finite "infinity" keeps min/where gradients and dtypes simple
+
+
+def ray_stadium_distance(origin, direction, walls, radius, xp=jnp):
+    """Distance along each ray to the first wall it meets, or ``_NO_HIT``.
+
+    Worked in each wall's own frame (along / across its centre segment). A ray from
+    outside a stadium can first meet only the flat side facing its origin or a round end,
+    so one side is tested per wall.
+
+    Args:
+      origin: (..., R, 2) ray origins, outside every wall.
+      direction: (..., R, 2) unit ray directions.
+      walls: (N, 4) wall centre segments x0, y0, x1, y1.
+      radius: wall half-thickness.
+
+    Returns:
+      (..., R) distances (>= 0).
+    """
+    a = walls[:, :2]
+    seg = walls[:, 2:] - a
+    length = xp.sqrt(xp.sum(seg * seg, axis=-1))  # (N,)
+    ux, uy = seg[:, 0] / length, seg[:, 1] / length  # along; across is (-uy, ux)
+    rel_x = origin[..., :, None, 0] - a[:, 0]  # (..., R, N)
+    rel_y = origin[..., :, None, 1] - a[:, 1]
+    dx, dy = direction[..., :, None, 0], direction[..., :, None, 1]
+    o_al = rel_x * ux + rel_y * uy
+    o_ac = rel_y * ux - rel_x * uy
+    d_al = dx * ux + dy * uy
+    d_ac = dy * ux - dx * uy
+
+    # flat side facing the origin, at across = +-radius
+    side = xp.where(o_ac >= 0, radius, -radius)
+    toward = d_ac * side < 0
+    t_side = (side - o_ac) / xp.where(toward, d_ac, 1.0)
+    s = o_al + t_side * d_al
+    hit_side = toward & (t_side >= 0) & (s >= 0) & (s <= length)
+    best = xp.where(hit_side, t_side, _NO_HIT)
+
+    # round ends at along = 0 and along = length
+    r2 = radius * radius
+    for offset in (0.0, length):
+        half_b = (o_al - offset) * d_al + o_ac * d_ac
+        c = (o_al - offset) ** 2 + o_ac * o_ac - r2
+        disc = half_b * half_b - c
+        root = -half_b - xp.sqrt(xp.maximum(disc, 0.0))
+        best = xp.minimum(best, xp.where((disc >= 0) & (root >= 0), root, _NO_HIT))
+    return xp.min(best, axis=-1)
+
+
+def point_segment_distance(points, walls, xp=jnp):
+    """Distance from each point to each wall's centre segment.
+
+    Args:
+      points: (..., P, 2).
+      walls: (N, 4).
+
+    Returns:
+      (..., P, N) distances.
+    """
+    p = points[..., :, None, :]
+    a = walls[:, :2]
+    seg = walls[:, 2:] - a
+    t = xp.clip(xp.sum((p - a) * seg, axis=-1) / xp.sum(seg * seg, axis=-1), 0.0, 1.0)
+    closest = a + t[..., None] * seg
+    diff = p - closest
+    return xp.sqrt(xp.sum(diff * diff, axis=-1))
+
+
+def to_world(pose, local_xy, xp=jnp):
+    """Robot-frame points (P, 2) to the world, for poses (..., 3) = (x, y, yaw)."""
+    c, s = xp.cos(pose[..., 2]), xp.sin(pose[..., 2])
+    x = pose[..., None, 0] + c[..., None] * local_xy[:, 0] - s[..., None] * local_xy[:, 1]
+    y = pose[..., None, 1] + s[..., None] * local_xy[:, 0] + c[..., None] * local_xy[:, 1]
+    return xp.stack([x, y], axis=-1)
+
+
+def directions(pose, local_angle, xp=jnp):
+    """Unit world directions (..., P, 2) of robot-frame angles (P,)."""
+    angle = pose[..., None, 2] + local_angle
+    return xp.stack([xp.cos(angle), xp.sin(angle)], axis=-1)

@@ -1,0 +1,71 @@
+"""MJCF of the Pioneer 2 in an arena, built from robot.py and arenas.py."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from aspjax.sim import robot
+from aspjax.sim.arenas import Arena
+
+#: Height of the common sensor plane: walls, body, bumpers and sonar rays all lie in it
+#: (walls are 0.5 m tall vertical prisms, so the problem is planar; docs/modelling.md).
+PLANE_Z = robot.SONAR_HEIGHT
+MAX_GEOM_PAIRS = 4  # MJX: only the 4 nearest robot-wall pairs get a collision test
+
+
+def build_mjcf(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int = 1) -> str:
+    """The MJCF text of the robot in ``arena``."""
+    z = PLANE_Z
+    walls = "\n".join(
+        f'    <geom name="wall{i}" type="capsule" size="{arena.wall_radius}" '
+        f'fromto="{x0:.6f} {y0:.6f} {z} {x1:.6f} {y1:.6f} {z}" material="wall" contype="1" conaffinity="0"/>'
+        for i, (x0, y0, x1, y1) in enumerate(arena.walls)
+    )
+    bumpers = "\n".join(
+        f'      <geom name="bumper_{name}" type="sphere" size="{robot.BUMPER_RADIUS}" '
+        f'pos="{x} {y} {z}" contype="0" conaffinity="0" mass="0" material="bumper"/>'
+        for name, (x, y) in zip(robot.BUMPER_NAMES, robot.BUMPER_XY)
+    )
+    sites = "\n".join(
+        f'      <site name="sonar{i}" pos="{x} {y} {z}" zaxis="{np.cos(a):.9f} {np.sin(a):.9f} 0" size="0.01"/>'
+        for i, ((x, y), a) in enumerate(zip(robot.SONAR_XY, robot.SONAR_ANGLE))
+    )
+    sensors = "\n".join(f'    <rangefinder name="sonar{i}" site="sonar{i}"/>' for i in range(len(robot.SONAR_XY)))
+    return f"""<mujoco model="pioneer2_{arena.name}">
+  <compiler angle="radian"/>
+  <option timestep="{control_dt / substeps}" gravity="0 0 0" integrator="Euler"
+          solver="Newton" iterations="1" ls_iterations="4" cone="pyramidal">
+    <!-- nothing here uses these stages; skipping them saves ~15% of an MJX step -->
+    <flag gravity="disable" actuation="disable" clampctrl="disable" frictionloss="disable"
+          limit="disable" equality="disable" spring="disable" damper="disable" warmstart="disable"/>
+  </option>
+  <custom><numeric name="max_geom_pairs" data="{MAX_GEOM_PAIRS}"/></custom>
+  <asset>
+    <material name="wall" rgba="0.55 0.55 0.6 1"/>
+    <material name="body" rgba="0.8 0.2 0.15 1"/>
+    <material name="bumper" rgba="0.2 0.3 0.9 0.4"/>
+  </asset>
+  <default><geom condim="1"/></default>
+  <worldbody>
+{walls}
+    <body name="robot">
+      <joint name="x" type="slide" axis="1 0 0"/>
+      <joint name="y" type="slide" axis="0 1 0"/>
+      <joint name="yaw" type="hinge" axis="0 0 1"/>
+      <geom name="body" type="sphere" size="{robot.BODY_RADIUS}" pos="{robot.BODY_OFFSET_X} 0 {z}"
+            mass="{robot.ROBOT_MASS}" contype="0" conaffinity="1" material="body"/>
+{bumpers}
+{sites}
+    </body>
+  </worldbody>
+  <sensor>
+{sensors}
+  </sensor>
+</mujoco>
+"""
+
+
+def build_model(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int = 1) -> mujoco.MjModel:
+    """Compile :func:`build_mjcf`."""
+    return mujoco.MjModel.from_xml_string(build_mjcf(arena, control_dt, substeps))

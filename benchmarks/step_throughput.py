@@ -1,0 +1,120 @@
+"""Env-step throughput: the MJX path against MuJoCo C's ``mujoco.batch.Batch``, side by side.
+
+Same ``Env.mj_model``, same closed-loop controller (a Braitenberg-style rule on the
+sonar plus a touch reflex), 450 robots in ``corridor``. The MJX path is one
+``jit(scan(vmap(sense -> controller -> step)))``; the C path steps 450 simulations on
+2 threads and runs the controller in NumPy between steps, with distances from the
+model's rangefinder sensors on the same sites.
+
+    python benchmarks/step_throughput.py [--robots 450] [--steps 500] [--repeats 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+import jax
+import jax.numpy as jnp
+import mujoco
+import mujoco.batch
+import numpy as np
+
+from aspjax.sim import make_env, robot, sonar_response
+from aspjax.sim import geometry
+
+GAIN = np.random.default_rng(0).normal(0.0, 1.0, (16, 2)) * 0.003  # sonar -> wheel speeds
+
+
+def controller(touch, sonar, xp):
+    """Shared by both paths: forward 5 rad/s, sonar steering, the authors' touch reflex."""
+    return 5.0 + sonar @ xp.asarray(GAIN, sonar.dtype) + robot.REFLEX_UNIT * (-touch) @ xp.asarray(robot.REFLEX_MATRIX, sonar.dtype)
+
+
+def mjx_path(env, poses, steps):
+    def rollout(poses, keys):
+        states = jax.vmap(env.reset)(keys, poses)
+
+        def body(carry, _):
+            states, keys = carry
+            keys, k_sonar, k_slip = jnp.moveaxis(jax.vmap(lambda k: jax.random.split(k, 3))(keys), 1, 0)
+            touch, sonar = jax.vmap(env.sense)(states, k_sonar)
+            speeds = controller(touch, sonar, jnp)
+            return (jax.vmap(env.step)(states, speeds, k_slip), keys), None
+
+        (states, _), _ = jax.lax.scan(body, (states, keys), None, length=steps)
+        return states.data.qpos
+
+    keys = jax.random.split(jax.random.key(0), len(poses))
+    t0 = time.perf_counter()
+    compiled = jax.jit(rollout).lower(jnp.asarray(poses, jnp.float32), keys).compile()
+    compile_s = time.perf_counter() - t0
+
+    def run():
+        return np.asarray(compiled(jnp.asarray(poses, jnp.float32), keys))
+
+    return compile_s, run
+
+
+def c_path(env, poses, steps, threads):
+    n = len(poses)
+    batch = mujoco.batch.Batch(env.mj_model, nsim=n, nthread=threads)
+    qpos, qvel, sensordata = batch.bind("qpos"), batch.bind("qvel"), batch.bind("sensordata")
+    walls, rng = env.arena.walls, np.random.default_rng(0)
+    cfg = env.config
+
+    def run():
+        qpos[:] = poses
+        qvel[:] = 0.0
+        batch.forward()
+        for _ in range(steps):
+            pose = np.array(qpos)
+            # rangefinder: -1 for no hit; response and noise as Env.sense
+            dist = np.where(sensordata < 0, np.inf, sensordata)
+            frac = np.clip(dist / robot.SONAR_RANGE, 0.0, 1.0)
+            response = robot.SONAR_MAX_RESPONSE * (1.0 - frac)
+            sonar = np.clip(response + cfg.sonar_noise * frac * response * rng.standard_normal(response.shape), 0, 1024)
+            centres = geometry.to_world(pose, robot.BUMPER_XY, xp=np)
+            clearance = geometry.point_segment_distance(centres, walls, xp=np).min(-1) - env.arena.wall_radius - robot.BUMPER_RADIUS
+            touch = (clearance < 0).astype(np.float64)
+            speeds = np.clip(controller(touch, sonar, np), -cfg.max_wheel_speed, cfg.max_wheel_speed)
+            speeds *= 1.0 + rng.uniform(-cfg.slip_noise, cfg.slip_noise, speeds.shape)
+            forward = robot.WHEEL_RADIUS * speeds.sum(-1) / 2
+            qvel[:, 0] = forward * np.cos(pose[:, 2])
+            qvel[:, 1] = forward * np.sin(pose[:, 2])
+            qvel[:, 2] = robot.WHEEL_RADIUS * (speeds[:, 1] - speeds[:, 0]) / robot.AXLE_LENGTH
+            batch.step()
+        return np.array(qpos)
+
+    return run
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--robots", type=int, default=450)
+    parser.add_argument("--steps", type=int, default=500)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--threads", type=int, default=2)
+    args = parser.parse_args()
+
+    env = make_env("corridor")
+    poses = np.repeat(env.start_poses, -(-args.robots // 3), axis=0)[: args.robots]
+    work = args.robots * args.steps
+    compile_s, run_mjx = mjx_path(env, poses, args.steps)
+    run_c = c_path(env, poses, args.steps, args.threads)
+    print(f"{args.robots} robots x {args.steps} control steps in corridor; jax {jax.__version__}, "
+          f"mujoco {mujoco.__version__}, {os.cpu_count()} CPUs")
+    print(f"MJX compile: {compile_s:.2f} s (not counted below)")
+    run_mjx(), run_c()  # warm-up
+    mjx_rates, c_rates = [], []
+    for i in range(args.repeats):
+        t0 = time.perf_counter(); run_mjx(); mjx_rates.append(work / (time.perf_counter() - t0))
+        t0 = time.perf_counter(); run_c(); c_rates.append(work / (time.perf_counter() - t0))
+        print(f"  run {i + 1}: MJX {mjx_rates[-1]:>10,.0f} env-steps/s   C batch ({args.threads} threads) {c_rates[-1]:>10,.0f} env-steps/s   ratio {mjx_rates[-1] / c_rates[-1]:.2f}")
+    m, c = np.median(mjx_rates), np.median(c_rates)
+    print(f"median: MJX {m:,.0f} env-steps/s, C batch {c:,.0f} env-steps/s, ratio MJX / C = {m / c:.2f}")
+
+
+if __name__ == "__main__":
+    main()
