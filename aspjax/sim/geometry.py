@@ -29,7 +29,7 @@ def ray_stadium_distance(origin, direction, walls, radius, xp=jnp):
       radius: wall half-thickness.
 
     Returns:
-      (..., R) distances (>= 0).
+      (..., R) distances (>= 0); 0 for an origin inside a wall (a sensor pushed into it).
     """
     a = walls[:, :2]
     seg = walls[:, 2:] - a
@@ -51,6 +51,8 @@ def ray_stadium_distance(origin, direction, walls, radius, xp=jnp):
     hit_side = toward & (t_side >= 0) & (s >= 0) & (s <= length)
     best = xp.where(hit_side, t_side, _NO_HIT)
 
+    inside = (xp.abs(o_ac) < radius) & (o_al >= 0) & (o_al <= length)
+
     # round ends at along = 0 and along = length
     r2 = radius * radius
     for offset in (0.0, length):
@@ -59,7 +61,8 @@ def ray_stadium_distance(origin, direction, walls, radius, xp=jnp):
         disc = half_b * half_b - c
         root = -half_b - xp.sqrt(xp.maximum(disc, 0.0))
         best = xp.minimum(best, xp.where((disc >= 0) & (root >= 0), root, _NO_HIT))
-    return xp.min(best, axis=-1)
+        inside = inside | (c < 0)
+    return xp.min(xp.where(inside, 0.0, best), axis=-1)
 
 
 def point_segment_distance(points, walls, xp=jnp):

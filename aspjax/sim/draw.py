@@ -1,0 +1,93 @@
+"""Top-down pictures of the arenas: walls, dead-end zones, start poses, the robot's
+footprint, bumpers and sonar rays (to their first hit, at most 0.5 m).
+
+    python -m aspjax.sim.draw [--out docs]     # writes arena_corridor.png, arena_openbox.png
+"""
+
+from __future__ import annotations
+
+import argparse
+import pathlib
+
+import jax.numpy as jnp
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib import patches
+
+from aspjax.sim import geometry, robot
+from aspjax.sim.arenas import HALF_SIZE, Arena
+from aspjax.sim.env import Env, make_env
+
+
+def draw_walls(ax, arena: Arena, color="0.35") -> None:
+    """Each capsule wall as a filled stadium."""
+    r = arena.wall_radius
+    for x0, y0, x1, y1 in arena.walls:
+        d = np.array([x1 - x0, y1 - y0])
+        n = np.array([-d[1], d[0]]) / np.linalg.norm(d) * r
+        quad = [(x0 + n[0], y0 + n[1]), (x1 + n[0], y1 + n[1]), (x1 - n[0], y1 - n[1]), (x0 - n[0], y0 - n[1])]
+        ax.add_patch(patches.Polygon(quad, closed=True, color=color, lw=0))
+        for cx, cy in ((x0, y0), (x1, y1)):
+            ax.add_patch(patches.Circle((cx, cy), r, color=color, lw=0))
+
+
+def draw_robot(ax, env: Env, pose: np.ndarray, label: str | None = None, rays: bool = True) -> None:
+    """Footprint, bumpers and (optionally) sonar rays of the robot at ``pose``."""
+    body = geometry.to_world(pose, np.array([[robot.BODY_OFFSET_X, 0.0]]), xp=np)[0]
+    ax.add_patch(patches.Circle(body, robot.BODY_RADIUS, fill=False, ec="tab:red", lw=1.2))
+    heading = np.array([np.cos(pose[2]), np.sin(pose[2])])
+    ax.arrow(pose[0], pose[1], 0.15 * heading[0], 0.15 * heading[1], width=0.008, color="tab:red", length_includes_head=True)
+    for centre in geometry.to_world(pose, robot.BUMPER_XY, xp=np):
+        ax.add_patch(patches.Circle(centre, robot.BUMPER_RADIUS, color="tab:blue", alpha=0.45, lw=0))
+    if rays:
+        origins = geometry.to_world(pose, robot.SONAR_XY, xp=np)
+        dirs = geometry.directions(pose, robot.SONAR_ANGLE, xp=np)
+        dist = np.minimum(np.asarray(env.sonar_distances(jnp.asarray(pose, jnp.float32))), robot.SONAR_RANGE)
+        for o, d, length in zip(origins, dirs, dist):
+            ax.plot([o[0], o[0] + length * d[0]], [o[1], o[1] + length * d[1]], color="red", lw=0.6, alpha=0.8)
+    if label:
+        ax.annotate(label, pose[:2] + np.array([0.0, 0.27]), ha="center", fontsize=11, weight="bold")
+
+
+def setup_axes(ax, env: Env) -> None:
+    for x0, y0, x1, y1 in env.arena.dead_end_zones:
+        ax.add_patch(patches.Rectangle((x0, y0), x1 - x0, y1 - y0, color="gold", alpha=0.18, lw=0))
+    draw_walls(ax, env.arena)
+    m = HALF_SIZE + 0.08
+    ax.set_xlim(-m, m)
+    ax.set_ylim(-m, m)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+
+
+def draw_arena(name: str, path: pathlib.Path) -> None:
+    env = make_env(name)
+    fig, ax = plt.subplots(figsize=(6, 6))
+    setup_axes(ax, env)
+    for i, pose in enumerate(env.start_poses):
+        draw_robot(ax, env, pose, label=str(i + 1))
+    title = {"corridor": "corridor: curved corridor (0.6 m) with two dead ends (shaded)", "openbox": "openbox: the authors' experiment-1 world"}
+    ax.set_title(title.get(name, name), fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description="Draw each arena top-down.")
+    parser.add_argument("--out", default="docs", help="folder for arena_<name>.png")
+    args = parser.parse_args(argv)
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    for name in ("corridor", "openbox"):
+        path = out / f"arena_{name}.png"
+        draw_arena(name, path)
+        print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,313 @@
+"""The robot world: API contract, and parity of its sensors and physics with MuJoCo C."""
+
+import jax
+import jax.numpy as jnp
+import mujoco
+import numpy as np
+import pytest
+
+from aspjax.sim import make_env, robot, sonar_response
+from aspjax.sim.arenas import HALF_SIZE
+
+ARENAS = ["corridor", "openbox"]
+
+
+@pytest.fixture(scope="module", params=ARENAS)
+def env(request):
+    return make_env(request.param)
+
+
+# --- API -----------------------------------------------------------------------
+
+
+def test_unknown_arena_and_override_name_the_valid_ones():
+    with pytest.raises(ValueError, match="corridor.*openbox"):
+        make_env("maze")
+    with pytest.raises(ValueError, match="slip_noise"):
+        make_env("corridor", slip_nosie=0.2)
+
+
+def test_model_names_and_start_poses():
+    corridor, openbox = make_env("corridor"), make_env("openbox")
+    assert corridor.start_poses.shape == (3, 3) and openbox.start_poses.shape == (1, 3)
+    m = corridor.mj_model
+    for i in range(16):
+        site = m.site(f"sonar{i}")
+        zaxis = np.asarray(m.site_quat[site.id])
+        mat = np.zeros(9)
+        mujoco.mju_quat2Mat(mat, zaxis)
+        # the site's +z axis is the ray direction of ds_i
+        angle = robot.SONAR_ANGLE[i]
+        np.testing.assert_allclose(mat.reshape(3, 3)[:, 2], [np.cos(angle), np.sin(angle), 0], atol=1e-6)
+        np.testing.assert_allclose(m.site_pos[site.id][:2], robot.SONAR_XY[i], atol=1e-9)
+    for name, xy in zip(robot.BUMPER_NAMES, robot.BUMPER_XY):
+        geom = m.geom(f"bumper_{name}")
+        assert geom.size[0] == pytest.approx(robot.BUMPER_RADIUS)
+        np.testing.assert_allclose(geom.pos[:2], xy)
+
+
+def test_reset_step_sense_shapes_and_purity(env):
+    state = env.reset(jax.random.key(0), env.start_poses[0])
+    touch, sonar = env.sense(state)
+    assert touch.shape == (5,) and sonar.shape == (16,)
+    assert set(np.unique(np.asarray(touch))) <= {0.0, 1.0}
+    assert np.all((sonar >= 0) & (sonar <= 1024))
+    step = jax.jit(env.step)
+    a = step(state, jnp.array([3.0, 3.0]), jax.random.key(1))
+    b = step(state, jnp.array([3.0, 3.0]), jax.random.key(1))
+    np.testing.assert_array_equal(a.data.qpos, b.data.qpos)  # same key, same result
+    np.testing.assert_array_equal(state.data.qpos[:2], env.start_poses[0][:2].astype(np.float32))  # input untouched
+    # noisy sensing differs by key, noise-free sensing ignores none
+    sense = jax.jit(env.sense)
+    s1 = sense(a, jax.random.key(2))[1]
+    s2 = sense(a, jax.random.key(3))[1]
+    assert np.all((s1 >= 0) & (s1 <= 1024))
+    if np.any(env.sense(a)[1] > 0):
+        assert not np.array_equal(s1, s2)
+
+
+def test_vmap_over_robots(env):
+    n = 12
+    poses = jnp.asarray(np.repeat(env.start_poses, n // len(env.start_poses), axis=0), jnp.float32)
+    states = jax.vmap(env.reset)(jax.random.split(jax.random.key(0), n), poses)
+    speeds = jnp.tile(jnp.array([2.0, 4.0]), (n, 1))
+    states = jax.jit(jax.vmap(env.step))(states, speeds, jax.random.split(jax.random.key(1), n))
+    touch, sonar = jax.vmap(env.sense)(states, jax.random.split(jax.random.key(2), n))
+    assert states.data.qpos.shape == (n, 3) and touch.shape == (n, 5) and sonar.shape == (n, 16)
+    # robot 0 alone gives the same as robot 0 in the batch
+    alone = jax.jit(env.step)(env.reset(None, poses[0]), speeds[0], jax.random.split(jax.random.key(1), n)[0])
+    np.testing.assert_allclose(alone.data.qpos, states.data.qpos[0], atol=1e-6)
+
+
+def test_wheel_speeds_are_clipped_and_slip_is_bounded():
+    env = make_env("openbox")
+    state = env.reset(None, jnp.array([0.0, 0.0, 0.0]))
+    step = jax.jit(env.step)
+    fast = step(state, jnp.array([100.0, 100.0]), None)
+    limit = step(state, jnp.array([10.0, 10.0]), None)
+    np.testing.assert_allclose(fast.data.qpos, limit.data.qpos, atol=1e-7)
+    dist = float(limit.data.qpos[0])
+    assert dist == pytest.approx(10.0 * robot.WHEEL_RADIUS * robot.CONTROL_DT, rel=1e-5)
+    keys = jax.random.split(jax.random.key(0), 200)
+    moves = np.asarray(jax.jit(jax.vmap(lambda k: env.step(state, jnp.array([5.0, 5.0]), k).data.qpos[0]))(keys))
+    nominal = 5.0 * robot.WHEEL_RADIUS * robot.CONTROL_DT
+    assert min(moves) >= nominal * 0.9 - 1e-7 and max(moves) <= nominal * 1.1 + 1e-7
+    assert max(moves) - min(moves) > nominal * 0.05  # the noise is there
+
+
+def test_sonar_response_and_noise_semantics():
+    d = jnp.array([0.0, 0.25, 0.5, 0.7, 1e6])
+    np.testing.assert_allclose(sonar_response(d), [1024, 512, 0, 0, 0])
+    samples = jax.vmap(lambda k: sonar_response(jnp.array([0.0, 0.25, 0.6]), 0.1, k))(jax.random.split(jax.random.key(0), 20000))
+    np.testing.assert_array_equal(samples[:, 0], 1024)  # no noise at 0 m
+    np.testing.assert_array_equal(samples[:, 2], 0)  # none beyond the range
+    # at 0.25 m: noise fraction 0.05 of the response 512 -> std 25.6
+    assert float(samples[:, 1].std()) == pytest.approx(0.05 * 512, rel=0.03)
+    assert float(samples[:, 1].mean()) == pytest.approx(512, abs=1.0)
+
+
+# --- parity with MuJoCo C ----------------------------------------------------------
+
+
+def random_free_poses(env, n, rng):
+    """Poses whose body circle lies clear of every wall (rejection sampling)."""
+    from aspjax.sim import geometry
+
+    out = []
+    while len(out) < n:
+        p = np.array([rng.uniform(-HALF_SIZE, HALF_SIZE), rng.uniform(-HALF_SIZE, HALF_SIZE), rng.uniform(-np.pi, np.pi)])
+        centre = geometry.to_world(p, np.array([[robot.BODY_RADIUS * 0 + robot.BODY_OFFSET_X, 0.0]]), xp=np)
+        gap = geometry.point_segment_distance(centre, env.arena.walls, xp=np).min() - env.arena.wall_radius - robot.BODY_RADIUS
+        if gap > 0:
+            out.append(p)
+    return np.array(out)
+
+
+def test_sonar_matches_mj_ray(env):
+    rng = np.random.default_rng(0)
+    poses = random_free_poses(env, 1000, rng)
+    m = env.mj_model
+    d = mujoco.MjData(m)
+    robot_body = m.body("robot").id
+    site_ids = [m.site(f"sonar{i}").id for i in range(16)]
+    ours = np.asarray(jax.jit(jax.vmap(env.sonar_distances))(jnp.asarray(poses, jnp.float32)))
+    readings = np.asarray(jax.jit(jax.vmap(lambda p: env.sense(env.reset(None, p))[1]))(jnp.asarray(poses, jnp.float32)))
+    hits = 0
+    for pose, dist, reading in zip(poses, ours, readings):
+        d.qpos[:] = pose
+        mujoco.mj_kinematics(m, d)
+        for i in range(16):
+            pnt = d.site_xpos[site_ids[i]].copy()
+            vec = d.site_xmat[site_ids[i]].reshape(3, 3)[:, 2].copy()
+            ref = mujoco.mj_ray(m, d, pnt, vec, None, 1, robot_body, np.zeros(1, np.int32))
+            if 0 <= ref < robot.SONAR_RANGE or dist[i] < robot.SONAR_RANGE:
+                assert dist[i] == pytest.approx(ref, abs=1e-4), (pose, i)
+                assert reading[i] == pytest.approx(1024 * (1 - ref / 0.5), abs=1024 * 1e-4 / 0.5 + 1e-3)
+                hits += 1
+            else:
+                assert reading[i] == 0.0
+    assert hits > 1000  # the poses really exercise the rays
+
+
+def c_rollout(m, qpos0, commands):
+    d = mujoco.MjData(m)
+    d.qpos[:] = qpos0
+    out = []
+    for left, right in commands:
+        left, right = np.clip([left, right], -robot.MAX_WHEEL_SPEED, robot.MAX_WHEEL_SPEED)
+        forward = robot.WHEEL_RADIUS * (left + right) / 2
+        d.qvel[:] = [forward * np.cos(d.qpos[2]), forward * np.sin(d.qpos[2]), robot.WHEEL_RADIUS * (right - left) / robot.AXLE_LENGTH]
+        mujoco.mj_step(m, d)
+        out.append(d.qpos.copy())
+    return np.array(out)
+
+
+def wall_driving_commands(steps, rng):
+    """Bursts of full-speed driving, turns and reversals: it hits walls again and again."""
+    cmds, t = [], 0
+    while t < steps:
+        n = int(rng.integers(20, 120))
+        kind = rng.integers(4)
+        speed = [[10, 10], [-10, -10], [10, 4], [-3, 8]][kind]
+        cmds += [speed] * n
+        t += n
+    return np.array(cmds[:steps], dtype=np.float64)
+
+
+@pytest.mark.parametrize("arena", ARENAS)
+def test_rollout_matches_mj_step(arena):
+    """2000 control steps into walls: MJX against MuJoCo C on the same model.
+
+    Run in float64 (jax_enable_x64), where they agree to ~4 um. In float32 rounding alone
+    makes them differ by up to ~0.7 mm over the same 2000 steps, too close to the 1 mm
+    bound to be a stable test.
+    """
+    with jax.enable_x64(True):
+        env = make_env(arena)
+        commands = wall_driving_commands(2000, np.random.default_rng(1))
+        pose0 = env.start_poses[0]
+
+        def rollout(pose, commands):
+            def body(state, cmd):
+                state = env.step(state, cmd, None)
+                return state, state.data.qpos
+
+            return jax.lax.scan(body, env.reset(None, pose), commands)[1]
+
+        ours = np.asarray(jax.jit(rollout)(jnp.asarray(pose0), jnp.asarray(commands)))
+        ref = c_rollout(env.mj_model, pose0, commands)
+        contact_steps = sum(1 for q in ref if min_body_gap(env, q) < 1e-3)
+        assert contact_steps > 200  # it really drives into walls
+        err = np.abs(ours[:, :2] - ref[:, :2]).max()
+        assert err < 1e-3, err
+
+
+def min_body_gap(env, pose):
+    from aspjax.sim import geometry
+
+    centre = geometry.to_world(np.asarray(pose), np.array([[robot.BODY_OFFSET_X, 0.0]]), xp=np)
+    return geometry.point_segment_distance(centre, env.arena.walls, xp=np).min() - env.arena.wall_radius - robot.BODY_RADIUS
+
+
+def test_walls_stop_the_robot_at_any_speed():
+    """Random commands far beyond the clip: the robot never crosses a wall and never stays in one.
+
+    The drive is kinematic and a contact acts from the step after it starts, so one control
+    step at full speed (10 rad/s -> 26 mm) is the most it can sink in; then it is pushed out.
+    """
+    env = make_env("corridor")
+    rng = np.random.default_rng(5)
+    commands = np.concatenate([rng.uniform(-30, 30, (3000, 2)), np.zeros((60, 2))])
+    one_step = robot.MAX_WHEEL_SPEED * robot.WHEEL_RADIUS * robot.CONTROL_DT
+
+    def rollout(pose):
+        def body(state, cmd):
+            state = env.step(state, cmd, None)
+            return state, state.data.qpos
+
+        return jax.lax.scan(body, env.reset(None, pose), jnp.asarray(commands))[1]
+
+    traj = np.asarray(jax.jit(jax.vmap(rollout))(jnp.asarray(env.start_poses, jnp.float32)))
+    gaps = np.array([[min_body_gap(env, q) for q in t[::3]] for t in traj])
+    assert gaps.min() > -(one_step + 0.002)  # bounded sinking: never through a 5 cm wall
+    assert gaps.min() < 0  # the commands do push into walls
+    final = np.array([min_body_gap(env, t[-1]) for t in traj])
+    assert final.min() > -1e-3  # pushed back out once it stops pushing
+    assert np.all(np.abs(traj[..., :2]) < HALF_SIZE)
+
+
+# --- bumpers ------------------------------------------------------------------------
+
+# direction (robot frame) from the axle centre to each bumper's outermost point
+BUMPER_DIRECTIONS = {name: np.arctan2(y, x) for name, (x, y) in zip(robot.BUMPER_NAMES, robot.BUMPER_XY)}
+
+
+@pytest.mark.parametrize("name", robot.BUMPER_NAMES)
+def test_each_side_against_a_wall_presses_its_bumper_only(name):
+    """Pose the robot so the wall (x = 1) meets the side of bumper `name` 5 mm deep."""
+    env = make_env("openbox")
+    k = robot.BUMPER_NAMES.index(name)
+    yaw = -BUMPER_DIRECTIONS[name]  # that side faces +x
+    c, s = np.cos(yaw), np.sin(yaw)
+    bx, by = robot.BUMPER_XY[k]
+    reach = c * bx - s * by + robot.BUMPER_RADIUS  # world x of the bumper's outer point
+    pose = np.array([HALF_SIZE - reach + 0.005, 0.0, yaw])
+    assert min_body_gap(env, pose) > -0.005  # a pose the walls can produce
+    touch, _ = env.sense(env.reset(None, jnp.asarray(pose, jnp.float32)))
+    expected = np.zeros(5)
+    expected[k] = 1.0
+    np.testing.assert_array_equal(touch, expected)
+
+
+@pytest.mark.parametrize("name", robot.BUMPER_NAMES)
+def test_bumpers_match_mujoco_geom_distance(name):
+    env = make_env("corridor")
+    m, d = env.mj_model, mujoco.MjData(env.mj_model)
+    rng = np.random.default_rng(2)
+    poses = random_free_poses(env, 200, rng)
+    k = robot.BUMPER_NAMES.index(name)
+    ours = np.asarray(jax.vmap(env.bumper_clearance)(jnp.asarray(poses, jnp.float32)))[:, k]
+    geom = m.geom(f"bumper_{name}").id
+    walls = [m.geom(f"wall{i}").id for i in range(len(env.arena.walls))]
+    for pose, gap in zip(poses, ours):
+        d.qpos[:] = pose
+        mujoco.mj_kinematics(m, d)
+        ref = min(mujoco.mj_geomDistance(m, d, geom, w, 1.0, None) for w in walls)
+        if ref < 1.0:
+            assert gap == pytest.approx(ref, abs=1e-4)
+
+
+def test_driving_into_walls_presses_the_facing_bumpers():
+    """Physics, not placed poses: drive into the wall x = 1 with one side leading; at the
+    first step any bumper reads 1, the leading side's bumper, and only it, does. (A
+    differential drive cannot lead with its left or right side; those are posed above.)"""
+    env = make_env("openbox")
+    step, sense = jax.jit(env.step), jax.jit(env.sense)
+    cases = {  # heading yaw, wheel speeds, the bumper expected
+        "front-left corner": (-np.pi / 4, [2.0, 2.0], "front_left"),
+        "front-right corner": (np.pi / 4, [2.0, 2.0], "front_right"),
+        "back": (np.pi, [-2.0, -2.0], "back"),
+    }
+    for label, (yaw, speeds, expected) in cases.items():
+        state = env.reset(None, jnp.array([0.4, 0.0, yaw], jnp.float32))
+        for _ in range(400):
+            state = step(state, jnp.array(speeds), None)
+            touch = np.asarray(sense(state)[0])
+            if touch.any():
+                break
+        pressed = {n for n, t in zip(robot.BUMPER_NAMES, touch) if t}
+        assert pressed == {expected}, label
+
+
+def test_head_on_contact_is_blind_to_touch():
+    """A layout fact, not a choice (docs/modelling.md): the body circle reaches 4.3 mm
+    further forward than the two front bumper spheres, so pushing straight into a wall
+    presses no bumper, while a few degrees off square does."""
+    env = make_env("openbox")
+    step, sense = jax.jit(env.step), jax.jit(env.sense)
+    for yaw_deg, expect_touch in [(0.0, False), (8.0, True)]:
+        state = env.reset(None, jnp.array([0.6, 0.0, np.deg2rad(yaw_deg)], jnp.float32))
+        for _ in range(100):
+            state = step(state, jnp.array([1.3, 1.3]), None)
+        assert min_body_gap(env, np.asarray(state.pose)) < 1e-4  # pressed against the wall
+        assert bool(np.asarray(sense(state)[0]).any()) == expect_touch, yaw_deg
