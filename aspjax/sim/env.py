@@ -8,14 +8,20 @@ than with MJX's rangefinder and touch sensors, which are 10-40x more expensive h
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import io
 from typing import Any
 
 import jax
 import jax.numpy as jnp
 import mujoco
 import numpy as np
-from mujoco import mjx
+
+# mujoco-mjx 3.17 prints "Failed to import warp" to stdout when the optional GPU backend
+# is absent (always, on CPU); keep it out of our commands' output.
+with contextlib.redirect_stdout(io.StringIO()):
+    from mujoco import mjx
 
 from aspjax.sim import geometry, robot
 from aspjax.sim.arenas import ARENAS, Arena, get_arena

@@ -1,0 +1,72 @@
+"""The touch reflex as a data set, and backprop training of the network on it."""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import optax
+
+from aspjax.sim.robot import reflex_wheel_speeds
+from aspjax.train.network import N_TOUCH, Params, apply, extend_inputs, init_params
+
+
+@dataclasses.dataclass(frozen=True)
+class TrainConfig:
+    """Training settings (all have defaults; ``aspjax-train`` reads them from YAML or flags)."""
+
+    hidden: int = 10  # tanh units; MATLAB feedforwardnet's default (FACTS)
+    seed: int = 0
+    steps: int = 4000  # full-batch Adam steps
+    learning_rate: float = 0.01
+    tolerance: float = 0.05  # rad/s, every pattern must be within this of its target
+
+    def validate(self) -> None:
+        if self.hidden < 1:
+            raise ValueError(f"hidden must be >= 1, got {self.hidden}")
+        if self.steps < 1:
+            raise ValueError(f"steps must be >= 1, got {self.steps}")
+        if not self.learning_rate > 0:
+            raise ValueError(f"learning_rate must be > 0, got {self.learning_rate}")
+        if not self.tolerance > 0:
+            raise ValueError(f"tolerance must be > 0, got {self.tolerance}")
+
+
+def reflex_dataset() -> tuple[np.ndarray, np.ndarray]:
+    """All 32 bumper patterns (u1...u5) and their target wheel speeds (left, right) in rad/s."""
+    patterns = np.array(list(itertools.product([0.0, 1.0], repeat=N_TOUCH)))
+    return patterns, reflex_wheel_speeds(patterns)
+
+
+def train_touch_network(config: TrainConfig = TrainConfig()) -> Params:
+    """Backprop (Adam, MSE, full batch) on the 32 touch patterns with the 5 touch inputs
+    only, then extended with 16 zero-weight distance inputs (w' = 0). Deterministic."""
+    config.validate()
+    x, y = (jnp.asarray(a, jnp.float32) for a in reflex_dataset())
+    params = init_params(jax.random.key(config.seed), config.hidden, N_TOUCH)
+    schedule = optax.cosine_decay_schedule(config.learning_rate, config.steps, alpha=0.01)
+    opt = optax.adam(schedule)
+
+    def loss(p):
+        return jnp.mean((jax.vmap(apply, (None, 0))(p, x) - y) ** 2)
+
+    def step(carry, _):
+        p, state = carry
+        grads = jax.grad(loss)(p)
+        updates, state = opt.update(grads, state, p)
+        return (optax.apply_updates(p, updates), state), None
+
+    (params, _), _ = jax.jit(lambda p: jax.lax.scan(step, (p, opt.init(p)), None, length=config.steps))(params)
+    return extend_inputs(params)
+
+
+def pattern_table(params: Params) -> list[tuple[tuple[int, ...], np.ndarray, np.ndarray, float]]:
+    """(pattern, target, output, max abs error) for each of the 32 touch patterns,
+    with the distance inputs at 0."""
+    x, y = reflex_dataset()
+    full = np.concatenate([x, np.zeros((len(x), params.w1.shape[1] - N_TOUCH))], axis=1)
+    out = np.asarray(jax.vmap(apply, (None, 0))(params, jnp.asarray(full, jnp.float32)))
+    return [(tuple(int(v) for v in p), t, o, float(np.abs(o - t).max())) for p, t, o in zip(x, y, out)]
