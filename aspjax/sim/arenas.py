@@ -16,11 +16,11 @@ WALL_RADIUS = 0.025  # m: 5 cm thick walls
 HALF_SIZE = 1.0  # m: the floor is 2 m x 2 m
 
 # corridor arena (paper, Section 4): see docs/modelling.md for the layout and its reasons
-CORRIDOR_WIDTH = 0.6  # m, wall face to wall face
+CORRIDOR_WIDTH = 0.7  # m, wall face to wall face (docs/modelling.md: turning room)
 OBSTACLE_MIN = -0.2  # obstacle faces: x, y in [OBSTACLE_MIN, OBSTACLE_MAX]
-OBSTACLE_MAX = HALF_SIZE - CORRIDOR_WIDTH  # 0.4
+OBSTACLE_MAX = HALF_SIZE - CORRIDOR_WIDTH  # 0.3
 INNER_ARC_RADIUS = 0.3  # rounded top-right corner of the obstacle (face radius)
-ARC_CENTRE = (OBSTACLE_MAX - INNER_ARC_RADIUS, OBSTACLE_MAX - INNER_ARC_RADIUS)  # (0.1, 0.1)
+ARC_CENTRE = (OBSTACLE_MAX - INNER_ARC_RADIUS, OBSTACLE_MAX - INNER_ARC_RADIUS)  # (0, 0)
 ARC_SEGMENTS = 8  # capsules per 90 degrees of arc
 
 
@@ -66,8 +66,8 @@ def _corridor() -> Arena:
     walls += [(a[0], a[1], b[0], b[1])]
     start_poses = np.array(
         [
-            [-0.60, 0.70, 0.0],  # 1: open area, top-left, facing along the top branch of the corridor
-            [0.60, -0.60, np.pi / 2],  # 2: open area, bottom-right, facing the right branch
+            [-0.60, 0.65, 0.0],  # 1: open area, top-left, facing along the top branch of the corridor
+            [0.65, -0.60, np.pi / 2],  # 2: open area, bottom-right, facing the right branch
             [-0.70, -0.70, -3 * np.pi / 4],  # 3: facing into the bottom-left corner
         ]
     )

@@ -18,7 +18,7 @@ import numpy as np
 from matplotlib import patches
 
 from aspjax.sim import geometry, robot
-from aspjax.sim.arenas import HALF_SIZE, Arena
+from aspjax.sim.arenas import CORRIDOR_WIDTH, HALF_SIZE, Arena
 from aspjax.sim.env import Env, make_env
 
 
@@ -70,7 +70,7 @@ def draw_arena(name: str, path: pathlib.Path) -> None:
     setup_axes(ax, env)
     for i, pose in enumerate(env.start_poses):
         draw_robot(ax, env, pose, label=str(i + 1))
-    title = {"corridor": "corridor: curved corridor (0.6 m) with two dead ends (shaded)", "openbox": "openbox: the authors' experiment-1 world"}
+    title = {"corridor": f"corridor: curved corridor ({CORRIDOR_WIDTH} m) with two dead ends (shaded)", "openbox": "openbox: the authors' experiment-1 world"}
     ax.set_title(title.get(name, name), fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

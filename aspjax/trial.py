@@ -1,0 +1,201 @@
+"""One conditioning trial as pure functions: sense -> network (Eq. 9 clamp) -> wheels ->
+physics -> ASP update (Eq. 8) -> metric accumulators, every control step.
+
+``make_trial`` binds the static parts (world, trained network, sensitivity); the
+returned ``init`` and ``step`` take the per-trial values (start pose, association rate,
+key) as arguments, so a sweep is ``jit(vmap(scan(step)))``. Each step's randomness is
+``fold_in(trial_key, step)``: a trial's result depends only on its own key, never on
+what shares its batch, and a resumed run draws the same numbers.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Callable, NamedTuple
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from aspjax.plasticity import asp_update, target_weights
+from aspjax.sim import geometry, robot
+from aspjax.sim.arenas import HALF_SIZE
+from aspjax.sim.env import Env, State
+from aspjax.train.network import N_TOUCH, Params, readout, trained_bounds
+from aspjax.plasticity import clamp_net
+
+GRID_CELL = 0.05  # m, explored-area grid
+GRID_N = int(round(2 * HALF_SIZE / GRID_CELL))  # 40 x 40 cells over the floor
+TRAP_RADIUS = 0.3  # m
+TRAP_SECONDS = 60.0
+
+
+@jax.tree_util.register_dataclass
+@dataclasses.dataclass(frozen=True)
+class Metrics:
+    """Per-trial accumulators (definitions in docs/metrics.md)."""
+
+    collisions: jax.Array  # int32: rising edges of "any bumper touching"
+    contact_steps: jax.Array  # int32: steps with any bumper touching
+    path_length: jax.Array  # float: metres travelled by the axle centre
+    dead_end_steps: jax.Array  # int32: steps with the axle centre in a dead-end zone
+    visited: jax.Array  # bool (GRID_N * GRID_N,): cells the body centre has been in
+    trap_anchor: jax.Array  # (2,) the point the robot has stayed near since trap_since
+    trap_since: jax.Array  # int32
+    trapped_step: jax.Array  # int32: first step at which it had stayed 60 s within 0.3 m; -1 never
+    failed_step: jax.Array  # int32: first step with a non-finite state; -1 never
+
+
+@jax.tree_util.register_dataclass
+@dataclasses.dataclass(frozen=True)
+class TrialState:
+    sim: State
+    w: jax.Array  # (H, 16) conditioned weights
+    touching: jax.Array  # bool: any bumper touching at the last step
+    step: jax.Array  # int32 control steps done
+    metrics: Metrics
+
+
+class StepLog(NamedTuple):
+    """What one step records when a full trace is asked for (figures of single trials)."""
+
+    pose: jax.Array  # (3,) after the step
+    collision: jax.Array  # bool: a collision began at this step
+    touching: jax.Array  # bool
+    speeds: jax.Array  # (2,) commanded wheel speeds
+    association: jax.Array  # degree of association after this step's update
+
+
+class Trial(NamedTuple):
+    init: Callable[[jax.Array], TrialState]
+    step: Callable[..., tuple[TrialState, StepLog]]
+    w_init: jax.Array
+    w_target: jax.Array
+
+
+def body_centre(pose: jax.Array) -> jax.Array:
+    """World position of the body circle's centre (0.0447 m behind the axle)."""
+    return geometry.to_world(pose, jnp.asarray([[robot.BODY_OFFSET_X, 0.0]], pose.dtype))[0]
+
+
+def degree_of_association(w: jax.Array, w_init: jax.Array, w_target: jax.Array) -> jax.Array:
+    """Mean of |w - w'| / |w'' - w'| over the sensitised entries (|w'' - w'| > 0); 0 to 1."""
+    span = jnp.abs(w_target - w_init)
+    mask = span > 1e-12
+    ratio = jnp.where(mask, jnp.abs(w - w_init) / jnp.where(mask, span, 1.0), 0.0)
+    return ratio.sum() / jnp.maximum(mask.sum(), 1)
+
+
+def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True) -> Trial:
+    """Bind world, trained network and sensitivity matrix S (16, 5) into ``init`` / ``step``.
+
+    ``init(pose) -> TrialState``; ``step(state, rate, key) -> (state, StepLog)`` with the
+    association rate alpha (Eq. 2) and the trial's key.
+    """
+    sensitivity = jnp.asarray(sensitivity, jnp.float32)
+    w_us, w_init = net.w1[:, :N_TOUCH], net.w1[:, N_TOUCH:]
+    w_target = target_weights(w_us, sensitivity)  # Eq. 5
+    lo, hi = trained_bounds(net)  # Eq. 9, from the weights as trained
+    zones = jnp.asarray(env.arena.dead_end_zones, jnp.float32)
+    trap_steps = int(round(TRAP_SECONDS / env.config.control_dt))
+
+    def init(pose: jax.Array) -> TrialState:
+        pose = jnp.asarray(pose, jnp.float32)
+        sim = env.reset(None, pose)
+        metrics = Metrics(
+            collisions=jnp.int32(0),
+            contact_steps=jnp.int32(0),
+            path_length=jnp.float32(0.0),
+            dead_end_steps=jnp.int32(0),
+            visited=jnp.zeros(GRID_N * GRID_N, bool).at[grid_index(body_centre(pose))].set(True),
+            trap_anchor=pose[:2],
+            trap_since=jnp.int32(0),
+            trapped_step=jnp.int32(-1),
+            failed_step=jnp.int32(-1),
+        )
+        return TrialState(sim=sim, w=w_init, touching=jnp.bool_(False), step=jnp.int32(0), metrics=metrics)
+
+    def step(state: TrialState, rate: jax.Array, key: jax.Array) -> tuple[TrialState, StepLog]:
+        key_sonar, key_slip = jax.random.split(jax.random.fold_in(key, state.step))
+        touch, sonar = env.sense(state.sim, key_sonar)
+        c = sonar / robot.SONAR_MAX_RESPONSE
+        net_in = w_us @ touch + state.w @ c + net.b1  # Eq. 1 with the current conditioned weights
+        if clamp:
+            net_in = clamp_net(net_in, lo, hi)  # Eq. 9
+        speeds = readout(net, net_in)
+        old_pose = state.sim.pose
+        sim = env.step(state.sim, speeds, key_slip)
+        w = asp_update(state.w, w_init, w_target, touch, c, sensitivity, rate)  # Eq. 8
+        t = state.step + 1
+
+        touching = touch.sum() > 0
+        onset = touching & ~state.touching
+        pose = sim.pose
+        m = state.metrics
+        moved = jnp.linalg.norm(pose[:2] - old_pose[:2])
+        in_zone = jnp.any(
+            (pose[0] >= zones[:, 0]) & (pose[1] >= zones[:, 1]) & (pose[0] <= zones[:, 2]) & (pose[1] <= zones[:, 3])
+        ) if zones.shape[0] else jnp.bool_(False)
+        far = jnp.linalg.norm(pose[:2] - m.trap_anchor) > TRAP_RADIUS
+        anchor = jnp.where(far, pose[:2], m.trap_anchor)
+        since = jnp.where(far, t, m.trap_since)
+        trapped_now = (t - since >= trap_steps) & (m.trapped_step < 0)
+        finite = jnp.all(jnp.isfinite(pose)) & jnp.all(jnp.isfinite(w))
+        metrics = Metrics(
+            collisions=m.collisions + onset.astype(jnp.int32),
+            contact_steps=m.contact_steps + touching.astype(jnp.int32),
+            path_length=m.path_length + jnp.where(jnp.isfinite(moved), moved, 0.0),
+            dead_end_steps=m.dead_end_steps + in_zone.astype(jnp.int32),
+            visited=m.visited.at[grid_index(body_centre(pose))].set(True),
+            trap_anchor=anchor,
+            trap_since=since,
+            trapped_step=jnp.where(trapped_now, t, m.trapped_step),
+            failed_step=jnp.where(~finite & (m.failed_step < 0), t, m.failed_step),
+        )
+        new = TrialState(sim=sim, w=w, touching=touching, step=t, metrics=metrics)
+        log = StepLog(pose=pose, collision=onset, touching=touching, speeds=speeds, association=degree_of_association(w, w_init, w_target))
+        return new, log
+
+    return Trial(init=init, step=step, w_init=w_init, w_target=w_target)
+
+
+def grid_index(xy: jax.Array) -> jax.Array:
+    """Flat index of the explored-area cell holding ``xy`` (clipped to the floor; NaN -> 0)."""
+    ij = jnp.floor((xy + HALF_SIZE) / GRID_CELL)
+    ij = jnp.clip(jnp.where(jnp.isfinite(ij), ij, 0), 0, GRID_N - 1).astype(jnp.int32)
+    return ij[1] * GRID_N + ij[0]
+
+
+def explored_area(visited: np.ndarray) -> np.ndarray:
+    """m^2 of floor cells swept by the body: cells whose centre lies within the body radius
+    of a visited body-centre cell. ``visited`` (..., GRID_N * GRID_N) bool."""
+    grid = np.asarray(visited).reshape(*np.shape(visited)[:-1], GRID_N, GRID_N)
+    reach = int(np.ceil(robot.BODY_RADIUS / GRID_CELL))
+    swept = np.zeros_like(grid)
+    for di in range(-reach, reach + 1):
+        for dj in range(-reach, reach + 1):
+            if np.hypot(di, dj) * GRID_CELL > robot.BODY_RADIUS:
+                continue
+            shifted = np.roll(np.roll(grid, di, axis=-2), dj, axis=-1)
+            # no wrap-around: blank the rows/columns that rolled in from the far edge
+            if di > 0:
+                shifted[..., :di, :] = False
+            elif di < 0:
+                shifted[..., di:, :] = False
+            if dj > 0:
+                shifted[..., :, :dj] = False
+            elif dj < 0:
+                shifted[..., :, dj:] = False
+            swept |= shifted
+    return swept.sum(axis=(-2, -1)) * GRID_CELL**2
+
+
+def run_single(env: Env, net: Params, sensitivity, pose, rate: float, key: jax.Array, steps: int, clamp: bool = True):
+    """One trial with a full per-step trace: ``(final TrialState, StepLog of (steps, ...))``."""
+    trial = make_trial(env, net, sensitivity, clamp)
+
+    @jax.jit
+    def go(pose, rate, key):
+        return jax.lax.scan(lambda s, _: trial.step(s, rate, key), trial.init(pose), None, length=steps)
+
+    return go(jnp.asarray(pose, jnp.float32), jnp.float32(rate), key)
