@@ -17,6 +17,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from aspjax.numerics import matvec, ordered_sum
 from aspjax.plasticity import asp_update, target_weights
 from aspjax.sim import geometry, robot
 from aspjax.sim.arenas import HALF_SIZE
@@ -39,6 +40,7 @@ class Metrics:
     contact_steps: jax.Array  # int32: steps with any bumper touching
     path_length: jax.Array  # float: metres travelled by the axle centre
     dead_end_steps: jax.Array  # int32: steps with the axle centre in a dead-end zone
+    dead_end_turn_steps: jax.Array  # int32: ... of which turning dominates (|wr - wl| > |wr + wl|)
     visited: jax.Array  # bool (GRID_N * GRID_N,): cells the body centre has been in
     trap_anchor: jax.Array  # (2,) the point the robot has stayed near since trap_since
     trap_since: jax.Array  # int32
@@ -83,7 +85,8 @@ def degree_of_association(w: jax.Array, w_init: jax.Array, w_target: jax.Array) 
     span = jnp.abs(w_target - w_init)
     mask = span > 1e-12
     ratio = jnp.where(mask, jnp.abs(w - w_init) / jnp.where(mask, span, 1.0), 0.0)
-    return ratio.sum() / jnp.maximum(mask.sum(), 1)
+    count = ordered_sum(ordered_sum(mask.astype(ratio.dtype)))  # exact: small integers
+    return ordered_sum(ordered_sum(ratio)) / jnp.maximum(count, 1.0)
 
 
 def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True) -> Trial:
@@ -107,6 +110,7 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True) -> Trial:
             contact_steps=jnp.int32(0),
             path_length=jnp.float32(0.0),
             dead_end_steps=jnp.int32(0),
+            dead_end_turn_steps=jnp.int32(0),
             visited=jnp.zeros(GRID_N * GRID_N, bool).at[grid_index(body_centre(pose))].set(True),
             trap_anchor=pose[:2],
             trap_since=jnp.int32(0),
@@ -119,7 +123,7 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True) -> Trial:
         key_sonar, key_slip = jax.random.split(jax.random.fold_in(key, state.step))
         touch, sonar = env.sense(state.sim, key_sonar)
         c = sonar / robot.SONAR_MAX_RESPONSE
-        net_in = w_us @ touch + state.w @ c + net.b1  # Eq. 1 with the current conditioned weights
+        net_in = matvec(w_us, touch) + matvec(state.w, c) + net.b1  # Eq. 1 with the current conditioned weights
         if clamp:
             net_in = clamp_net(net_in, lo, hi)  # Eq. 9
         speeds = readout(net, net_in)
@@ -128,15 +132,16 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True) -> Trial:
         w = asp_update(state.w, w_init, w_target, touch, c, sensitivity, rate)  # Eq. 8
         t = state.step + 1
 
-        touching = touch.sum() > 0
+        touching = jnp.any(touch > 0)
         onset = touching & ~state.touching
         pose = sim.pose
         m = state.metrics
-        moved = jnp.linalg.norm(pose[:2] - old_pose[:2])
+        moved = _distance(pose[:2], old_pose[:2])
         in_zone = jnp.any(
             (pose[0] >= zones[:, 0]) & (pose[1] >= zones[:, 1]) & (pose[0] <= zones[:, 2]) & (pose[1] <= zones[:, 3])
         ) if zones.shape[0] else jnp.bool_(False)
-        far = jnp.linalg.norm(pose[:2] - m.trap_anchor) > TRAP_RADIUS
+        turning = jnp.abs(speeds[1] - speeds[0]) > jnp.abs(speeds[1] + speeds[0])
+        far = _distance(pose[:2], m.trap_anchor) > TRAP_RADIUS
         anchor = jnp.where(far, pose[:2], m.trap_anchor)
         since = jnp.where(far, t, m.trap_since)
         trapped_now = (t - since >= trap_steps) & (m.trapped_step < 0)
@@ -146,6 +151,7 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True) -> Trial:
             contact_steps=m.contact_steps + touching.astype(jnp.int32),
             path_length=m.path_length + jnp.where(jnp.isfinite(moved), moved, 0.0),
             dead_end_steps=m.dead_end_steps + in_zone.astype(jnp.int32),
+            dead_end_turn_steps=m.dead_end_turn_steps + (in_zone & turning).astype(jnp.int32),
             visited=m.visited.at[grid_index(body_centre(pose))].set(True),
             trap_anchor=anchor,
             trap_since=since,
@@ -157,6 +163,11 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True) -> Trial:
         return new, log
 
     return Trial(init=init, step=step, w_init=w_init, w_target=w_target)
+
+
+def _distance(a: jax.Array, b: jax.Array) -> jax.Array:
+    d = a - b
+    return jnp.sqrt(d[0] * d[0] + d[1] * d[1])
 
 
 def grid_index(xy: jax.Array) -> jax.Array:

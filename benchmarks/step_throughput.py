@@ -6,7 +6,11 @@ sonar plus a touch reflex), 450 robots in ``corridor``. The MJX path is one
 2 threads and runs the controller in NumPy between steps, with distances from the
 model's rangefinder sensors on the same sites.
 
-    python benchmarks/step_throughput.py [--robots 450] [--steps 500] [--repeats 3]
+    python benchmarks/step_throughput.py [--robots 450] [--steps 500] [--repeats 3] [--cpu-devices 2]
+
+C's batch uses 2 threads (2 cores); XLA runs one jitted rollout on one core, so the MJX path
+is also timed with the robots sharded over 2 CPU devices (``jax.sharding``), the
+like-for-like use of this 2-core machine.
 """
 
 from __future__ import annotations
@@ -32,7 +36,7 @@ def controller(touch, sonar, xp):
     return 5.0 + sonar @ xp.asarray(GAIN, sonar.dtype) + robot.REFLEX_UNIT * (-touch) @ xp.asarray(robot.REFLEX_MATRIX, sonar.dtype)
 
 
-def mjx_path(env, poses, steps):
+def mjx_path(env, poses, steps, devices=1):
     def rollout(poses, keys):
         states = jax.vmap(env.reset)(keys, poses)
 
@@ -47,12 +51,17 @@ def mjx_path(env, poses, steps):
         return states.data.qpos
 
     keys = jax.random.split(jax.random.key(0), len(poses))
+    poses = jnp.asarray(poses, jnp.float32)
+    if devices > 1:
+        mesh = jax.sharding.Mesh(np.array(jax.devices()[:devices]), ("robots",))
+        shard = jax.sharding.NamedSharding(mesh, jax.sharding.PartitionSpec("robots"))
+        poses, keys = jax.device_put(poses, shard), jax.device_put(keys, shard)
     t0 = time.perf_counter()
-    compiled = jax.jit(rollout).lower(jnp.asarray(poses, jnp.float32), keys).compile()
+    compiled = jax.jit(rollout).lower(poses, keys).compile()
     compile_s = time.perf_counter() - t0
 
     def run():
-        return np.asarray(compiled(jnp.asarray(poses, jnp.float32), keys))
+        return np.asarray(compiled(poses, keys))
 
     return compile_s, run
 
@@ -96,24 +105,38 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=500)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--cpu-devices", type=int, default=2, help="also time MJX sharded over this many CPU devices (1: skip)")
     args = parser.parse_args()
+    if args.cpu_devices > 1:  # before JAX starts its backend
+        jax.config.update("jax_num_cpu_devices", args.cpu_devices)
 
     env = make_env("corridor")
     poses = np.repeat(env.start_poses, -(-args.robots // 3), axis=0)[: args.robots]
     work = args.robots * args.steps
-    compile_s, run_mjx = mjx_path(env, poses, args.steps)
+    paths = {"MJX, 1 device": mjx_path(env, poses, args.steps)}
+    if args.cpu_devices > 1:
+        paths[f"MJX, {args.cpu_devices} CPU devices"] = mjx_path(env, poses, args.steps, args.cpu_devices)
     run_c = c_path(env, poses, args.steps, args.threads)
     print(f"{args.robots} robots x {args.steps} control steps in corridor; jax {jax.__version__}, "
           f"mujoco {mujoco.__version__}, {os.cpu_count()} CPUs")
-    print(f"MJX compile: {compile_s:.2f} s (not counted below)")
-    run_mjx(), run_c()  # warm-up
-    mjx_rates, c_rates = [], []
+    for name, (compile_s, _) in paths.items():
+        print(f"{name}: compile {compile_s:.2f} s (not counted below)")
+    for _, run in paths.values():
+        run()
+    run_c()  # warm-up
+    rates = {name: [] for name in paths}
+    c_rates = []
     for i in range(args.repeats):
-        t0 = time.perf_counter(); run_mjx(); mjx_rates.append(work / (time.perf_counter() - t0))
+        for name, (_, run) in paths.items():
+            t0 = time.perf_counter(); run(); rates[name].append(work / (time.perf_counter() - t0))
         t0 = time.perf_counter(); run_c(); c_rates.append(work / (time.perf_counter() - t0))
-        print(f"  run {i + 1}: MJX {mjx_rates[-1]:>10,.0f} env-steps/s   C batch ({args.threads} threads) {c_rates[-1]:>10,.0f} env-steps/s   ratio {mjx_rates[-1] / c_rates[-1]:.2f}")
-    m, c = np.median(mjx_rates), np.median(c_rates)
-    print(f"median: MJX {m:,.0f} env-steps/s, C batch {c:,.0f} env-steps/s, ratio MJX / C = {m / c:.2f}")
+        line = "   ".join(f"{name} {rates[name][-1]:>9,.0f}" for name in paths)
+        print(f"  run {i + 1}: {line}   C batch ({args.threads} threads) {c_rates[-1]:>9,.0f} env-steps/s")
+    c = np.median(c_rates)
+    print(f"median C batch ({args.threads} threads): {c:,.0f} env-steps/s")
+    for name in paths:
+        m = np.median(rates[name])
+        print(f"median {name}: {m:,.0f} env-steps/s, ratio MJX / C = {m / c:.2f}")
 
 
 if __name__ == "__main__":

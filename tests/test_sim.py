@@ -236,6 +236,32 @@ def test_walls_stop_the_robot_at_any_speed():
     assert np.all(np.abs(traj[..., :2]) < HALF_SIZE)
 
 
+@pytest.mark.parametrize("arena", ARENAS)
+def test_mjx_broad_phase_keeps_the_touched_wall(arena):
+    """With max_geom_pairs, MJX tests only the nearest few robot-wall pairs; for poses
+    within 2 cm of a wall anywhere, its nearest contact is the true nearest wall."""
+    from mujoco import mjx
+
+    env = make_env(arena)
+    rng = np.random.default_rng(4)
+    poses = []
+    while len(poses) < 300:
+        p = random_free_poses(env, 1, rng)[0]
+        if min_body_gap(env, p) < 0.02:
+            poses.append(p)
+    poses = np.array(poses)
+
+    @jax.jit
+    @jax.vmap
+    def nearest_contact(pose):
+        data = mjx.forward(env.mjx_model, env.reset(None, pose).data)
+        return data._impl.contact.dist.min()
+
+    got = np.asarray(nearest_contact(jnp.asarray(poses, jnp.float32)))
+    want = np.array([min_body_gap(env, p) for p in poses])
+    np.testing.assert_allclose(got, want, atol=1e-4)
+
+
 # --- bumpers ------------------------------------------------------------------------
 
 # direction (robot frame) from the axle centre to each bumper's outermost point
@@ -268,7 +294,7 @@ def test_bumpers_match_mujoco_geom_distance(name):
     k = robot.BUMPER_NAMES.index(name)
     ours = np.asarray(jax.vmap(env.bumper_clearance)(jnp.asarray(poses, jnp.float32)))[:, k]
     geom = m.geom(f"bumper_{name}").id
-    walls = [m.geom(f"wall{i}").id for i in range(len(env.arena.walls))]
+    walls = [i for i in range(m.ngeom) if m.geom(i).name.startswith("wall")]
     for pose, gap in zip(poses, ours):
         d.qpos[:] = pose
         mujoco.mj_kinematics(m, d)

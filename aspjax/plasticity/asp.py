@@ -16,6 +16,8 @@ from typing import Callable, NamedTuple
 import jax
 import jax.numpy as jnp
 
+from aspjax.numerics import matvec
+
 Array = jax.Array
 
 
@@ -44,8 +46,12 @@ def normalized_sensitivity(sensitivity: Array) -> Array:
 
 
 def association_drive(u: Array, sensitivity: Array) -> Array:
-    """The sensitivity-weighted mean touch ``sum_k s'_jk u_k`` of Eqs. 6-8, shape (q,)."""
-    return normalized_sensitivity(sensitivity) @ jnp.asarray(u)
+    """The sensitivity-weighted mean touch ``sum_k s'_jk u_k`` of Eqs. 6-8, shape (q,).
+
+    Summed in a fixed order over k (aspjax.numerics), so a trial's result does not depend
+    on the batch it is vmapped in.
+    """
+    return matvec(normalized_sensitivity(sensitivity), u)
 
 
 def asp_update(

@@ -33,7 +33,7 @@ def ray_stadium_distance(origin, direction, walls, radius, xp=jnp):
     """
     a = walls[:, :2]
     seg = walls[:, 2:] - a
-    length = xp.sqrt(xp.sum(seg * seg, axis=-1))  # (N,)
+    length = xp.sqrt(seg[:, 0] * seg[:, 0] + seg[:, 1] * seg[:, 1])  # (N,)
     ux, uy = seg[:, 0] / length, seg[:, 1] / length  # along; across is (-uy, ux)
     rel_x = origin[..., :, None, 0] - a[:, 0]  # (..., R, N)
     rel_y = origin[..., :, None, 1] - a[:, 1]
@@ -75,13 +75,13 @@ def point_segment_distance(points, walls, xp=jnp):
     Returns:
       (..., P, N) distances.
     """
-    p = points[..., :, None, :]
-    a = walls[:, :2]
-    seg = walls[:, 2:] - a
-    t = xp.clip(xp.sum((p - a) * seg, axis=-1) / xp.sum(seg * seg, axis=-1), 0.0, 1.0)
-    closest = a + t[..., None] * seg
-    diff = p - closest
-    return xp.sqrt(xp.sum(diff * diff, axis=-1))
+    px, py = points[..., :, None, 0], points[..., :, None, 1]  # (..., P, 1)
+    ax, ay = walls[:, 0], walls[:, 1]
+    sx, sy = walls[:, 2] - ax, walls[:, 3] - ay
+    # components written out, not xp.sum: see aspjax/numerics.py
+    t = xp.clip(((px - ax) * sx + (py - ay) * sy) / (sx * sx + sy * sy), 0.0, 1.0)
+    dx, dy = px - (ax + t * sx), py - (ay + t * sy)
+    return xp.sqrt(dx * dx + dy * dy)
 
 
 def to_world(pose, local_xy, xp=jnp):

@@ -11,7 +11,10 @@ from aspjax.sim.arenas import Arena
 #: Height of the common sensor plane: walls, body, bumpers and sonar rays all lie in it
 #: (walls are 0.5 m tall vertical prisms, so the problem is planar; docs/modelling.md).
 PLANE_Z = robot.SONAR_HEIGHT
-MAX_GEOM_PAIRS = 4  # MJX: only the 4 nearest robot-wall pairs get a collision test
+#: MJX: every robot-wall pair gets its (cheap, analytic) sphere-capsule test, then only the 4
+#: deepest contacts enter the solver. (``max_geom_pairs`` would pre-select pairs by bounding
+#: sphere, and a 2 m wall's bounding sphere covers the arena, crowding out the wall touched.)
+MAX_CONTACT_POINTS = 4
 
 
 def build_mjcf(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int = 1) -> str:
@@ -35,12 +38,13 @@ def build_mjcf(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int
     return f"""<mujoco model="pioneer2_{arena.name}">
   <compiler angle="radian"/>
   <option timestep="{control_dt / substeps}" gravity="0 0 0" integrator="Euler"
-          solver="Newton" iterations="1" ls_iterations="4" cone="pyramidal">
+          solver="Newton" iterations="1" ls_iterations="1" cone="pyramidal">
     <!-- nothing here uses these stages; skipping them saves ~15% of an MJX step -->
     <flag gravity="disable" actuation="disable" clampctrl="disable" frictionloss="disable"
-          limit="disable" equality="disable" spring="disable" damper="disable" warmstart="disable"/>
+          limit="disable" equality="disable" spring="disable" damper="disable" warmstart="disable"
+          eulerdamp="disable"/>
   </option>
-  <custom><numeric name="max_geom_pairs" data="{MAX_GEOM_PAIRS}"/></custom>
+  <custom><numeric name="max_contact_points" data="{MAX_CONTACT_POINTS}"/></custom>
   <asset>
     <material name="wall" rgba="0.55 0.55 0.6 1"/>
     <material name="body" rgba="0.8 0.2 0.15 1"/>

@@ -11,6 +11,7 @@ from typing import NamedTuple
 import jax
 import jax.numpy as jnp
 
+from aspjax.numerics import matvec
 from aspjax.plasticity import clamp_net, net_bounds
 
 N_TOUCH = 5
@@ -42,12 +43,12 @@ def init_params(key: jax.Array, hidden: int, n_inputs: int = N_TOUCH) -> Params:
 
 def net_input(params: Params, x: jax.Array) -> jax.Array:
     """First-layer net input (Eq. 1): ``b_i + sum_j x_j w_ij``."""
-    return params.w1 @ x + params.b1
+    return matvec(params.w1, x) + params.b1
 
 
 def readout(params: Params, net: jax.Array) -> jax.Array:
     """Hidden tanh layer and linear outputs from the net input."""
-    return params.w2 @ jnp.tanh(net) + params.b2
+    return matvec(params.w2, jnp.tanh(net)) + params.b2
 
 
 def apply(params: Params, x: jax.Array) -> jax.Array:

@@ -1,0 +1,88 @@
+"""``aspjax-sweep CONFIG``: run a whole conditioning experiment and write its results.
+
+    aspjax-sweep configs/paper.yaml [--seeds N] [--duration S] [--out DIR] [--fresh] [--quiet]
+
+Exit codes: 0 done; 2 bad input (config, network file, a folder holding another config's
+run); 3 some trials turned non-finite (marked failed, the others finished); 130 interrupted
+(rerun the same command to resume).
+"""
+
+from __future__ import annotations
+
+import argparse
+import pathlib
+import resource
+import sys
+import time
+
+
+def _peak_memory_gib() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20  # KiB on Linux
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="aspjax-sweep", description="Run a conditioning sweep (start poses x association rates x seeds) as one batched rollout.")
+    parser.add_argument("config", help="sweep YAML, e.g. configs/paper.yaml")
+    parser.add_argument("--seeds", type=int, help="runs per (start pose, rate)")
+    parser.add_argument("--duration", type=float, help="seconds of simulated time per trial")
+    parser.add_argument("--out", help="output folder (default sweeps/<config name>/)")
+    parser.add_argument("--fresh", action="store_true", help="discard a checkpoint or results of another config in --out")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    args = parser.parse_args(argv)
+    t_start = time.perf_counter()
+
+    from aspjax.sweep.config import ConfigError, load_config
+    from aspjax.train.io import ParamsFileError
+
+    try:
+        config = load_config(args.config, {"seeds": args.seeds, "duration": args.duration})
+    except ConfigError as err:
+        print(f"aspjax-sweep: error: {err}", file=sys.stderr)
+        return 2
+    out = pathlib.Path(args.out) if args.out else pathlib.Path("sweeps") / config.name
+
+    from aspjax.sweep import engine, report
+    from aspjax.sweep.config import dump_config, load_config as _load
+
+    resolved = out / "resolved.yaml"
+    ckpt = out / engine.CHECKPOINT
+    if resolved.exists():
+        try:
+            previous = _load(resolved).fingerprint()
+        except ConfigError:
+            previous = None
+        if previous != config.fingerprint():
+            if not args.fresh:
+                print(f"aspjax-sweep: error: {out} holds results of a different config; pass --fresh to replace them or choose --out", file=sys.stderr)
+                return 2
+    if args.fresh and ckpt.exists():
+        ckpt.unlink()
+    out.mkdir(parents=True, exist_ok=True)
+    resolved.write_text(dump_config(config))
+
+    if not args.quiet:
+        resume = ckpt.exists() and engine.checkpoint_fingerprint(ckpt) == config.fingerprint()
+        print(f"aspjax-sweep: {config.n_trials} trials ({len(config.start_poses)} start poses x {len(config.rates)} rates x {config.seeds} seeds), "
+              f"{config.duration:g} s each, in {out}{' (resuming)' if resume else ''}", file=sys.stderr)
+    try:
+        res = engine.run(config, out, quiet=args.quiet)
+    except ParamsFileError as err:
+        print(f"aspjax-sweep: error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"\naspjax-sweep: interrupted; run the same command again to resume from the last checkpoint in {out}", file=sys.stderr)
+        return 130
+    report.write_outputs(out, res)
+    t = res.timing
+    wall = time.perf_counter() - t_start
+    print(f"wrote {out}/: resolved.yaml trials.csv summary.csv summary.md fig2.png explored_area.png association.png trajectories.png")
+    print(f"done: {len(res.ids)} trials x {config.duration:g} s in {wall:.1f} s wall (compile {t['compile_s']:.1f} s, simulate {t['compute_s']:.1f} s at "
+          f"{t['env_steps_per_s']:,.0f} env-steps/s), peak memory {_peak_memory_gib():.2f} GiB")
+    if res.failed.any():
+        print(f"aspjax-sweep: {int(res.failed.sum())} of {len(res.ids)} trials turned non-finite and are marked failed in trials.csv", file=sys.stderr)
+        return 3
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

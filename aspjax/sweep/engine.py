@@ -1,0 +1,260 @@
+"""The sweep engine: every trial of a config as ONE batched rollout.
+
+``jit(vmap(scan(trial.step)))`` over all (start pose, rate, seed) trials, run in chunks of
+simulated time with a checkpoint after each. Keys come from each trial's identity
+(:func:`trial_key`), so results do not depend on batch composition, chunking or resumes.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import json
+import math
+import os
+import pathlib
+import sys
+import time
+from typing import Callable
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from aspjax.sim import make_env
+from aspjax.sweep.config import SweepConfig
+from aspjax.train.io import load_params
+from aspjax.train.network import Params
+from aspjax.train.reflex import TrainConfig, train_touch_network
+from aspjax.trial import TrialState, degree_of_association, explored_area, make_trial
+
+CHECKPOINT = "checkpoint.npz"
+
+
+def rate_code(rate: float) -> int:
+    """A rate's integer identity for key derivation (exact for rates given to 1e-9)."""
+    return int(round(float(rate) * 1e9))
+
+
+def trial_key(base_seed: int, pose_number, rate_id, seed) -> jax.Array:
+    """The key of trial (start pose, rate, seed), independent of everything else.
+
+    ``rate_id`` is :func:`rate_code` of the rate; the parts may be traced (vmap over trials).
+    """
+    key = jax.random.key(base_seed)
+    for part in (pose_number, rate_id, seed):
+        key = jax.random.fold_in(key, part)
+    return key
+
+
+@dataclasses.dataclass(frozen=True)
+class Identities:
+    pose_number: np.ndarray  # (n,) 1-based start pose
+    rate: np.ndarray  # (n,) association rate
+    seed: np.ndarray  # (n,) run index 0..seeds-1
+
+    def __len__(self) -> int:
+        return len(self.rate)
+
+
+def trial_identities(config: SweepConfig) -> Identities:
+    """All trials in a fixed order: start pose, then rate, then seed."""
+    grid = [(p, r, s) for p in config.start_poses for r in config.rates for s in range(config.seeds)]
+    p, r, s = zip(*grid)
+    return Identities(np.array(p, np.int32), np.array(r, np.float32), np.array(s, np.int32))
+
+
+def chunk_plan(config: SweepConfig) -> list[tuple[int, int]]:
+    """Chunks as (records, tail steps): each chunk runs records * record_every + tail steps.
+
+    Prefers a chunk length that divides the trial evenly (one compile); otherwise the last
+    chunk is shorter (a second compile).
+    """
+    total, every = config.total_steps, config.record_every
+    target = max(every, int(round(config.chunk_seconds / config.control_dt / every)) * every)
+    candidates = [c for c in range(every, total + 1, every) if total % c == 0 and 0.5 * target <= c <= 1.5 * target]
+    chunk = min(candidates, key=lambda c: abs(c - target)) if candidates else min(target, total)
+    plan, done = [], 0
+    while done < total:
+        n = min(chunk, total - done)
+        plan.append((n // every, n % every))
+        done += n
+    return plan
+
+
+@dataclasses.dataclass
+class Results:
+    """What a sweep produced. Arrays are per trial (n,) unless noted."""
+
+    config: SweepConfig
+    ids: Identities
+    metrics: dict[str, np.ndarray]  # name -> (n,)
+    trace_xy: np.ndarray  # (n, records, 2) axle position every record_every steps
+    trace_collisions: np.ndarray  # (n, records) collisions so far
+    trace_association: np.ndarray  # (n, records) degree of association
+    failed: np.ndarray  # (n,) bool
+    failed_step: np.ndarray  # (n,) int, -1 if not failed
+    timing: dict[str, float]
+    network: Params
+
+
+def load_network(config: SweepConfig) -> Params:
+    if config.network is not None:
+        return load_params(config.network)[0]
+    t = config.train
+    return train_touch_network(TrainConfig(hidden=t.hidden, seed=t.seed, steps=t.steps))
+
+
+def _make_chunk_fn(trial, record_every: int) -> Callable:
+    def run_one(state: TrialState, rate, key, records: int, tail: int):
+        def steps(s, n):
+            return jax.lax.scan(lambda s, _: (trial.step(s, rate, key)[0], None), s, None, length=n)[0]
+
+        def record(s, _):
+            s = steps(s, record_every)
+            return s, (s.sim.pose[:2], s.metrics.collisions, degree_of_association(s.w, trial.w_init, trial.w_target))
+
+        state, rec = jax.lax.scan(record, state, None, length=records)
+        if tail:
+            state = steps(state, tail)
+        return state, rec
+
+    @functools.partial(jax.jit, static_argnames=("records", "tail"))
+    def chunk(states, rates, keys, records: int, tail: int):
+        return jax.vmap(lambda s, r, k: run_one(s, r, k, records, tail))(states, rates, keys)
+
+    return chunk
+
+
+class Progress:
+    """A one-line progress bar on stderr (redrawn in place on a terminal)."""
+
+    def __init__(self, total_s: float, n_trials: int, quiet: bool):
+        self.total_s, self.n, self.quiet = total_s, n_trials, quiet
+        self.tty = sys.stderr.isatty()
+        self.start = time.perf_counter()
+
+    def update(self, sim_s: float, steps_done: int, compute_s: float) -> None:
+        if self.quiet:
+            return
+        frac = sim_s / self.total_s
+        rate = steps_done * self.n / compute_s if compute_s > 0 else 0.0
+        eta = (self.total_s - sim_s) / sim_s * compute_s if sim_s > 0 else float("nan")
+        bar = "#" * int(frac * 30) + "-" * (30 - int(frac * 30))
+        line = f"[{bar}] {sim_s:6.1f}/{self.total_s:.0f} s simulated | {self.n} trials | {rate:,.0f} env-steps/s | {eta:4.0f} s left"
+        print(("\r" if self.tty else "") + line, end="" if self.tty else "\n", file=sys.stderr, flush=True)
+
+    def done(self) -> None:
+        if not self.quiet and self.tty:
+            print(file=sys.stderr)
+
+
+def _save_checkpoint(path: pathlib.Path, chunks_done: int, fingerprint: str, states, records: list) -> None:
+    leaves = jax.tree_util.tree_leaves(states)
+    arrays = {f"state_{i}": np.asarray(leaf) for i, leaf in enumerate(leaves)}
+    for name, idx in (("rec_xy", 0), ("rec_collisions", 1), ("rec_association", 2)):
+        arrays[name] = np.concatenate([r[idx] for r in records], axis=1) if records else np.zeros((0,))
+    meta = {"chunks_done": chunks_done, "fingerprint": fingerprint, "n_leaves": len(leaves)}
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "wb") as f:
+        np.savez(f, meta=np.array(json.dumps(meta)), **arrays)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def _load_checkpoint(path: pathlib.Path, template):
+    with np.load(path, allow_pickle=False) as data:
+        meta = json.loads(str(data["meta"]))
+        leaves_t, treedef = jax.tree_util.tree_flatten(template)
+        if meta["n_leaves"] != len(leaves_t):
+            raise ValueError("checkpoint does not match this engine's state layout")
+        leaves = [jnp.asarray(data[f"state_{i}"], dtype=t.dtype) for i, t in enumerate(leaves_t)]
+        records = []
+        if meta["chunks_done"] > 0:
+            records.append((data["rec_xy"], data["rec_collisions"], data["rec_association"]))
+    return meta, jax.tree_util.tree_unflatten(treedef, leaves), records
+
+
+def checkpoint_fingerprint(path: pathlib.Path) -> str | None:
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            return json.loads(str(data["meta"]))["fingerprint"]
+    except Exception:  # unreadable checkpoint: treat as absent
+        return None
+
+
+def run(config: SweepConfig, out_dir: str | os.PathLike | None = None, quiet: bool = True, stop_after_chunks: int | None = None) -> Results:
+    """Run every trial of ``config`` as one batched rollout.
+
+    With ``out_dir`` a checkpoint is written there after each chunk and an existing one with
+    the same config fingerprint is resumed. ``stop_after_chunks`` stops early (for tests of
+    resuming); the returned Results then cover only the steps done.
+    """
+    t_start = time.perf_counter()
+    env = make_env(config.arena, slip_noise=config.noise.slip, sonar_noise=config.noise.sonar)
+    net = load_network(config)
+    trial = make_trial(env, net, config.sensitivity_matrix(), clamp=config.clamp)
+    ids = trial_identities(config)
+    poses = jnp.asarray(env.start_poses[ids.pose_number - 1], jnp.float32)
+    rates = jnp.asarray(ids.rate)
+    keys = jax.vmap(functools.partial(trial_key, config.base_seed))(
+        jnp.asarray(ids.pose_number, jnp.uint32), jnp.asarray([rate_code(r) for r in ids.rate], jnp.uint32), jnp.asarray(ids.seed, jnp.uint32)
+    )
+    states = jax.jit(jax.vmap(trial.init))(poses)
+    plan = chunk_plan(config)
+    chunk = _make_chunk_fn(trial, config.record_every)
+
+    ckpt = None
+    if out_dir is not None:
+        pathlib.Path(out_dir).mkdir(parents=True, exist_ok=True)
+        ckpt = pathlib.Path(out_dir) / CHECKPOINT
+    chunks_done, records = 0, []
+    if ckpt is not None and ckpt.exists() and checkpoint_fingerprint(ckpt) == config.fingerprint():
+        meta, states, records = _load_checkpoint(ckpt, states)
+        chunks_done = meta["chunks_done"]
+
+    # compile each distinct chunk shape ahead of time, so compile time is reported apart
+    t0 = time.perf_counter()
+    compiled = {shape: chunk.lower(states, rates, keys, records=shape[0], tail=shape[1]).compile() for shape in sorted(set(plan[chunks_done:]))}
+    compile_s = time.perf_counter() - t0
+
+    progress = Progress(config.duration, len(ids), quiet)
+    every = config.record_every
+    steps_done = sum(r * every + t for r, t in plan[:chunks_done])
+    compute_s, steps_this_run = 0.0, 0
+    for i in range(chunks_done, len(plan)):
+        if stop_after_chunks is not None and i >= stop_after_chunks:
+            break
+        t0 = time.perf_counter()
+        states, rec = compiled[plan[i]](states, rates, keys)
+        rec = tuple(np.asarray(r) for r in rec)
+        compute_s += time.perf_counter() - t0
+        records.append(rec)
+        n = plan[i][0] * every + plan[i][1]
+        steps_done += n
+        steps_this_run += n
+        if ckpt is not None:
+            _save_checkpoint(ckpt, i + 1, config.fingerprint(), states, records)
+        progress.update(steps_done * config.control_dt, steps_this_run, compute_s)
+    progress.done()
+
+    m = jax.tree_util.tree_map(np.asarray, states.metrics)
+    dt = config.control_dt
+    metrics = {
+        "collisions": m.collisions.astype(np.int64),
+        "contact_time_s": m.contact_steps * dt,
+        "explored_area_m2": explored_area(m.visited),
+        "path_length_m": m.path_length.astype(np.float64),
+        "dead_end_time_s": m.dead_end_steps * dt,
+        "dead_end_turning_time_s": m.dead_end_turn_steps * dt,
+        "trapped": m.trapped_step >= 0,
+        "trapped_at_s": np.where(m.trapped_step >= 0, m.trapped_step * dt, np.nan),
+        "mean_conditioned_weight": np.asarray(states.w).mean(axis=(1, 2)).astype(np.float64),
+        "degree_of_association": np.asarray(jax.vmap(degree_of_association, (0, None, None))(states.w, trial.w_init, trial.w_target)).astype(np.float64),
+    }
+    cat = lambda k: np.concatenate([r[k] for r in records], axis=1) if records else np.zeros((len(ids), 0))
+    failed_step = m.failed_step.astype(np.int64)
+    timing = {"compile_s": compile_s, "compute_s": compute_s, "wall_s": time.perf_counter() - t_start, "steps_this_run": steps_this_run, "steps_done": steps_done, "env_steps_per_s": steps_this_run * len(ids) / compute_s if compute_s else 0.0}
+    return Results(config, ids, metrics, cat(0), cat(1), cat(2), failed_step >= 0, failed_step, timing, net)
+

@@ -1,0 +1,199 @@
+"""The sweep: smoke run end to end, batch independence, resume, bad configs, failed trials."""
+
+import csv
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import yaml
+
+from aspjax.sweep import engine, load_config
+from aspjax.sweep.cli import main as sweep_main
+from aspjax.sweep.config import from_dict
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+SMOKE = ROOT / "configs" / "smoke.yaml"
+TRIAL_COLUMNS = ["trial", "start_pose", "rate", "seed", "collisions", "contact_time_s", "explored_area_m2", "path_length_m", "dead_end_time_s",
+                 "dead_end_turning_time_s", "trapped", "trapped_at_s", "mean_conditioned_weight", "degree_of_association", "failed", "failed_step"]
+OUTPUTS = ["resolved.yaml", "trials.csv", "summary.csv", "summary.md", "fig2.png", "explored_area.png", "association.png", "trajectories.png"]
+
+
+def read_csv(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def write_config(tmp_path, name="cfg", **changes):
+    raw = yaml.safe_load(SMOKE.read_text())
+    raw.update(changes)
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    return path
+
+
+def test_smoke_end_to_end(tmp_path, capsys):
+    out = tmp_path / "smoke"
+    assert sweep_main([str(SMOKE), "--out", str(out)]) == 0
+    captured = capsys.readouterr()
+    assert "env-steps/s" in captured.err and "simulated" in captured.err  # progress on stderr
+    assert "peak memory" in captured.out and "wall" in captured.out
+    for name in OUTPUTS:
+        assert (out / name).stat().st_size > 0, name
+    for name in OUTPUTS:
+        if name.endswith(".png"):
+            assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    rows = read_csv(out / "trials.csv")
+    assert list(rows[0].keys()) == TRIAL_COLUMNS
+    assert len(rows) == 3 * 5 * 2
+    assert {(r["start_pose"], r["rate"], r["seed"]) for r in rows} == {(str(p), f"{a:g}", str(s)) for p in (1, 2, 3) for a in (0, 0.001, 0.01, 0.1, 1) for s in (0, 1)}
+    assert all(r["failed"] == "0" for r in rows)
+    summary = read_csv(out / "summary.csv")
+    assert len(summary) == 5 * 4 and "collisions_change_pct" in summary[0]
+    md = (out / "summary.md").read_text()
+    assert "70%" in md and "96%" in md and "point by point" in md
+    assert load_config(out / "resolved.yaml").fingerprint() == load_config(SMOKE).fingerprint()
+
+
+def test_quiet_silences_progress(tmp_path, capsys):
+    assert sweep_main([str(SMOKE), "--out", str(tmp_path / "q"), "--quiet", "--seeds", "1", "--duration", "0.32"]) == 0
+    assert capsys.readouterr().err == ""
+
+
+def _single(config_dict):
+    return engine.run(from_dict(config_dict), quiet=True)
+
+
+def test_batch_independence_over_30_seconds():
+    """A trial run alone agrees with the same trial inside a 30-trial batch over 30 s.
+
+    The keys, hence every noise sample, are the same by construction; XLA may still round
+    the last bit differently for another batch size (docs/metrics.md), so positions are
+    compared to 10 um and event counts exactly.
+    """
+    base = yaml.safe_load(SMOKE.read_text())
+    base.update(duration=30.08, chunk_seconds=4.8)
+    big = _single(dict(base, seeds=2))
+    for pose, rate in [(3, 0.1), (2, 1.0)]:
+        alone = _single(dict(base, seeds=1, start_poses=[pose], rates=[rate]))
+        idx = np.flatnonzero((big.ids.pose_number == pose) & np.isclose(big.ids.rate, rate) & (big.ids.seed == 0))[0]
+        assert big.metrics["collisions"][idx] > 0  # the trial does something worth comparing
+        for name in ("collisions", "trapped"):
+            assert alone.metrics[name][0] == big.metrics[name][idx], name
+        for name in ("contact_time_s", "dead_end_time_s"):
+            assert abs(alone.metrics[name][0] - big.metrics[name][idx]) <= 2 * 0.032, name
+        np.testing.assert_allclose(alone.trace_xy[0], big.trace_xy[idx], atol=1e-5)
+        np.testing.assert_allclose(alone.trace_association[0], big.trace_association[idx], atol=1e-5)
+        np.testing.assert_allclose(alone.metrics["path_length_m"][0], big.metrics["path_length_m"][idx], rtol=1e-5)
+
+
+def test_resume_after_stop_equals_uninterrupted(tmp_path):
+    config = load_config(SMOKE)
+    full = engine.run(config, tmp_path / "full")
+    part = engine.run(config, tmp_path / "resumed", stop_after_chunks=1)
+    assert part.timing["steps_done"] < config.total_steps
+    resumed = engine.run(config, tmp_path / "resumed")
+    assert resumed.timing["steps_this_run"] == config.total_steps - part.timing["steps_done"]
+    for name in full.metrics:
+        np.testing.assert_array_equal(full.metrics[name], resumed.metrics[name], err_msg=name)
+    np.testing.assert_array_equal(full.trace_xy, resumed.trace_xy)
+
+
+def test_resume_after_sigkill_gives_identical_results(tmp_path):
+    cfg = write_config(tmp_path, "kill", duration=16.0, chunk_seconds=1.6, seeds=1)
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    cmd = [sys.executable, "-m", "aspjax.sweep.cli", str(cfg), "--quiet"]
+    assert subprocess.run(cmd + ["--out", str(tmp_path / "ref")], env=env, capture_output=True).returncode == 0
+    proc = subprocess.Popen(cmd + ["--out", str(tmp_path / "killed")], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    ckpt = tmp_path / "killed" / engine.CHECKPOINT
+    deadline = time.time() + 120
+    while not ckpt.exists() and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert ckpt.exists() and not (tmp_path / "killed" / "trials.csv").exists()  # killed mid-run
+    res = subprocess.run(cmd + ["--out", str(tmp_path / "killed")], env=env, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    assert (tmp_path / "killed" / "trials.csv").read_text() == (tmp_path / "ref" / "trials.csv").read_text()
+
+
+def test_other_config_in_same_folder_refused_unless_fresh(tmp_path, capsys):
+    out = tmp_path / "o"
+    assert sweep_main([str(SMOKE), "--out", str(out), "--quiet", "--seeds", "1", "--duration", "0.32"]) == 0
+    before = (out / "trials.csv").read_text()
+    assert sweep_main([str(SMOKE), "--out", str(out), "--quiet", "--seeds", "2", "--duration", "0.32"]) == 2
+    assert "different config" in capsys.readouterr().err
+    assert (out / "trials.csv").read_text() == before
+    assert sweep_main([str(SMOKE), "--out", str(out), "--quiet", "--seeds", "2", "--duration", "0.32", "--fresh"]) == 0
+    assert len(read_csv(out / "trials.csv")) == 30
+
+
+BAD = {
+    "unknown key": ({"colour": "red"}, "colour"),
+    "wrong type": ({"seeds": "many"}, "seeds"),
+    "rate above 1": ({"rates": [0.0, 1.5]}, "1.5"),
+    "negative rate": ({"rates": [-0.1]}, "-0.1"),
+    "sensitivity shape": ({"sensitivity": [[0.2, 0.4]]}, "sensitivity"),
+    "negative sensitivity": ({"sensitivity": [[-1.0] * 5] * 16}, "sensitivity"),
+    "seeds < 1": ({"seeds": 0}, "seeds"),
+    "duration <= 0": ({"duration": 0}, "duration"),
+    "unknown arena": ({"arena": "maze"}, "maze"),
+    "unknown start pose": ({"start_poses": [1, 4]}, "4"),
+    "unreadable network": ({"network": "no/such/net.npz"}, "no/such/net.npz"),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD))
+def test_bad_config_is_one_line_exit_2_nothing_written(tmp_path, capsys, case):
+    changes, value = BAD[case]
+    cfg = write_config(tmp_path, **changes)
+    out = tmp_path / "out"
+    assert sweep_main([str(cfg), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    assert str(cfg) in err and value in err
+    key = next(iter(changes))
+    assert key in err
+    assert not out.exists()
+
+
+def test_bad_network_file_contents_exit_2(tmp_path, capsys):
+    net = tmp_path / "broken.npz"
+    net.write_bytes(b"not a zip")
+    cfg = write_config(tmp_path, network=str(net))
+    assert sweep_main([str(cfg), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "broken.npz" in err and "truncated" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "out" / "trials.csv").exists()
+
+
+def test_cli_overrides(tmp_path):
+    config = load_config(SMOKE, {"seeds": 3, "duration": 1.6})
+    assert config.seeds == 3 and config.total_steps == 50
+
+
+def test_non_finite_trials_marked_failed_others_finish(tmp_path, capsys, monkeypatch):
+    import aspjax.sim.arenas as arenas
+
+    original = arenas._corridor
+
+    def corridor_with_a_broken_pose():
+        a = original()
+        poses = a.start_poses.copy()
+        poses[1] = np.nan  # start pose 2 cannot be simulated
+        return arenas.Arena(a.name, a.walls, poses, a.dead_end_zones)
+
+    monkeypatch.setitem(arenas.ARENAS, "corridor", corridor_with_a_broken_pose)
+    out = tmp_path / "f"
+    assert sweep_main([str(SMOKE), "--out", str(out), "--quiet"]) == 3
+    assert "marked failed" in capsys.readouterr().err
+    rows = read_csv(out / "trials.csv")
+    for r in rows:
+        if r["start_pose"] == "2":
+            assert r["failed"] == "1" and r["failed_step"] == "1"
+        else:
+            assert r["failed"] == "0" and r["failed_step"] == "-1" and int(r["collisions"]) >= 0
