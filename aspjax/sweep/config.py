@@ -85,9 +85,13 @@ class SweepConfig:
         return d
 
     def fingerprint(self) -> str:
-        """Hash of everything that changes the trials' results (not name or output folder)."""
+        """Hash of everything that changes the trials' results (not the name), with the
+        aspjax version, so that a checkpoint of another version is not resumed."""
+        from aspjax import __version__
+
         d = self.to_dict()
         d.pop("name")
+        d["aspjax_version"] = __version__
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()
 
 

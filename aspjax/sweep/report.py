@@ -111,14 +111,31 @@ def claims(res, rows) -> list[tuple[str, str, str, str]]:
         "a collision is a bumper onset, so pressing a wall for a long time counts once, and head-on or rear-quarter "
         "contacts are invisible to the bumpers (docs/modelling.md)."
     )
+    path0 = base["path_length_m_mean"] if base else np.nan
+
+    def motion_note(rate):
+        r = _get(rows, rate, "all")
+        if r is None or not r["path_length_m_mean"] < 0.5 * path0:
+            return ""
+        return (f" At AR {rate:g} the robot travels only {r['path_length_m_mean']:.1f} m in {cfg.duration:.0f} s (AR 0: {path0:.1f} m): "
+                "the learned sonar response, a graded 'virtual touch', cancels the reflex's forward drive and the robot comes to rest "
+                "facing a wall, so part of the drop in collisions is a drop in motion.")
+
+    def per_start(rate):
+        return ", ".join(f"start {p}: {-_get(rows, rate, p)['collisions_change_pct']:.0f}%" for p in cfg.start_poses)
+
     for rate, paper in PAPER_REDUCTION.items():
         r = _get(rows, rate, "all")
         if r is None or base is None:
             continue
         ours = -r["collisions_change_pct"]
         verdict = "agrees" if abs(ours - paper) <= AGREE_POINTS else ("same direction, different size" if ours > 0 else "disagrees")
-        reason = baseline_note if verdict != "agrees" else "Same set-up as the paper's; the reduction comes out close."
-        out.append((f"AR {rate:g}: about {paper:.0f}% fewer collisions than AR 0", f"{ours:.0f}% fewer ({_pm(r, 'collisions')} vs {_pm(base, 'collisions')})", verdict, reason))
+        if verdict == "agrees" and any(abs(-_get(rows, rate, p)["collisions_change_pct"] - paper) > AGREE_POINTS for p in cfg.start_poses):
+            verdict = "agrees pooled, not per start"
+        reason = baseline_note + motion_note(rate)
+        out.append((f"AR {rate:g}: about {paper:.0f}% fewer collisions than AR 0",
+                    f"{ours:.0f}% fewer pooled ({_pm(r, 'collisions')} vs {_pm(base, 'collisions')}); {per_start(rate)} fewer", verdict,
+                    reason + " The pooled mean is dominated by start 3's corner trap at AR 0."))
 
     # AR 0.001 worse than the larger rates, from trapping, persistent from start 3
     positive = [x for x in cfg.rates if x > 0.001]
@@ -160,15 +177,18 @@ def claims(res, rows) -> list[tuple[str, str, str, str]]:
     )
 
     # lines close regardless of start position for AR >= 0.01
-    spread = []
+    spread, close = [], []
     for x in pos_rates:
         means = [_get(rows, x, p)["collisions_mean"] for p in cfg.start_poses]
         spread.append(np.max(means) - np.min(means))
+        close.append(spread[-1] <= max(5.0, 0.5 * np.mean(means)))
     if spread:
         out.append(
-            ("For AR 0.01-1 the collision counts are about the same from every start position",
-             "spread between start poses: " + ", ".join(f"{s:.1f}" for s in spread) + " collisions", "agrees" if max(spread) <= 0.25 * max(1.0, base["collisions_mean"]) else "disagrees",
-             "Our three start poses are our own choice (no world file is public).")
+            ("For AR 0.01-1 the collision counts are about the same from every start position, with low standard deviation",
+             "spread of the per-start means: " + ", ".join(f"{s:.1f}" for s in spread) + f" collisions for AR {', '.join(_rate_str(x) for x in pos_rates)}",
+             "agrees" if all(close) else ("partly" if any(close) else "disagrees"),
+             "Our three start poses are our own choice (no world file is public). Large spreads and standard deviations come from a few "
+             "trials that bump repeatedly in a dead-end corner before the association is strong enough (see trials.csv).")
         )
     return out
 
@@ -223,7 +243,7 @@ def plot_metric_by_rate(path, res, rows, metric, ylabel, title, log=False):
     _rate_axis(ax, cfg.rates)
     ax.set_ylabel(ylabel)
     if log:  # start poses can differ by 100x; symlog keeps 0 on the axis
-        ax.set_yscale("symlog", linthresh=10)
+        ax.set_yscale("symlog", linthresh=1)
         ax.set_ylim(bottom=0)
     ax.set_title(title, fontsize=10)
     ax.legend()
