@@ -56,6 +56,8 @@ class TrialState:
     touching: jax.Array  # bool: any bumper touching at the last step
     step: jax.Array  # int32 control steps done
     metrics: Metrics
+    speeds: jax.Array  # (2,) wheel speeds commanded at the last step
+    conditioned: jax.Array  # (q,) conditioned inputs c at the last step
 
 
 class StepLog(NamedTuple):
@@ -66,6 +68,34 @@ class StepLog(NamedTuple):
     touching: jax.Array  # bool
     speeds: jax.Array  # (2,) commanded wheel speeds
     association: jax.Array  # degree of association after this step's update
+    conditioned: jax.Array  # (q,) conditioned inputs c of this step
+    weights: jax.Array  # (H, q) conditioned weights after this step's update
+
+
+@dataclasses.dataclass(frozen=True)
+class BellSchedule:
+    """The authors' experiment 1 (shared/FACTS.md): five phases of ``phase_seconds`` each.
+
+    1 before association: the key is pressed ``pressed`` s every ``period`` s;
+    2 during association: pressed whenever a collision happens (a bumper touches);
+    3 after association: both; 4 dissociation: never pressed; 5 after dissociation:
+    pressed ``pressed`` s every ``period`` s, only while there is no collision.
+    Time past the fifth phase stays in phase 5.
+    """
+
+    phase_seconds: float = 60.0
+    period: float = 10.0
+    pressed: float = 3.0
+
+    def phase(self, seconds: jax.Array) -> jax.Array:
+        """Phase index 0..4 at time ``seconds``."""
+        return jnp.clip(jnp.floor(seconds / self.phase_seconds), 0, 4).astype(jnp.int32)
+
+    def bell(self, seconds: jax.Array, touching: jax.Array) -> jax.Array:
+        """1.0 while the key is pressed at ``seconds`` given the current touch state."""
+        periodic = jnp.mod(seconds, self.period) < self.pressed
+        choices = jnp.stack([periodic, touching, periodic | touching, jnp.bool_(False), periodic & ~touching])
+        return choices[self.phase(seconds)].astype(jnp.float32)
 
 
 class Trial(NamedTuple):
@@ -89,14 +119,38 @@ def degree_of_association(w: jax.Array, w_init: jax.Array, w_target: jax.Array) 
     return ordered_sum(ordered_sum(ratio)) / jnp.maximum(count, 1.0)
 
 
-def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True) -> Trial:
-    """Bind world, trained network and sensitivity matrix S (16, 5) into ``init`` / ``step``.
+def make_trial(
+    env: Env,
+    net: Params,
+    sensitivity,
+    clamp: bool = True,
+    conditioned: str = "sonar",
+    bell: BellSchedule | None = None,
+    blind_after: float | None = None,
+    dissociation_rate: float = 0.0,
+) -> Trial:
+    """Bind world, trained network and sensitivity matrix S (q, 5) into ``init`` / ``step``.
+
+    ``conditioned`` picks the conditioned inputs c: ``"sonar"`` (the paper's 16 distance
+    sensors, raw / 1024, q = 16; from ``blind_after`` seconds on they read 0) or ``"bell"``
+    (one binary input following ``bell``, the authors' experiment 1; q = 1, appended with
+    zero weights). ``dissociation_rate`` is beta of :func:`aspjax.plasticity.asp_update`.
 
     ``init(pose) -> TrialState``; ``step(state, rate, key) -> (state, StepLog)`` with the
     association rate alpha (Eq. 2) and the trial's key.
     """
+    if conditioned not in ("sonar", "bell"):
+        raise ValueError(f"conditioned must be 'sonar' or 'bell', got {conditioned!r}")
     sensitivity = jnp.asarray(sensitivity, jnp.float32)
-    w_us, w_init = net.w1[:, :N_TOUCH], net.w1[:, N_TOUCH:]
+    w_us = net.w1[:, :N_TOUCH]
+    if conditioned == "sonar":
+        w_init = net.w1[:, N_TOUCH:]
+    else:
+        w_init = jnp.zeros((net.w1.shape[0], 1), net.w1.dtype)  # the bell, appended at w' = 0
+        bell = bell or BellSchedule()
+    if sensitivity.shape != (w_init.shape[1], N_TOUCH):
+        raise ValueError(f"sensitivity must be ({w_init.shape[1]}, {N_TOUCH}) for {conditioned}, got {sensitivity.shape}")
+    blind_step = None if blind_after is None else int(round(blind_after / env.config.control_dt))
     w_target = target_weights(w_us, sensitivity)  # Eq. 5
     lo, hi = trained_bounds(net)  # Eq. 9, from the weights as trained
     zones = jnp.asarray(env.arena.dead_end_zones, jnp.float32)
@@ -117,22 +171,30 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True) -> Trial:
             trapped_step=jnp.int32(-1),
             failed_step=jnp.int32(-1),
         )
-        return TrialState(sim=sim, w=w_init, touching=jnp.bool_(False), step=jnp.int32(0), metrics=metrics)
+        return TrialState(
+            sim=sim, w=w_init, touching=jnp.bool_(False), step=jnp.int32(0), metrics=metrics,
+            speeds=jnp.zeros(2, jnp.float32), conditioned=jnp.zeros(w_init.shape[1], jnp.float32),
+        )
 
     def step(state: TrialState, rate: jax.Array, key: jax.Array) -> tuple[TrialState, StepLog]:
         key_sonar, key_slip = jax.random.split(jax.random.fold_in(key, state.step))
         touch, sonar = env.sense(state.sim, key_sonar)
-        c = sonar / robot.SONAR_MAX_RESPONSE
+        touching = jnp.any(touch > 0)
+        if conditioned == "sonar":
+            c = sonar / robot.SONAR_MAX_RESPONSE
+            if blind_step is not None:
+                c = jnp.where(state.step >= blind_step, 0.0, c)
+        else:
+            c = bell.bell(state.step * env.config.control_dt, touching)[None]
         net_in = matvec(w_us, touch) + matvec(state.w, c) + net.b1  # Eq. 1 with the current conditioned weights
         if clamp:
             net_in = clamp_net(net_in, lo, hi)  # Eq. 9
         speeds = readout(net, net_in)
         old_pose = state.sim.pose
         sim = env.step(state.sim, speeds, key_slip)
-        w = asp_update(state.w, w_init, w_target, touch, c, sensitivity, rate)  # Eq. 8
+        w = asp_update(state.w, w_init, w_target, touch, c, sensitivity, rate, dissociation_rate)  # Eq. 8
         t = state.step + 1
 
-        touching = jnp.any(touch > 0)
         onset = touching & ~state.touching
         pose = sim.pose
         m = state.metrics
@@ -158,8 +220,11 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True) -> Trial:
             trapped_step=jnp.where(trapped_now, t, m.trapped_step),
             failed_step=jnp.where(~finite & (m.failed_step < 0), t, m.failed_step),
         )
-        new = TrialState(sim=sim, w=w, touching=touching, step=t, metrics=metrics)
-        log = StepLog(pose=pose, collision=onset, touching=touching, speeds=speeds, association=degree_of_association(w, w_init, w_target))
+        new = TrialState(sim=sim, w=w, touching=touching, step=t, metrics=metrics, speeds=speeds, conditioned=c)
+        log = StepLog(
+            pose=pose, collision=onset, touching=touching, speeds=speeds,
+            association=degree_of_association(w, w_init, w_target), conditioned=c, weights=w,
+        )
         return new, log
 
     return Trial(init=init, step=step, w_init=w_init, w_target=w_target)
@@ -201,9 +266,10 @@ def explored_area(visited: np.ndarray) -> np.ndarray:
     return swept.sum(axis=(-2, -1)) * GRID_CELL**2
 
 
-def run_single(env: Env, net: Params, sensitivity, pose, rate: float, key: jax.Array, steps: int, clamp: bool = True):
-    """One trial with a full per-step trace: ``(final TrialState, StepLog of (steps, ...))``."""
-    trial = make_trial(env, net, sensitivity, clamp)
+def run_single(env: Env, net: Params, sensitivity, pose, rate: float, key: jax.Array, steps: int, clamp: bool = True, **trial_options):
+    """One trial with a full per-step trace: ``(final TrialState, StepLog of (steps, ...))``.
+    ``trial_options`` go to :func:`make_trial`."""
+    trial = make_trial(env, net, sensitivity, clamp, **trial_options)
 
     @jax.jit
     def go(pose, rate, key):

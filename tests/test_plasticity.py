@@ -240,3 +240,37 @@ def test_acquisition_then_extinction_follow_closed_form(rate):
         assert m <= 10 * n_expected
     lam_after = 1 - (1 - rate) ** n
     assert m == math.ceil(math.log(0.05 / lam_after) / math.log(1.0 - rate))
+
+
+# --- the opt-in CS-without-US term -------------------------------------------------
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), rate=unit)
+def test_dissociation_term_at_zero_is_eq8_bit_for_bit(seed, rate):
+    with jax.enable_x64(False):  # float32, as the engine runs
+        rng = np.random.default_rng(seed)
+        _, w, w1, w2, u, c, s = (np.asarray(a, np.float32) for a in random_case(rng))
+        f = jax.jit(asp_update)
+        plain = f(w, w1, w2, u, c, s, rate)
+        with_term = jax.jit(lambda *a: asp_update(*a, dissociation_rate=0.0))(w, w1, w2, u, c, s, rate)
+        np.testing.assert_array_equal(plain, with_term)
+
+
+def test_dissociation_term_decays_unpaired_cs_and_stays_in_range():
+    rng = np.random.default_rng(5)
+    w_us, _, w1, w2, _, _, s = random_case(rng)
+    w = w1 + 0.8 * (w2 - w1)
+    c = np.ones(16)
+    u = np.zeros(5)  # CS without US
+    unchanged = np.asarray(asp_update(w, w1, w2, u, c, s, 0.5))
+    np.testing.assert_array_equal(unchanged, w)  # Eq. 8: no US, no change
+    decayed = w
+    for _ in range(200):
+        decayed = np.asarray(asp_update(decayed, w1, w2, u, c, s, 0.5, dissociation_rate=0.05))
+        lam = fraction_between(decayed, w1, w2)
+        assert np.all(lam >= -1e-9) and np.all(lam <= 1 + 1e-9)
+    assert np.max(np.abs(fraction_between(decayed, w1, w2))) < 0.05  # back within 5 % of w'
+    # with the US fully present the term vanishes: Eq. 8 again
+    full = np.ones(5)
+    np.testing.assert_allclose(asp_update(w, w1, w2, full, c, s, 0.3, 0.7)[:, s.sum(1) > 0], asp_update(w, w1, w2, full, c, s, 0.3)[:, s.sum(1) > 0], atol=1e-12)

@@ -62,6 +62,7 @@ def asp_update(
     c: Array,
     sensitivity: Array,
     rate: Array | float,
+    dissociation_rate: Array | float = 0.0,
 ) -> Array:
     """One ASP step on the conditioned weights (Eq. 8, i.e. Eqs. 2-4, 6, 7).
 
@@ -72,6 +73,14 @@ def asp_update(
     w' while those touches are high and c_j is low. With alpha, u, c in [0, 1]
     the step never overshoots, so w stays between w' and w''.
 
+    ``dissociation_rate`` (beta, default 0) adds the term Section 3 describes and leaves
+    out ("the higher the ACS and the smaller the AUS, the higher the dissociation"):
+
+    ``dw_ij -= beta_j c_j (1 - sum_k s'_jk u_k) (w_ij - w'_ij)``
+
+    a CS presented without its US decays toward w' (docs/modelling.md). With beta = 0 the
+    result is Eq. 8 bit for bit; with beta in [0, 1] w still stays in [w', w''].
+
     Args:
       w: (H, q) current conditioned weights w_ij(t).
       w_init: (H, q) initial conditioned weights w' (0 in the paper's robot).
@@ -80,6 +89,7 @@ def asp_update(
       c: (q,) conditioned inputs in [0, 1].
       sensitivity: (q, p) sensitivity matrix S.
       rate: association rate alpha (Eq. 2) in [0, 1]; a scalar or (q,).
+      dissociation_rate: beta in [0, 1] for the CS-without-US term; a scalar or (q,).
 
     Returns:
       (H, q) updated weights w(t + 1) = w(t) + dw(t).
@@ -87,7 +97,9 @@ def asp_update(
     c = jnp.asarray(c)
     drive = association_drive(u, sensitivity)  # (q,)
     delta = c * (w_target - w) - (w - w_init) * (1.0 - c)  # (H, q), columns j
-    return w + jnp.asarray(rate) * drive * delta
+    new = w + jnp.asarray(rate) * drive * delta
+    unpaired = jnp.asarray(dissociation_rate) * c * (1.0 - drive)  # (q,)
+    return new - unpaired * (w - w_init)
 
 
 def net_bounds(
@@ -139,7 +151,7 @@ class ASP(NamedTuple):
     update: Callable[[ASPState, Array, Array], ASPState]
 
 
-def asp(sensitivity: Array, rate: Array | float) -> ASP:
+def asp(sensitivity: Array, rate: Array | float, dissociation_rate: Array | float = 0.0) -> ASP:
     """Bind a sensitivity matrix and an association rate into an ``(init, update)`` pair.
 
     ``init(w_us, w_cs)`` -> :class:`ASPState` with w = w' = ``w_cs`` and
@@ -152,7 +164,7 @@ def asp(sensitivity: Array, rate: Array | float) -> ASP:
         return ASPState(w=w_cs, w_init=w_cs, w_target=target_weights(w_us, sensitivity))
 
     def update(state: ASPState, u: Array, c: Array) -> ASPState:
-        w = asp_update(state.w, state.w_init, state.w_target, u, c, sensitivity, rate)
+        w = asp_update(state.w, state.w_init, state.w_target, u, c, sensitivity, rate, dissociation_rate)
         return state._replace(w=w)
 
     return ASP(init, update)

@@ -72,12 +72,12 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"\naspjax-sweep: interrupted; run the same command again to resume from the last checkpoint in {out}", file=sys.stderr)
         return 130
-    report.write_outputs(out, res)
+    written = report.write_outputs(out, res)
     t = res.timing
     wall = time.perf_counter() - t_start
     if t["steps_this_run"] == 0:
         print(f"all chunks were already done in {out}: outputs rewritten from its checkpoint (use --fresh to rerun)")
-    print(f"wrote {out}/: resolved.yaml trials.csv summary.csv summary.md fig2.png explored_area.png association.png trajectories.png")
+    print(f"wrote {out}/: {' '.join(p.name for p in written)}")
     print(f"done: {len(res.ids)} trials x {config.duration:g} s in {wall:.1f} s wall (compile {t['compile_s']:.1f} s, simulate {t['compute_s']:.1f} s at "
           f"{t['env_steps_per_s']:,.0f} env-steps/s), peak memory {_peak_memory_gib():.2f} GiB")
     if res.failed.any():

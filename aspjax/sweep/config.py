@@ -18,6 +18,10 @@ import yaml
 from aspjax.plasticity import TABLE_1_SENSITIVITY
 from aspjax.sim.arenas import ARENAS, get_arena
 from aspjax.sim.robot import CONTROL_DT, SLIP_NOISE, SONAR_NOISE
+from aspjax.trial import BellSchedule
+
+#: The bell's sensitivity row (docs/modelling.md): a collision on any bumper, split evenly.
+BELL_UNIFORM_SENSITIVITY = np.full((1, 5), 0.2, np.float32)
 
 
 class ConfigError(ValueError):
@@ -49,7 +53,11 @@ class SweepConfig:
     rates: tuple[float, ...] = (0.0, 0.001, 0.01, 0.1, 1.0)
     seeds: int = 30  # runs per (start pose, rate)
     duration: float = 300.0  # s per trial
-    sensitivity: Any = "table1"  # "table1" or a 16 x 5 matrix (rows c1..c16, columns u1..u5)
+    conditioned: str = "sonar"  # conditioned inputs: "sonar" (16 distance sensors) or "bell" (experiment 1)
+    sensitivity: Any = "table1"  # sonar: "table1" or 16 x 5; bell: "uniform" or 1 x 5 (columns u1..u5)
+    bell: BellSchedule = BellSchedule()  # key schedule when conditioned is "bell"
+    blind_after: float | None = None  # s: from then on the distance sensors read 0
+    dissociation_rate: float = 0.0  # beta of the opt-in CS-without-US term (0 = the paper's Eq. 8)
     clamp: bool = True  # Eq. 9
     network: str | None = None  # parameter file from aspjax-train; None: train on the fly
     train: TrainSection = TrainSection()
@@ -72,8 +80,10 @@ class SweepConfig:
         return len(self.start_poses) * len(self.rates) * self.seeds
 
     def sensitivity_matrix(self) -> np.ndarray:
-        if isinstance(self.sensitivity, str):
+        if self.sensitivity == "table1":
             return np.asarray(TABLE_1_SENSITIVITY, np.float32)
+        if self.sensitivity == "uniform":
+            return BELL_UNIFORM_SENSITIVITY
         return np.asarray(self.sensitivity, np.float32)
 
     def to_dict(self) -> dict:
@@ -95,7 +105,7 @@ class SweepConfig:
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()
 
 
-_SECTIONS = {"train": TrainSection, "noise": NoiseConfig}
+_SECTIONS = {"train": TrainSection, "noise": NoiseConfig, "bell": BellSchedule}
 
 
 def _check_type(where: str, key: str, value, want) -> Any:
@@ -149,6 +159,8 @@ def from_dict(raw: dict, where: str = "config", base_dir: pathlib.Path | None = 
             values[key] = tuple(_check_type(where, key, v, want) for v in value)
         elif key == "sensitivity":
             values[key] = value
+        elif key == "blind_after":
+            values[key] = None if value is None else _check_type(where, key, value, float)
         elif key == "network":
             if value is not None and not isinstance(value, str):
                 raise ConfigError(f"{where}: key 'network' must be a file path or null, got {value!r}")
@@ -189,17 +201,28 @@ def validate(config: SweepConfig, where: str = "config", base_dir: pathlib.Path 
             raise ConfigError(f"{where}: key '{key}' must be in [0, 1), got {value!r}")
     if config.train.hidden < 1 or config.train.steps < 1:
         raise ConfigError(f"{where}: key 'train' needs hidden >= 1 and steps >= 1, got {dataclasses.asdict(config.train)}")
+    if config.conditioned not in ("sonar", "bell"):
+        raise ConfigError(f"{where}: key 'conditioned' has unknown value {config.conditioned!r}; valid: sonar, bell")
+    if not 0.0 <= config.dissociation_rate <= 1.0:
+        raise ConfigError(f"{where}: key 'dissociation_rate' has value {config.dissociation_rate!r} outside [0, 1]")
+    if config.blind_after is not None and config.blind_after < 0:
+        raise ConfigError(f"{where}: key 'blind_after' must be >= 0 seconds or null, got {config.blind_after!r}")
+    b = config.bell
+    if not (b.phase_seconds > 0 and b.period > 0 and 0 <= b.pressed <= b.period):
+        raise ConfigError(f"{where}: key 'bell' needs phase_seconds > 0, period > 0 and 0 <= pressed <= period, got {dataclasses.asdict(b)}")
+    rows = 16 if config.conditioned == "sonar" else 1
+    named = {"sonar": "table1", "bell": "uniform"}[config.conditioned]
     s = config.sensitivity
     if isinstance(s, str):
-        if s != "table1":
-            raise ConfigError(f"{where}: key 'sensitivity' has unknown value {s!r}; use 'table1' or a 16 x 5 matrix")
+        if s != named:
+            raise ConfigError(f"{where}: key 'sensitivity' has unknown value {s!r} for {config.conditioned}; use '{named}' or a {rows} x 5 matrix")
     else:
         try:
             m = np.asarray(s, dtype=np.float64)
         except (TypeError, ValueError):
-            raise ConfigError(f"{where}: key 'sensitivity' must be a 16 x 5 matrix of numbers, got {s!r}") from None
-        if m.shape != (16, 5):
-            raise ConfigError(f"{where}: key 'sensitivity' must be 16 x 5 (rows c1..c16, columns u1..u5), got shape {m.shape}")
+            raise ConfigError(f"{where}: key 'sensitivity' must be a {rows} x 5 matrix of numbers, got {s!r}") from None
+        if m.shape != (rows, 5):
+            raise ConfigError(f"{where}: key 'sensitivity' must be {rows} x 5 (rows = conditioned inputs, columns u1..u5), got shape {m.shape}")
         if not np.all(np.isfinite(m)) or np.any(m < 0):
             raise ConfigError(f"{where}: key 'sensitivity' must be finite and non-negative, got min {np.nanmin(m)!r}")
         config = dataclasses.replace(config, sensitivity=tuple(tuple(float(v) for v in row) for row in m))

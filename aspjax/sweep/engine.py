@@ -29,6 +29,8 @@ from aspjax.train.reflex import TrainConfig, train_touch_network
 from aspjax.trial import TrialState, degree_of_association, explored_area, make_trial
 
 CHECKPOINT = "checkpoint.npz"
+#: What each trace record holds, every ``record_every`` steps.
+RECORDS = ("xy", "collisions", "association", "speed_sum", "conditioned", "touching")
 
 
 def rate_code(rate: float) -> int:
@@ -92,6 +94,9 @@ class Results:
     trace_xy: np.ndarray  # (n, records, 2) axle position every record_every steps
     trace_collisions: np.ndarray  # (n, records) collisions so far
     trace_association: np.ndarray  # (n, records) degree of association
+    trace_speed_sum: np.ndarray  # (n, records) left + right wheel speed commanded (rad/s)
+    trace_conditioned: np.ndarray  # (n, records) mean conditioned input (the bell, or mean sonar / 1024)
+    trace_touching: np.ndarray  # (n, records) any bumper touching
     failed: np.ndarray  # (n,) bool
     failed_step: np.ndarray  # (n,) int, -1 if not failed
     timing: dict[str, float]
@@ -112,7 +117,10 @@ def _make_chunk_fn(trial, record_every: int) -> Callable:
 
         def record(s, _):
             s = steps(s, record_every)
-            return s, (s.sim.pose[:2], s.metrics.collisions, degree_of_association(s.w, trial.w_init, trial.w_target))
+            return s, (
+                s.sim.pose[:2], s.metrics.collisions, degree_of_association(s.w, trial.w_init, trial.w_target),
+                s.speeds[0] + s.speeds[1], s.conditioned.mean(), s.touching,
+            )
 
         state, rec = jax.lax.scan(record, state, None, length=records)
         if tail:
@@ -152,8 +160,8 @@ class Progress:
 def _save_checkpoint(path: pathlib.Path, chunks_done: int, fingerprint: str, states, records: list) -> None:
     leaves = jax.tree_util.tree_leaves(states)
     arrays = {f"state_{i}": np.asarray(leaf) for i, leaf in enumerate(leaves)}
-    for name, idx in (("rec_xy", 0), ("rec_collisions", 1), ("rec_association", 2)):
-        arrays[name] = np.concatenate([r[idx] for r in records], axis=1) if records else np.zeros((0,))
+    for idx, name in enumerate(RECORDS):
+        arrays[f"rec_{name}"] = np.concatenate([r[idx] for r in records], axis=1) if records else np.zeros((0,))
     meta = {"chunks_done": chunks_done, "fingerprint": fingerprint, "n_leaves": len(leaves)}
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "wb") as f:
@@ -172,7 +180,7 @@ def _load_checkpoint(path: pathlib.Path, template):
         leaves = [jnp.asarray(data[f"state_{i}"], dtype=t.dtype) for i, t in enumerate(leaves_t)]
         records = []
         if meta["chunks_done"] > 0:
-            records.append((data["rec_xy"], data["rec_collisions"], data["rec_association"]))
+            records.append(tuple(data[f"rec_{name}"] for name in RECORDS))
     return meta, jax.tree_util.tree_unflatten(treedef, leaves), records
 
 
@@ -194,7 +202,10 @@ def run(config: SweepConfig, out_dir: str | os.PathLike | None = None, quiet: bo
     t_start = time.perf_counter()
     env = make_env(config.arena, slip_noise=config.noise.slip, sonar_noise=config.noise.sonar)
     net = load_network(config)
-    trial = make_trial(env, net, config.sensitivity_matrix(), clamp=config.clamp)
+    trial = make_trial(
+        env, net, config.sensitivity_matrix(), clamp=config.clamp, conditioned=config.conditioned, bell=config.bell,
+        blind_after=config.blind_after, dissociation_rate=config.dissociation_rate,
+    )
     ids = trial_identities(config)
     poses = jnp.asarray(env.start_poses[ids.pose_number - 1], jnp.float32)
     rates = jnp.asarray(ids.rate)
@@ -256,5 +267,5 @@ def run(config: SweepConfig, out_dir: str | os.PathLike | None = None, quiet: bo
     cat = lambda k: np.concatenate([r[k] for r in records], axis=1) if records else np.zeros((len(ids), 0))
     failed_step = m.failed_step.astype(np.int64)
     timing = {"compile_s": compile_s, "compute_s": compute_s, "wall_s": time.perf_counter() - t_start, "steps_this_run": steps_this_run, "steps_done": steps_done, "env_steps_per_s": steps_this_run * len(ids) / compute_s if compute_s else 0.0}
-    return Results(config, ids, metrics, cat(0), cat(1), cat(2), failed_step >= 0, failed_step, timing, net)
+    return Results(config, ids, metrics, cat(0), cat(1), cat(2), cat(3), cat(4), cat(5), failed_step >= 0, failed_step, timing, net)
 

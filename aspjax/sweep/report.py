@@ -215,13 +215,74 @@ def write_summary_md(path: pathlib.Path, res, rows) -> None:
     for rate in cfg.rates:
         r = _get(rows, rate, "all")
         lines.append(f"| {_rate_str(rate)} | " + " | ".join(_pm(r, m, f) for m, _, f in names) + " |")
-    lines += ["", "## The paper's claims, point by point", "", "| paper | ours | verdict | likely reasons |", "|---|---|---|---|"]
-    for claim, ours, verdict, reason in claims(res, rows):
-        lines.append(f"| {claim} | {ours} | **{verdict}** | {reason} |")
-    lines += ["", f"'agrees' for a reduction means within {AGREE_POINTS:.0f} percentage points of the paper's. The set-up follows the paper and shared/FACTS.md; nothing was tuned toward the paper's numbers (docs/modelling.md)."]
+    if cfg.blind_after is not None:
+        lines += dissociation_section(res)
+    if cfg.conditioned == "bell":
+        lines += bell_section(res)
+    if is_paper_setup(cfg):
+        lines += ["", "## The paper's claims, point by point", "", "| paper | ours | verdict | likely reasons |", "|---|---|---|---|"]
+        for claim, ours, verdict, reason in claims(res, rows):
+            lines.append(f"| {claim} | {ours} | **{verdict}** | {reason} |")
+        lines += ["", f"'agrees' for a reduction means within {AGREE_POINTS:.0f} percentage points of the paper's. The set-up follows the paper and shared/FACTS.md; nothing was tuned toward the paper's numbers (docs/modelling.md)."]
+    elif cfg.dissociation_rate > 0:
+        lines += ["", f"This sweep adds the CS-without-US dissociation term (beta = {cfg.dissociation_rate:g}, docs/modelling.md), which the paper leaves out; compare with the beta = 0 sweep of the same set-up."]
     if res.failed.any():
         lines += ["", f"**{int(res.failed.sum())} trial(s) failed** (non-finite state); see the `failed` and `failed_step` columns of trials.csv."]
     path.write_text("\n".join(lines) + "\n")
+
+
+def is_paper_setup(cfg: SweepConfig) -> bool:
+    """The paper's Section-4 experiment: sonar conditioning, no blinding, Eq. 8 as published."""
+    return cfg.conditioned == "sonar" and cfg.blind_after is None and cfg.dissociation_rate == 0.0
+
+
+def _record_times(res) -> np.ndarray:
+    cfg = res.config
+    return (np.arange(res.trace_collisions.shape[1]) + 1) * cfg.record_every * cfg.control_dt
+
+
+def dissociation_section(res) -> list[str]:
+    """Collisions per minute and association before and after the sonars go blind."""
+    cfg = res.config
+    t = _record_times(res)
+    half = cfg.blind_after
+    before, after = t <= half, t > half
+    lines = ["", f"## Blinded from {half:g} s: association and collisions before and after", "",
+             "| AR | association at blinding | association at the end | collisions/min before | collisions/min after |", "|---|---|---|---|---|"]
+    for rate in cfg.rates:
+        sel = np.isclose(res.ids.rate, rate) & ~res.failed
+        a = res.trace_association[sel]
+        c = res.trace_collisions[sel].astype(np.float64)
+        i_half = np.flatnonzero(before)[-1]
+        per_min_before = c[:, i_half] / (half / 60.0)
+        per_min_after = (c[:, -1] - c[:, i_half]) / ((cfg.duration - half) / 60.0)
+        lines.append(f"| {_rate_str(rate)} | {a[:, i_half].mean():.2f} ± {a[:, i_half].std():.2f} | {a[:, -1].mean():.2f} ± {a[:, -1].std():.2f} | "
+                     f"{per_min_before.mean():.1f} ± {per_min_before.std():.1f} | {per_min_after.mean():.1f} ± {per_min_after.std():.1f} |")
+    return lines
+
+
+def bell_section(res) -> list[str]:
+    """Per phase of the authors' experiment 1: mean speed sum with and without the bell."""
+    cfg = res.config
+    t = _record_times(res) - cfg.record_every * cfg.control_dt  # the record's own step time
+    phase = np.clip(np.floor(t / cfg.bell.phase_seconds), 0, 4).astype(int)
+    names = ["1 before association", "2 during association", "3 after association", "4 dissociation", "5 after dissociation"]
+    lines = ["", "## Experiment 1 (bell), per phase", "",
+             "Mean sum of the wheel speeds (rad/s) while the bell rings without a collision, and while nothing happens; degree of association at the end of the phase.", "",
+             "| AR | phase | bell, no collision | no bell, no collision | association |", "|---|---|---|---|---|"]
+    for rate in cfg.rates:
+        sel = np.isclose(res.ids.rate, rate) & ~res.failed
+        for k, name in enumerate(names):
+            m = phase == k
+            if not m.any():
+                continue
+            spd, bell, touch = res.trace_speed_sum[sel][:, m], res.trace_conditioned[sel][:, m] > 0.5, res.trace_touching[sel][:, m]
+            with_bell = spd[bell & ~touch]
+            quiet = spd[~bell & ~touch]
+            assoc = res.trace_association[sel][:, np.flatnonzero(m)[-1]].mean()
+            fmt = lambda v: f"{v.mean():.2f}" if v.size else "-"
+            lines.append(f"| {_rate_str(rate)} | {name} | {fmt(with_bell)} | {fmt(quiet)} | {assoc:.2f} |")
+    return lines
 
 
 # -- figures -------------------------------------------------------------------------
@@ -297,6 +358,71 @@ def plot_trajectories(path, res, pose_number=None, seed=0):
     plt.close(fig)
 
 
+def plot_bell(path, res, seed=0):
+    """Like the authors' figure: sum of wheel speeds, key presses and collisions shaded,
+    phases labelled; below, the bell's conditioned weights. One trial per rate."""
+    cfg = res.config
+    t = _record_times(res) - cfg.record_every * cfg.control_dt
+    n = len(cfg.rates)
+    fig, axes = plt.subplots(2 * n, 1, figsize=(12, 3.2 * n), sharex=True, gridspec_kw={"height_ratios": [2, 1] * n})
+    for k, rate in enumerate(cfg.rates):
+        idx = np.flatnonzero(np.isclose(res.ids.rate, rate) & (res.ids.seed == seed))[0]
+        ax, axw = axes[2 * k], axes[2 * k + 1]
+        bell = res.trace_conditioned[idx] > 0.5
+        touch = res.trace_touching[idx].astype(bool)
+        ax.fill_between(t, -6, 8, where=bell, color="tab:red", alpha=0.3, lw=0, step="post", label="key pressed (bell)")
+        ax.fill_between(t, -6, 8, where=touch, facecolor="none", edgecolor="k", hatch="////", lw=0, step="post", label="collision detected")
+        ax.step(t, res.trace_speed_sum[idx], where="post", color="tab:blue", lw=0.8, label="left + right wheel speed")
+        ax.set_ylim(-6, 8)
+        ax.set_ylabel("rad/s")
+        ax.set_title(f"AR {_rate_str(rate)}, seed {seed}", fontsize=9, loc="left")
+        axw.plot(t, res.trace_association[idx], color="tab:purple")
+        axw.set_ylabel("assoc.")
+        axw.set_ylim(-0.05, 1.05)
+        for a in (ax, axw):
+            for p in range(1, 5):
+                a.axvline(p * cfg.bell.phase_seconds, color="grey", lw=0.8, ls="--")
+        if k == 0:
+            for p, name in enumerate(["before assoc.", "during assoc.", "after assoc.", "dissociation", "after dissoc."]):
+                ax.annotate(name, ((p + 0.5) * cfg.bell.phase_seconds, 7.2), ha="center", fontsize=8)
+            ax.legend(loc="lower left", fontsize=7, ncol=3)
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle("Experiment 1 (bell), as in the authors' figure; lower panels: degree of association of the bell's weights", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def plot_dissociation(path, res, window_s: float = 15.0):
+    cfg = res.config
+    t = _record_times(res)
+    per = max(1, int(round(window_s / (cfg.record_every * cfg.control_dt))))
+    fig, (ax_a, ax_c) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    for rate in cfg.rates:
+        sel = np.isclose(res.ids.rate, rate) & ~res.failed
+        line = ax_a.plot(t, res.trace_association[sel].mean(0), label=f"AR {_rate_str(rate)}")[0]
+        c = res.trace_collisions[sel].astype(np.float64).mean(0)
+        edges = np.arange(0, len(t) + 1, per)
+        cum = np.concatenate([[0.0], c])[np.minimum(edges, len(t))]
+        rate_per_min = np.diff(cum) / (per * cfg.record_every * cfg.control_dt / 60.0)
+        ax_c.step(t[np.minimum(edges[1:], len(t)) - 1], rate_per_min, where="pre", color=line.get_color())
+    for a in (ax_a, ax_c):
+        a.axvline(cfg.blind_after, color="k", ls="--", lw=0.8)
+        a.grid(alpha=0.3)
+    ax_a.annotate("sonars blinded", (cfg.blind_after, 0.95), xytext=(5, 0), textcoords="offset points", fontsize=8)
+    ax_a.set_ylabel("degree of association")
+    ax_a.set_ylim(-0.02, 1.02)
+    ax_a.legend(fontsize=8)
+    ax_c.set_ylabel(f"collisions / min ({window_s:g} s bins)")
+    ax_c.set_yscale("symlog", linthresh=1)
+    ax_c.set_ylim(bottom=0)
+    ax_c.set_xlabel("time (s)")
+    fig.suptitle("Dissociation: distance sensors read 0 after the blinding (mean over start poses and seeds)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def write_outputs(out: pathlib.Path, res) -> list[pathlib.Path]:
     """Every output file of a sweep; returns their paths."""
     out.mkdir(parents=True, exist_ok=True)
@@ -311,6 +437,10 @@ def write_outputs(out: pathlib.Path, res) -> list[pathlib.Path]:
         "association.png": lambda p: plot_association(p, res),
         "trajectories.png": lambda p: plot_trajectories(p, res),
     }
+    if res.config.conditioned == "bell":
+        files["bell.png"] = lambda p: plot_bell(p, res)
+    if res.config.blind_after is not None:
+        files["dissociation.png"] = lambda p: plot_dissociation(p, res)
     paths = []
     for name, write in files.items():
         write(out / name)

@@ -1,0 +1,17 @@
+# The authors' experiment 1 (shared/FACTS.md): a single binary conditioned input, the bell
+# (their key press), in the open box; five one-minute phases: before, during and after
+# association, dissociation, after dissociation. The bell's sensitivity row is uniform
+# over the five bumpers (docs/modelling.md).
+arena: openbox
+start_poses: [1]
+conditioned: bell
+sensitivity: uniform
+bell: {phase_seconds: 60.0, period: 10.0, pressed: 3.0}
+rates: [0.01, 0.1, 1.0]
+seeds: 10
+duration: 300.0
+clamp: true
+train: {hidden: 10, seed: 0, steps: 4000}
+noise: {slip: 0.1, sonar: 0.1}
+chunk_seconds: 12.0
+record_every: 1        # every step, for the per-step figure

@@ -1,0 +1,15 @@
+# The paper's experiment (configs/paper.yaml) with the opt-in CS-without-US dissociation
+# term of aspjax.plasticity.asp_update (beta = 0.01, docs/modelling.md), which the paper
+# describes and leaves out.
+arena: corridor
+start_poses: [1, 2, 3]
+rates: [0.0, 0.001, 0.01, 0.1, 1.0]
+seeds: 30
+duration: 300.0
+dissociation_rate: 0.01
+sensitivity: table1
+clamp: true
+train: {hidden: 10, seed: 0, steps: 4000}
+noise: {slip: 0.1, sonar: 0.1}
+chunk_seconds: 12.0
+record_every: 5

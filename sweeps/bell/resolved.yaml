@@ -1,0 +1,30 @@
+name: bell
+arena: openbox
+start_poses:
+- 1
+rates:
+- 0.01
+- 0.1
+- 1.0
+seeds: 10
+duration: 300.0
+conditioned: bell
+sensitivity: uniform
+bell:
+  phase_seconds: 60.0
+  period: 10.0
+  pressed: 3.0
+blind_after: null
+dissociation_rate: 0.0
+clamp: true
+network: null
+train:
+  hidden: 10
+  seed: 0
+  steps: 4000
+noise:
+  slip: 0.1
+  sonar: 0.1
+base_seed: 0
+chunk_seconds: 12.0
+record_every: 1

@@ -1,0 +1,83 @@
+"""Experiment 1 (bell): the key schedule, acquisition and extinction in closed loop; the
+dissociation config; the opt-in term's config."""
+
+import jax.numpy as jnp
+import numpy as np
+import pytest
+import yaml
+
+from aspjax.sweep import engine, load_config
+from aspjax.sweep.cli import main as sweep_main
+from aspjax.sweep.config import ConfigError, from_dict
+from aspjax.trial import BellSchedule
+
+from test_sweep import ROOT, write_config
+
+
+def test_bell_schedule_follows_the_authors_phases():
+    s = BellSchedule(phase_seconds=60.0, period=10.0, pressed=3.0)
+    bell = lambda t, touching: float(s.bell(jnp.float32(t), jnp.bool_(touching)))
+    # 1: 3 s every 10 s, collisions irrelevant
+    assert bell(1.0, False) == 1 and bell(2.9, True) == 1 and bell(5.0, True) == 0 and bell(12.0, False) == 1
+    # 2: exactly while colliding
+    assert bell(61.0, False) == 0 and bell(65.0, True) == 1 and bell(71.0, False) == 0
+    # 3: both
+    assert bell(121.0, False) == 1 and bell(125.0, True) == 1 and bell(125.0, False) == 0
+    # 4: never
+    assert bell(181.0, False) == 0 and bell(185.0, True) == 0
+    # 5: periodic, only without a collision; and it stays in phase 5 afterwards
+    assert bell(241.0, False) == 1 and bell(241.0, True) == 0 and bell(245.0, False) == 0
+    assert bell(301.0, False) == 1 and bell(301.0, True) == 0
+
+
+def test_bell_config_associates_then_extinguishes():
+    raw = yaml.safe_load((ROOT / "configs" / "bell.yaml").read_text())
+    raw.update(rates=[0.1], seeds=2, duration=150.0, bell={"phase_seconds": 30.0, "period": 10.0, "pressed": 3.0}, record_every=5)
+    res = engine.run(from_dict(raw))
+    t = (np.arange(res.trace_association.shape[1]) + 1) * 5 * 0.032
+    end_of = lambda phase: np.flatnonzero(t <= 30.0 * phase)[-1]
+    assoc = res.trace_association
+    assert np.all(assoc[:, end_of(3)] > 0.5)  # learned during phases 2-3
+    assert np.all(assoc[:, end_of(4)] < 0.05)  # back within 5 % of w' after dissociation
+    assert np.all(res.metrics["collisions"] > 0)
+
+
+def test_bell_and_dissociation_configs_load():
+    bell = load_config(ROOT / "configs" / "bell.yaml")
+    assert bell.conditioned == "bell" and bell.sensitivity_matrix().shape == (1, 5) and bell.arena == "openbox"
+    np.testing.assert_allclose(bell.sensitivity_matrix().sum(), 1.0)
+    dis = load_config(ROOT / "configs" / "dissociation.yaml")
+    assert dis.blind_after == dis.duration / 2 and dis.conditioned == "sonar"
+    assert load_config(ROOT / "configs" / "paper_unpaired.yaml").dissociation_rate > 0
+    assert load_config(ROOT / "configs" / "paper.yaml").dissociation_rate == 0.0
+
+
+def test_blinding_dissociates_in_closed_loop():
+    raw = yaml.safe_load((ROOT / "configs" / "smoke.yaml").read_text())
+    raw.update(start_poses=[3], rates=[1.0], seeds=2, duration=60.0, blind_after=30.0, chunk_seconds=6.0)
+    res = engine.run(from_dict(raw))
+    t = (np.arange(res.trace_association.shape[1]) + 1) * 5 * 0.032
+    at_blind = res.trace_association[:, np.flatnonzero(t <= 30.0)[-1]]
+    assert np.all(at_blind > 0.1)
+    assert np.all(res.trace_association[:, -1] < at_blind)  # returning toward w'
+    before = res.trace_collisions[:, np.flatnonzero(t <= 30.0)[-1]]
+    after = res.trace_collisions[:, -1] - before
+    assert after.sum() > before.sum()  # collisions rise again without the distance sensors
+
+
+@pytest.mark.parametrize(
+    "changes, value",
+    [
+        ({"conditioned": "smell"}, "smell"),
+        ({"conditioned": "bell", "sensitivity": "table1"}, "table1"),
+        ({"conditioned": "bell", "sensitivity": [[0.2] * 5] * 2}, "1 x 5"),
+        ({"dissociation_rate": 1.5}, "1.5"),
+        ({"blind_after": -3}, "-3"),
+    ],
+)
+def test_new_keys_are_validated(tmp_path, capsys, changes, value):
+    cfg = write_config(tmp_path, **changes)
+    assert sweep_main([str(cfg), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert value in err and str(cfg) in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "out").exists()
