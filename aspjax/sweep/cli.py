@@ -28,8 +28,21 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", help="output folder (default sweeps/<config name>/)")
     parser.add_argument("--fresh", action="store_true", help="discard a checkpoint or results of another config in --out")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--devices", type=int, help="shard the trials over this many local devices (default: all)")
+    parser.add_argument("--cpu-devices", type=int, help="expose this many CPU devices (XLA host platform); default 1")
     args = parser.parse_args(argv)
     t_start = time.perf_counter()
+    if args.cpu_devices is not None:
+        import jax
+
+        if args.cpu_devices < 1:
+            print(f"aspjax-sweep: error: --cpu-devices must be >= 1, got {args.cpu_devices}", file=sys.stderr)
+            return 2
+        try:  # only possible before JAX starts its backends
+            jax.config.update("jax_num_cpu_devices", args.cpu_devices)
+        except RuntimeError as err:
+            print(f"aspjax-sweep: error: --cpu-devices: {err}", file=sys.stderr)
+            return 2
 
     from aspjax.sweep.config import ConfigError, load_config
     from aspjax.train.io import ParamsFileError
@@ -65,8 +78,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"aspjax-sweep: {config.n_trials} trials ({len(config.start_poses)} start poses x {len(config.rates)} rates x {config.seeds} seeds), "
               f"{config.duration:g} s each, in {out}{' (resuming)' if resume else ''}", file=sys.stderr)
     try:
-        res = engine.run(config, out, quiet=args.quiet)
+        res = engine.run(config, out, quiet=args.quiet, devices=args.devices)
     except ParamsFileError as err:
+        print(f"aspjax-sweep: error: {err}", file=sys.stderr)
+        return 2
+    except ValueError as err:  # e.g. --devices out of range
         print(f"aspjax-sweep: error: {err}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -110,7 +110,7 @@ def load_network(config: SweepConfig) -> Params:
     return train_touch_network(TrainConfig(hidden=t.hidden, seed=t.seed, steps=t.steps))
 
 
-def _make_chunk_fn(trial, record_every: int) -> Callable:
+def _make_chunk_fn(trial, record_every: int, sharding) -> Callable:
     def run_one(state: TrialState, rate, key, records: int, tail: int):
         def steps(s, n):
             return jax.lax.scan(lambda s, _: (trial.step(s, rate, key)[0], None), s, None, length=n)[0]
@@ -127,7 +127,9 @@ def _make_chunk_fn(trial, record_every: int) -> Callable:
             state = steps(state, tail)
         return state, rec
 
-    @functools.partial(jax.jit, static_argnames=("records", "tail"))
+    # every leaf (zero-size ones too) keeps the trial axis sharded, so chunk i's output
+    # is exactly the input chunk i + 1 was compiled for
+    @functools.partial(jax.jit, static_argnames=("records", "tail"), out_shardings=sharding)
     def chunk(states, rates, keys, records: int, tail: int):
         return jax.vmap(lambda s, r, k: run_one(s, r, k, records, tail))(states, rates, keys)
 
@@ -192,12 +194,31 @@ def checkpoint_fingerprint(path: pathlib.Path) -> str | None:
         return None
 
 
-def run(config: SweepConfig, out_dir: str | os.PathLike | None = None, quiet: bool = True, stop_after_chunks: int | None = None) -> Results:
+def trial_sharding(devices: int | None) -> jax.sharding.NamedSharding:
+    """A 1-D mesh over ``devices`` local devices (all when None), the trial axis split over it."""
+    local = jax.local_devices()
+    n = len(local) if devices is None else devices
+    if not 1 <= n <= len(local):
+        raise ValueError(f"--devices must be between 1 and {len(local)} (the local devices), got {n}")
+    mesh = jax.sharding.Mesh(np.array(local[:n]), ("trials",))
+    return jax.sharding.NamedSharding(mesh, jax.sharding.PartitionSpec("trials"))
+
+
+def run(
+    config: SweepConfig,
+    out_dir: str | os.PathLike | None = None,
+    quiet: bool = True,
+    stop_after_chunks: int | None = None,
+    devices: int | None = None,
+) -> Results:
     """Run every trial of ``config`` as one batched rollout.
 
-    With ``out_dir`` a checkpoint is written there after each chunk and an existing one with
-    the same config fingerprint is resumed. ``stop_after_chunks`` stops early (for tests of
-    resuming); the returned Results then cover only the steps done.
+    The trial axis is sharded over ``devices`` local devices (all when None) with
+    ``jax.sharding``; the batch is padded to a multiple of the device count with copies of
+    trial 0, dropped from the results. With ``out_dir`` a checkpoint is written there after
+    each chunk and an existing one with the same config fingerprint is resumed, whatever the
+    device count. ``stop_after_chunks`` stops early (for tests of resuming); the returned
+    Results then cover only the steps done.
     """
     t_start = time.perf_counter()
     env = make_env(config.arena, slip_noise=config.noise.slip, sonar_noise=config.noise.sonar)
@@ -207,14 +228,21 @@ def run(config: SweepConfig, out_dir: str | os.PathLike | None = None, quiet: bo
         blind_after=config.blind_after, dissociation_rate=config.dissociation_rate,
     )
     ids = trial_identities(config)
-    poses = jnp.asarray(env.start_poses[ids.pose_number - 1], jnp.float32)
-    rates = jnp.asarray(ids.rate)
-    keys = jax.vmap(functools.partial(trial_key, config.base_seed))(
-        jnp.asarray(ids.pose_number, jnp.uint32), jnp.asarray([rate_code(r) for r in ids.rate], jnp.uint32), jnp.asarray(ids.seed, jnp.uint32)
-    )
-    states = jax.jit(jax.vmap(trial.init))(poses)
+    sharding = trial_sharding(devices)
+    n_trials, n_dev = len(ids), sharding.mesh.size
+    order = np.concatenate([np.arange(n_trials), np.zeros(-n_trials % n_dev, np.int64)])  # pad with trial 0
+    shard = lambda x: jax.device_put(x, sharding)
+    unpad = lambda tree: jax.tree_util.tree_map(lambda x: np.asarray(x)[:n_trials], tree)
+    poses = shard(jnp.asarray(env.start_poses[ids.pose_number[order] - 1], jnp.float32))
+    rates = shard(jnp.asarray(ids.rate[order]))
+    keys = shard(jax.vmap(functools.partial(trial_key, config.base_seed))(
+        jnp.asarray(ids.pose_number[order], jnp.uint32),
+        jnp.asarray([rate_code(r) for r in ids.rate[order]], jnp.uint32),
+        jnp.asarray(ids.seed[order], jnp.uint32),
+    ))
+    states = jax.jit(jax.vmap(trial.init), out_shardings=sharding)(poses)
     plan = chunk_plan(config)
-    chunk = _make_chunk_fn(trial, config.record_every)
+    chunk = _make_chunk_fn(trial, config.record_every, sharding)
 
     ckpt = None
     if out_dir is not None:
@@ -222,7 +250,8 @@ def run(config: SweepConfig, out_dir: str | os.PathLike | None = None, quiet: bo
         ckpt = pathlib.Path(out_dir) / CHECKPOINT
     chunks_done, records = 0, []
     if ckpt is not None and ckpt.exists() and checkpoint_fingerprint(ckpt) == config.fingerprint():
-        meta, states, records = _load_checkpoint(ckpt, states)
+        meta, saved, records = _load_checkpoint(ckpt, unpad(states))  # checkpoints hold the unpadded trials
+        states = jax.tree_util.tree_map(lambda x: shard(jnp.asarray(np.asarray(x)[order])), saved)
         chunks_done = meta["chunks_done"]
 
     # compile each distinct chunk shape ahead of time, so compile time is reported apart
@@ -230,7 +259,7 @@ def run(config: SweepConfig, out_dir: str | os.PathLike | None = None, quiet: bo
     compiled = {shape: chunk.lower(states, rates, keys, records=shape[0], tail=shape[1]).compile() for shape in sorted(set(plan[chunks_done:]))}
     compile_s = time.perf_counter() - t0
 
-    progress = Progress(config.duration, len(ids), quiet)
+    progress = Progress(config.duration, n_trials, quiet)
     every = config.record_every
     steps_done = sum(r * every + t for r, t in plan[:chunks_done])
     compute_s, steps_this_run = 0.0, 0
@@ -239,18 +268,19 @@ def run(config: SweepConfig, out_dir: str | os.PathLike | None = None, quiet: bo
             break
         t0 = time.perf_counter()
         states, rec = compiled[plan[i]](states, rates, keys)
-        rec = tuple(np.asarray(r) for r in rec)
+        rec = tuple(np.asarray(r)[:n_trials] for r in rec)
         compute_s += time.perf_counter() - t0
         records.append(rec)
         n = plan[i][0] * every + plan[i][1]
         steps_done += n
         steps_this_run += n
         if ckpt is not None:
-            _save_checkpoint(ckpt, i + 1, config.fingerprint(), states, records)
+            _save_checkpoint(ckpt, i + 1, config.fingerprint(), unpad(states), records)
         progress.update(steps_done * config.control_dt, steps_this_run, compute_s)
     progress.done()
 
-    m = jax.tree_util.tree_map(np.asarray, states.metrics)
+    states = unpad(states)
+    m = states.metrics
     dt = config.control_dt
     metrics = {
         "collisions": m.collisions.astype(np.int64),
@@ -261,11 +291,19 @@ def run(config: SweepConfig, out_dir: str | os.PathLike | None = None, quiet: bo
         "dead_end_turning_time_s": m.dead_end_turn_steps * dt,
         "trapped": m.trapped_step >= 0,
         "trapped_at_s": np.where(m.trapped_step >= 0, m.trapped_step * dt, np.nan),
-        "mean_conditioned_weight": np.asarray(states.w).mean(axis=(1, 2)).astype(np.float64),
-        "degree_of_association": np.asarray(jax.vmap(degree_of_association, (0, None, None))(states.w, trial.w_init, trial.w_target)).astype(np.float64),
+        "mean_conditioned_weight": states.w.astype(np.float64).mean(axis=(1, 2)),
+        "degree_of_association": _association_np(states.w, np.asarray(trial.w_init), np.asarray(trial.w_target)),
     }
     cat = lambda k: np.concatenate([r[k] for r in records], axis=1) if records else np.zeros((len(ids), 0))
     failed_step = m.failed_step.astype(np.int64)
     timing = {"compile_s": compile_s, "compute_s": compute_s, "wall_s": time.perf_counter() - t_start, "steps_this_run": steps_this_run, "steps_done": steps_done, "env_steps_per_s": steps_this_run * len(ids) / compute_s if compute_s else 0.0}
     return Results(config, ids, metrics, cat(0), cat(1), cat(2), cat(3), cat(4), cat(5), failed_step >= 0, failed_step, timing, net)
 
+
+
+def _association_np(w: np.ndarray, w_init: np.ndarray, w_target: np.ndarray) -> np.ndarray:
+    """:func:`aspjax.trial.degree_of_association` per trial, in float64 on the host."""
+    span = np.abs(w_target - w_init).astype(np.float64)
+    mask = span > 1e-12
+    ratio = np.where(mask, np.abs(w - w_init) / np.where(mask, span, 1.0), 0.0)
+    return ratio.sum(axis=(1, 2)) / max(mask.sum(), 1)
