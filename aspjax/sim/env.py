@@ -156,7 +156,9 @@ def make_env(arena: str = "corridor", **overrides: Any) -> Env:
     # The MJX copy skips MuJoCo's own sensors: sense() computes them in closed form.
     mjx_source = build_model(arena_def, config.control_dt, config.substeps)
     mjx_source.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_SENSOR
-    return Env(arena=arena_def, config=config, mj_model=mj_model, mjx_model=mjx.put_model(mjx_source))
+    # on this process's own device: in a multi-process run jax.devices()[0] may be another host's
+    mjx_model = mjx.put_model(mjx_source, device=jax.local_devices()[0])
+    return Env(arena=arena_def, config=config, mj_model=mj_model, mjx_model=mjx_model)
 
 
 __all__ = ["ARENAS", "Env", "EnvConfig", "State", "make_env", "sonar_response"]

@@ -30,6 +30,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument("--devices", type=int, help="shard the trials over this many local devices (default: all)")
     parser.add_argument("--cpu-devices", type=int, help="expose this many CPU devices (XLA host platform); default 1")
+    parser.add_argument("--coordinator", metavar="HOST:PORT", help="multi-host run: address of process 0 (jax.distributed)")
+    parser.add_argument("--num-processes", type=int, help="multi-host run: number of processes")
+    parser.add_argument("--process-id", type=int, help="multi-host run: this process's index, 0..num-processes-1")
     args = parser.parse_args(argv)
     t_start = time.perf_counter()
     if args.cpu_devices is not None:
@@ -43,6 +46,21 @@ def main(argv: list[str] | None = None) -> int:
         except RuntimeError as err:
             print(f"aspjax-sweep: error: --cpu-devices: {err}", file=sys.stderr)
             return 2
+
+    multi = [args.coordinator, args.num_processes, args.process_id]
+    if any(v is not None for v in multi):
+        if any(v is None for v in multi):
+            print("aspjax-sweep: error: a multi-host run needs all of --coordinator, --num-processes and --process-id", file=sys.stderr)
+            return 2
+        if not (args.num_processes >= 1 and 0 <= args.process_id < args.num_processes):
+            print(f"aspjax-sweep: error: --process-id must be in 0..{args.num_processes - 1}, got {args.process_id}", file=sys.stderr)
+            return 2
+        import jax
+
+        jax.config.update("jax_cpu_collectives_implementation", "gloo")  # CPU collectives across processes
+        jax.distributed.initialize(coordinator_address=args.coordinator, num_processes=args.num_processes, process_id=args.process_id)
+    lead = args.process_id in (None, 0)  # process 0 writes the outputs and talks
+    quiet = args.quiet or not lead
 
     from aspjax.sweep.config import ConfigError, load_config
     from aspjax.train.io import ParamsFileError
@@ -58,7 +76,7 @@ def main(argv: list[str] | None = None) -> int:
     from aspjax.sweep.config import dump_config, load_config as _load
 
     resolved = out / "resolved.yaml"
-    ckpt = out / engine.CHECKPOINT
+    ckpt = out / engine.checkpoint_name()
     if resolved.exists():
         try:
             previous = _load(resolved).fingerprint()
@@ -71,14 +89,15 @@ def main(argv: list[str] | None = None) -> int:
     if args.fresh and ckpt.exists():
         ckpt.unlink()
     out.mkdir(parents=True, exist_ok=True)
-    resolved.write_text(dump_config(config))
+    if lead:
+        resolved.write_text(dump_config(config))
 
-    if not args.quiet:
+    if not quiet:
         resume = ckpt.exists() and engine.checkpoint_fingerprint(ckpt) == config.fingerprint()
         print(f"aspjax-sweep: {config.n_trials} trials ({len(config.start_poses)} start poses x {len(config.rates)} rates x {config.seeds} seeds), "
               f"{config.duration:g} s each, in {out}{' (resuming)' if resume else ''}", file=sys.stderr)
     try:
-        res = engine.run(config, out, quiet=args.quiet, devices=args.devices)
+        res = engine.run(config, out, quiet=quiet, devices=args.devices)
     except ParamsFileError as err:
         print(f"aspjax-sweep: error: {err}", file=sys.stderr)
         return 2
@@ -88,6 +107,8 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"\naspjax-sweep: interrupted; run the same command again to resume from the last checkpoint in {out}", file=sys.stderr)
         return 130
+    if not lead:
+        return 3 if res.failed.any() else 0
     written = report.write_outputs(out, res)
     t = res.timing
     wall = time.perf_counter() - t_start

@@ -130,7 +130,8 @@ def _make_chunk_fn(trial, record_every: int, sharding) -> Callable:
     # every leaf (zero-size ones too) keeps the trial axis sharded, so chunk i's output
     # is exactly the input chunk i + 1 was compiled for
     @functools.partial(jax.jit, static_argnames=("records", "tail"), out_shardings=sharding)
-    def chunk(states, rates, keys, records: int, tail: int):
+    def chunk(states, rates, raw_keys, records: int, tail: int):
+        keys = jax.random.wrap_key_data(raw_keys)
         return jax.vmap(lambda s, r, k: run_one(s, r, k, records, tail))(states, rates, keys)
 
     return chunk
@@ -195,13 +196,47 @@ def checkpoint_fingerprint(path: pathlib.Path) -> str | None:
 
 
 def trial_sharding(devices: int | None) -> jax.sharding.NamedSharding:
-    """A 1-D mesh over ``devices`` local devices (all when None), the trial axis split over it."""
+    """A 1-D mesh with the trial axis split over it: ``devices`` local devices of every
+    process (all when None), ordered by process, so each process owns one contiguous block."""
     local = jax.local_devices()
     n = len(local) if devices is None else devices
     if not 1 <= n <= len(local):
         raise ValueError(f"--devices must be between 1 and {len(local)} (the local devices), got {n}")
-    mesh = jax.sharding.Mesh(np.array(local[:n]), ("trials",))
+    chosen = []
+    for p in range(jax.process_count()):
+        mine = sorted((d for d in jax.devices() if d.process_index == p), key=lambda d: d.id)
+        chosen += mine[:n]
+    mesh = jax.sharding.Mesh(np.array(chosen), ("trials",))
     return jax.sharding.NamedSharding(mesh, jax.sharding.PartitionSpec("trials"))
+
+
+def _to_global(x: np.ndarray, sharding) -> jax.Array:
+    """A host array holding (at least) this process's rows -> a global array over the mesh."""
+    x = np.asarray(x)
+    return jax.make_array_from_callback(x.shape, sharding, lambda idx: x[idx])
+
+
+def _to_host(x: jax.Array) -> np.ndarray:
+    """A global array -> the whole array on this host (an all-gather across processes)."""
+    if jax.process_count() == 1:
+        return np.asarray(x)
+    from jax.experimental import multihost_utils
+
+    return np.asarray(multihost_utils.process_allgather(x, tiled=True))
+
+
+def _own_rows(sharding, n_padded: int) -> slice:
+    """The contiguous block of (padded) trial rows this process's devices hold."""
+    starts = [idx[0].start or 0 for idx in sharding.addressable_devices_indices_map((n_padded,)).values()]
+    stops = [idx[0].stop if idx[0].stop is not None else n_padded for idx in sharding.addressable_devices_indices_map((n_padded,)).values()]
+    return slice(min(starts), max(stops))
+
+
+def checkpoint_name() -> str:
+    """``checkpoint.npz`` for one process; one file per process otherwise."""
+    if jax.process_count() == 1:
+        return CHECKPOINT
+    return f"checkpoint-{jax.process_index()}-of-{jax.process_count()}.npz"
 
 
 def run(
@@ -231,27 +266,48 @@ def run(
     sharding = trial_sharding(devices)
     n_trials, n_dev = len(ids), sharding.mesh.size
     order = np.concatenate([np.arange(n_trials), np.zeros(-n_trials % n_dev, np.int64)])  # pad with trial 0
-    shard = lambda x: jax.device_put(x, sharding)
-    unpad = lambda tree: jax.tree_util.tree_map(lambda x: np.asarray(x)[:n_trials], tree)
-    poses = shard(jnp.asarray(env.start_poses[ids.pose_number[order] - 1], jnp.float32))
-    rates = shard(jnp.asarray(ids.rate[order]))
-    keys = shard(jax.vmap(functools.partial(trial_key, config.base_seed))(
+    n_padded = len(order)
+    own = _own_rows(sharding, n_padded)
+    single = jax.process_count() == 1
+    raw_keys = np.asarray(jax.random.key_data(jax.vmap(functools.partial(trial_key, config.base_seed))(
         jnp.asarray(ids.pose_number[order], jnp.uint32),
         jnp.asarray([rate_code(r) for r in ids.rate[order]], jnp.uint32),
         jnp.asarray(ids.seed[order], jnp.uint32),
-    ))
+    )))
+    poses = _to_global(env.start_poses[ids.pose_number[order] - 1].astype(np.float32), sharding)
+    rates = _to_global(ids.rate[order], sharding)
+    keys = _to_global(raw_keys, sharding)
     states = jax.jit(jax.vmap(trial.init), out_shardings=sharding)(poses)
     plan = chunk_plan(config)
     chunk = _make_chunk_fn(trial, config.record_every, sharding)
 
+    def own_block(tree):
+        """This process's rows of every state leaf (one process: the unpadded trials)."""
+        def rows(x):
+            shards = sorted(x.addressable_shards, key=lambda sh: sh.index[0].start or 0)
+            block = np.concatenate([np.asarray(sh.data) for sh in shards])
+            return block[:n_trials] if single else block
+        return jax.tree_util.tree_map(rows, tree)
+
+    def from_block(tree):
+        def full(x):
+            x = np.asarray(x)
+            out = np.zeros((n_padded,) + x.shape[1:], x.dtype)
+            if single:
+                out[:] = x[order]
+            else:
+                out[own] = x
+            return _to_global(out, sharding)
+        return jax.tree_util.tree_map(full, tree)
+
     ckpt = None
     if out_dir is not None:
         pathlib.Path(out_dir).mkdir(parents=True, exist_ok=True)
-        ckpt = pathlib.Path(out_dir) / CHECKPOINT
+        ckpt = pathlib.Path(out_dir) / checkpoint_name()
     chunks_done, records = 0, []
     if ckpt is not None and ckpt.exists() and checkpoint_fingerprint(ckpt) == config.fingerprint():
-        meta, saved, records = _load_checkpoint(ckpt, unpad(states))  # checkpoints hold the unpadded trials
-        states = jax.tree_util.tree_map(lambda x: shard(jnp.asarray(np.asarray(x)[order])), saved)
+        meta, saved, records = _load_checkpoint(ckpt, own_block(states))
+        states = from_block(saved)
         chunks_done = meta["chunks_done"]
 
     # compile each distinct chunk shape ahead of time, so compile time is reported apart
@@ -268,18 +324,18 @@ def run(
             break
         t0 = time.perf_counter()
         states, rec = compiled[plan[i]](states, rates, keys)
-        rec = tuple(np.asarray(r)[:n_trials] for r in rec)
+        rec = tuple(_to_host(r)[:n_trials] for r in rec)
         compute_s += time.perf_counter() - t0
         records.append(rec)
         n = plan[i][0] * every + plan[i][1]
         steps_done += n
         steps_this_run += n
         if ckpt is not None:
-            _save_checkpoint(ckpt, i + 1, config.fingerprint(), unpad(states), records)
+            _save_checkpoint(ckpt, i + 1, config.fingerprint(), own_block(states), records)
         progress.update(steps_done * config.control_dt, steps_this_run, compute_s)
     progress.done()
 
-    states = unpad(states)
+    states = jax.tree_util.tree_map(lambda x: _to_host(x)[:n_trials], states)
     m = states.metrics
     dt = config.control_dt
     metrics = {
