@@ -12,7 +12,14 @@ rates:
 - 1.0
 seeds: 30
 duration: 300.0
+conditioned: sonar
 sensitivity: table1
+bell:
+  phase_seconds: 60.0
+  period: 10.0
+  pressed: 3.0
+blind_after: null
+dissociation_rate: 0.0
 clamp: true
 network: null
 train:
