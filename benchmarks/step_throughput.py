@@ -25,7 +25,7 @@ import mujoco
 import mujoco.batch
 import numpy as np
 
-from aspjax.sim import make_env, robot, sonar_response
+from aspjax.sim import make_env, robot
 from aspjax.sim import geometry
 
 GAIN = np.random.default_rng(0).normal(0.0, 1.0, (16, 2)) * 0.003  # sonar -> wheel speeds

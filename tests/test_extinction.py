@@ -8,7 +8,7 @@ import yaml
 
 from aspjax.sweep import engine, load_config
 from aspjax.sweep.cli import main as sweep_main
-from aspjax.sweep.config import ConfigError, from_dict
+from aspjax.sweep.config import from_dict
 from aspjax.trial import BellSchedule
 
 from test_sweep import ROOT, write_config

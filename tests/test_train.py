@@ -3,7 +3,6 @@
 import json
 import subprocess
 import sys
-import zipfile
 
 import jax
 import jax.numpy as jnp

@@ -1,7 +1,6 @@
 """One closed-loop trial: metrics agree with the per-step trace, and ASP acts only with rate > 0."""
 
 import jax
-import jax.numpy as jnp
 import numpy as np
 import pytest
 

@@ -10,7 +10,6 @@ from __future__ import annotations
 import dataclasses
 import functools
 import json
-import math
 import os
 import pathlib
 import sys
@@ -348,7 +347,8 @@ def run(
         "trapped": m.trapped_step >= 0,
         "trapped_at_s": np.where(m.trapped_step >= 0, m.trapped_step * dt, np.nan),
         "mean_conditioned_weight": states.w.astype(np.float64).mean(axis=(1, 2)),
-        "degree_of_association": _association_np(states.w, np.asarray(trial.w_init), np.asarray(trial.w_target)),
+        # on the host's unpadded arrays: the same numbers whatever the device layout
+        "degree_of_association": np.asarray(jax.jit(jax.vmap(degree_of_association, (0, None, None)))(states.w, trial.w_init, trial.w_target)).astype(np.float64),
     }
     cat = lambda k: np.concatenate([r[k] for r in records], axis=1) if records else np.zeros((len(ids), 0))
     failed_step = m.failed_step.astype(np.int64)
@@ -356,10 +356,3 @@ def run(
     return Results(config, ids, metrics, cat(0), cat(1), cat(2), cat(3), cat(4), cat(5), failed_step >= 0, failed_step, timing, net)
 
 
-
-def _association_np(w: np.ndarray, w_init: np.ndarray, w_target: np.ndarray) -> np.ndarray:
-    """:func:`aspjax.trial.degree_of_association` per trial, in float64 on the host."""
-    span = np.abs(w_target - w_init).astype(np.float64)
-    mask = span > 1e-12
-    ratio = np.where(mask, np.abs(w - w_init) / np.where(mask, span, 1.0), 0.0)
-    return ratio.sum(axis=(1, 2)) / max(mask.sum(), 1)

@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from aspjax.sim import make_env
-from aspjax.sim.draw import draw_walls, setup_axes
+from aspjax.sim.draw import setup_axes
 from aspjax.sweep.config import SweepConfig, dump_config
 
 #: The paper's reported reductions in collisions against AR 0 (Section 4.2).
@@ -246,7 +246,7 @@ def dissociation_section(res) -> list[str]:
     cfg = res.config
     t = _record_times(res)
     half = cfg.blind_after
-    before, after = t <= half, t > half
+    before = t <= half
     lines = ["", f"## Blinded from {half:g} s: association and collisions before and after", "",
              "| AR | association at blinding | association at the end | collisions/min before | collisions/min after |", "|---|---|---|---|---|"]
     for rate in cfg.rates:
