@@ -142,7 +142,6 @@ class Progress:
     def __init__(self, total_s: float, n_trials: int, quiet: bool):
         self.total_s, self.n, self.quiet = total_s, n_trials, quiet
         self.tty = sys.stderr.isatty()
-        self.start = time.perf_counter()
 
     def update(self, sim_s: float, steps_done: int, compute_s: float) -> None:
         if self.quiet:
@@ -226,9 +225,8 @@ def _to_host(x: jax.Array) -> np.ndarray:
 
 def _own_rows(sharding, n_padded: int) -> slice:
     """The contiguous block of (padded) trial rows this process's devices hold."""
-    starts = [idx[0].start or 0 for idx in sharding.addressable_devices_indices_map((n_padded,)).values()]
-    stops = [idx[0].stop if idx[0].stop is not None else n_padded for idx in sharding.addressable_devices_indices_map((n_padded,)).values()]
-    return slice(min(starts), max(stops))
+    rows = [idx[0].indices(n_padded) for idx in sharding.addressable_devices_indices_map((n_padded,)).values()]
+    return slice(min(r[0] for r in rows), max(r[1] for r in rows))
 
 
 def checkpoint_name() -> str:
