@@ -10,6 +10,7 @@ run); 3 some trials turned non-finite (marked failed, the others finished); 130 
 from __future__ import annotations
 
 import argparse
+import os
 import pathlib
 import resource
 import sys
@@ -18,6 +19,14 @@ import time
 
 def _peak_memory_gib() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20  # KiB on Linux
+
+
+def default_cpu_devices(config) -> int:
+    """One CPU device per usable core, but no more than there are blocks of trials. The
+    results do not depend on it (docs/metrics.md); only the speed does."""
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    blocks = -(-config.n_trials // config.trials_per_block)
+    return max(1, min(cores, blocks))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -29,24 +38,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--fresh", action="store_true", help="discard a checkpoint or results of another config in --out")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument("--devices", type=int, help="shard the trials over this many local devices (default: all)")
-    parser.add_argument("--cpu-devices", type=int, help="expose this many CPU devices (XLA host platform); default 1")
+    parser.add_argument("--cpu-devices", type=int, help="expose this many CPU devices (XLA host platform); default: one per core, at most one per block of trials")
     parser.add_argument("--coordinator", metavar="HOST:PORT", help="multi-host run: address of process 0 (jax.distributed)")
     parser.add_argument("--num-processes", type=int, help="multi-host run: number of processes")
     parser.add_argument("--process-id", type=int, help="multi-host run: this process's index, 0..num-processes-1")
     args = parser.parse_args(argv)
     t_start = time.perf_counter()
-    if args.cpu_devices is not None:
-        import jax
-
-        if args.cpu_devices < 1:
-            print(f"aspjax-sweep: error: --cpu-devices must be >= 1, got {args.cpu_devices}", file=sys.stderr)
-            return 2
-        try:  # only possible before JAX starts its backends
-            jax.config.update("jax_num_cpu_devices", args.cpu_devices)
-        except RuntimeError as err:
-            print(f"aspjax-sweep: error: --cpu-devices: {err}", file=sys.stderr)
-            return 2
-
+    if args.cpu_devices is not None and args.cpu_devices < 1:
+        print(f"aspjax-sweep: error: --cpu-devices must be >= 1, got {args.cpu_devices}", file=sys.stderr)
+        return 2
     multi = [args.coordinator, args.num_processes, args.process_id]
     if any(v is not None for v in multi):
         if any(v is None for v in multi):
@@ -55,13 +55,10 @@ def main(argv: list[str] | None = None) -> int:
         if not (args.num_processes >= 1 and 0 <= args.process_id < args.num_processes):
             print(f"aspjax-sweep: error: --process-id must be in 0..{args.num_processes - 1}, got {args.process_id}", file=sys.stderr)
             return 2
-        import jax
-
-        jax.config.update("jax_cpu_collectives_implementation", "gloo")  # CPU collectives across processes
-        jax.distributed.initialize(coordinator_address=args.coordinator, num_processes=args.num_processes, process_id=args.process_id)
     lead = args.process_id in (None, 0)  # process 0 writes the outputs and talks
     quiet = args.quiet or not lead
 
+    # loading the config starts no JAX backend, so the CPU device count can still be set
     from aspjax.sweep.config import ConfigError, load_config
     from aspjax.train.io import ParamsFileError
 
@@ -70,6 +67,19 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as err:
         print(f"aspjax-sweep: error: {err}", file=sys.stderr)
         return 2
+
+    import jax
+
+    try:  # only possible before JAX starts its backends
+        jax.config.update("jax_num_cpu_devices", args.cpu_devices or default_cpu_devices(config))
+    except RuntimeError as err:
+        if args.cpu_devices is not None:
+            print(f"aspjax-sweep: error: --cpu-devices: {err}", file=sys.stderr)
+            return 2
+        # called in a process whose JAX already runs (main() from Python): keep its devices
+    if args.coordinator is not None:
+        jax.config.update("jax_cpu_collectives_implementation", "gloo")  # CPU collectives across processes
+        jax.distributed.initialize(coordinator_address=args.coordinator, num_processes=args.num_processes, process_id=args.process_id)
     out = pathlib.Path(args.out) if args.out else pathlib.Path("sweeps") / config.name
 
     from aspjax.sweep import engine, report
@@ -94,8 +104,13 @@ def main(argv: list[str] | None = None) -> int:
 
     if not quiet:
         resume = ckpt.exists() and engine.checkpoint_fingerprint(ckpt) == config.fingerprint()
+        n_dev = (args.devices or jax.local_device_count()) * jax.process_count()
+        padded = engine.padded_trials(config.n_trials, n_dev, config.trials_per_block)
+        layout = f"{n_dev} device(s) x {padded // n_dev // config.trials_per_block} block(s) of {config.trials_per_block} trials"
+        if padded > config.n_trials:
+            layout += f", {padded - config.n_trials} of them padding"
         print(f"aspjax-sweep: {config.n_trials} trials ({len(config.start_poses)} start poses x {len(config.rates)} rates x {config.seeds} seeds), "
-              f"{config.duration:g} s each, in {out}{' (resuming)' if resume else ''}", file=sys.stderr)
+              f"{config.duration:g} s each, on {layout}, in {out}{' (resuming)' if resume else ''}", file=sys.stderr)
     try:
         res = engine.run(config, out, quiet=quiet, devices=args.devices)
     except ParamsFileError as err:

@@ -65,6 +65,7 @@ class SweepConfig:
     base_seed: int = 0  # root of every trial's key
     chunk_seconds: float = 12.0  # simulated seconds between checkpoints
     record_every: int = 5  # control steps between trace samples (pose, collisions, association)
+    block_trials: int | None = None  # trials simulated together as one vmapped block; None: trials_per_block's rule
 
     # -- derived ----------------------------------------------------------------------
     @property
@@ -78,6 +79,20 @@ class SweepConfig:
     @property
     def n_trials(self) -> int:
         return len(self.start_poses) * len(self.rates) * self.seeds
+
+    @property
+    def trials_per_block(self) -> int:
+        """Trials per block: every device runs its share of the batch block by block, so
+        each trial's arithmetic is the same whatever the number of devices or processes
+        (docs/metrics.md). ``block_trials`` when given; otherwise the largest divisor of the
+        trial count in [16, 64] that makes an even number of blocks (1 or 2 devices then
+        need no padding), else the largest divisor in [16, 64], else min(trials, 64)."""
+        if self.block_trials is not None:
+            return self.block_trials
+        n = self.n_trials
+        divisors = [b for b in range(16, 65) if n % b == 0]
+        even = [b for b in divisors if (n // b) % 2 == 0]
+        return max(even or divisors or [min(n, 64)])
 
     def sensitivity_matrix(self) -> np.ndarray:
         if self.sensitivity == "table1":
@@ -161,6 +176,8 @@ def from_dict(raw: dict, where: str = "config", base_dir: pathlib.Path | None = 
             values[key] = value
         elif key == "blind_after":
             values[key] = None if value is None else _check_type(where, key, value, float)
+        elif key == "block_trials":
+            values[key] = None if value is None else _check_type(where, key, value, int)
         elif key == "network":
             if value is not None and not isinstance(value, str):
                 raise ConfigError(f"{where}: key 'network' must be a file path or null, got {value!r}")
@@ -194,6 +211,8 @@ def validate(config: SweepConfig, where: str = "config", base_dir: pathlib.Path 
         raise ConfigError(f"{where}: key 'duration' is shorter than one control step ({CONTROL_DT} s): {config.duration!r}")
     if not config.chunk_seconds > 0:
         raise ConfigError(f"{where}: key 'chunk_seconds' must be > 0, got {config.chunk_seconds!r}")
+    if config.block_trials is not None and config.block_trials < 1:
+        raise ConfigError(f"{where}: key 'block_trials' must be >= 1 or null, got {config.block_trials!r}")
     if config.record_every < 1:
         raise ConfigError(f"{where}: key 'record_every' must be >= 1, got {config.record_every!r}")
     for key, value in (("noise.slip", config.noise.slip), ("noise.sonar", config.noise.sonar)):

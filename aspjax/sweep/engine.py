@@ -109,7 +109,29 @@ def load_network(config: SweepConfig) -> Params:
     return train_touch_network(TrainConfig(hidden=t.hidden, seed=t.seed, steps=t.steps))
 
 
-def _make_chunk_fn(trial, record_every: int, sharding) -> Callable:
+def blockwise(fn: Callable, block: int, sharding: jax.sharding.NamedSharding) -> Callable:
+    """``fn`` (a batched function of ``block`` trials) over a trial axis sharded on ``sharding``'s
+    mesh: each device runs its share as ``lax.map`` over blocks of ``block`` trials.
+
+    Every device therefore executes the same compiled block, whatever the number of devices
+    or processes, and a trial sits at the same place in its block: its arithmetic, rounding
+    included, does not depend on the layout. (XLA's CPU backend rounds some vectorised
+    operations differently for another batch size.) Each device's share must be a multiple
+    of ``block``; every argument and result has the trial axis first.
+    """
+    spec = jax.sharding.PartitionSpec(sharding.spec[0])
+
+    def local(*args):
+        n = jax.tree_util.tree_leaves(args)[0].shape[0]
+        split = lambda x: x.reshape((n // block, block) + x.shape[1:])
+        out = jax.lax.map(lambda blk: fn(*blk), jax.tree_util.tree_map(split, args))
+        return jax.tree_util.tree_map(lambda x: x.reshape((n,) + x.shape[2:]), out)
+
+    # check_vma off: MJX's solver has lax.cond branches the varying-axis check rejects
+    return jax.shard_map(local, mesh=sharding.mesh, in_specs=spec, out_specs=spec, check_vma=False)
+
+
+def _make_chunk_fn(trial, record_every: int, block: int, sharding) -> Callable:
     def run_one(state: TrialState, rate, key, records: int, tail: int):
         def steps(s, n):
             return jax.lax.scan(lambda s, _: (trial.step(s, rate, key)[0], None), s, None, length=n)[0]
@@ -130,8 +152,10 @@ def _make_chunk_fn(trial, record_every: int, sharding) -> Callable:
     # is exactly the input chunk i + 1 was compiled for
     @functools.partial(jax.jit, static_argnames=("records", "tail"), out_shardings=sharding)
     def chunk(states, rates, raw_keys, records: int, tail: int):
-        keys = jax.random.wrap_key_data(raw_keys)
-        return jax.vmap(lambda s, r, k: run_one(s, r, k, records, tail))(states, rates, keys)
+        def run_block(s, r, k):
+            return jax.vmap(lambda s, r, k: run_one(s, r, jax.random.wrap_key_data(k), records, tail))(s, r, k)
+
+        return blockwise(run_block, block, sharding)(states, rates, raw_keys)
 
     return chunk
 
@@ -208,6 +232,12 @@ def trial_sharding(devices: int | None) -> jax.sharding.NamedSharding:
     return jax.sharding.NamedSharding(mesh, jax.sharding.PartitionSpec("trials"))
 
 
+def padded_trials(n_trials: int, n_devices: int, block: int) -> int:
+    """The batch size after padding: a whole number of blocks on every device."""
+    per = n_devices * block
+    return -(-n_trials // per) * per
+
+
 def _to_global(x: np.ndarray, sharding) -> jax.Array:
     """A host array holding (at least) this process's rows -> a global array over the mesh."""
     x = np.asarray(x)
@@ -246,8 +276,10 @@ def run(
     """Run every trial of ``config`` as one batched rollout.
 
     The trial axis is sharded over ``devices`` local devices (all when None) with
-    ``jax.sharding``; the batch is padded to a multiple of the device count with copies of
-    trial 0, dropped from the results. With ``out_dir`` a checkpoint is written there after
+    ``jax.sharding``, and each device runs its share in blocks of
+    ``config.trials_per_block`` trials (:func:`blockwise`), so the results are the same
+    whatever the device or process count. The batch is padded to a whole number of blocks
+    per device with copies of trial 0, dropped from the results. With ``out_dir`` a checkpoint is written there after
     each chunk and an existing one with the same config fingerprint is resumed, whatever the
     device count. ``stop_after_chunks`` stops early (for tests of resuming); the returned
     Results then cover only the steps done.
@@ -261,8 +293,8 @@ def run(
     )
     ids = trial_identities(config)
     sharding = trial_sharding(devices)
-    n_trials, n_dev = len(ids), sharding.mesh.size
-    order = np.concatenate([np.arange(n_trials), np.zeros(-n_trials % n_dev, np.int64)])  # pad with trial 0
+    n_trials, n_dev, block = len(ids), sharding.mesh.size, config.trials_per_block
+    order = np.concatenate([np.arange(n_trials), np.zeros(padded_trials(n_trials, n_dev, block) - n_trials, np.int64)])  # pad with trial 0
     n_padded = len(order)
     own = _own_rows(sharding, n_padded)
     single = jax.process_count() == 1
@@ -274,9 +306,9 @@ def run(
     poses = _to_global(env.start_poses[ids.pose_number[order] - 1].astype(np.float32), sharding)
     rates = _to_global(ids.rate[order], sharding)
     keys = _to_global(raw_keys, sharding)
-    states = jax.jit(jax.vmap(trial.init), out_shardings=sharding)(poses)
+    states = jax.jit(blockwise(jax.vmap(trial.init), block, sharding), out_shardings=sharding)(poses)
     plan = chunk_plan(config)
-    chunk = _make_chunk_fn(trial, config.record_every, sharding)
+    chunk = _make_chunk_fn(trial, config.record_every, block, sharding)
 
     def own_block(tree):
         """This process's rows of every state leaf (one process: the unpadded trials)."""
@@ -350,7 +382,7 @@ def run(
     }
     cat = lambda k: np.concatenate([r[k] for r in records], axis=1) if records else np.zeros((len(ids), 0))
     failed_step = m.failed_step.astype(np.int64)
-    timing = {"compile_s": compile_s, "compute_s": compute_s, "wall_s": time.perf_counter() - t_start, "steps_this_run": steps_this_run, "steps_done": steps_done, "env_steps_per_s": steps_this_run * len(ids) / compute_s if compute_s else 0.0}
+    timing = {"devices": n_dev, "block_trials": block, "padded_trials": n_padded, "compile_s": compile_s, "compute_s": compute_s, "wall_s": time.perf_counter() - t_start, "steps_this_run": steps_this_run, "steps_done": steps_done, "env_steps_per_s": steps_this_run * len(ids) / compute_s if compute_s else 0.0}
     return Results(config, ids, metrics, cat(0), cat(1), cat(2), cat(3), cat(4), cat(5), failed_step >= 0, failed_step, timing, net)
 
 
