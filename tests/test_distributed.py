@@ -2,6 +2,7 @@
 per-process resume (subprocesses: the device count is fixed when JAX starts)."""
 
 import os
+import pathlib
 import signal
 import socket
 import subprocess
@@ -12,6 +13,7 @@ from test_sweep import SMOKE, write_config
 
 CLI = [sys.executable, "-m", "aspjax.sweep.cli"]
 ENV = dict(os.environ, PYTHONUNBUFFERED="1")
+ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 def sweep(*args, check=True):
@@ -44,6 +46,40 @@ def test_one_and_two_devices_give_identical_trials(tmp_path):
     one, two = (tmp_path / d / "trials.csv" for d in ("one", "two"))
     assert len(one.read_text().splitlines()) == 16
     assert one.read_text() == two.read_text()
+
+
+# The paper's 450 trials for 12 s on 1 and on 2 devices in one process. Without the
+# fixed-size blocks (engine.blockwise) XLA's CPU backend rounds some vectorised operations
+# differently for a batch of 450 than for 2 x 225, and this check fails within these 12 s:
+# the traces of 2 trials differ in the last bits (measured on the previous engine).
+LAYOUTS = """
+import dataclasses, jax
+jax.config.update("jax_num_cpu_devices", 2)
+import numpy as np
+from aspjax.sweep import engine, load_config
+cfg = dataclasses.replace(load_config("configs/paper.yaml"), duration=12.0)
+one, two = (engine.run(cfg, devices=d) for d in (1, 2))
+assert (one.timing["devices"], two.timing["devices"]) == (1, 2)
+traces = ["trace_xy", "trace_collisions", "trace_association", "trace_speed_sum", "trace_conditioned", "trace_touching"]
+bad = [f for f in traces if not np.array_equal(getattr(one, f), getattr(two, f))]
+bad += [k for k in one.metrics if not np.array_equal(one.metrics[k], two.metrics[k], equal_nan=True)]
+print("differing:", bad)
+"""
+
+
+def test_paper_batch_is_bit_identical_on_one_and_two_devices():
+    res = subprocess.run([sys.executable, "-c", LAYOUTS], env=ENV, capture_output=True, text=True, timeout=600, cwd=ROOT)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert res.stdout.strip().splitlines()[-1] == "differing: []"
+
+
+def test_default_cpu_devices_follow_cores_and_blocks(tmp_path):
+    from aspjax.sweep import load_config
+    from aspjax.sweep.cli import default_cpu_devices
+
+    cores = len(os.sched_getaffinity(0))
+    assert default_cpu_devices(load_config(ROOT / "configs" / "paper.yaml")) == min(cores, 10)  # 10 blocks of 45
+    assert default_cpu_devices(load_config(SMOKE)) == 1  # 30 trials: one block
 
 
 def test_devices_out_of_range_is_a_user_error(tmp_path):

@@ -144,6 +144,8 @@ BAD = {
     "unknown arena": ({"arena": "maze"}, "maze"),
     "unknown start pose": ({"start_poses": [1, 4]}, "4"),
     "unreadable network": ({"network": "no/such/net.npz"}, "no/such/net.npz"),
+    "block_trials < 1": ({"block_trials": 0}, "block_trials"),
+    "block_trials not an integer": ({"block_trials": 2.5}, "block_trials"),
 }
 
 
@@ -169,6 +171,21 @@ def test_bad_network_file_contents_exit_2(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "broken.npz" in err and "truncated" in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "out" / "trials.csv").exists()
+
+
+def test_block_size_rule():
+    assert load_config(ROOT / "configs" / "paper.yaml").trials_per_block == 45  # 10 blocks: 1, 2, 5 or 10 devices need no padding
+    assert load_config(SMOKE).trials_per_block == 30  # 30 trials: no divisor in [16, 64] with an even block count
+    assert load_config(SMOKE, {"seeds": 1}).trials_per_block == 15  # fewer trials than 16: one block
+    assert load_config(SMOKE, {"seeds": 97}).trials_per_block == 64  # 1455 = 3 x 5 x 97: no divisor in [16, 64], padded
+    assert load_config(SMOKE, {"block_trials": 8}).trials_per_block == 8
+
+
+def test_blocks_that_do_not_divide_the_trials_are_padded(tmp_path):
+    config = load_config(SMOKE, {"block_trials": 8, "duration": 0.32})
+    res = engine.run(config)
+    assert res.timing["padded_trials"] == 32 and len(res.ids) == 30
+    assert res.trace_xy.shape[0] == 30 and np.all(np.isfinite(res.trace_xy))
 
 
 def test_cli_overrides(tmp_path):
