@@ -1,14 +1,17 @@
 """The paper's sweep on 1 CPU device and sharded over 2, side by side in one process.
 
-    python benchmarks/sweep_devices.py [--config configs/paper.yaml] [--repeats 2]
+    python benchmarks/sweep_devices.py [--config configs/paper.yaml] [--repeats 2] [--duration S]
 
-Prints compile and simulation time of each and the speed-up, and checks that both give the
-same per-trial metrics.
+Times the config's block size on 1 and on 2 devices (the speed-up) and, as the baseline,
+one device running all trials as a single block (the plain ``vmap`` over the whole batch,
+fastest on one device but another rounding). Compile time is reported apart. Checks that
+1 and 2 devices give bit-identical per-trial metrics and traces.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 
 import jax
 
@@ -18,28 +21,46 @@ import numpy as np  # noqa: E402
 
 from aspjax.sweep import engine, load_config  # noqa: E402
 
+TRACES = ("trace_xy", "trace_collisions", "trace_association", "trace_speed_sum", "trace_conditioned", "trace_touching")
+
+
+def identical(a: engine.Results, b: engine.Results) -> bool:
+    same = all(np.array_equal(a.metrics[k], b.metrics[k], equal_nan=True) for k in a.metrics)
+    return same and all(np.array_equal(getattr(a, f), getattr(b, f)) for f in TRACES)
+
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--config", default="configs/paper.yaml")
     parser.add_argument("--repeats", type=int, default=2)
+    parser.add_argument("--duration", type=float, help="simulated seconds per trial (default: the config's)")
     args = parser.parse_args()
-    config = load_config(args.config)
-    print(f"{config.n_trials} trials x {config.duration:g} s ({args.config}); {len(jax.devices())} CPU devices; jax {jax.__version__}")
-    sim = {1: [], 2: []}
+    config = load_config(args.config, {"duration": args.duration})
+    block = config.trials_per_block
+    print(f"{config.n_trials} trials x {config.duration:g} s ({args.config}), blocks of {block}; "
+          f"{len(jax.devices())} CPU devices; jax {jax.__version__}")
+    runs = {
+        f"1 device, blocks of {block}": (config, 1),
+        f"2 devices, blocks of {block}": (config, 2),
+        f"1 device, one block of {config.n_trials}": (dataclasses.replace(config, block_trials=config.n_trials), 1),
+    }
+    sim: dict[str, list[float]] = {name: [] for name in runs}
     results = {}
     for i in range(args.repeats):
-        for devices in (1, 2):
-            res = engine.run(config, devices=devices)
+        for name, (cfg, devices) in runs.items():
+            res = engine.run(cfg, devices=devices)
             t = res.timing
-            sim[devices].append(t["compute_s"])
-            results[devices] = res
-            print(f"  run {i + 1}, {devices} device(s): compile {t['compile_s']:.1f} s, simulate {t['compute_s']:.1f} s "
-                  f"({t['env_steps_per_s']:,.0f} env-steps/s), wall {t['wall_s']:.1f} s")
-    one, two = np.median(sim[1]), np.median(sim[2])
+            sim[name].append(t["compute_s"])
+            results[name] = res
+            print(f"  run {i + 1}, {name}: compile {t['compile_s']:.1f} s, simulate {t['compute_s']:.1f} s "
+                  f"({t['env_steps_per_s']:,.0f} env-steps/s), wall {t['wall_s']:.1f} s", flush=True)
+    med = {name: float(np.median(v)) for name, v in sim.items()}
+    one, two, plain = med.values()
     print(f"median simulate: 1 device {one:.1f} s, 2 devices {two:.1f} s, speed-up {one / two:.2f}x")
-    same = all(np.array_equal(results[1].metrics[k], results[2].metrics[k], equal_nan=True) for k in results[1].metrics)
-    print(f"per-trial metrics identical on 1 and 2 devices: {same}")
+    print(f"median simulate: 1 device as one block {plain:.1f} s; 2 devices are {plain / two:.2f}x its speed, "
+          f"1 device in blocks {plain / one:.2f}x")
+    one_res, two_res = list(results.values())[:2]
+    print(f"per-trial metrics and traces bit-identical on 1 and 2 devices: {identical(one_res, two_res)}")
 
 
 if __name__ == "__main__":

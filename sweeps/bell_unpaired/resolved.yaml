@@ -28,3 +28,4 @@ noise:
 base_seed: 0
 chunk_seconds: 12.0
 record_every: 1
+block_trials: null

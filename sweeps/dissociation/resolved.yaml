@@ -32,3 +32,4 @@ noise:
 base_seed: 0
 chunk_seconds: 12.0
 record_every: 5
+block_trials: null
