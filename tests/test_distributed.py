@@ -29,10 +29,10 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def start_two_processes(config, out):
+def start_two_processes(config, out, cpu_devices=(1, 1)):
     port = free_port()
     return [
-        subprocess.Popen(CLI + [str(config), "--out", str(out), "--quiet", "--cpu-devices", "1", "--coordinator", f"127.0.0.1:{port}",
+        subprocess.Popen(CLI + [str(config), "--out", str(out), "--quiet", "--cpu-devices", str(cpu_devices[i]), "--coordinator", f"127.0.0.1:{port}",
                           "--num-processes", "2", "--process-id", str(i)], env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         for i in range(2)
     ]
@@ -85,6 +85,7 @@ def test_default_cpu_devices_follow_cores_and_blocks(tmp_path):
 def test_devices_out_of_range_is_a_user_error(tmp_path):
     res = sweep(SMOKE, "--out", tmp_path / "x", "--devices", "3", check=False)
     assert res.returncode == 2 and "--devices" in res.stderr and "Traceback" not in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1 and not (tmp_path / "x").exists()
 
 
 def test_two_processes_on_localhost_match_one_and_resume(tmp_path):
@@ -101,8 +102,26 @@ def test_two_processes_on_localhost_match_one_and_resume(tmp_path):
         p.send_signal(signal.SIGKILL)
         p.wait()
     assert all(c.exists() for c in ckpts) and not (out / "trials.csv").exists()
-    procs = start_two_processes(cfg, out)
+    # restarted with 2 CPU devices in process 0: every process uses as many devices as the
+    # one with the fewest (1), so the trials stay where the checkpoints hold them
+    procs = start_two_processes(cfg, out, cpu_devices=(2, 1))
     for p in procs:
         _, err = p.communicate(timeout=600)
         assert p.returncode == 0, err[-2000:]
     assert (out / "trials.csv").read_text() == (tmp_path / "single" / "trials.csv").read_text()
+
+
+def test_checkpoint_of_another_process_layout_is_refused_in_one_line(tmp_path):
+    import numpy as np
+    import pytest
+
+    from aspjax.sweep import engine
+
+    states = {"pose": np.zeros((30, 3), np.float32)}
+    path = tmp_path / "checkpoint-0-of-2.npz"
+    engine._save_checkpoint(path, 1, "f", [0, 30], states, [])
+    meta, loaded, _ = engine._load_checkpoint(path, [0, 30], states)
+    assert meta["chunks_done"] == 1 and np.array_equal(loaded["pose"], states["pose"])
+    with pytest.raises(ValueError, match=r"rows 0\.\.29.*rows 0\.\.59.*--fresh") as err:
+        engine._load_checkpoint(path, [0, 60], {"pose": np.zeros((60, 3), np.float32)})
+    assert "\n" not in str(err.value)

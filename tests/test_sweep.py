@@ -188,9 +188,12 @@ def test_blocks_that_do_not_divide_the_trials_are_padded(tmp_path):
     assert res.trace_xy.shape[0] == 30 and np.all(np.isfinite(res.trace_xy))
 
 
-def test_cli_overrides(tmp_path):
+def test_cli_overrides(tmp_path, capsys):
     config = load_config(SMOKE, {"seeds": 3, "duration": 1.6})
     assert config.seeds == 3 and config.total_steps == 50
+    assert sweep_main([str(SMOKE), "--out", str(tmp_path / "out"), "--block-trials", "0"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "block_trials" in err and not (tmp_path / "out").exists()
 
 
 def test_non_finite_trials_marked_failed_others_finish(tmp_path, capsys, monkeypatch):

@@ -34,6 +34,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("config", help="sweep YAML, e.g. configs/paper.yaml")
     parser.add_argument("--seeds", type=int, help="runs per (start pose, rate)")
     parser.add_argument("--duration", type=float, help="seconds of simulated time per trial")
+    parser.add_argument("--block-trials", type=int, help="trials per block on a device (config key block_trials); e.g. the trial count on a GPU")
     parser.add_argument("--out", help="output folder (default sweeps/<config name>/)")
     parser.add_argument("--fresh", action="store_true", help="discard a checkpoint or results of another config in --out")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -63,7 +64,7 @@ def main(argv: list[str] | None = None) -> int:
     from aspjax.train.io import ParamsFileError
 
     try:
-        config = load_config(args.config, {"seeds": args.seeds, "duration": args.duration})
+        config = load_config(args.config, {"seeds": args.seeds, "duration": args.duration, "block_trials": args.block_trials})
     except ConfigError as err:
         print(f"aspjax-sweep: error: {err}", file=sys.stderr)
         return 2
@@ -85,6 +86,12 @@ def main(argv: list[str] | None = None) -> int:
     from aspjax.sweep import engine, report
     from aspjax.sweep.config import dump_config, load_config as _load
 
+    try:
+        n_dev = engine.trial_sharding(args.devices).mesh.size
+    except ValueError as err:  # --devices out of range
+        print(f"aspjax-sweep: error: {err}", file=sys.stderr)
+        return 2
+
     resolved = out / "resolved.yaml"
     ckpt = out / engine.checkpoint_name()
     if resolved.exists():
@@ -104,7 +111,6 @@ def main(argv: list[str] | None = None) -> int:
 
     if not quiet:
         resume = ckpt.exists() and engine.checkpoint_fingerprint(ckpt) == config.fingerprint()
-        n_dev = (args.devices or jax.local_device_count()) * jax.process_count()
         padded = engine.padded_trials(config.n_trials, n_dev, config.trials_per_block)
         layout = f"{n_dev} device(s) x {padded // n_dev // config.trials_per_block} block(s) of {config.trials_per_block} trials"
         if padded > config.n_trials:

@@ -182,12 +182,12 @@ class Progress:
             print(file=sys.stderr)
 
 
-def _save_checkpoint(path: pathlib.Path, chunks_done: int, fingerprint: str, states, records: list) -> None:
+def _save_checkpoint(path: pathlib.Path, chunks_done: int, fingerprint: str, rows: list[int], states, records: list) -> None:
     leaves = jax.tree_util.tree_leaves(states)
     arrays = {f"state_{i}": np.asarray(leaf) for i, leaf in enumerate(leaves)}
     for idx, name in enumerate(RECORDS):
         arrays[f"rec_{name}"] = np.concatenate([r[idx] for r in records], axis=1) if records else np.zeros((0,))
-    meta = {"chunks_done": chunks_done, "fingerprint": fingerprint, "n_leaves": len(leaves)}
+    meta = {"chunks_done": chunks_done, "fingerprint": fingerprint, "n_leaves": len(leaves), "rows": rows}
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "wb") as f:
         np.savez(f, meta=np.array(json.dumps(meta)), **arrays)
@@ -196,12 +196,15 @@ def _save_checkpoint(path: pathlib.Path, chunks_done: int, fingerprint: str, sta
     os.replace(tmp, path)
 
 
-def _load_checkpoint(path: pathlib.Path, template):
+def _load_checkpoint(path: pathlib.Path, rows: list[int], template):
     with np.load(path, allow_pickle=False) as data:
         meta = json.loads(str(data["meta"]))
         leaves_t, treedef = jax.tree_util.tree_flatten(template)
         if meta["n_leaves"] != len(leaves_t):
-            raise ValueError("checkpoint does not match this engine's state layout")
+            raise ValueError(f"{path}: checkpoint does not match this engine's state layout")
+        if meta["rows"] != rows:
+            raise ValueError(f"{path} holds trial rows {meta['rows'][0]}..{meta['rows'][1] - 1}, but this process now owns rows "
+                             f"{rows[0]}..{rows[1] - 1}; restart every process with the devices it had (--cpu-devices, --devices) or pass --fresh")
         leaves = [jnp.asarray(data[f"state_{i}"], dtype=t.dtype) for i, t in enumerate(leaves_t)]
         records = []
         if meta["chunks_done"] > 0:
@@ -219,16 +222,14 @@ def checkpoint_fingerprint(path: pathlib.Path) -> str | None:
 
 def trial_sharding(devices: int | None) -> jax.sharding.NamedSharding:
     """A 1-D mesh with the trial axis split over it: ``devices`` local devices of every
-    process (all when None), ordered by process, so each process owns one contiguous block."""
-    local = jax.local_devices()
-    n = len(local) if devices is None else devices
-    if not 1 <= n <= len(local):
-        raise ValueError(f"--devices must be between 1 and {len(local)} (the local devices), got {n}")
-    chosen = []
-    for p in range(jax.process_count()):
-        mine = sorted((d for d in jax.devices() if d.process_index == p), key=lambda d: d.id)
-        chosen += mine[:n]
-    mesh = jax.sharding.Mesh(np.array(chosen), ("trials",))
+    process (default: as many as the process with the fewest has), ordered by process, so
+    each process owns one contiguous block of trials."""
+    per_process = [sorted((d for d in jax.devices() if d.process_index == p), key=lambda d: d.id) for p in range(jax.process_count())]
+    fewest = min(len(mine) for mine in per_process)
+    n = fewest if devices is None else devices
+    if not 1 <= n <= fewest:
+        raise ValueError(f"--devices must be between 1 and {fewest} (the local devices), got {n}")
+    mesh = jax.sharding.Mesh(np.array([d for mine in per_process for d in mine[:n]]), ("trials",))
     return jax.sharding.NamedSharding(mesh, jax.sharding.PartitionSpec("trials"))
 
 
@@ -297,6 +298,8 @@ def run(
     order = np.concatenate([np.arange(n_trials), np.zeros(padded_trials(n_trials, n_dev, block) - n_trials, np.int64)])  # pad with trial 0
     n_padded = len(order)
     own = _own_rows(sharding, n_padded)
+    # the rows a checkpoint holds: one process keeps the unpadded trials, any layout resumes
+    rows = [0, n_trials] if jax.process_count() == 1 else [own.start, own.stop]
     single = jax.process_count() == 1
     raw_keys = np.asarray(jax.random.key_data(jax.vmap(functools.partial(trial_key, config.base_seed))(
         jnp.asarray(ids.pose_number[order], jnp.uint32),
@@ -335,7 +338,7 @@ def run(
         ckpt = pathlib.Path(out_dir) / checkpoint_name()
     chunks_done, records = 0, []
     if ckpt is not None and ckpt.exists() and checkpoint_fingerprint(ckpt) == config.fingerprint():
-        meta, saved, records = _load_checkpoint(ckpt, own_block(states))
+        meta, saved, records = _load_checkpoint(ckpt, rows, own_block(states))
         states = from_block(saved)
         chunks_done = meta["chunks_done"]
 
@@ -360,7 +363,7 @@ def run(
         steps_done += n
         steps_this_run += n
         if ckpt is not None:
-            _save_checkpoint(ckpt, i + 1, config.fingerprint(), own_block(states), records)
+            _save_checkpoint(ckpt, i + 1, config.fingerprint(), rows, own_block(states), records)
         progress.update(steps_done * config.control_dt, steps_this_run, compute_s)
     progress.done()
 
