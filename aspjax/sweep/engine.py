@@ -1,8 +1,11 @@
 """The sweep engine: every trial of a config as ONE batched rollout.
 
-``jit(vmap(scan(trial.step)))`` over all (start pose, rate, seed) trials, run in chunks of
-simulated time with a checkpoint after each. Keys come from each trial's identity
-(:func:`trial_key`), so results do not depend on batch composition, chunking or resumes.
+``jit(shard_map(lax.map(vmap(scan(trial.step)))))`` over all (start pose, rate, seed)
+trials: the trial axis sharded over the devices, each device's share in fixed-size blocks
+(:func:`blockwise`), run in chunks of simulated time with a checkpoint after each. Keys come
+from each trial's identity (:func:`trial_key`), and the blocks make the arithmetic
+independent of the device layout, so results do not depend on the number of devices or
+processes, the chunking or resumes.
 """
 
 from __future__ import annotations
@@ -202,7 +205,7 @@ def _load_checkpoint(path: pathlib.Path, rows: list[int], template):
         leaves_t, treedef = jax.tree_util.tree_flatten(template)
         if meta["n_leaves"] != len(leaves_t):
             raise ValueError(f"{path}: checkpoint does not match this engine's state layout")
-        if meta["rows"] != rows:
+        if meta.get("rows", rows) != rows:
             raise ValueError(f"{path} holds trial rows {meta['rows'][0]}..{meta['rows'][1] - 1}, but this process now owns rows "
                              f"{rows[0]}..{rows[1] - 1}; restart every process with the devices it had (--cpu-devices, --devices) or pass --fresh")
         leaves = [jnp.asarray(data[f"state_{i}"], dtype=t.dtype) for i, t in enumerate(leaves_t)]
@@ -276,13 +279,14 @@ def run(
 ) -> Results:
     """Run every trial of ``config`` as one batched rollout.
 
-    The trial axis is sharded over ``devices`` local devices (all when None) with
-    ``jax.sharding``, and each device runs its share in blocks of
-    ``config.trials_per_block`` trials (:func:`blockwise`), so the results are the same
-    whatever the device or process count. The batch is padded to a whole number of blocks
-    per device with copies of trial 0, dropped from the results. With ``out_dir`` a checkpoint is written there after
-    each chunk and an existing one with the same config fingerprint is resumed, whatever the
-    device count. ``stop_after_chunks`` stops early (for tests of resuming); the returned
+    The trial axis is sharded over ``devices`` local devices per process (all when None;
+    see :func:`trial_sharding`) with ``jax.sharding``, and each device runs its share in
+    blocks of ``config.trials_per_block`` trials (:func:`blockwise`), so the results are
+    the same whatever the device or process count. The batch is padded to a whole number
+    of blocks per device with copies of trial 0, dropped from the results. With
+    ``out_dir`` a checkpoint is written there after each chunk and an existing one with the
+    same config fingerprint is resumed (one process: whatever the device count; several:
+    with the same layout). ``stop_after_chunks`` stops early (for tests of resuming); the returned
     Results then cover only the steps done.
     """
     t_start = time.perf_counter()
