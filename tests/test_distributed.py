@@ -105,9 +105,8 @@ def test_two_processes_on_localhost_match_one_and_resume(tmp_path):
     # restarted with 2 CPU devices in process 0: every process uses as many devices as the
     # one with the fewest (1), so the trials stay where the checkpoints hold them
     procs = start_two_processes(cfg, out, cpu_devices=(2, 1))
-    for p in procs:
-        _, err = p.communicate(timeout=600)
-        assert p.returncode == 0, err[-2000:]
+    errs = [p.communicate(timeout=600)[1] for p in procs]
+    assert [p.returncode for p in procs] == [0, 0], "\n".join(f"process {i}: {e[-1500:]}" for i, e in enumerate(errs))
     assert (out / "trials.csv").read_text() == (tmp_path / "single" / "trials.csv").read_text()
 
 

@@ -128,9 +128,15 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"\naspjax-sweep: interrupted; run the same command again to resume from the last checkpoint in {out}", file=sys.stderr)
         return 130
+    if lead:
+        written = report.write_outputs(out, res)
+    if jax.process_count() > 1:
+        # every process leaves together once the outputs are written, then shuts the
+        # distributed runtime down itself rather than at interpreter exit
+        engine.sync_processes(engine.trial_sharding(args.devices))
+        jax.distributed.shutdown()
     if not lead:
         return 3 if res.failed.any() else 0
-    written = report.write_outputs(out, res)
     t = res.timing
     wall = time.perf_counter() - t_start
     if t["steps_this_run"] == 0:

@@ -257,6 +257,13 @@ def _to_host(x: jax.Array) -> np.ndarray:
     return np.asarray(multihost_utils.process_allgather(x, tiled=True))
 
 
+def sync_processes(sharding) -> None:
+    """A barrier across processes (nothing for one process): each gathers a tiny array
+    over the trial mesh, so no process goes on before all have come here."""
+    if jax.process_count() > 1:
+        _to_host(_to_global(np.zeros(sharding.mesh.size, np.int32), sharding))
+
+
 def _own_rows(sharding, n_padded: int) -> slice:
     """The contiguous block of (padded) trial rows this process's devices hold."""
     rows = [idx[0].indices(n_padded) for idx in sharding.addressable_devices_indices_map((n_padded,)).values()]
