@@ -1,6 +1,7 @@
 """``aspjax-sweep CONFIG``: run a whole conditioning experiment and write its results.
 
-    aspjax-sweep configs/paper.yaml [--seeds N] [--duration S] [--out DIR] [--fresh] [--quiet]
+    aspjax-sweep configs/paper.yaml [--seeds N] [--duration S] [--block-trials B] [--out DIR] [--fresh] [--quiet]
+        [--devices N] [--cpu-devices N] [--coordinator HOST:PORT --num-processes P --process-id I]
 
 Exit codes: 0 done; 2 bad input (config, network file, a folder holding another config's
 run); 3 some trials turned non-finite (marked failed, the others finished); 130 interrupted
