@@ -21,14 +21,6 @@ import numpy as np  # noqa: E402
 
 from aspjax.sweep import engine, load_config  # noqa: E402
 
-TRACES = ("trace_xy", "trace_collisions", "trace_association", "trace_speed_sum", "trace_conditioned", "trace_touching")
-
-
-def identical(a: engine.Results, b: engine.Results) -> bool:
-    same = all(np.array_equal(a.metrics[k], b.metrics[k], equal_nan=True) for k in a.metrics)
-    return same and all(np.array_equal(getattr(a, f), getattr(b, f)) for f in TRACES)
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--config", default="configs/paper.yaml")
@@ -60,7 +52,7 @@ def main() -> None:
     print(f"median simulate: 1 device as one block {plain:.1f} s; 2 devices are {plain / two:.2f}x its speed, "
           f"1 device in blocks {plain / one:.2f}x")
     one_res, two_res = list(results.values())[:2]
-    print(f"per-trial metrics and traces bit-identical on 1 and 2 devices: {identical(one_res, two_res)}")
+    print(f"per-trial metrics and traces bit-identical on 1 and 2 devices: {not engine.differing_results(one_res, two_res)}")
 
 
 if __name__ == "__main__":

@@ -55,15 +55,11 @@ def test_one_and_two_devices_give_identical_trials(tmp_path):
 LAYOUTS = """
 import dataclasses, jax
 jax.config.update("jax_num_cpu_devices", 2)
-import numpy as np
 from aspjax.sweep import engine, load_config
 cfg = dataclasses.replace(load_config("configs/paper.yaml"), duration=12.0)
 one, two = (engine.run(cfg, devices=d) for d in (1, 2))
 assert (one.timing["devices"], two.timing["devices"]) == (1, 2)
-traces = ["trace_xy", "trace_collisions", "trace_association", "trace_speed_sum", "trace_conditioned", "trace_touching"]
-bad = [f for f in traces if not np.array_equal(getattr(one, f), getattr(two, f))]
-bad += [k for k in one.metrics if not np.array_equal(one.metrics[k], two.metrics[k], equal_nan=True)]
-print("differing:", bad)
+print("differing:", engine.differing_results(one, two))
 """
 
 

@@ -88,7 +88,7 @@ def main(argv: list[str] | None = None) -> int:
     from aspjax.sweep.config import dump_config, load_config as _load
 
     try:
-        n_dev = engine.trial_sharding(args.devices).mesh.size
+        sharding = engine.trial_sharding(args.devices)
     except ValueError as err:  # --devices out of range
         print(f"aspjax-sweep: error: {err}", file=sys.stderr)
         return 2
@@ -112,6 +112,7 @@ def main(argv: list[str] | None = None) -> int:
 
     if not quiet:
         resume = ckpt.exists() and engine.checkpoint_fingerprint(ckpt) == config.fingerprint()
+        n_dev = sharding.mesh.size
         padded = engine.padded_trials(config.n_trials, n_dev, config.trials_per_block)
         layout = f"{n_dev} device(s) x {padded // n_dev // config.trials_per_block} block(s) of {config.trials_per_block} trials"
         if padded > config.n_trials:
@@ -123,7 +124,7 @@ def main(argv: list[str] | None = None) -> int:
     except ParamsFileError as err:
         print(f"aspjax-sweep: error: {err}", file=sys.stderr)
         return 2
-    except ValueError as err:  # e.g. --devices out of range
+    except ValueError as err:  # e.g. a checkpoint of another process layout
         print(f"aspjax-sweep: error: {err}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
@@ -134,7 +135,7 @@ def main(argv: list[str] | None = None) -> int:
     if jax.process_count() > 1:
         # every process leaves together once the outputs are written, then shuts the
         # distributed runtime down itself rather than at interpreter exit
-        engine.sync_processes(engine.trial_sharding(args.devices))
+        engine.sync_processes(sharding)
         jax.distributed.shutdown()
     if not lead:
         return 3 if res.failed.any() else 0

@@ -105,6 +105,12 @@ class Results:
     network: Params
 
 
+def differing_results(a: Results, b: Results) -> list[str]:
+    """The traces and metrics in which two sweeps' results are not bit-identical (NaN equal)."""
+    bad = [f"trace_{name}" for name in RECORDS if not np.array_equal(getattr(a, f"trace_{name}"), getattr(b, f"trace_{name}"))]
+    return bad + [k for k in a.metrics if not np.array_equal(a.metrics[k], b.metrics[k], equal_nan=True)]
+
+
 def load_network(config: SweepConfig) -> Params:
     if config.network is not None:
         return load_params(config.network)[0]
