@@ -11,6 +11,8 @@ import time
 
 from test_sweep import SMOKE, write_config
 
+from aspjax.sweep import engine
+
 CLI = [sys.executable, "-m", "aspjax.sweep.cli"]
 ENV = dict(os.environ, PYTHONUNBUFFERED="1")
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -87,17 +89,24 @@ def test_devices_out_of_range_is_a_user_error(tmp_path):
 def test_two_processes_on_localhost_match_one_and_resume(tmp_path):
     cfg = write_config(tmp_path, duration=16.0, chunk_seconds=1.6)
     sweep(cfg, "--out", tmp_path / "single")
-    # a two-process run, killed after both wrote a checkpoint, then started again
+    # a two-process run, killed after both wrote two checkpoints, then started again
     out = tmp_path / "multi"
     procs = start_two_processes(cfg, out)
     deadline = time.time() + 300
     ckpts = [out / f"checkpoint-{i}-of-2.npz" for i in range(2)]
-    while not all(c.exists() for c in ckpts) and time.time() < deadline and all(p.poll() is None for p in procs):
+    prevs = [engine.previous_checkpoint(c) for c in ckpts]
+    while not all(c.exists() for c in prevs) and time.time() < deadline and all(p.poll() is None for p in procs):
         time.sleep(0.05)
     for p in procs:
         p.send_signal(signal.SIGKILL)
         p.wait()
-    assert all(c.exists() for c in ckpts) and not (out / "trials.csv").exists()
+    assert all(c.exists() for c in ckpts + prevs) and not (out / "trials.csv").exists()
+    # a kill can leave the processes one chunk apart (each chunk ends in a gather): make it
+    # so, by dropping the latest checkpoint of the one ahead (or of process 0 if level)
+    done = [engine.checkpoint_meta(c)["chunks_done"] for c in ckpts]
+    ahead = int(done[1] > done[0])
+    ckpts[ahead].unlink()
+    engine.previous_checkpoint(ckpts[ahead]).rename(ckpts[ahead])
     # restarted with 2 CPU devices in process 0: every process uses as many devices as the
     # one with the fewest (1), so the trials stay where the checkpoints hold them
     procs = start_two_processes(cfg, out, cpu_devices=(2, 1))

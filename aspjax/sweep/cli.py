@@ -104,8 +104,9 @@ def main(argv: list[str] | None = None) -> int:
             if not args.fresh:
                 print(f"aspjax-sweep: error: {out} holds results of a different config; pass --fresh to replace them or choose --out", file=sys.stderr)
                 return 2
-    if args.fresh and ckpt.exists():
-        ckpt.unlink()
+    if args.fresh:
+        for path in (ckpt, engine.previous_checkpoint(ckpt)):
+            path.unlink(missing_ok=True)
     out.mkdir(parents=True, exist_ok=True)
     if lead:
         resolved.write_text(dump_config(config))

@@ -191,7 +191,13 @@ class Progress:
             print(file=sys.stderr)
 
 
-def _save_checkpoint(path: pathlib.Path, chunks_done: int, fingerprint: str, rows: list[int], states, records: list) -> None:
+def previous_checkpoint(path: pathlib.Path) -> pathlib.Path:
+    """Where a multi-process run keeps each process's checkpoint of the chunk before."""
+    return path.with_name(path.stem + ".prev.npz")
+
+
+def _save_checkpoint(path: pathlib.Path, chunks_done: int, fingerprint: str, rows: list[int], states, records: list,
+                     keep_previous: bool = False) -> None:
     leaves = jax.tree_util.tree_leaves(states)
     arrays = {f"state_{i}": np.asarray(leaf) for i, leaf in enumerate(leaves)}
     for idx, name in enumerate(RECORDS):
@@ -202,6 +208,8 @@ def _save_checkpoint(path: pathlib.Path, chunks_done: int, fingerprint: str, row
         np.savez(f, meta=np.array(json.dumps(meta)), **arrays)
         f.flush()
         os.fsync(f.fileno())
+    if keep_previous and path.exists():
+        os.replace(path, previous_checkpoint(path))
     os.replace(tmp, path)
 
 
@@ -221,12 +229,18 @@ def _load_checkpoint(path: pathlib.Path, rows: list[int], template):
     return meta, jax.tree_util.tree_unflatten(treedef, leaves), records
 
 
-def checkpoint_fingerprint(path: pathlib.Path) -> str | None:
+def checkpoint_meta(path: pathlib.Path) -> dict | None:
+    """A checkpoint's metadata (chunks done, fingerprint, ...); None if absent or unreadable."""
     try:
         with np.load(path, allow_pickle=False) as data:
-            return json.loads(str(data["meta"]))["fingerprint"]
+            return json.loads(str(data["meta"]))
     except Exception:  # unreadable checkpoint: treat as absent
         return None
+
+
+def checkpoint_fingerprint(path: pathlib.Path) -> str | None:
+    meta = checkpoint_meta(path)
+    return None if meta is None else meta["fingerprint"]
 
 
 def trial_sharding(devices: int | None) -> jax.sharding.NamedSharding:
@@ -263,11 +277,17 @@ def _to_host(x: jax.Array) -> np.ndarray:
     return np.asarray(multihost_utils.process_allgather(x, tiled=True))
 
 
+def process_min(value: int, sharding) -> int:
+    """The smallest of every process's ``value`` (each gathers a tiny array over the trial
+    mesh, so it is also a barrier); ``value`` itself for one process."""
+    if jax.process_count() == 1:
+        return value
+    return int(_to_host(_to_global(np.full(sharding.mesh.size, value, np.int64), sharding)).min())
+
+
 def sync_processes(sharding) -> None:
-    """A barrier across processes (nothing for one process): each gathers a tiny array
-    over the trial mesh, so no process goes on before all have come here."""
-    if jax.process_count() > 1:
-        _to_host(_to_global(np.zeros(sharding.mesh.size, np.int32), sharding))
+    """A barrier across processes: no process goes on before all have come here."""
+    process_min(0, sharding)
 
 
 def _own_rows(sharding, n_padded: int) -> slice:
@@ -354,10 +374,21 @@ def run(
         pathlib.Path(out_dir).mkdir(parents=True, exist_ok=True)
         ckpt = pathlib.Path(out_dir) / checkpoint_name()
     chunks_done, records = 0, []
-    if ckpt is not None and ckpt.exists() and checkpoint_fingerprint(ckpt) == config.fingerprint():
-        meta, saved, records = _load_checkpoint(ckpt, rows, own_block(states))
+    usable = {}  # chunks done -> this process's checkpoint of this config
+    for path in ([] if ckpt is None else [ckpt, previous_checkpoint(ckpt)]):
+        meta = checkpoint_meta(path)
+        if meta is not None and meta["fingerprint"] == config.fingerprint():
+            usable.setdefault(meta["chunks_done"], path)
+    # Every chunk ends in a gather across processes, so a kill leaves them at most one chunk
+    # apart; each keeps its checkpoint of the chunk before, and all resume where all can.
+    agreed = process_min(max(usable, default=0), sharding)
+    if agreed > 0:
+        if agreed not in usable:
+            raise ValueError(f"{ckpt}: the processes' checkpoints have no chunk in common (this one holds {sorted(usable)}, "
+                             f"another only {agreed}); pass --fresh")
+        meta, saved, records = _load_checkpoint(usable[agreed], rows, own_block(states))
         states = from_block(saved)
-        chunks_done = meta["chunks_done"]
+        chunks_done = agreed
 
     # compile each distinct chunk shape ahead of time, so compile time is reported apart
     t0 = time.perf_counter()
@@ -380,7 +411,7 @@ def run(
         steps_done += n
         steps_this_run += n
         if ckpt is not None:
-            _save_checkpoint(ckpt, i + 1, config.fingerprint(), rows, own_block(states), records)
+            _save_checkpoint(ckpt, i + 1, config.fingerprint(), rows, own_block(states), records, keep_previous=not single)
         progress.update(steps_done * config.control_dt, steps_this_run, compute_s)
     progress.done()
 
