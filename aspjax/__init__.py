@@ -1,3 +1,3 @@
 """aspjax: artificial synaptic plasticity and batched conditioning experiments in JAX + MJX."""
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"

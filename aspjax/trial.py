@@ -1,75 +1,53 @@
 """One conditioning trial as pure functions: sense -> network (Eq. 9 clamp) -> wheels ->
-physics -> ASP update (Eq. 8) -> metric accumulators, every control step.
+physics -> ASP update (Eq. 8), every control step, returning one :class:`StepRecord`.
 
 ``make_trial`` binds the static parts (world, trained network, sensitivity); the
 returned ``init`` and ``step`` take the per-trial values (start pose, association rate,
-key) as arguments, so a sweep is ``jit(vmap(scan(step)))``. Each step's randomness is
-``fold_in(trial_key, step)``: a trial's result depends only on its own key, never on
-what shares its batch, and a resumed run draws the same numbers.
+key) as arguments, so a sweep is ``jit(vmap(scan(step)))``. What is measured is added up
+outside the step, by ``Trial.accumulate`` (:func:`aspjax.metrics.accumulate`) from the
+step's record. Each step's randomness is ``fold_in(trial_key, step)``: a trial's result
+depends only on its own key, never on what shares its batch, and a resumed run draws the
+same numbers.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 from typing import Callable, NamedTuple
 
 import jax
 import jax.numpy as jnp
-import numpy as np
 
-from aspjax.numerics import matvec, ordered_sum
-from aspjax.plasticity import asp_update, target_weights
-from aspjax.sim import geometry, robot
-from aspjax.sim.arenas import HALF_SIZE
+from aspjax.config import require
+from aspjax.metrics import Metrics, TRAP_SECONDS, accumulate, distance, init_metrics
+from aspjax.numerics import matvec
+from aspjax.plasticity import asp_update, clamp_net, target_weights
+from aspjax.sim import robot
 from aspjax.sim.env import Env, State
 from aspjax.train.network import N_TOUCH, Params, readout, trained_bounds
-from aspjax.plasticity import clamp_net
-
-GRID_CELL = 0.05  # m, explored-area grid
-GRID_N = int(round(2 * HALF_SIZE / GRID_CELL))  # 40 x 40 cells over the floor
-TRAP_RADIUS = 0.3  # m
-TRAP_SECONDS = 60.0
-
-
-@jax.tree_util.register_dataclass
-@dataclasses.dataclass(frozen=True)
-class Metrics:
-    """Per-trial accumulators (definitions in docs/metrics.md)."""
-
-    collisions: jax.Array  # int32: rising edges of "any bumper touching"
-    contact_steps: jax.Array  # int32: steps with any bumper touching
-    path_length: jax.Array  # float: metres travelled by the axle centre
-    dead_end_steps: jax.Array  # int32: steps with the axle centre in a dead-end zone
-    dead_end_turn_steps: jax.Array  # int32: ... of which turning dominates (|wr - wl| > |wr + wl|)
-    visited: jax.Array  # bool (GRID_N * GRID_N,): cells the body centre has been in
-    trap_anchor: jax.Array  # (2,) the point the robot has stayed near since trap_since
-    trap_since: jax.Array  # int32
-    trapped_step: jax.Array  # int32: first step at which it had stayed 60 s within 0.3 m; -1 never
-    failed_step: jax.Array  # int32: first step with a non-finite state; -1 never
 
 
 @jax.tree_util.register_dataclass
 @dataclasses.dataclass(frozen=True)
 class TrialState:
+    """What the closed loop carries from one control step to the next."""
+
     sim: State
-    w: jax.Array  # (H, 16) conditioned weights
-    touching: jax.Array  # bool: any bumper touching at the last step
+    w: jax.Array  # (H, q) conditioned weights
     step: jax.Array  # int32 control steps done
-    metrics: Metrics
-    speeds: jax.Array  # (2,) wheel speeds commanded at the last step
-    conditioned: jax.Array  # (q,) conditioned inputs c at the last step
 
 
-class StepLog(NamedTuple):
-    """What one step records when a full trace is asked for (figures of single trials)."""
+class StepRecord(NamedTuple):
+    """Everything one control step records; metrics and traces are taken from it by name."""
 
+    step: jax.Array  # int32: control steps done after this one
     pose: jax.Array  # (3,) after the step
-    collision: jax.Array  # bool: a collision began at this step
-    touching: jax.Array  # bool
-    speeds: jax.Array  # (2,) commanded wheel speeds
-    association: jax.Array  # degree of association after this step's update
+    moved: jax.Array  # m the axle centre moved in this step
+    touch: jax.Array  # (5,) bumpers u1..u5 read at the start of the step
+    speeds: jax.Array  # (2,) commanded wheel speeds (rad/s)
     conditioned: jax.Array  # (q,) conditioned inputs c of this step
-    weights: jax.Array  # (H, q) conditioned weights after this step's update
+    weights: jax.Array  # (H, q) conditioned weights after this step's update (Eq. 8)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -87,6 +65,11 @@ class BellSchedule:
     period: float = 10.0
     pressed: float = 3.0
 
+    def __post_init__(self):
+        require(self.phase_seconds > 0, "phase_seconds", f"must be > 0 seconds, got {self.phase_seconds!r}")
+        require(self.period > 0, "period", f"must be > 0 seconds, got {self.period!r}")
+        require(0 <= self.pressed <= self.period, "pressed", f"must be in [0, period = {self.period!r}] seconds, got {self.pressed!r}")
+
     def phase(self, seconds: jax.Array) -> jax.Array:
         """Phase index 0..4 at time ``seconds``."""
         return jnp.clip(jnp.floor(seconds / self.phase_seconds), 0, 4).astype(jnp.int32)
@@ -99,24 +82,15 @@ class BellSchedule:
 
 
 class Trial(NamedTuple):
+    """``init(pose) -> TrialState``; ``step(state, rate, key) -> (state, StepRecord)``;
+    ``init_metrics(pose) -> Metrics``; ``accumulate(metrics, record) -> Metrics``."""
+
     init: Callable[[jax.Array], TrialState]
-    step: Callable[..., tuple[TrialState, StepLog]]
-    w_init: jax.Array
-    w_target: jax.Array
-
-
-def body_centre(pose: jax.Array) -> jax.Array:
-    """World position of the body circle's centre (0.0447 m behind the axle)."""
-    return geometry.to_world(pose, jnp.asarray([[robot.BODY_OFFSET_X, 0.0]], pose.dtype))[0]
-
-
-def degree_of_association(w: jax.Array, w_init: jax.Array, w_target: jax.Array) -> jax.Array:
-    """Mean of |w - w'| / |w'' - w'| over the sensitised entries (|w'' - w'| > 0); 0 to 1."""
-    span = jnp.abs(w_target - w_init)
-    mask = span > 1e-12
-    ratio = jnp.where(mask, jnp.abs(w - w_init) / jnp.where(mask, span, 1.0), 0.0)
-    count = ordered_sum(ordered_sum(mask.astype(ratio.dtype)))  # exact: small integers
-    return ordered_sum(ordered_sum(ratio)) / jnp.maximum(count, 1.0)
+    step: Callable[..., tuple[TrialState, StepRecord]]
+    init_metrics: Callable[[jax.Array], Metrics]
+    accumulate: Callable[[Metrics, StepRecord], Metrics]
+    w_init: jax.Array  # (H, q) w'
+    w_target: jax.Array  # (H, q) w'' (Eq. 5)
 
 
 def make_trial(
@@ -129,150 +103,71 @@ def make_trial(
     blind_after: float | None = None,
     dissociation_rate: float = 0.0,
 ) -> Trial:
-    """Bind world, trained network and sensitivity matrix S (q, 5) into ``init`` / ``step``.
+    """Bind world, trained network and sensitivity matrix S (q, 5) into a :class:`Trial`.
 
     ``conditioned`` picks the conditioned inputs c: ``"sonar"`` (the paper's 16 distance
     sensors, raw / 1024, q = 16; from ``blind_after`` seconds on they read 0) or ``"bell"``
     (one binary input following ``bell``, the authors' experiment 1; q = 1, appended with
     zero weights). ``dissociation_rate`` is beta of :func:`aspjax.plasticity.asp_update`.
-
-    ``init(pose) -> TrialState``; ``step(state, rate, key) -> (state, StepLog)`` with the
-    association rate alpha (Eq. 2) and the trial's key.
+    ``step`` takes the association rate alpha (Eq. 2) and the trial's key.
     """
-    if conditioned not in ("sonar", "bell"):
-        raise ValueError(f"conditioned must be 'sonar' or 'bell', got {conditioned!r}")
     sensitivity = jnp.asarray(sensitivity, jnp.float32)
     w_us = net.w1[:, :N_TOUCH]
     if conditioned == "sonar":
         w_init = net.w1[:, N_TOUCH:]
-    else:
+    elif conditioned == "bell":
         w_init = jnp.zeros((net.w1.shape[0], 1), net.w1.dtype)  # the bell, appended at w' = 0
         bell = bell or BellSchedule()
+    else:
+        raise ValueError(f"conditioned must be 'sonar' or 'bell', got {conditioned!r}")
     if sensitivity.shape != (w_init.shape[1], N_TOUCH):
         raise ValueError(f"sensitivity must be ({w_init.shape[1]}, {N_TOUCH}) for {conditioned}, got {sensitivity.shape}")
-    blind_step = None if blind_after is None else int(round(blind_after / env.config.control_dt))
+    dt = env.config.control_dt
+    blind_step = None if blind_after is None else int(round(blind_after / dt))
     w_target = target_weights(w_us, sensitivity)  # Eq. 5
     lo, hi = trained_bounds(net)  # Eq. 9, from the weights as trained
-    zones = jnp.asarray(env.arena.dead_end_zones, jnp.float32)
-    trap_steps = int(round(TRAP_SECONDS / env.config.control_dt))
 
     def init(pose: jax.Array) -> TrialState:
-        pose = jnp.asarray(pose, jnp.float32)
-        sim = env.reset(None, pose)
-        metrics = Metrics(
-            collisions=jnp.int32(0),
-            contact_steps=jnp.int32(0),
-            path_length=jnp.float32(0.0),
-            dead_end_steps=jnp.int32(0),
-            dead_end_turn_steps=jnp.int32(0),
-            visited=jnp.zeros(GRID_N * GRID_N, bool).at[grid_index(body_centre(pose))].set(True),
-            trap_anchor=pose[:2],
-            trap_since=jnp.int32(0),
-            trapped_step=jnp.int32(-1),
-            failed_step=jnp.int32(-1),
-        )
-        return TrialState(
-            sim=sim, w=w_init, touching=jnp.bool_(False), step=jnp.int32(0), metrics=metrics,
-            speeds=jnp.zeros(2, jnp.float32), conditioned=jnp.zeros(w_init.shape[1], jnp.float32),
-        )
+        return TrialState(sim=env.reset(jnp.asarray(pose, jnp.float32)), w=w_init, step=jnp.int32(0))
 
-    def step(state: TrialState, rate: jax.Array, key: jax.Array) -> tuple[TrialState, StepLog]:
+    def step(state: TrialState, rate: jax.Array, key: jax.Array) -> tuple[TrialState, StepRecord]:
         key_sonar, key_slip = jax.random.split(jax.random.fold_in(key, state.step))
         touch, sonar = env.sense(state.sim, key_sonar)
-        touching = jnp.any(touch > 0)
         if conditioned == "sonar":
             c = sonar / robot.SONAR_MAX_RESPONSE
             if blind_step is not None:
                 c = jnp.where(state.step >= blind_step, 0.0, c)
         else:
-            c = bell.bell(state.step * env.config.control_dt, touching)[None]
+            c = bell.bell(state.step * dt, jnp.any(touch > 0))[None]
         net_in = matvec(w_us, touch) + matvec(state.w, c) + net.b1  # Eq. 1 with the current conditioned weights
         if clamp:
             net_in = clamp_net(net_in, lo, hi)  # Eq. 9
         speeds = readout(net, net_in)
-        old_pose = state.sim.pose
         sim = env.step(state.sim, speeds, key_slip)
         w = asp_update(state.w, w_init, w_target, touch, c, sensitivity, rate, dissociation_rate)  # Eq. 8
         t = state.step + 1
+        record = StepRecord(step=t, pose=sim.pose, moved=distance(sim.pose[:2], state.sim.pose[:2]), touch=touch,
+                            speeds=speeds, conditioned=c, weights=w)
+        return TrialState(sim=sim, w=w, step=t), record
 
-        onset = touching & ~state.touching
-        pose = sim.pose
-        m = state.metrics
-        moved = _distance(pose[:2], old_pose[:2])
-        in_zone = jnp.any(
-            (pose[0] >= zones[:, 0]) & (pose[1] >= zones[:, 1]) & (pose[0] <= zones[:, 2]) & (pose[1] <= zones[:, 3])
-        ) if zones.shape[0] else jnp.bool_(False)
-        turning = jnp.abs(speeds[1] - speeds[0]) > jnp.abs(speeds[1] + speeds[0])
-        far = _distance(pose[:2], m.trap_anchor) > TRAP_RADIUS
-        anchor = jnp.where(far, pose[:2], m.trap_anchor)
-        since = jnp.where(far, t, m.trap_since)
-        trapped_now = (t - since >= trap_steps) & (m.trapped_step < 0)
-        finite = jnp.all(jnp.isfinite(pose)) & jnp.all(jnp.isfinite(w))
-        metrics = Metrics(
-            collisions=m.collisions + onset.astype(jnp.int32),
-            contact_steps=m.contact_steps + touching.astype(jnp.int32),
-            path_length=m.path_length + jnp.where(jnp.isfinite(moved), moved, 0.0),
-            dead_end_steps=m.dead_end_steps + in_zone.astype(jnp.int32),
-            dead_end_turn_steps=m.dead_end_turn_steps + (in_zone & turning).astype(jnp.int32),
-            visited=m.visited.at[grid_index(body_centre(pose))].set(True),
-            trap_anchor=anchor,
-            trap_since=since,
-            trapped_step=jnp.where(trapped_now, t, m.trapped_step),
-            failed_step=jnp.where(~finite & (m.failed_step < 0), t, m.failed_step),
-        )
-        new = TrialState(sim=sim, w=w, touching=touching, step=t, metrics=metrics, speeds=speeds, conditioned=c)
-        log = StepLog(
-            pose=pose, collision=onset, touching=touching, speeds=speeds,
-            association=degree_of_association(w, w_init, w_target), conditioned=c, weights=w,
-        )
-        return new, log
-
-    return Trial(init=init, step=step, w_init=w_init, w_target=w_target)
-
-
-def _distance(a: jax.Array, b: jax.Array) -> jax.Array:
-    d = a - b
-    return jnp.sqrt(d[0] * d[0] + d[1] * d[1])
-
-
-def grid_index(xy: jax.Array) -> jax.Array:
-    """Flat index of the explored-area cell holding ``xy`` (clipped to the floor; NaN -> 0)."""
-    ij = jnp.floor((xy + HALF_SIZE) / GRID_CELL)
-    ij = jnp.clip(jnp.where(jnp.isfinite(ij), ij, 0), 0, GRID_N - 1).astype(jnp.int32)
-    return ij[1] * GRID_N + ij[0]
-
-
-def explored_area(visited: np.ndarray) -> np.ndarray:
-    """m^2 of floor cells swept by the body: cells whose centre lies within the body radius
-    of a visited body-centre cell. ``visited`` (..., GRID_N * GRID_N) bool."""
-    grid = np.asarray(visited).reshape(*np.shape(visited)[:-1], GRID_N, GRID_N)
-    reach = int(np.ceil(robot.BODY_RADIUS / GRID_CELL))
-    swept = np.zeros_like(grid)
-    for di in range(-reach, reach + 1):
-        for dj in range(-reach, reach + 1):
-            if np.hypot(di, dj) * GRID_CELL > robot.BODY_RADIUS:
-                continue
-            shifted = np.roll(np.roll(grid, di, axis=-2), dj, axis=-1)
-            # no wrap-around: blank the rows/columns that rolled in from the far edge
-            if di > 0:
-                shifted[..., :di, :] = False
-            elif di < 0:
-                shifted[..., di:, :] = False
-            if dj > 0:
-                shifted[..., :, :dj] = False
-            elif dj < 0:
-                shifted[..., :, dj:] = False
-            swept |= shifted
-    return swept.sum(axis=(-2, -1)) * GRID_CELL**2
+    zones = jnp.asarray(env.arena.dead_end_zones, jnp.float32)
+    meter = functools.partial(accumulate, dead_end_zones=zones, trap_steps=int(round(TRAP_SECONDS / dt)))
+    return Trial(init=init, step=step, init_metrics=init_metrics, accumulate=meter, w_init=w_init, w_target=w_target)
 
 
 def run_single(env: Env, net: Params, sensitivity, pose, rate: float, key: jax.Array, steps: int, clamp: bool = True, **trial_options):
-    """One trial with a full per-step trace: ``(final TrialState, StepLog of (steps, ...))``.
-    ``trial_options`` go to :func:`make_trial`."""
+    """One trial with its full per-step record: ``(final TrialState, final Metrics,
+    StepRecord of (steps, ...))``. ``trial_options`` go to :func:`make_trial`."""
     trial = make_trial(env, net, sensitivity, clamp, **trial_options)
 
     @jax.jit
     def go(pose, rate, key):
-        return jax.lax.scan(lambda s, _: trial.step(s, rate, key), trial.init(pose), None, length=steps)
+        def body(carry, _):
+            state, metrics = carry
+            state, record = trial.step(state, rate, key)
+            return (state, trial.accumulate(metrics, record)), record
+
+        (state, metrics), records = jax.lax.scan(body, (trial.init(pose), trial.init_metrics(pose)), None, length=steps)
+        return state, metrics, records
 
     return go(jnp.asarray(pose, jnp.float32), jnp.float32(rate), key)

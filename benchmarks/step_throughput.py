@@ -38,7 +38,7 @@ def controller(touch, sonar, xp):
 
 def mjx_path(env, poses, steps, devices=1):
     def rollout(poses, keys):
-        states = jax.vmap(env.reset)(keys, poses)
+        states = jax.vmap(env.reset)(poses)
 
         def body(carry, _):
             states, keys = carry

@@ -12,6 +12,6 @@ seeds: 10
 duration: 300.0
 clamp: true
 train: {hidden: 10, seed: 0, steps: 4000}
-noise: {slip: 0.1, sonar: 0.1}
+world: {slip_noise: 0.1, sonar_noise: 0.1}
 chunk_seconds: 12.0
 record_every: 1        # every step, for the per-step figure

@@ -9,7 +9,7 @@ sensitivity: table1    # the paper's Table 1
 clamp: true            # Eq. 9
 network: null          # train the touch reflex on the fly (aspjax-train's defaults)
 train: {hidden: 10, seed: 0, steps: 4000}
-noise: {slip: 0.1, sonar: 0.1}   # Webots slipNoise and sonar lookup-table noise
+world: {slip_noise: 0.1, sonar_noise: 0.1}   # Webots slipNoise and sonar lookup-table noise
 base_seed: 0
 chunk_seconds: 12.0
 record_every: 5

@@ -7,6 +7,6 @@ duration: 4.8          # s of simulated time per trial (150 control steps)
 sensitivity: table1
 clamp: true
 train: {hidden: 10, seed: 0, steps: 4000}
-noise: {slip: 0.1, sonar: 0.1}
+world: {slip_noise: 0.1, sonar_noise: 0.1}
 chunk_seconds: 1.6
 record_every: 5

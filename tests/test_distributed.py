@@ -2,20 +2,19 @@
 per-process resume (subprocesses: the device count is fixed when JAX starts)."""
 
 import os
-import pathlib
 import signal
 import socket
 import subprocess
 import sys
 import time
 
-from test_sweep import SMOKE, write_config
+import numpy as np
+import pytest
 
-from aspjax.sweep import engine
+from aspjax.sweep import checkpoints
 
 CLI = [sys.executable, "-m", "aspjax.sweep.cli"]
 ENV = dict(os.environ, PYTHONUNBUFFERED="1")
-ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 def sweep(*args, check=True):
@@ -40,9 +39,9 @@ def start_two_processes(config, out, cpu_devices=(1, 1)):
     ]
 
 
-def test_one_and_two_devices_give_identical_trials(tmp_path):
+def test_one_and_two_devices_give_identical_trials(tmp_path, write_config):
     # 15 trials: two devices need one padding trial, dropped from the results
-    cfg = write_config(tmp_path, seeds=1)
+    cfg = write_config(seeds=1)
     sweep(cfg, "--out", tmp_path / "one", "--cpu-devices", "2", "--devices", "1")
     sweep(cfg, "--out", tmp_path / "two", "--cpu-devices", "2")
     one, two = (tmp_path / d / "trials.csv" for d in ("one", "two"))
@@ -51,50 +50,52 @@ def test_one_and_two_devices_give_identical_trials(tmp_path):
 
 
 # The paper's 450 trials for 12 s on 1 and on 2 devices in one process. Without the
-# fixed-size blocks (engine.blockwise) XLA's CPU backend rounds some vectorised operations
+# fixed-size blocks (rollout.blockwise) XLA's CPU backend rounds some vectorised operations
 # differently for a batch of 450 than for 2 x 225, and this check fails within these 12 s:
 # the traces of 2 trials differ in the last bits (measured on the previous engine).
 LAYOUTS = """
 import dataclasses, jax
 jax.config.update("jax_num_cpu_devices", 2)
-from aspjax.sweep import engine, load_config
+from aspjax.sweep import load_config, rollout
 cfg = dataclasses.replace(load_config("configs/paper.yaml"), duration=12.0)
-one, two = (engine.run(cfg, devices=d) for d in (1, 2))
+one, two = (rollout.run(cfg, devices=d) for d in (1, 2))
 assert (one.timing["devices"], two.timing["devices"]) == (1, 2)
-print("differing:", engine.differing_results(one, two))
+print("differing:", rollout.differing_results(one, two))
 """
 
 
-def test_paper_batch_is_bit_identical_on_one_and_two_devices():
-    res = subprocess.run([sys.executable, "-c", LAYOUTS], env=ENV, capture_output=True, text=True, timeout=600, cwd=ROOT)
+@pytest.mark.slow
+def test_paper_batch_is_bit_identical_on_one_and_two_devices(root):
+    res = subprocess.run([sys.executable, "-c", LAYOUTS], env=ENV, capture_output=True, text=True, timeout=600, cwd=root)
     assert res.returncode == 0, res.stderr[-2000:]
     assert res.stdout.strip().splitlines()[-1] == "differing: []"
 
 
-def test_default_cpu_devices_follow_cores_and_blocks(tmp_path):
+def test_default_cpu_devices_follow_cores_and_blocks(root, smoke):
     from aspjax.sweep import load_config
     from aspjax.sweep.cli import default_cpu_devices
 
     cores = len(os.sched_getaffinity(0))
-    assert default_cpu_devices(load_config(ROOT / "configs" / "paper.yaml")) == min(cores, 10)  # 10 blocks of 45
-    assert default_cpu_devices(load_config(SMOKE)) == 1  # 30 trials: one block
+    assert default_cpu_devices(load_config(root / "configs" / "paper.yaml")) == min(cores, 10)  # 10 blocks of 45
+    assert default_cpu_devices(load_config(smoke)) == 1  # 30 trials: one block
 
 
-def test_devices_out_of_range_is_a_user_error(tmp_path):
-    res = sweep(SMOKE, "--out", tmp_path / "x", "--devices", "3", check=False)
+def test_devices_out_of_range_is_a_user_error(tmp_path, smoke):
+    res = sweep(smoke, "--out", tmp_path / "x", "--devices", "3", check=False)
     assert res.returncode == 2 and "--devices" in res.stderr and "Traceback" not in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1 and not (tmp_path / "x").exists()
 
 
-def test_two_processes_on_localhost_match_one_and_resume(tmp_path):
-    cfg = write_config(tmp_path, duration=16.0, chunk_seconds=1.6)
+@pytest.mark.slow
+def test_two_processes_on_localhost_match_one_and_resume(tmp_path, write_config):
+    cfg = write_config(duration=16.0, chunk_seconds=1.6)
     sweep(cfg, "--out", tmp_path / "single")
     # a two-process run, killed after both wrote two checkpoints, then started again
     out = tmp_path / "multi"
     procs = start_two_processes(cfg, out)
     deadline = time.time() + 300
     ckpts = [out / f"checkpoint-{i}-of-2.npz" for i in range(2)]
-    prevs = [engine.previous_checkpoint(c) for c in ckpts]
+    prevs = [checkpoints.previous_checkpoint(c) for c in ckpts]
     while not all(c.exists() for c in prevs) and time.time() < deadline and all(p.poll() is None for p in procs):
         time.sleep(0.05)
     for p in procs:
@@ -103,10 +104,10 @@ def test_two_processes_on_localhost_match_one_and_resume(tmp_path):
     assert all(c.exists() for c in ckpts + prevs) and not (out / "trials.csv").exists()
     # a kill can leave the processes one chunk apart (each chunk ends in a gather): make it
     # so, by dropping the latest checkpoint of the one ahead (or of process 0 if level)
-    done = [engine.checkpoint_meta(c)["chunks_done"] for c in ckpts]
+    done = [checkpoints.checkpoint_meta(c)["chunks_done"] for c in ckpts]
     ahead = int(done[1] > done[0])
     ckpts[ahead].unlink()
-    engine.previous_checkpoint(ckpts[ahead]).rename(ckpts[ahead])
+    checkpoints.previous_checkpoint(ckpts[ahead]).rename(ckpts[ahead])
     # restarted with 2 CPU devices in process 0: every process uses as many devices as the
     # one with the fewest (1), so the trials stay where the checkpoints hold them
     procs = start_two_processes(cfg, out, cpu_devices=(2, 1))
@@ -116,16 +117,13 @@ def test_two_processes_on_localhost_match_one_and_resume(tmp_path):
 
 
 def test_checkpoint_of_another_process_layout_is_refused_in_one_line(tmp_path):
-    import numpy as np
-    import pytest
-
-    from aspjax.sweep import engine
-
-    states = {"pose": np.zeros((30, 3), np.float32)}
+    states = {"pose": np.arange(90, dtype=np.float32).reshape(30, 3)}
+    traces = {"xy": np.ones((30, 4, 2), np.float32)}
     path = tmp_path / "checkpoint-0-of-2.npz"
-    engine._save_checkpoint(path, 1, "f", [0, 30], states, [])
-    meta, loaded, _ = engine._load_checkpoint(path, [0, 30], states)
+    checkpoints.save_checkpoint(path, 1, "f", [0, 30], states, traces)
+    meta, loaded, loaded_traces = checkpoints.load_checkpoint(path, [0, 30], {"pose": np.zeros((30, 3), np.float32)})
     assert meta["chunks_done"] == 1 and np.array_equal(loaded["pose"], states["pose"])
+    assert np.array_equal(loaded_traces["xy"], traces["xy"])
     with pytest.raises(ValueError, match=r"rows 0\.\.29.*rows 0\.\.59.*--fresh") as err:
-        engine._load_checkpoint(path, [0, 60], {"pose": np.zeros((60, 3), np.float32)})
+        checkpoints.load_checkpoint(path, [0, 60], {"pose": np.zeros((60, 3), np.float32)})
     assert "\n" not in str(err.value)

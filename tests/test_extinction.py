@@ -6,12 +6,10 @@ import numpy as np
 import pytest
 import yaml
 
-from aspjax.sweep import engine, load_config
+from aspjax.sweep import load_config, rollout
 from aspjax.sweep.cli import main as sweep_main
 from aspjax.sweep.config import from_dict
 from aspjax.trial import BellSchedule
-
-from test_sweep import ROOT, write_config
 
 
 def test_bell_schedule_follows_the_authors_phases():
@@ -30,38 +28,38 @@ def test_bell_schedule_follows_the_authors_phases():
     assert bell(301.0, False) == 1 and bell(301.0, True) == 0
 
 
-def test_bell_config_associates_then_extinguishes():
-    raw = yaml.safe_load((ROOT / "configs" / "bell.yaml").read_text())
+def test_bell_config_associates_then_extinguishes(root):
+    raw = yaml.safe_load((root / "configs" / "bell.yaml").read_text())
     raw.update(rates=[0.1], seeds=2, duration=150.0, bell={"phase_seconds": 30.0, "period": 10.0, "pressed": 3.0}, record_every=5)
-    res = engine.run(from_dict(raw))
-    t = (np.arange(res.trace_association.shape[1]) + 1) * 5 * 0.032
+    res = rollout.run(from_dict(raw))
+    t = (np.arange(res.traces["association"].shape[1]) + 1) * 5 * 0.032
     end_of = lambda phase: np.flatnonzero(t <= 30.0 * phase)[-1]
-    assoc = res.trace_association
+    assoc = res.traces["association"]
     assert np.all(assoc[:, end_of(3)] > 0.5)  # learned during phases 2-3
     assert np.all(assoc[:, end_of(4)] < 0.05)  # back within 5 % of w' after dissociation
     assert np.all(res.metrics["collisions"] > 0)
 
 
-def test_bell_and_dissociation_configs_load():
-    bell = load_config(ROOT / "configs" / "bell.yaml")
+def test_bell_and_dissociation_configs_load(root):
+    bell = load_config(root / "configs" / "bell.yaml")
     assert bell.conditioned == "bell" and bell.sensitivity_matrix().shape == (1, 5) and bell.arena == "openbox"
     np.testing.assert_allclose(bell.sensitivity_matrix().sum(), 1.0)
-    dis = load_config(ROOT / "configs" / "dissociation.yaml")
+    dis = load_config(root / "configs" / "dissociation.yaml")
     assert dis.blind_after == dis.duration / 2 and dis.conditioned == "sonar"
-    assert load_config(ROOT / "configs" / "paper_unpaired.yaml").dissociation_rate > 0
-    assert load_config(ROOT / "configs" / "paper.yaml").dissociation_rate == 0.0
+    assert load_config(root / "configs" / "paper_unpaired.yaml").dissociation_rate > 0
+    assert load_config(root / "configs" / "paper.yaml").dissociation_rate == 0.0
 
 
-def test_blinding_dissociates_in_closed_loop():
-    raw = yaml.safe_load((ROOT / "configs" / "smoke.yaml").read_text())
+def test_blinding_dissociates_in_closed_loop(smoke):
+    raw = yaml.safe_load(smoke.read_text())
     raw.update(start_poses=[3], rates=[1.0], seeds=2, duration=60.0, blind_after=30.0, chunk_seconds=6.0)
-    res = engine.run(from_dict(raw))
-    t = (np.arange(res.trace_association.shape[1]) + 1) * 5 * 0.032
-    at_blind = res.trace_association[:, np.flatnonzero(t <= 30.0)[-1]]
+    res = rollout.run(from_dict(raw))
+    t = (np.arange(res.traces["association"].shape[1]) + 1) * 5 * 0.032
+    at_blind = res.traces["association"][:, np.flatnonzero(t <= 30.0)[-1]]
     assert np.all(at_blind > 0.1)
-    assert np.all(res.trace_association[:, -1] < at_blind)  # returning toward w'
-    before = res.trace_collisions[:, np.flatnonzero(t <= 30.0)[-1]]
-    after = res.trace_collisions[:, -1] - before
+    assert np.all(res.traces["association"][:, -1] < at_blind)  # returning toward w'
+    before = res.traces["collisions"][:, np.flatnonzero(t <= 30.0)[-1]]
+    after = res.traces["collisions"][:, -1] - before
     assert after.sum() > before.sum()  # collisions rise again without the distance sensors
 
 
@@ -75,8 +73,8 @@ def test_blinding_dissociates_in_closed_loop():
         ({"blind_after": -3}, "-3"),
     ],
 )
-def test_new_keys_are_validated(tmp_path, capsys, changes, value):
-    cfg = write_config(tmp_path, **changes)
+def test_new_keys_are_validated(tmp_path, capsys, changes, value, write_config):
+    cfg = write_config(**changes)
     assert sweep_main([str(cfg), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
     assert value in err and str(cfg) in err and len(err.strip().splitlines()) == 1

@@ -12,7 +12,6 @@ from hypothesis import strategies as st
 from aspjax.plasticity import (
     PAPER_TABLE_1,
     TABLE_1_SENSITIVITY,
-    asp,
     asp_update,
     clamp_net,
     net_bounds,
@@ -144,17 +143,6 @@ def test_jit_vmap_scan_grad():
     # gradient of a loss through the whole scanned rule w.r.t. the rate
     grad = jax.grad(lambda r: jnp.sum((rollout(r) - w2) ** 2))(0.05)
     assert np.isfinite(grad) and grad != 0.0
-
-
-def test_optax_style_pair_matches_functions():
-    rng = np.random.default_rng(11)
-    s = np.asarray(TABLE_1_SENSITIVITY, np.float64)
-    w_us, _, w1, w2, u, c, _ = random_case(rng, sensitivity=s)
-    rule = asp(s, 0.2)
-    state = rule.init(w_us, w1)
-    np.testing.assert_allclose(state.w_target, w2, atol=1e-12)
-    state = jax.jit(rule.update)(state, u, c)
-    np.testing.assert_allclose(state.w, asp_update(w1, w1, w2, u, c, s, 0.2), atol=1e-12)
 
 
 # --- properties --------------------------------------------------------------------

@@ -47,7 +47,7 @@ def test_model_names_and_start_poses():
 
 
 def test_reset_step_sense_shapes_and_purity(env):
-    state = env.reset(jax.random.key(0), env.start_poses[0])
+    state = env.reset(env.start_poses[0])
     touch, sonar = env.sense(state)
     assert touch.shape == (5,) and sonar.shape == (16,)
     assert set(np.unique(np.asarray(touch))) <= {0.0, 1.0}
@@ -62,26 +62,26 @@ def test_reset_step_sense_shapes_and_purity(env):
     s1 = sense(a, jax.random.key(2))[1]
     s2 = sense(a, jax.random.key(3))[1]
     assert np.all((s1 >= 0) & (s1 <= 1024))
-    if np.any(env.sense(a)[1] > 0):
-        assert not np.array_equal(s1, s2)
+    assert np.any(env.sense(a)[1] > 0)  # a wall in range of some sonar, so noise shows
+    assert not np.array_equal(s1, s2)
 
 
 def test_vmap_over_robots(env):
     n = 12
     poses = jnp.asarray(np.repeat(env.start_poses, n // len(env.start_poses), axis=0), jnp.float32)
-    states = jax.vmap(env.reset)(jax.random.split(jax.random.key(0), n), poses)
+    states = jax.vmap(env.reset)(poses)
     speeds = jnp.tile(jnp.array([2.0, 4.0]), (n, 1))
     states = jax.jit(jax.vmap(env.step))(states, speeds, jax.random.split(jax.random.key(1), n))
     touch, sonar = jax.vmap(env.sense)(states, jax.random.split(jax.random.key(2), n))
     assert states.data.qpos.shape == (n, 3) and touch.shape == (n, 5) and sonar.shape == (n, 16)
     # robot 0 alone gives the same as robot 0 in the batch
-    alone = jax.jit(env.step)(env.reset(None, poses[0]), speeds[0], jax.random.split(jax.random.key(1), n)[0])
+    alone = jax.jit(env.step)(env.reset(poses[0]), speeds[0], jax.random.split(jax.random.key(1), n)[0])
     np.testing.assert_allclose(alone.data.qpos, states.data.qpos[0], atol=1e-6)
 
 
 def test_wheel_speeds_are_clipped_and_slip_is_bounded():
     env = make_env("openbox")
-    state = env.reset(None, jnp.array([0.0, 0.0, 0.0]))
+    state = env.reset(jnp.array([0.0, 0.0, 0.0]))
     step = jax.jit(env.step)
     fast = step(state, jnp.array([100.0, 100.0]), None)
     limit = step(state, jnp.array([10.0, 10.0]), None)
@@ -131,7 +131,7 @@ def test_sonar_matches_mj_ray(env):
     robot_body = m.body("robot").id
     site_ids = [m.site(f"sonar{i}").id for i in range(16)]
     ours = np.asarray(jax.jit(jax.vmap(env.sonar_distances))(jnp.asarray(poses, jnp.float32)))
-    readings = np.asarray(jax.jit(jax.vmap(lambda p: env.sense(env.reset(None, p))[1]))(jnp.asarray(poses, jnp.float32)))
+    readings = np.asarray(jax.jit(jax.vmap(lambda p: env.sense(env.reset(p))[1]))(jnp.asarray(poses, jnp.float32)))
     hits = 0
     for pose, dist, reading in zip(poses, ours, readings):
         d.qpos[:] = pose
@@ -192,7 +192,7 @@ def test_rollout_matches_mj_step(arena):
                 state = env.step(state, cmd, None)
                 return state, state.data.qpos
 
-            return jax.lax.scan(body, env.reset(None, pose), commands)[1]
+            return jax.lax.scan(body, env.reset(pose), commands)[1]
 
         ours = np.asarray(jax.jit(rollout)(jnp.asarray(pose0), jnp.asarray(commands)))
         ref = c_rollout(env.mj_model, pose0, commands)
@@ -225,7 +225,7 @@ def test_walls_stop_the_robot_at_any_speed():
             state = env.step(state, cmd, None)
             return state, state.data.qpos
 
-        return jax.lax.scan(body, env.reset(None, pose), jnp.asarray(commands))[1]
+        return jax.lax.scan(body, env.reset(pose), jnp.asarray(commands))[1]
 
     traj = np.asarray(jax.jit(jax.vmap(rollout))(jnp.asarray(env.start_poses, jnp.float32)))
     gaps = np.array([[min_body_gap(env, q) for q in t[::3]] for t in traj])
@@ -238,8 +238,8 @@ def test_walls_stop_the_robot_at_any_speed():
 
 @pytest.mark.parametrize("arena", ARENAS)
 def test_mjx_broad_phase_keeps_the_touched_wall(arena):
-    """With max_geom_pairs, MJX tests only the nearest few robot-wall pairs; for poses
-    within 2 cm of a wall anywhere, its nearest contact is the true nearest wall."""
+    """MJX keeps only the max_contact_points deepest contacts; for poses within 2 cm of a
+    wall anywhere, its nearest contact is the true nearest wall."""
     from mujoco import mjx
 
     env = make_env(arena)
@@ -254,7 +254,7 @@ def test_mjx_broad_phase_keeps_the_touched_wall(arena):
     @jax.jit
     @jax.vmap
     def nearest_contact(pose):
-        data = mjx.forward(env.mjx_model, env.reset(None, pose).data)
+        data = mjx.forward(env.mjx_model, env.reset(pose).data)
         return data._impl.contact.dist.min()
 
     got = np.asarray(nearest_contact(jnp.asarray(poses, jnp.float32)))
@@ -279,7 +279,7 @@ def test_each_side_against_a_wall_presses_its_bumper_only(name):
     reach = c * bx - s * by + robot.BUMPER_RADIUS  # world x of the bumper's outer point
     pose = np.array([HALF_SIZE - reach + 0.005, 0.0, yaw])
     assert min_body_gap(env, pose) > -0.005  # a pose the walls can produce
-    touch, _ = env.sense(env.reset(None, jnp.asarray(pose, jnp.float32)))
+    touch, _ = env.sense(env.reset(jnp.asarray(pose, jnp.float32)))
     expected = np.zeros(5)
     expected[k] = 1.0
     np.testing.assert_array_equal(touch, expected)
@@ -295,12 +295,15 @@ def test_bumpers_match_mujoco_geom_distance(name):
     ours = np.asarray(jax.vmap(env.bumper_clearance)(jnp.asarray(poses, jnp.float32)))[:, k]
     geom = m.geom(f"bumper_{name}").id
     walls = [i for i in range(m.ngeom) if m.geom(i).name.startswith("wall")]
+    compared = 0
     for pose, gap in zip(poses, ours):
         d.qpos[:] = pose
         mujoco.mj_kinematics(m, d)
         ref = min(mujoco.mj_geomDistance(m, d, geom, w, 1.0, None) for w in walls)
-        if ref < 1.0:
+        if ref < 1.0:  # mj_geomDistance reports distances up to its 1 m cut-off
             assert gap == pytest.approx(ref, abs=1e-4)
+            compared += 1
+    assert compared > 150
 
 
 def test_driving_into_walls_presses_the_facing_bumpers():
@@ -315,7 +318,7 @@ def test_driving_into_walls_presses_the_facing_bumpers():
         "back": (np.pi, [-2.0, -2.0], "back"),
     }
     for label, (yaw, speeds, expected) in cases.items():
-        state = env.reset(None, jnp.array([0.4, 0.0, yaw], jnp.float32))
+        state = env.reset(jnp.array([0.4, 0.0, yaw], jnp.float32))
         for _ in range(400):
             state = step(state, jnp.array(speeds), None)
             touch = np.asarray(sense(state)[0])
@@ -332,7 +335,7 @@ def test_head_on_contact_is_blind_to_touch():
     env = make_env("openbox")
     step, sense = jax.jit(env.step), jax.jit(env.sense)
     for yaw_deg, expect_touch in [(0.0, False), (8.0, True)]:
-        state = env.reset(None, jnp.array([0.6, 0.0, np.deg2rad(yaw_deg)], jnp.float32))
+        state = env.reset(jnp.array([0.6, 0.0, np.deg2rad(yaw_deg)], jnp.float32))
         for _ in range(100):
             state = step(state, jnp.array([1.3, 1.3]), None)
         assert min_body_gap(env, np.asarray(state.pose)) < 1e-4  # pressed against the wall

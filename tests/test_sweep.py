@@ -1,8 +1,7 @@
 """The sweep: smoke run end to end, batch independence, resume, bad configs, failed trials."""
 
-import csv
+import math
 import os
-import pathlib
 import signal
 import subprocess
 import sys
@@ -12,33 +11,29 @@ import numpy as np
 import pytest
 import yaml
 
-from aspjax.sweep import engine, load_config
+from aspjax.sweep import checkpoints, load_config, rollout
+from aspjax.sweep.claims import VERDICTS, claims
 from aspjax.sweep.cli import main as sweep_main
 from aspjax.sweep.config import from_dict
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-SMOKE = ROOT / "configs" / "smoke.yaml"
 TRIAL_COLUMNS = ["trial", "start_pose", "rate", "seed", "collisions", "contact_time_s", "explored_area_m2", "path_length_m", "dead_end_time_s",
                  "dead_end_turning_time_s", "trapped", "trapped_at_s", "mean_conditioned_weight", "degree_of_association", "failed", "failed_step"]
 OUTPUTS = ["resolved.yaml", "trials.csv", "summary.csv", "summary.md", "fig2.png", "explored_area.png", "association.png", "trajectories.png"]
 
 
-def read_csv(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
+def summary_rows(read_csv, path):
+    """summary.csv back as group rows (numbers as floats, start_pose an int or "all")."""
+    rows = []
+    for r in read_csv(path):
+        row = {k: float(v) for k, v in r.items() if k not in ("start_pose", "n")}
+        row.update(start_pose=r["start_pose"] if r["start_pose"] == "all" else int(r["start_pose"]), n=int(r["n"]))
+        rows.append(row)
+    return rows
 
 
-def write_config(tmp_path, name="cfg", **changes):
-    raw = yaml.safe_load(SMOKE.read_text())
-    raw.update(changes)
-    path = tmp_path / f"{name}.yaml"
-    path.write_text(yaml.safe_dump(raw))
-    return path
-
-
-def test_smoke_end_to_end(tmp_path, capsys):
+def test_smoke_end_to_end(tmp_path, capsys, smoke, read_csv):
     out = tmp_path / "smoke"
-    assert sweep_main([str(SMOKE), "--out", str(out)]) == 0
+    assert sweep_main([str(smoke), "--out", str(out)]) == 0
     captured = capsys.readouterr()
     assert "env-steps/s" in captured.err and "simulated" in captured.err  # progress on stderr
     assert "peak memory" in captured.out and "wall" in captured.out
@@ -54,28 +49,32 @@ def test_smoke_end_to_end(tmp_path, capsys):
     assert all(r["failed"] == "0" for r in rows)
     summary = read_csv(out / "summary.csv")
     assert len(summary) == 5 * 4 and "collisions_change_pct" in summary[0]
+    # the claims table holds every claim with the verdict its numbers give
     md = (out / "summary.md").read_text()
-    assert "70%" in md and "96%" in md and "point by point" in md
-    assert load_config(out / "resolved.yaml").fingerprint() == load_config(SMOKE).fingerprint()
+    shown = [line.split(" | ")[2].strip("*") for line in md.splitlines() if line.startswith("| ") and " | **" in line]
+    expected = [c.verdict for c in claims(load_config(smoke), summary_rows(read_csv, out / "summary.csv"))]
+    assert len(expected) == 6 and set(expected) <= set(VERDICTS)
+    assert shown == expected
+    assert load_config(out / "resolved.yaml").fingerprint() == load_config(smoke).fingerprint()
 
 
-def test_quiet_silences_progress(tmp_path, capsys):
-    assert sweep_main([str(SMOKE), "--out", str(tmp_path / "q"), "--quiet", "--seeds", "1", "--duration", "0.32"]) == 0
+def test_quiet_silences_progress(tmp_path, capsys, smoke):
+    assert sweep_main([str(smoke), "--out", str(tmp_path / "q"), "--quiet", "--seeds", "1", "--duration", "0.32"]) == 0
     assert capsys.readouterr().err == ""
 
 
 def _single(config_dict):
-    return engine.run(from_dict(config_dict), quiet=True)
+    return rollout.run(from_dict(config_dict))
 
 
-def test_batch_independence_over_30_seconds():
+def test_batch_independence_over_30_seconds(smoke):
     """A trial run alone agrees with the same trial inside a 30-trial batch over 30 s.
 
     The keys, hence every noise sample, are the same by construction; XLA may still round
     the last bit differently for another batch size (docs/metrics.md), so positions are
     compared to 10 um and event counts exactly.
     """
-    base = yaml.safe_load(SMOKE.read_text())
+    base = yaml.safe_load(smoke.read_text())
     base.update(duration=30.08, chunk_seconds=4.8)
     big = _single(dict(base, seeds=2))
     for pose, rate in [(3, 0.1), (2, 1.0)]:
@@ -86,30 +85,30 @@ def test_batch_independence_over_30_seconds():
             assert alone.metrics[name][0] == big.metrics[name][idx], name
         for name in ("contact_time_s", "dead_end_time_s"):
             assert abs(alone.metrics[name][0] - big.metrics[name][idx]) <= 2 * 0.032, name
-        np.testing.assert_allclose(alone.trace_xy[0], big.trace_xy[idx], atol=1e-5)
-        np.testing.assert_allclose(alone.trace_association[0], big.trace_association[idx], atol=1e-5)
+        np.testing.assert_allclose(alone.traces["xy"][0], big.traces["xy"][idx], atol=1e-5)
+        np.testing.assert_allclose(alone.traces["association"][0], big.traces["association"][idx], atol=1e-5)
         np.testing.assert_allclose(alone.metrics["path_length_m"][0], big.metrics["path_length_m"][idx], rtol=1e-5)
 
 
-def test_resume_after_stop_equals_uninterrupted(tmp_path):
-    config = load_config(SMOKE)
-    full = engine.run(config, tmp_path / "full")
-    part = engine.run(config, tmp_path / "resumed", stop_after_chunks=1)
+def test_resume_after_stop_equals_uninterrupted(tmp_path, smoke):
+    config = load_config(smoke)
+    full = rollout.run(config, tmp_path / "full")
+    part = rollout.run(config, tmp_path / "resumed", stop_after_chunks=1)
     assert part.timing["steps_done"] < config.total_steps
-    resumed = engine.run(config, tmp_path / "resumed")
+    resumed = rollout.run(config, tmp_path / "resumed")
     assert resumed.timing["steps_this_run"] == config.total_steps - part.timing["steps_done"]
     for name in full.metrics:
         np.testing.assert_array_equal(full.metrics[name], resumed.metrics[name], err_msg=name)
-    np.testing.assert_array_equal(full.trace_xy, resumed.trace_xy)
+    assert rollout.differing_results(full, resumed) == []
 
 
-def test_resume_after_sigkill_gives_identical_results(tmp_path):
-    cfg = write_config(tmp_path, "kill", duration=16.0, chunk_seconds=1.6, seeds=1)
+def test_resume_after_sigkill_gives_identical_results(tmp_path, write_config):
+    cfg = write_config("kill", duration=16.0, chunk_seconds=1.6, seeds=1)
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     cmd = [sys.executable, "-m", "aspjax.sweep.cli", str(cfg), "--quiet"]
     assert subprocess.run(cmd + ["--out", str(tmp_path / "ref")], env=env, capture_output=True).returncode == 0
     proc = subprocess.Popen(cmd + ["--out", str(tmp_path / "killed")], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    ckpt = tmp_path / "killed" / engine.CHECKPOINT
+    ckpt = tmp_path / "killed" / checkpoints.CHECKPOINT
     deadline = time.time() + 120
     while not ckpt.exists() and time.time() < deadline and proc.poll() is None:
         time.sleep(0.05)
@@ -121,14 +120,14 @@ def test_resume_after_sigkill_gives_identical_results(tmp_path):
     assert (tmp_path / "killed" / "trials.csv").read_text() == (tmp_path / "ref" / "trials.csv").read_text()
 
 
-def test_other_config_in_same_folder_refused_unless_fresh(tmp_path, capsys):
+def test_other_config_in_same_folder_refused_unless_fresh(tmp_path, capsys, smoke, read_csv):
     out = tmp_path / "o"
-    assert sweep_main([str(SMOKE), "--out", str(out), "--quiet", "--seeds", "1", "--duration", "0.32"]) == 0
+    assert sweep_main([str(smoke), "--out", str(out), "--quiet", "--seeds", "1", "--duration", "0.32"]) == 0
     before = (out / "trials.csv").read_text()
-    assert sweep_main([str(SMOKE), "--out", str(out), "--quiet", "--seeds", "2", "--duration", "0.32"]) == 2
+    assert sweep_main([str(smoke), "--out", str(out), "--quiet", "--seeds", "2", "--duration", "0.32"]) == 2
     assert "different config" in capsys.readouterr().err
     assert (out / "trials.csv").read_text() == before
-    assert sweep_main([str(SMOKE), "--out", str(out), "--quiet", "--seeds", "2", "--duration", "0.32", "--fresh"]) == 0
+    assert sweep_main([str(smoke), "--out", str(out), "--quiet", "--seeds", "2", "--duration", "0.32", "--fresh"]) == 0
     assert len(read_csv(out / "trials.csv")) == 30
 
 
@@ -146,13 +145,20 @@ BAD = {
     "unreadable network": ({"network": "no/such/net.npz"}, "no/such/net.npz"),
     "block_trials < 1": ({"block_trials": 0}, "block_trials"),
     "block_trials not an integer": ({"block_trials": 2.5}, "block_trials"),
+    "unknown train key": ({"train": {"hiden": 4}}, "train.hiden"),
+    "train hidden < 1": ({"train": {"hidden": 0}}, "train.hidden"),
+    "noise out of range": ({"world": {"slip_noise": 1.5}}, "world.slip_noise"),
+    "world not a mapping": ({"world": 3}, "world"),
+    "old noise section": ({"noise": {"slip": 0.1}}, "noise"),
+    "bell pressed > period": ({"bell": {"period": 2.0, "pressed": 3.0}}, "bell.pressed"),
+    "unknown conditioned": ({"conditioned": "smell"}, "smell"),
 }
 
 
 @pytest.mark.parametrize("case", list(BAD))
-def test_bad_config_is_one_line_exit_2_nothing_written(tmp_path, capsys, case):
+def test_bad_config_is_one_line_exit_2_nothing_written(tmp_path, capsys, case, write_config):
     changes, value = BAD[case]
-    cfg = write_config(tmp_path, **changes)
+    cfg = write_config(**changes)
     out = tmp_path / "out"
     assert sweep_main([str(cfg), "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip()
@@ -163,40 +169,50 @@ def test_bad_config_is_one_line_exit_2_nothing_written(tmp_path, capsys, case):
     assert not out.exists()
 
 
-def test_bad_network_file_contents_exit_2(tmp_path, capsys):
+def test_bad_network_file_contents_exit_2(tmp_path, capsys, write_config):
     net = tmp_path / "broken.npz"
     net.write_bytes(b"not a zip")
-    cfg = write_config(tmp_path, network=str(net))
+    cfg = write_config(network=str(net))
     assert sweep_main([str(cfg), "--out", str(tmp_path / "out"), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert "broken.npz" in err and "truncated" in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "out" / "trials.csv").exists()
 
 
-def test_block_size_rule():
-    assert load_config(ROOT / "configs" / "paper.yaml").trials_per_block == 45  # 10 blocks: 1, 2, 5 or 10 devices need no padding
-    assert load_config(SMOKE).trials_per_block == 30  # 30 trials: no divisor in [16, 64] with an even block count
-    assert load_config(SMOKE, {"seeds": 1}).trials_per_block == 15  # fewer trials than 16: one block
-    assert load_config(SMOKE, {"seeds": 97}).trials_per_block == 64  # 1455 = 3 x 5 x 97: no divisor in [16, 64], padded
-    assert load_config(SMOKE, {"block_trials": 8}).trials_per_block == 8
+def test_block_size_rule(root, smoke):
+    assert load_config(root / "configs" / "paper.yaml").trials_per_block == 45  # 10 blocks: 1, 2, 5 or 10 devices need no padding
+    assert load_config(smoke).trials_per_block == 30  # 30 trials: no divisor in [16, 64] with an even block count
+    assert load_config(smoke, {"seeds": 1}).trials_per_block == 15  # fewer trials than 16: one block
+    assert load_config(smoke, {"seeds": 97}).trials_per_block == 64  # 1455 = 3 x 5 x 97: no divisor in [16, 64], padded
+    assert load_config(smoke, {"block_trials": 8}).trials_per_block == 8
 
 
-def test_blocks_that_do_not_divide_the_trials_are_padded(tmp_path):
-    config = load_config(SMOKE, {"block_trials": 8, "duration": 0.32})
-    res = engine.run(config)
+def test_blocks_that_do_not_divide_the_trials_are_padded(smoke):
+    config = load_config(smoke, {"block_trials": 8, "duration": 0.32})
+    res = rollout.run(config)
     assert res.timing["padded_trials"] == 32 and len(res.ids) == 30
-    assert res.trace_xy.shape[0] == 30 and np.all(np.isfinite(res.trace_xy))
+    assert res.traces["xy"].shape[0] == 30 and np.all(np.isfinite(res.traces["xy"]))
 
 
-def test_cli_overrides(tmp_path, capsys):
-    config = load_config(SMOKE, {"seeds": 3, "duration": 1.6})
+def test_resolved_config_round_trips(root, tmp_path):
+    from aspjax.sweep import dump_config
+
+    for path in sorted((root / "configs").glob("*.yaml")):
+        config = load_config(path)
+        (tmp_path / "r.yaml").write_text(dump_config(config))
+        again = load_config(tmp_path / "r.yaml", {"name": config.name})
+        assert again == config and again.fingerprint() == config.fingerprint(), path.name
+
+
+def test_cli_overrides(tmp_path, capsys, smoke):
+    config = load_config(smoke, {"seeds": 3, "duration": 1.6})
     assert config.seeds == 3 and config.total_steps == 50
-    assert sweep_main([str(SMOKE), "--out", str(tmp_path / "out"), "--block-trials", "0"]) == 2
+    assert sweep_main([str(smoke), "--out", str(tmp_path / "out"), "--block-trials", "0"]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "block_trials" in err and not (tmp_path / "out").exists()
 
 
-def test_non_finite_trials_marked_failed_others_finish(tmp_path, capsys, monkeypatch):
+def test_non_finite_trials_marked_failed_others_finish(tmp_path, capsys, monkeypatch, smoke, read_csv):
     import aspjax.sim.arenas as arenas
 
     original = arenas._corridor
@@ -209,7 +225,7 @@ def test_non_finite_trials_marked_failed_others_finish(tmp_path, capsys, monkeyp
 
     monkeypatch.setitem(arenas.ARENAS, "corridor", corridor_with_a_broken_pose)
     out = tmp_path / "f"
-    assert sweep_main([str(SMOKE), "--out", str(out), "--quiet"]) == 3
+    assert sweep_main([str(smoke), "--out", str(out), "--quiet"]) == 3
     assert "marked failed" in capsys.readouterr().err
     rows = read_csv(out / "trials.csv")
     for r in rows:

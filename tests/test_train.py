@@ -9,13 +9,15 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
+from aspjax.plasticity import clamp_net
 from aspjax.sim.robot import REFLEX_MATRIX
 from aspjax.train import (
     N_INPUTS,
     ParamsFileError,
     TrainConfig,
     apply,
-    apply_clamped,
+    net_input,
+    readout,
     load_params,
     pattern_table,
     reflex_dataset,
@@ -24,11 +26,6 @@ from aspjax.train import (
     trained_bounds,
 )
 from aspjax.train.cli import main as train_main
-
-
-@pytest.fixture(scope="module")
-def trained():
-    return train_touch_network(TrainConfig())
 
 
 def test_dataset_is_the_authors_reflex():
@@ -42,29 +39,29 @@ def test_dataset_is_the_authors_reflex():
         np.testing.assert_allclose(t, 0.1 * sum(REFLEX_MATRIX[i] * (1 - p[i]) for i in range(5)))
 
 
-def test_every_pattern_within_tolerance(trained):
-    table = pattern_table(trained)
+def test_every_pattern_within_tolerance(trained_net):
+    table = pattern_table(trained_net)
     assert len(table) == 32
     worst = max(err for *_, err in table)
     assert worst <= 0.05, worst
 
 
-def test_distance_weights_exactly_zero_and_deterministic(trained):
-    assert trained.w1.shape == (10, N_INPUTS)
-    assert np.all(np.asarray(trained.w1[:, 5:]) == 0.0)
+def test_distance_weights_exactly_zero_and_deterministic(trained_net):
+    assert trained_net.w1.shape == (10, N_INPUTS)
+    assert np.all(np.asarray(trained_net.w1[:, 5:]) == 0.0)
     again = train_touch_network(TrainConfig())
-    for a, b in zip(trained, again):
+    for a, b in zip(trained_net, again):
         np.testing.assert_array_equal(a, b)
     other = train_touch_network(TrainConfig(seed=1, steps=50))
-    assert not np.array_equal(other.w1, trained.w1)
+    assert not np.array_equal(other.w1, trained_net.w1)
 
 
-def test_clamped_network_equals_plain_one_on_trained_inputs(trained):
-    lo, hi = trained_bounds(trained)
+def test_clamped_network_equals_plain_one_on_trained_inputs(trained_net):
+    lo, hi = trained_bounds(trained_net)
     x, _ = reflex_dataset()
     full = jnp.concatenate([jnp.asarray(x, jnp.float32), jnp.zeros((32, 16))], axis=1)
-    plain = jax.vmap(apply, (None, 0))(trained, full)
-    clamped = jax.vmap(apply_clamped, (None, 0, None, None))(trained, full, lo, hi)
+    plain = jax.vmap(apply, (None, 0))(trained_net, full)
+    clamped = jax.vmap(lambda x: readout(trained_net, clamp_net(net_input(trained_net, x), lo, hi)))(full)  # Eq. 9
     np.testing.assert_allclose(plain, clamped, atol=1e-6)
 
 
@@ -73,24 +70,24 @@ def test_hidden_size_is_configurable():
     assert p.w1.shape == (4, N_INPUTS) and p.w2.shape == (2, 4)
 
 
-def test_save_load_round_trip_exact(tmp_path, trained):
+def test_save_load_round_trip_exact(tmp_path, trained_net):
     path = tmp_path / "net.npz"
-    digest = save_params(path, trained, TrainConfig())
+    digest = save_params(path, trained_net, TrainConfig())
     loaded, meta = load_params(path)
-    for a, b in zip(trained, loaded):
+    for a, b in zip(trained_net, loaded):
         np.testing.assert_array_equal(a, b)
         assert np.asarray(a).dtype == np.asarray(b).dtype
     assert meta["sha256"] == digest and meta["train_config"]["hidden"] == 10
 
 
-def test_no_overwrite_without_force(tmp_path, trained):
+def test_no_overwrite_without_force(tmp_path, trained_net):
     path = tmp_path / "net.npz"
-    save_params(path, trained, TrainConfig())
+    save_params(path, trained_net, TrainConfig())
     before = path.read_bytes()
     with pytest.raises(ParamsFileError, match="exists"):
-        save_params(path, trained, TrainConfig(seed=3))
+        save_params(path, trained_net, TrainConfig(seed=3))
     assert path.read_bytes() == before
-    save_params(path, trained, TrainConfig(seed=3), force=True)
+    save_params(path, trained_net, TrainConfig(seed=3), force=True)
     assert load_params(path)[1]["train_config"]["seed"] == 3
 
 
@@ -104,9 +101,9 @@ def _rewrite(path, **changes):
         np.savez(f, **members)
 
 
-def test_error_cases_are_one_line_and_name_the_file(tmp_path, trained):
+def test_error_cases_are_one_line_and_name_the_file(tmp_path, trained_net):
     good = tmp_path / "good.npz"
-    save_params(good, trained, TrainConfig())
+    save_params(good, trained_net, TrainConfig())
     cases = {}
 
     cases["missing"] = (tmp_path / "nope.npz", "no such")
@@ -127,7 +124,7 @@ def test_error_cases_are_one_line_and_name_the_file(tmp_path, trained):
 
     tampered = tmp_path / "tampered.npz"
     tampered.write_bytes(good.read_bytes())
-    w1 = np.asarray(trained.w1).copy()
+    w1 = np.asarray(trained_net.w1).copy()
     w1[0, 0] += 1e-3
     _rewrite(tampered, w1=w1)
     cases["hash mismatch"] = (tampered, "hash mismatch")
@@ -165,7 +162,7 @@ def test_cli_rejects_bad_yaml(tmp_path, capsys):
     assert "unknown key 'hiden'" in err and len(err.strip().splitlines()) == 1
     cfg.write_text("hidden: ten\n")
     assert train_main(["--config", str(cfg), "--out", str(tmp_path / "x.npz")]) == 2
-    assert "must be int" in capsys.readouterr().err
+    assert "must be an integer" in capsys.readouterr().err
     assert not (tmp_path / "x.npz").exists()
 
 

@@ -1,9 +1,6 @@
 """Artificial synaptic plasticity (Rizzi et al., Section 3) as pure JAX functions."""
 
 from aspjax.plasticity.asp import (
-    ASP,
-    ASPState,
-    asp,
     asp_update,
     association_drive,
     clamp_net,
@@ -14,11 +11,8 @@ from aspjax.plasticity.asp import (
 from aspjax.plasticity.sensitivity import PAPER_TABLE_1, TABLE_1_SENSITIVITY
 
 __all__ = [
-    "ASP",
-    "ASPState",
     "PAPER_TABLE_1",
     "TABLE_1_SENSITIVITY",
-    "asp",
     "asp_update",
     "association_drive",
     "clamp_net",

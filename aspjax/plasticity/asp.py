@@ -11,8 +11,6 @@ Shapes (unbatched; add leading axes with ``jax.vmap``):
 
 from __future__ import annotations
 
-from typing import Callable, NamedTuple
-
 import jax
 import jax.numpy as jnp
 
@@ -134,37 +132,3 @@ def clamp_net(net: Array, lo: Array, hi: Array) -> Array:
     ``[lo, hi]``, which the trained network itself can reach.
     """
     return jnp.clip(net, lo, hi)
-
-
-class ASPState(NamedTuple):
-    """Conditioned weights with the two anchors of Eqs. 3-4."""
-
-    w: Array  # (H, q) current w
-    w_init: Array  # (H, q) w'
-    w_target: Array  # (H, q) w'' (Eq. 5)
-
-
-class ASP(NamedTuple):
-    """An ``(init, update)`` pair in the optax style, built on :func:`asp_update`."""
-
-    init: Callable[[Array, Array], ASPState]
-    update: Callable[[ASPState, Array, Array], ASPState]
-
-
-def asp(sensitivity: Array, rate: Array | float, dissociation_rate: Array | float = 0.0) -> ASP:
-    """Bind a sensitivity matrix and an association rate into an ``(init, update)`` pair.
-
-    ``init(w_us, w_cs)`` -> :class:`ASPState` with w = w' = ``w_cs`` and
-    w'' = ``target_weights(w_us, sensitivity)`` (Eq. 5).
-    ``update(state, u, c)`` -> the state after one :func:`asp_update` (Eq. 8).
-    """
-
-    def init(w_us: Array, w_cs: Array) -> ASPState:
-        w_cs = jnp.asarray(w_cs)
-        return ASPState(w=w_cs, w_init=w_cs, w_target=target_weights(w_us, sensitivity))
-
-    def update(state: ASPState, u: Array, c: Array) -> ASPState:
-        w = asp_update(state.w, state.w_init, state.w_target, u, c, sensitivity, rate, dissociation_rate)
-        return state._replace(w=w)
-
-    return ASP(init, update)

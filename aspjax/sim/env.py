@@ -23,20 +23,29 @@ import numpy as np
 with contextlib.redirect_stdout(io.StringIO()):
     from mujoco import mjx
 
+from aspjax.config import decode, require, to_plain
 from aspjax.sim import geometry, robot
-from aspjax.sim.arenas import ARENAS, Arena, get_arena
+from aspjax.sim.arenas import Arena, get_arena
 from aspjax.sim.model import build_model
 
 
 @dataclasses.dataclass(frozen=True)
 class EnvConfig:
-    """World settings. ``make_env(arena, **overrides)`` accepts exactly these fields."""
+    """World settings (the sweep config's ``world:`` section); ``make_env(arena, **overrides)``
+    accepts exactly these fields."""
 
     control_dt: float = robot.CONTROL_DT  # s per control step
     substeps: int = 1  # physics steps per control step (docs/modelling.md)
     slip_noise: float = robot.SLIP_NOISE  # +- fraction of each wheel's commanded speed
     sonar_noise: float = robot.SONAR_NOISE  # lookup-table noise fraction at the range
     max_wheel_speed: float = robot.MAX_WHEEL_SPEED  # rad/s
+
+    def __post_init__(self):
+        require(self.control_dt > 0, "control_dt", f"must be > 0 seconds, got {self.control_dt!r}")
+        require(self.substeps >= 1, "substeps", f"must be >= 1, got {self.substeps!r}")
+        require(0.0 <= self.slip_noise < 1.0, "slip_noise", f"must be in [0, 1), got {self.slip_noise!r}")
+        require(0.0 <= self.sonar_noise < 1.0, "sonar_noise", f"must be in [0, 1), got {self.sonar_noise!r}")
+        require(self.max_wheel_speed > 0, "max_wheel_speed", f"must be > 0 rad/s, got {self.max_wheel_speed!r}")
 
 
 @jax.tree_util.register_dataclass
@@ -67,6 +76,15 @@ def sonar_response(distance: jax.Array, noise_fraction: float = 0.0, key: jax.Ar
     return jnp.clip(noisy, 0.0, robot.SONAR_MAX_RESPONSE)
 
 
+def sonar_distances(arena: Arena, pose, xp=jnp):
+    """(16,) distance from each sonar site of the robot at ``pose`` along its ray to the
+    nearest wall of ``arena`` (1e6 if none); ``xp=numpy`` for host code (figures)."""
+    dtype = pose.dtype
+    origins = geometry.to_world(pose, xp.asarray(robot.SONAR_XY, dtype), xp=xp)
+    dirs = geometry.directions(pose, xp.asarray(robot.SONAR_ANGLE, dtype), xp=xp)
+    return geometry.ray_stadium_distance(origins, dirs, xp.asarray(arena.walls, dtype), arena.wall_radius, xp=xp)
+
+
 @dataclasses.dataclass(frozen=True, eq=False)
 class Env:
     """The Pioneer 2 in one arena. Build with :func:`make_env`."""
@@ -82,9 +100,8 @@ class Env:
         return self.arena.start_poses
 
     # -- dynamics -------------------------------------------------------------------
-    def reset(self, key: jax.Array, pose: jax.Array) -> State:
-        """Robot at rest at ``pose`` = (x, y, yaw). ``key`` is unused (poses are given)."""
-        del key
+    def reset(self, pose: jax.Array) -> State:
+        """Robot at rest at ``pose`` = (x, y, yaw)."""
         data = mjx.make_data(self.mjx_model)
         return State(data=data.replace(qpos=jnp.asarray(pose, data.qpos.dtype)))
 
@@ -117,10 +134,7 @@ class Env:
     # -- sensors ----------------------------------------------------------------------
     def sonar_distances(self, pose: jax.Array) -> jax.Array:
         """(16,) distance from each sonar site along its ray to the nearest wall (1e6 if none)."""
-        dtype = pose.dtype
-        origins = geometry.to_world(pose, jnp.asarray(robot.SONAR_XY, dtype))
-        dirs = geometry.directions(pose, jnp.asarray(robot.SONAR_ANGLE, dtype))
-        return geometry.ray_stadium_distance(origins, dirs, jnp.asarray(self.arena.walls, dtype), self.arena.wall_radius)
+        return sonar_distances(self.arena, pose)
 
     def bumper_clearance(self, pose: jax.Array) -> jax.Array:
         """(5,) gap between each bumper sphere and the nearest wall (negative = overlap)."""
@@ -138,20 +152,14 @@ class Env:
         return touch, sonar
 
 
-def make_env(arena: str = "corridor", **overrides: Any) -> Env:
+def make_env(arena: str = "corridor", config: EnvConfig | None = None, **overrides: Any) -> Env:
     """The Pioneer 2 world in ``arena`` ("corridor" or "openbox").
 
-    ``overrides`` replace :class:`EnvConfig` fields; an unknown arena or field is a
-    ValueError naming the valid ones.
+    ``config`` (default :class:`EnvConfig`) with ``overrides`` replacing its fields; an
+    unknown arena or field, or a value out of range, is a ValueError naming the valid ones.
     """
     arena_def = get_arena(arena)
-    valid = {f.name for f in dataclasses.fields(EnvConfig)}
-    unknown = sorted(set(overrides) - valid)
-    if unknown:
-        raise ValueError(f"unknown env override(s) {', '.join(unknown)}; valid: {', '.join(sorted(valid))}")
-    config = EnvConfig(**overrides)
-    if config.substeps < 1 or config.control_dt <= 0:
-        raise ValueError(f"substeps must be >= 1 and control_dt > 0, got {config.substeps}, {config.control_dt}")
+    config = decode(EnvConfig, {**to_plain(config or EnvConfig()), **overrides}, "make_env")
     mj_model = build_model(arena_def, config.control_dt, config.substeps)
     # The MJX copy skips MuJoCo's own sensors: sense() computes them in closed form.
     mjx_source = build_model(arena_def, config.control_dt, config.substeps)
@@ -161,4 +169,4 @@ def make_env(arena: str = "corridor", **overrides: Any) -> Env:
     return Env(arena=arena_def, config=config, mj_model=mj_model, mjx_model=mjx_model)
 
 
-__all__ = ["ARENAS", "Env", "EnvConfig", "State", "make_env", "sonar_response"]
+__all__ = ["Env", "EnvConfig", "State", "make_env", "sonar_distances", "sonar_response"]

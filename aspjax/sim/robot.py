@@ -18,7 +18,7 @@ SLIP_NOISE = 0.1  # DifferentialWheels slipNoise: each wheel's speed x U(1 - 0.1
 
 BODY_RADIUS = 0.219  # m, bounding cylinder
 BODY_OFFSET_X = -0.0447  # m, the cylinder's centre lies behind the axle
-ROBOT_MASS = 9.0  # m, the Pioneer 2's mass; only the contact solve sees it (kinematic drive)
+ROBOT_MASS = 9.0  # kg, the Pioneer 2's mass; only the contact solve sees it (kinematic drive)
 
 # 16 distance sensors ds0...ds15 = c1...c16 of Table 1: x, y (m) and direction (deg from forward).
 _SONAR_LEFT = np.array(
@@ -48,7 +48,6 @@ BUMPER_NAMES = ("front_left", "left", "back", "right", "front_right")
 BUMPER_XY = np.array([[0.10, 0.10], [0.02, 0.16], [-0.25, 0.00], [0.02, -0.16], [0.10, -0.10]])
 BUMPER_XY.setflags(write=False)
 BUMPER_RADIUS = 0.07  # m
-BUMPER_HEIGHT = 0.12  # m (Webots); see docs/modelling.md for the planar reduction
 
 # The authors' reflex (data-collection controller), in 0.1 rad/s: rows = bumpers above,
 # columns = (left wheel, right wheel); speed = sum_i M[i] * (1 - touch_i).

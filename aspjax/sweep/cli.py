@@ -22,6 +22,36 @@ def _peak_memory_gib() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20  # KiB on Linux
 
 
+def _error(message) -> int:
+    print(f"aspjax-sweep: error: {message}", file=sys.stderr)
+    return 2
+
+
+class ProgressBar:
+    """The run's progress on stderr (tqdm): simulated seconds, env-steps/s, time left."""
+
+    def __init__(self, control_dt: float, quiet: bool):
+        self.dt, self.quiet, self.bar = control_dt, quiet, None
+
+    def update(self, p) -> None:
+        """``rollout.run``'s ``on_progress``: first call after compiling, then per chunk."""
+        if self.quiet:
+            return
+        from tqdm import tqdm
+
+        done = p.steps_done * self.dt
+        if self.bar is None:
+            self.bar = tqdm(total=p.total_steps * self.dt, initial=done, file=sys.stderr, dynamic_ncols=True,
+                            bar_format="[{bar:30}] {n:6.1f}/{total:g} s simulated | {desc} | {remaining} left")
+        rate = p.steps_this_run * p.n_trials / p.compute_s if p.compute_s > 0 else 0.0
+        self.bar.set_description_str(f"{p.n_trials} trials | {rate:,.0f} env-steps/s", refresh=False)
+        self.bar.update(done - self.bar.n)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
 def default_cpu_devices(config) -> int:
     """One CPU device per usable core, but no more than there are blocks of trials. The
     results do not depend on it (docs/metrics.md); only the speed does."""
@@ -47,28 +77,24 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     t_start = time.perf_counter()
     if args.cpu_devices is not None and args.cpu_devices < 1:
-        print(f"aspjax-sweep: error: --cpu-devices must be >= 1, got {args.cpu_devices}", file=sys.stderr)
-        return 2
+        return _error(f"--cpu-devices must be >= 1, got {args.cpu_devices}")
     multi = [args.coordinator, args.num_processes, args.process_id]
     if any(v is not None for v in multi):
         if any(v is None for v in multi):
-            print("aspjax-sweep: error: a multi-host run needs all of --coordinator, --num-processes and --process-id", file=sys.stderr)
-            return 2
+            return _error("a multi-host run needs all of --coordinator, --num-processes and --process-id")
         if not (args.num_processes >= 1 and 0 <= args.process_id < args.num_processes):
-            print(f"aspjax-sweep: error: --process-id must be in 0..{args.num_processes - 1}, got {args.process_id}", file=sys.stderr)
-            return 2
+            return _error(f"--process-id must be in 0..{args.num_processes - 1}, got {args.process_id}")
     lead = args.process_id in (None, 0)  # process 0 writes the outputs and talks
     quiet = args.quiet or not lead
 
     # loading the config starts no JAX backend, so the CPU device count can still be set
-    from aspjax.sweep.config import ConfigError, load_config
+    from aspjax.sweep.config import ConfigError, dump_config, load_config
     from aspjax.train.io import ParamsFileError
 
     try:
         config = load_config(args.config, {"seeds": args.seeds, "duration": args.duration, "block_trials": args.block_trials})
     except ConfigError as err:
-        print(f"aspjax-sweep: error: {err}", file=sys.stderr)
-        return 2
+        return _error(err)
 
     import jax
 
@@ -76,67 +102,62 @@ def main(argv: list[str] | None = None) -> int:
         jax.config.update("jax_num_cpu_devices", args.cpu_devices or default_cpu_devices(config))
     except RuntimeError as err:
         if args.cpu_devices is not None:
-            print(f"aspjax-sweep: error: --cpu-devices: {err}", file=sys.stderr)
-            return 2
+            return _error(f"--cpu-devices: {err}")
         # called in a process whose JAX already runs (main() from Python): keep its devices
     if args.coordinator is not None:
         jax.config.update("jax_cpu_collectives_implementation", "gloo")  # CPU collectives across processes
         jax.distributed.initialize(coordinator_address=args.coordinator, num_processes=args.num_processes, process_id=args.process_id)
     out = pathlib.Path(args.out) if args.out else pathlib.Path("sweeps") / config.name
 
-    from aspjax.sweep import engine, report
-    from aspjax.sweep.config import dump_config, load_config as _load
+    from aspjax.sweep import checkpoints, processes, report, rollout
 
     try:
-        sharding = engine.trial_sharding(args.devices)
+        sharding = processes.trial_sharding(args.devices)
     except ValueError as err:  # --devices out of range
-        print(f"aspjax-sweep: error: {err}", file=sys.stderr)
-        return 2
+        return _error(err)
 
     resolved = out / "resolved.yaml"
-    ckpt = out / engine.checkpoint_name()
+    ckpt = out / checkpoints.checkpoint_name()
     if resolved.exists():
         try:
-            previous = _load(resolved).fingerprint()
+            previous = load_config(resolved).fingerprint()
         except ConfigError:
             previous = None
-        if previous != config.fingerprint():
-            if not args.fresh:
-                print(f"aspjax-sweep: error: {out} holds results of a different config; pass --fresh to replace them or choose --out", file=sys.stderr)
-                return 2
+        if previous != config.fingerprint() and not args.fresh:
+            return _error(f"{out} holds results of a different config; pass --fresh to replace them or choose --out")
     if args.fresh:
-        for path in (ckpt, engine.previous_checkpoint(ckpt)):
+        for path in (ckpt, checkpoints.previous_checkpoint(ckpt)):
             path.unlink(missing_ok=True)
     out.mkdir(parents=True, exist_ok=True)
     if lead:
         resolved.write_text(dump_config(config))
 
     if not quiet:
-        resume = ckpt.exists() and engine.checkpoint_fingerprint(ckpt) == config.fingerprint()
-        n_dev = sharding.mesh.size
-        padded = engine.padded_trials(config.n_trials, n_dev, config.trials_per_block)
-        layout = f"{n_dev} device(s) x {padded // n_dev // config.trials_per_block} block(s) of {config.trials_per_block} trials"
+        meta = checkpoints.checkpoint_meta(ckpt)
+        resume = meta is not None and meta["fingerprint"] == config.fingerprint()
+        n_dev, block = sharding.mesh.size, config.trials_per_block
+        padded = processes.padded_trials(config.n_trials, n_dev, block)
+        layout = f"{n_dev} device(s) x {padded // n_dev // block} block(s) of {block} trials"
         if padded > config.n_trials:
             layout += f", {padded - config.n_trials} of them padding"
         print(f"aspjax-sweep: {config.n_trials} trials ({len(config.start_poses)} start poses x {len(config.rates)} rates x {config.seeds} seeds), "
               f"{config.duration:g} s each, on {layout}, in {out}{' (resuming)' if resume else ''}", file=sys.stderr)
+    bar = ProgressBar(config.control_dt, quiet)
     try:
-        res = engine.run(config, out, quiet=quiet, devices=args.devices)
-    except ParamsFileError as err:
-        print(f"aspjax-sweep: error: {err}", file=sys.stderr)
-        return 2
-    except ValueError as err:  # e.g. a checkpoint of another process layout
-        print(f"aspjax-sweep: error: {err}", file=sys.stderr)
-        return 2
+        res = rollout.run(config, out, on_progress=bar.update, devices=args.devices)
+    except (ParamsFileError, ValueError) as err:  # ValueError: e.g. a checkpoint of another process layout
+        return _error(err)
     except KeyboardInterrupt:
         print(f"\naspjax-sweep: interrupted; run the same command again to resume from the last checkpoint in {out}", file=sys.stderr)
         return 130
+    finally:
+        bar.close()
     if lead:
-        written = report.write_outputs(out, res)
+        written = [resolved] + report.write_outputs(out, res)
     if jax.process_count() > 1:
         # every process leaves together once the outputs are written, then shuts the
         # distributed runtime down itself rather than at interpreter exit
-        engine.sync_processes(sharding)
+        processes.sync_processes(sharding)
         jax.distributed.shutdown()
     if not lead:
         return 3 if res.failed.any() else 0

@@ -9,50 +9,20 @@ Flags override the YAML; the YAML may hold any TrainConfig field. Exit codes: 0 
 from __future__ import annotations
 
 import argparse
-import dataclasses
+import pathlib
 import sys
 import time
 
-import yaml
-
+from aspjax.config import ConfigError, decode, read_yaml
 from aspjax.train.io import ParamsFileError, save_params
 from aspjax.train.reflex import TrainConfig, pattern_table, train_touch_network
 
 
-class UserError(Exception):
-    pass
-
-
 def load_train_config(path: str | None, overrides: dict) -> TrainConfig:
-    values: dict = {}
-    if path is not None:
-        try:
-            with open(path) as f:
-                loaded = yaml.safe_load(f) or {}
-        except OSError as err:
-            raise UserError(f"{path}: cannot read ({err.strerror})") from None
-        except yaml.YAMLError as err:
-            raise UserError(f"{path}: not valid YAML ({str(err).splitlines()[0]})") from None
-        if not isinstance(loaded, dict):
-            raise UserError(f"{path}: expected a mapping of TrainConfig fields, got {type(loaded).__name__}")
-        values.update(loaded)
+    """TrainConfig from the YAML at ``path`` (if any) with ``overrides`` (flags) on top."""
+    values = read_yaml(path) if path is not None else {}
     values.update({k: v for k, v in overrides.items() if v is not None})
-    fields = {f.name: f for f in dataclasses.fields(TrainConfig)}
-    where = path or "command line"
-    for key, value in values.items():
-        if key not in fields:
-            raise UserError(f"{where}: unknown key {key!r}; valid keys: {', '.join(fields)}")
-        want = type(getattr(TrainConfig(), key))
-        if want is float and isinstance(value, int) and not isinstance(value, bool):
-            values[key] = float(value)
-        elif not isinstance(value, want) or isinstance(value, bool):
-            raise UserError(f"{where}: key {key!r} must be {want.__name__}, got {value!r}")
-    config = TrainConfig(**values)
-    try:
-        config.validate()
-    except ValueError as err:
-        raise UserError(f"{where}: {err}") from None
-    return config
+    return decode(TrainConfig, values, path or "command line")
 
 
 def format_table(table, tolerance: float) -> str:
@@ -79,10 +49,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         config = load_train_config(args.config, {"hidden": args.hidden, "seed": args.seed, "steps": args.steps, "learning_rate": args.learning_rate})
-        from pathlib import Path
-
-        if Path(args.out).exists() and not args.force:
-            raise UserError(f"{args.out}: exists; pass --force to overwrite it")
+        if pathlib.Path(args.out).exists() and not args.force:
+            raise ConfigError(f"{args.out}: exists; pass --force to overwrite it")
         t0 = time.perf_counter()
         params = train_touch_network(config)
         elapsed = time.perf_counter() - t0
@@ -95,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
         digest = save_params(args.out, params, config, force=args.force)
         print(f"wrote {args.out} (sha256 {digest[:16]}...)")
         return 0
-    except (UserError, ParamsFileError) as err:
+    except (ConfigError, ParamsFileError) as err:
         print(f"aspjax-train: error: {err}", file=sys.stderr)
         return 2
 

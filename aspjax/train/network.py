@@ -12,7 +12,7 @@ import jax
 import jax.numpy as jnp
 
 from aspjax.numerics import matvec
-from aspjax.plasticity import clamp_net, net_bounds
+from aspjax.plasticity import net_bounds
 
 N_TOUCH = 5
 N_SONAR = 16
@@ -54,11 +54,6 @@ def readout(params: Params, net: jax.Array) -> jax.Array:
 def apply(params: Params, x: jax.Array) -> jax.Array:
     """Wheel speeds (2,) in rad/s for inputs ``x`` (n_in,)."""
     return readout(params, net_input(params, x))
-
-
-def apply_clamped(params: Params, x: jax.Array, lo: jax.Array, hi: jax.Array) -> jax.Array:
-    """Wheel speeds with the net input restricted to ``[lo, hi]`` (Eq. 9)."""
-    return readout(params, clamp_net(net_input(params, x), lo, hi))
 
 
 def trained_bounds(params: Params) -> tuple[jax.Array, jax.Array]:

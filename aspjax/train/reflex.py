@@ -10,13 +10,15 @@ import jax.numpy as jnp
 import numpy as np
 import optax
 
+from aspjax.config import require
 from aspjax.sim.robot import reflex_wheel_speeds
 from aspjax.train.network import N_TOUCH, Params, apply, extend_inputs, init_params
 
 
 @dataclasses.dataclass(frozen=True)
 class TrainConfig:
-    """Training settings (all have defaults; ``aspjax-train`` reads them from YAML or flags)."""
+    """Training settings (the sweep config's ``train:`` section; ``aspjax-train`` reads them
+    from YAML or flags)."""
 
     hidden: int = 10  # tanh units; MATLAB feedforwardnet's default (FACTS)
     seed: int = 0
@@ -24,15 +26,11 @@ class TrainConfig:
     learning_rate: float = 0.01
     tolerance: float = 0.05  # rad/s, every pattern must be within this of its target
 
-    def validate(self) -> None:
-        if self.hidden < 1:
-            raise ValueError(f"hidden must be >= 1, got {self.hidden}")
-        if self.steps < 1:
-            raise ValueError(f"steps must be >= 1, got {self.steps}")
-        if not self.learning_rate > 0:
-            raise ValueError(f"learning_rate must be > 0, got {self.learning_rate}")
-        if not self.tolerance > 0:
-            raise ValueError(f"tolerance must be > 0, got {self.tolerance}")
+    def __post_init__(self):
+        require(self.hidden >= 1, "hidden", f"must be >= 1, got {self.hidden!r}")
+        require(self.steps >= 1, "steps", f"must be >= 1, got {self.steps!r}")
+        require(self.learning_rate > 0, "learning_rate", f"must be > 0, got {self.learning_rate!r}")
+        require(self.tolerance > 0, "tolerance", f"must be > 0 rad/s, got {self.tolerance!r}")
 
 
 def reflex_dataset() -> tuple[np.ndarray, np.ndarray]:
@@ -44,7 +42,6 @@ def reflex_dataset() -> tuple[np.ndarray, np.ndarray]:
 def train_touch_network(config: TrainConfig = TrainConfig()) -> Params:
     """Backprop (Adam, MSE, full batch) on the 32 touch patterns with the 5 touch inputs
     only, then extended with 16 zero-weight distance inputs (w' = 0). Deterministic."""
-    config.validate()
     x, y = (jnp.asarray(a, jnp.float32) for a in reflex_dataset())
     params = init_params(jax.random.key(config.seed), config.hidden, N_TOUCH)
     schedule = optax.cosine_decay_schedule(config.learning_rate, config.steps, alpha=0.01)

@@ -1,7 +1,7 @@
 """Closed-loop check of the trained reflex: one 5-minute trial per start pose at
 association rate 0 (no ASP) in each arena, trajectory drawn with collision points.
 
-    python -m aspjax.train.closed_loop [--params reflex.npz] [--out docs] [--seed 0]
+    python -m aspjax.draw.closed_loop [--params reflex.npz] [--out docs] [--seed 0]
 
 Without --params a network is trained on the fly with the default TrainConfig.
 Writes closed_loop_<arena>.png.
@@ -20,24 +20,26 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from aspjax.draw.arenas import draw_robot, setup_axes
+from aspjax.metrics import collision_onsets, explored_area
 from aspjax.plasticity import TABLE_1_SENSITIVITY
-from aspjax.sim import make_env, robot
-from aspjax.sim.draw import draw_robot, setup_axes
+from aspjax.sim import ARENAS, make_env, robot
 from aspjax.train.io import ParamsFileError, load_params
 from aspjax.train.reflex import TrainConfig, train_touch_network
-from aspjax.trial import explored_area, run_single
+from aspjax.trial import run_single
 
 
-def draw_trace(ax, env, log, final, title: str) -> None:
-    setup_axes(ax, env)
-    pose = np.asarray(log.pose)
-    coll = np.asarray(log.collision)
-    touching = np.asarray(log.touching)
+def draw_trace(ax, arena, records, m, title: str, control_dt: float) -> None:
+    """One trial's path with its collisions (bumper onsets) and final pose; ``records`` is
+    its per-step :class:`aspjax.trial.StepRecord`, ``m`` its final metrics."""
+    setup_axes(ax, arena)
+    pose = np.asarray(records.pose)
+    touching = np.asarray(records.touch).any(axis=1)
+    coll = collision_onsets(touching)
     ax.plot(pose[:, 0], pose[:, 1], color="tab:green", lw=0.7, alpha=0.8)
     ax.scatter(pose[coll, 0], pose[coll, 1], s=14, color="black", marker="x", zorder=5, label="collision (bumper onset)")
-    draw_robot(ax, env, pose[-1], rays=False)
-    m = final.metrics
-    dt = env.config.control_dt
+    draw_robot(ax, arena, pose[-1], rays=False)
+    dt = control_dt
     ax.set_title(
         f"{title}\n{int(m.collisions)} collisions, in contact {touching.mean() * 100:.0f}% of the time, "
         f"path {float(m.path_length):.1f} m, swept {float(explored_area(np.asarray(m.visited))):.2f} m$^2$",
@@ -62,14 +64,14 @@ def main(argv: list[str] | None = None) -> int:
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     steps = int(round(args.seconds / robot.CONTROL_DT))
-    for arena in ("corridor", "openbox"):
+    for arena in ARENAS:
         env = make_env(arena)
         n = len(env.start_poses)
         fig, axes = plt.subplots(1, n, figsize=(5.2 * n, 5.6), squeeze=False)
         for i, pose in enumerate(env.start_poses):
             key = jax.random.fold_in(jax.random.key(args.seed), i)
-            final, log = run_single(env, net, TABLE_1_SENSITIVITY, pose, 0.0, key, steps)
-            draw_trace(axes[0, i], env, log, final, f"{arena}, start {i + 1}, AR 0, {args.seconds:.0f} s")
+            _, metrics, records = run_single(env, net, TABLE_1_SENSITIVITY, pose, 0.0, key, steps)
+            draw_trace(axes[0, i], env.arena, records, metrics, f"{arena}, start {i + 1}, AR 0, {args.seconds:.0f} s", env.config.control_dt)
         axes[0, 0].legend(loc="upper right", fontsize=7)
         fig.tight_layout()
         path = out / f"closed_loop_{arena}.png"

@@ -1,7 +1,7 @@
 """Top-down pictures of the arenas: walls, dead-end zones, start poses, the robot's
 footprint, bumpers and sonar rays (to their first hit, at most 0.5 m).
 
-    python -m aspjax.sim.draw [--out docs]     # writes arena_corridor.png, arena_openbox.png
+    python -m aspjax.draw.arenas [--out docs]     # writes arena_corridor.png, arena_openbox.png
 """
 
 from __future__ import annotations
@@ -9,7 +9,6 @@ from __future__ import annotations
 import argparse
 import pathlib
 
-import jax.numpy as jnp
 import matplotlib
 
 matplotlib.use("Agg")
@@ -17,9 +16,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import patches
 
-from aspjax.sim import geometry, robot
-from aspjax.sim.arenas import CORRIDOR_WIDTH, HALF_SIZE, Arena
-from aspjax.sim.env import Env, make_env
+from aspjax.sim import geometry, robot, sonar_distances
+from aspjax.sim.arenas import ARENAS, CORRIDOR_WIDTH, HALF_SIZE, Arena, get_arena
 
 
 def draw_walls(ax, arena: Arena, color="0.35") -> None:
@@ -34,8 +32,9 @@ def draw_walls(ax, arena: Arena, color="0.35") -> None:
             ax.add_patch(patches.Circle((cx, cy), r, color=color, lw=0))
 
 
-def draw_robot(ax, env: Env, pose: np.ndarray, label: str | None = None, rays: bool = True) -> None:
-    """Footprint, bumpers and (optionally) sonar rays of the robot at ``pose``."""
+def draw_robot(ax, arena: Arena, pose: np.ndarray, label: str | None = None, rays: bool = True) -> None:
+    """Footprint, bumpers and (optionally) sonar rays, to their first hit in ``arena``, of
+    the robot at ``pose``."""
     body = geometry.to_world(pose, np.array([[robot.BODY_OFFSET_X, 0.0]]), xp=np)[0]
     ax.add_patch(patches.Circle(body, robot.BODY_RADIUS, fill=False, ec="tab:red", lw=1.2))
     heading = np.array([np.cos(pose[2]), np.sin(pose[2])])
@@ -45,17 +44,18 @@ def draw_robot(ax, env: Env, pose: np.ndarray, label: str | None = None, rays: b
     if rays:
         origins = geometry.to_world(pose, robot.SONAR_XY, xp=np)
         dirs = geometry.directions(pose, robot.SONAR_ANGLE, xp=np)
-        dist = np.minimum(np.asarray(env.sonar_distances(jnp.asarray(pose, jnp.float32))), robot.SONAR_RANGE)
+        dist = np.minimum(sonar_distances(arena, np.asarray(pose, np.float64), xp=np), robot.SONAR_RANGE)
         for o, d, length in zip(origins, dirs, dist):
             ax.plot([o[0], o[0] + length * d[0]], [o[1], o[1] + length * d[1]], color="red", lw=0.6, alpha=0.8)
     if label:
         ax.annotate(label, pose[:2] + np.array([0.0, 0.27]), ha="center", fontsize=11, weight="bold")
 
 
-def setup_axes(ax, env: Env) -> None:
-    for x0, y0, x1, y1 in env.arena.dead_end_zones:
+def setup_axes(ax, arena: Arena) -> None:
+    """The floor of ``arena`` with its walls and (shaded) dead-end zones, equal aspect."""
+    for x0, y0, x1, y1 in arena.dead_end_zones:
         ax.add_patch(patches.Rectangle((x0, y0), x1 - x0, y1 - y0, color="gold", alpha=0.18, lw=0))
-    draw_walls(ax, env.arena)
+    draw_walls(ax, arena)
     m = HALF_SIZE + 0.08
     ax.set_xlim(-m, m)
     ax.set_ylim(-m, m)
@@ -65,11 +65,11 @@ def setup_axes(ax, env: Env) -> None:
 
 
 def draw_arena(name: str, path: pathlib.Path) -> None:
-    env = make_env(name)
+    arena = get_arena(name)
     fig, ax = plt.subplots(figsize=(6, 6))
-    setup_axes(ax, env)
-    for i, pose in enumerate(env.start_poses):
-        draw_robot(ax, env, pose, label=str(i + 1))
+    setup_axes(ax, arena)
+    for i, pose in enumerate(arena.start_poses):
+        draw_robot(ax, arena, pose, label=str(i + 1))
     title = {"corridor": f"corridor: curved corridor ({CORRIDOR_WIDTH} m) with two dead ends (shaded)", "openbox": "openbox: the authors' experiment-1 world"}
     ax.set_title(title.get(name, name), fontsize=10)
     fig.tight_layout()
@@ -83,7 +83,7 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    for name in ("corridor", "openbox"):
+    for name in ARENAS:
         path = out / f"arena_{name}.png"
         draw_arena(name, path)
         print(f"wrote {path}")

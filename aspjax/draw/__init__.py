@@ -1,0 +1,10 @@
+"""Top-down drawings of the robot world (matplotlib): walls, zones, the robot, its rays.
+
+Drawing takes an :class:`aspjax.sim.Arena` and poses, never a simulator. Commands:
+``python -m aspjax.draw.arenas`` (the arena pictures in docs/) and
+``python -m aspjax.draw.closed_loop`` (one AR-0 trial per start pose).
+"""
+
+from aspjax.draw.arenas import draw_robot, draw_walls, setup_axes
+
+__all__ = ["draw_robot", "draw_walls", "setup_axes"]

@@ -1,0 +1,189 @@
+"""What a trial measures, as a fold over its step records (definitions in docs/metrics.md).
+
+:func:`accumulate` adds one :class:`aspjax.trial.StepRecord` to the per-trial
+:class:`Metrics`, outside the physics/network/plasticity step (as Brax sums
+``state.metrics`` in a wrapper around the environment's step). :func:`trial_columns` turns
+the final accumulators into the columns of ``trials.csv``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from aspjax.numerics import ordered_sum
+from aspjax.sim import geometry, robot
+from aspjax.sim.arenas import HALF_SIZE
+
+GRID_CELL = 0.05  # m, explored-area grid
+GRID_N = int(round(2 * HALF_SIZE / GRID_CELL))  # 40 x 40 cells over the floor
+TRAP_RADIUS = 0.3  # m
+TRAP_SECONDS = 60.0
+
+#: The per-trial columns of trials.csv, in order (docs/metrics.md).
+METRIC_COLUMNS = (
+    "collisions",
+    "contact_time_s",
+    "explored_area_m2",
+    "path_length_m",
+    "dead_end_time_s",
+    "dead_end_turning_time_s",
+    "trapped",
+    "trapped_at_s",
+    "mean_conditioned_weight",
+    "degree_of_association",
+)
+
+
+@jax.tree_util.register_dataclass
+@dataclasses.dataclass(frozen=True)
+class Metrics:
+    """Per-trial accumulators."""
+
+    collisions: jax.Array  # int32: rising edges of "any bumper touching"
+    contact_steps: jax.Array  # int32: steps with any bumper touching
+    path_length: jax.Array  # float: metres travelled by the axle centre
+    dead_end_steps: jax.Array  # int32: steps with the axle centre in a dead-end zone
+    dead_end_turn_steps: jax.Array  # int32: ... of which turning dominates (|wr - wl| > |wr + wl|)
+    visited: jax.Array  # bool (GRID_N * GRID_N,): cells the body centre has been in
+    trap_anchor: jax.Array  # (2,) the point the robot has stayed near since trap_since
+    trap_since: jax.Array  # int32
+    trapped_step: jax.Array  # int32: first step at which it had stayed 60 s within 0.3 m; -1 never
+    failed_step: jax.Array  # int32: first step with a non-finite state; -1 never
+    touching: jax.Array  # bool: any bumper touching at the last step (for the onsets)
+
+
+def body_centre(pose: jax.Array) -> jax.Array:
+    """World position of the body circle's centre (0.0447 m behind the axle)."""
+    return geometry.to_world(pose, jnp.asarray([[robot.BODY_OFFSET_X, 0.0]], pose.dtype))[0]
+
+
+def grid_index(xy: jax.Array) -> jax.Array:
+    """Flat index of the explored-area cell holding ``xy`` (clipped to the floor; NaN -> 0)."""
+    ij = jnp.floor((xy + HALF_SIZE) / GRID_CELL)
+    ij = jnp.clip(jnp.where(jnp.isfinite(ij), ij, 0), 0, GRID_N - 1).astype(jnp.int32)
+    return ij[1] * GRID_N + ij[0]
+
+
+def degree_of_association(w: jax.Array, w_init: jax.Array, w_target: jax.Array) -> jax.Array:
+    """How far ASP (Eq. 8) has moved w from w' toward w'' (Eq. 5): the mean of
+    |w - w'| / |w'' - w'| over the sensitised entries (|w'' - w'| > 0); 0 to 1."""
+    span = jnp.abs(w_target - w_init)
+    mask = span > 1e-12
+    ratio = jnp.where(mask, jnp.abs(w - w_init) / jnp.where(mask, span, 1.0), 0.0)
+    count = ordered_sum(ordered_sum(mask.astype(ratio.dtype)))  # exact: small integers
+    return ordered_sum(ordered_sum(ratio)) / jnp.maximum(count, 1.0)
+
+
+def init_metrics(pose: jax.Array) -> Metrics:
+    """Accumulators of a trial starting (at rest, touching nothing) at ``pose``."""
+    pose = jnp.asarray(pose, jnp.float32)
+    return Metrics(
+        collisions=jnp.int32(0),
+        contact_steps=jnp.int32(0),
+        path_length=jnp.float32(0.0),
+        dead_end_steps=jnp.int32(0),
+        dead_end_turn_steps=jnp.int32(0),
+        visited=jnp.zeros(GRID_N * GRID_N, bool).at[grid_index(body_centre(pose))].set(True),
+        trap_anchor=pose[:2],
+        trap_since=jnp.int32(0),
+        trapped_step=jnp.int32(-1),
+        failed_step=jnp.int32(-1),
+        touching=jnp.bool_(False),
+    )
+
+
+def accumulate(m: Metrics, record, dead_end_zones: jax.Array, trap_steps: int) -> Metrics:
+    """``m`` with one step's :class:`aspjax.trial.StepRecord` added.
+
+    ``dead_end_zones`` (z, 4) boxes x_min, y_min, x_max, y_max of the arena;
+    ``trap_steps`` control steps within ``TRAP_RADIUS`` that count as trapped.
+    """
+    t, pose, speeds = record.step, record.pose, record.speeds
+    touching = jnp.any(record.touch > 0)
+    onset = touching & ~m.touching
+    zones = dead_end_zones
+    in_zone = jnp.any(
+        (pose[0] >= zones[:, 0]) & (pose[1] >= zones[:, 1]) & (pose[0] <= zones[:, 2]) & (pose[1] <= zones[:, 3])
+    ) if zones.shape[0] else jnp.bool_(False)
+    turning = jnp.abs(speeds[1] - speeds[0]) > jnp.abs(speeds[1] + speeds[0])
+    far = distance(pose[:2], m.trap_anchor) > TRAP_RADIUS
+    since = jnp.where(far, t, m.trap_since)
+    trapped_now = (t - since >= trap_steps) & (m.trapped_step < 0)
+    finite = jnp.all(jnp.isfinite(pose)) & jnp.all(jnp.isfinite(record.weights))
+    moved = record.moved
+    return Metrics(
+        collisions=m.collisions + onset.astype(jnp.int32),
+        contact_steps=m.contact_steps + touching.astype(jnp.int32),
+        path_length=m.path_length + jnp.where(jnp.isfinite(moved), moved, 0.0),
+        dead_end_steps=m.dead_end_steps + in_zone.astype(jnp.int32),
+        dead_end_turn_steps=m.dead_end_turn_steps + (in_zone & turning).astype(jnp.int32),
+        visited=m.visited.at[grid_index(body_centre(pose))].set(True),
+        trap_anchor=jnp.where(far, pose[:2], m.trap_anchor),
+        trap_since=since,
+        trapped_step=jnp.where(trapped_now, t, m.trapped_step),
+        failed_step=jnp.where(~finite & (m.failed_step < 0), t, m.failed_step),
+        touching=touching,
+    )
+
+
+def collision_onsets(touching: np.ndarray) -> np.ndarray:
+    """The steps at which a collision begins, from per-step "any bumper touching" along the
+    last axis: the per-step form of ``Metrics.collisions`` (for figures of single trials)."""
+    touching = np.asarray(touching, bool)
+    before = np.concatenate([np.zeros_like(touching[..., :1]), touching[..., :-1]], axis=-1)
+    return touching & ~before
+
+
+def distance(a: jax.Array, b: jax.Array) -> jax.Array:
+    """Euclidean distance of two points (2,), written out (aspjax/numerics.py)."""
+    d = a - b
+    return jnp.sqrt(d[0] * d[0] + d[1] * d[1])
+
+
+def explored_area(visited: np.ndarray) -> np.ndarray:
+    """m^2 of floor cells swept by the body: cells whose centre lies within the body radius
+    of a visited body-centre cell. ``visited`` (..., GRID_N * GRID_N) bool."""
+    grid = np.asarray(visited).reshape(*np.shape(visited)[:-1], GRID_N, GRID_N)
+    reach = int(np.ceil(robot.BODY_RADIUS / GRID_CELL))
+    swept = np.zeros_like(grid)
+    for di in range(-reach, reach + 1):
+        for dj in range(-reach, reach + 1):
+            if np.hypot(di, dj) * GRID_CELL > robot.BODY_RADIUS:
+                continue
+            shifted = np.roll(np.roll(grid, di, axis=-2), dj, axis=-1)
+            # no wrap-around: blank the rows/columns that rolled in from the far edge
+            if di > 0:
+                shifted[..., :di, :] = False
+            elif di < 0:
+                shifted[..., di:, :] = False
+            if dj > 0:
+                shifted[..., :, :dj] = False
+            elif dj < 0:
+                shifted[..., :, dj:] = False
+            swept |= shifted
+    return swept.sum(axis=(-2, -1)) * GRID_CELL**2
+
+
+def trial_columns(m: Metrics, w: np.ndarray, w_init, w_target, control_dt: float) -> dict[str, np.ndarray]:
+    """The :data:`METRIC_COLUMNS` of trials (host arrays with a leading trial axis) from
+    their final accumulators ``m`` and conditioned weights ``w`` (n, H, q)."""
+    dt = control_dt
+    association = jax.jit(jax.vmap(degree_of_association, (0, None, None)))(w, w_init, w_target)
+    columns = {
+        "collisions": np.asarray(m.collisions).astype(np.int64),
+        "contact_time_s": np.asarray(m.contact_steps) * dt,
+        "explored_area_m2": explored_area(m.visited),
+        "path_length_m": np.asarray(m.path_length).astype(np.float64),
+        "dead_end_time_s": np.asarray(m.dead_end_steps) * dt,
+        "dead_end_turning_time_s": np.asarray(m.dead_end_turn_steps) * dt,
+        "trapped": np.asarray(m.trapped_step) >= 0,
+        "trapped_at_s": np.where(np.asarray(m.trapped_step) >= 0, np.asarray(m.trapped_step) * dt, np.nan),
+        "mean_conditioned_weight": np.asarray(w).astype(np.float64).mean(axis=(1, 2)),
+        # on the host's unpadded arrays: the same numbers whatever the device layout
+        "degree_of_association": np.asarray(association).astype(np.float64),
+    }
+    return columns

@@ -1,0 +1,92 @@
+"""Checkpoints of a sweep: every batched state leaf and the traces so far, after each chunk.
+
+One file per process (``checkpoint.npz`` for one process), written to a temporary name,
+fsynced and renamed. With several processes each also keeps its checkpoint of the chunk
+before (``*.prev.npz``): every chunk ends in a gather across processes, so a kill leaves
+them at most one chunk apart, and :func:`resume_point` finds the latest chunk all hold.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import pathlib
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from aspjax.sweep.processes import TrialLayout, process_min
+
+CHECKPOINT = "checkpoint.npz"
+
+
+def checkpoint_name() -> str:
+    """``checkpoint.npz`` for one process; one file per process otherwise."""
+    if jax.process_count() == 1:
+        return CHECKPOINT
+    return f"checkpoint-{jax.process_index()}-of-{jax.process_count()}.npz"
+
+
+def previous_checkpoint(path: pathlib.Path) -> pathlib.Path:
+    """Where a multi-process run keeps each process's checkpoint of the chunk before."""
+    return path.with_name(path.stem + ".prev.npz")
+
+
+def save_checkpoint(path: pathlib.Path, chunks_done: int, fingerprint: str, rows: list[int], states,
+                    traces: dict[str, np.ndarray], keep_previous: bool = False) -> None:
+    """Write ``states`` (a pytree of this process's rows) and ``traces`` (name -> array)."""
+    leaves = jax.tree_util.tree_leaves(states)
+    arrays = {f"state_{i}": np.asarray(leaf) for i, leaf in enumerate(leaves)}
+    arrays.update({f"trace_{name}": np.asarray(v) for name, v in traces.items()})
+    meta = {"chunks_done": chunks_done, "fingerprint": fingerprint, "n_leaves": len(leaves), "rows": rows, "traces": list(traces)}
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "wb") as f:
+        np.savez(f, meta=np.array(json.dumps(meta)), **arrays)
+        f.flush()
+        os.fsync(f.fileno())
+    if keep_previous and path.exists():
+        os.replace(path, previous_checkpoint(path))
+    os.replace(tmp, path)
+
+
+def load_checkpoint(path: pathlib.Path, rows: list[int], template):
+    """``(meta, states like template, traces)`` from :func:`save_checkpoint`'s file; a
+    one-line ValueError if it holds other rows or another state layout."""
+    with np.load(path, allow_pickle=False) as data:
+        meta = json.loads(str(data["meta"]))
+        leaves_t, treedef = jax.tree_util.tree_flatten(template)
+        if meta["n_leaves"] != len(leaves_t) or "traces" not in meta:
+            raise ValueError(f"{path}: checkpoint does not match this engine's state layout; pass --fresh")
+        if meta["rows"] != rows:
+            raise ValueError(f"{path} holds trial rows {meta['rows'][0]}..{meta['rows'][1] - 1}, but this process now owns rows "
+                             f"{rows[0]}..{rows[1] - 1}; restart every process with the devices it had (--cpu-devices, --devices) or pass --fresh")
+        leaves = [jnp.asarray(data[f"state_{i}"], dtype=t.dtype) for i, t in enumerate(leaves_t)]
+        traces = {name: np.asarray(data[f"trace_{name}"]) for name in meta["traces"]}
+    return meta, jax.tree_util.tree_unflatten(treedef, leaves), traces
+
+
+def checkpoint_meta(path: pathlib.Path) -> dict | None:
+    """A checkpoint's metadata (chunks done, fingerprint, ...); None if absent or unreadable."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            return json.loads(str(data["meta"]))
+    except Exception:  # unreadable checkpoint: treat as absent
+        return None
+
+
+def resume_point(path: pathlib.Path | None, fingerprint: str, layout: TrialLayout) -> tuple[int, pathlib.Path | None]:
+    """``(chunks done, checkpoint to load)`` to resume from: the latest chunk that every
+    process holds a checkpoint of with this config's ``fingerprint``; ``(0, None)`` for none."""
+    usable = {}  # chunks done -> this process's checkpoint of this config
+    for candidate in ([] if path is None else [path, previous_checkpoint(path)]):
+        meta = checkpoint_meta(candidate)
+        if meta is not None and meta["fingerprint"] == fingerprint:
+            usable.setdefault(meta["chunks_done"], candidate)
+    agreed = process_min(max(usable, default=0), layout.sharding)
+    if agreed == 0:
+        return 0, None
+    if agreed not in usable:
+        raise ValueError(f"{path}: the processes' checkpoints have no chunk in common (this one holds {sorted(usable)}, "
+                         f"another only {agreed}); pass --fresh")
+    return agreed, usable[agreed]

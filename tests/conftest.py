@@ -1,0 +1,58 @@
+"""Shared fixtures and helpers: the repository's paths, small configs, the trained reflex."""
+
+import csv
+import pathlib
+
+import pytest
+import yaml
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+SMOKE = ROOT / "configs" / "smoke.yaml"
+
+
+@pytest.fixture(scope="session")
+def root():
+    return ROOT
+
+
+@pytest.fixture(scope="session")
+def smoke():
+    """configs/smoke.yaml: the paper's shape (3 poses x 5 rates) with 2 seeds of 4.8 s."""
+    return SMOKE
+
+
+@pytest.fixture
+def write_config(tmp_path):
+    """``write_config(name="cfg", **changes)``: smoke.yaml with top-level keys changed, as a file."""
+    def write(name="cfg", base=SMOKE, **changes):
+        raw = yaml.safe_load(pathlib.Path(base).read_text())
+        raw.update(changes)
+        path = tmp_path / f"{name}.yaml"
+        path.write_text(yaml.safe_dump(raw))
+        return path
+
+    return write
+
+
+@pytest.fixture
+def read_csv():
+    def read(path):
+        with open(path) as f:
+            return list(csv.DictReader(f))
+
+    return read
+
+
+@pytest.fixture(scope="session")
+def trained_net():
+    """The touch reflex as every sweep trains it by default (TrainConfig())."""
+    from aspjax.train import TrainConfig, train_touch_network
+
+    return train_touch_network(TrainConfig())
+
+
+@pytest.fixture(scope="session")
+def corridor():
+    from aspjax.sim import make_env
+
+    return make_env("corridor")
