@@ -5,6 +5,6 @@ Drawing takes an :class:`aspjax.sim.Arena` and poses, never a simulator. Command
 ``python -m aspjax.draw.closed_loop`` (one AR-0 trial per start pose).
 """
 
-from aspjax.draw.arenas import draw_robot, draw_walls, setup_axes
+from aspjax.draw.world import draw_robot, draw_walls, setup_axes
 
 __all__ = ["draw_robot", "draw_walls", "setup_axes"]

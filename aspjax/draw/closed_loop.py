@@ -20,7 +20,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from aspjax.draw.arenas import draw_robot, setup_axes
+from aspjax.draw.world import draw_robot, setup_axes
 from aspjax.metrics import collision_onsets, explored_area
 from aspjax.plasticity import TABLE_1_SENSITIVITY
 from aspjax.sim import ARENAS, make_env, robot

@@ -26,9 +26,14 @@ train:
   hidden: 10
   seed: 0
   steps: 4000
-noise:
-  slip: 0.1
-  sonar: 0.1
+  learning_rate: 0.01
+  tolerance: 0.05
+world:
+  control_dt: 0.032
+  substeps: 1
+  slip_noise: 0.1
+  sonar_noise: 0.1
+  max_wheel_speed: 10.0
 base_seed: 0
 chunk_seconds: 12.0
 record_every: 5
