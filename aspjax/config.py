@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 import pathlib
 import types
 import typing
@@ -37,15 +38,36 @@ def require(ok: bool, key: str, message: str) -> None:
         raise InvalidValue(key, message)
 
 
+class _StrictLoader(yaml.SafeLoader):
+    """YAML's safe loader, refusing a mapping that repeats a key (YAML says keys are unique;
+    PyYAML would keep the last value silently)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise _DuplicateKey(f"key '{key}' appears twice, on lines {seen[key] + 1} and {key_node.start_mark.line + 1}")
+            seen[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep)
+
+
+class _DuplicateKey(yaml.YAMLError):
+    pass
+
+
 def read_yaml(path: str | pathlib.Path) -> dict:
-    """A YAML file holding a mapping (empty file: ``{}``); :class:`ConfigError` otherwise."""
+    """A YAML file holding a mapping (empty file: ``{}``); :class:`ConfigError` otherwise,
+    also for a key given twice."""
     path = pathlib.Path(path)
     try:
         text = path.read_text()
     except OSError as err:
         raise ConfigError(f"{path}: cannot read ({err.strerror})") from None
     try:
-        raw = yaml.safe_load(text)
+        raw = yaml.load(text, Loader=_StrictLoader)
+    except _DuplicateKey as err:
+        raise ConfigError(f"{path}: {err}") from None
     except yaml.YAMLError as err:
         raise ConfigError(f"{path}: not valid YAML ({str(err).splitlines()[0]})") from None
     raw = {} if raw is None else raw
@@ -65,6 +87,8 @@ def _describe(want) -> str:
         return " or ".join(_describe(a) for a in args)
     if origin is Literal:
         return "one of " + ", ".join(repr(a) for a in args)
+    if want is float:
+        return "a finite number"
     if origin is tuple:
         return f"a list of {_describe(args[0])}s"
     if dataclasses.is_dataclass(want):
@@ -105,7 +129,7 @@ def _value(want, value, where: str, path: str):
             return None
         raise _Mismatch
     if want is float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
             raise _Mismatch
         return float(value)
     if want is int or want is bool or want is str:

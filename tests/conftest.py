@@ -1,13 +1,23 @@
 """Shared fixtures and helpers: the repository's paths, small configs, the trained reflex."""
 
 import csv
+import os
 import pathlib
+import tempfile
 
 import pytest
 import yaml
 
+from aspjax import compile_cache
+
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SMOKE = ROOT / "configs" / "smoke.yaml"
+
+# One persistent compilation cache for the whole test session, the CLIs started as
+# subprocesses included (they read the variable): the many runs of the same small configs
+# compile once. CI points it at a fresh folder shared by its two pytest runs.
+os.environ.setdefault("JAX_COMPILATION_CACHE_DIR", tempfile.mkdtemp(prefix="aspjax-test-jax-cache-"))
+compile_cache.enable(os.environ["JAX_COMPILATION_CACHE_DIR"])
 
 
 @pytest.fixture(scope="session")

@@ -1,6 +1,5 @@
 """The sweep: smoke run end to end, batch independence, resume, bad configs, failed trials."""
 
-import math
 import os
 import signal
 import subprocess
@@ -152,6 +151,9 @@ BAD = {
     "old noise section": ({"noise": {"slip": 0.1}}, "noise"),
     "bell pressed > period": ({"bell": {"period": 2.0, "pressed": 3.0}}, "bell.pressed"),
     "unknown conditioned": ({"conditioned": "smell"}, "smell"),
+    "infinite duration": ({"duration": float("inf")}, "inf"),
+    "NaN chunk_seconds": ({"chunk_seconds": float("nan")}, "nan"),
+    "duration past the step counter": ({"duration": 1e12}, "int32"),
 }
 
 
@@ -167,6 +169,15 @@ def test_bad_config_is_one_line_exit_2_nothing_written(tmp_path, capsys, case, w
     key = next(iter(changes))
     assert key in err
     assert not out.exists()
+
+
+def test_a_key_given_twice_is_refused(tmp_path, capsys, smoke):
+    cfg = tmp_path / "twice.yaml"
+    cfg.write_text(smoke.read_text() + "seeds: 3\n")
+    assert sweep_main([str(cfg), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "'seeds' appears twice" in err and str(cfg) in err
+    assert not (tmp_path / "out").exists()
 
 
 def test_bad_network_file_contents_exit_2(tmp_path, capsys, write_config):

@@ -2,9 +2,14 @@
 
     aspjax-sweep configs/paper.yaml [--seeds N] [--duration S] [--block-trials B] [--out DIR] [--fresh] [--quiet]
         [--devices N] [--cpu-devices N] [--coordinator HOST:PORT --num-processes P --process-id I]
+        [--compile-cache DIR | --no-compile-cache]
+
+Compiled programs are kept in JAX's persistent compilation cache (aspjax/compile_cache.py),
+so a second run of the same config skips compiling. While a run works in ``--out`` it holds
+a lock there (aspjax/sweep/lock.py): a second run on the same folder is refused.
 
 Exit codes: 0 done; 2 bad input (config, network file, a folder holding another config's
-run); 3 some trials turned non-finite (marked failed, the others finished); 130 interrupted
+run, a folder in use by another run); 3 some trials turned non-finite (marked failed, the others finished); 130 interrupted
 (rerun the same command to resume).
 """
 
@@ -16,6 +21,8 @@ import pathlib
 import resource
 import sys
 import time
+
+from aspjax import compile_cache
 
 
 def _peak_memory_gib() -> float:
@@ -74,6 +81,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--coordinator", metavar="HOST:PORT", help="multi-host run: address of process 0 (jax.distributed)")
     parser.add_argument("--num-processes", type=int, help="multi-host run: number of processes")
     parser.add_argument("--process-id", type=int, help="multi-host run: this process's index, 0..num-processes-1")
+    compile_cache.add_arguments(parser)
     args = parser.parse_args(argv)
     t_start = time.perf_counter()
     if args.cpu_devices is not None and args.cpu_devices < 1:
@@ -104,12 +112,14 @@ def main(argv: list[str] | None = None) -> int:
         if args.cpu_devices is not None:
             return _error(f"--cpu-devices: {err}")
         # called in a process whose JAX already runs (main() from Python): keep its devices
+    compile_cache.from_arguments(args)
     if args.coordinator is not None:
         jax.config.update("jax_cpu_collectives_implementation", "gloo")  # CPU collectives across processes
         jax.distributed.initialize(coordinator_address=args.coordinator, num_processes=args.num_processes, process_id=args.process_id)
     out = pathlib.Path(args.out) if args.out else pathlib.Path("sweeps") / config.name
 
-    from aspjax.sweep import checkpoints, processes, report, rollout
+    from aspjax.sweep import processes
+    from aspjax.sweep.lock import FolderBusy, FolderLock
 
     try:
         sharding = processes.trial_sharding(args.devices)
@@ -117,7 +127,6 @@ def main(argv: list[str] | None = None) -> int:
         return _error(err)
 
     resolved = out / "resolved.yaml"
-    ckpt = out / checkpoints.checkpoint_name()
     if resolved.exists():
         try:
             previous = load_config(resolved).fingerprint()
@@ -125,6 +134,30 @@ def main(argv: list[str] | None = None) -> int:
             previous = None
         if previous != config.fingerprint() and not args.fresh:
             return _error(f"{out} holds results of a different config; pass --fresh to replace them or choose --out")
+    lock = FolderLock(out, ".aspjax-sweep.lock" if jax.process_count() == 1 else f".aspjax-sweep-{jax.process_index()}-of-{jax.process_count()}.lock")
+    try:
+        lock.acquire()
+    except FolderBusy as err:
+        return _error(err)
+    try:
+        return _run_in(out, config, args, lead, quiet, sharding, lock, t_start)
+    finally:
+        lock.release()
+
+
+def _run_in(out, config, args, lead, quiet, sharding, lock, t_start) -> int:
+    """The part of ``main`` that runs while this process holds the output folder."""
+    import jax
+
+    from aspjax.sweep import checkpoints, processes, report, rollout
+    from aspjax.sweep.config import dump_config
+    from aspjax.train.io import ParamsFileError
+
+    if lock.previous:
+        print(f"aspjax-sweep: note: took over {lock.path.name} from pid {lock.previous.get('pid', '?')} on {lock.previous.get('host', '?')}, "
+              "which stopped without releasing it", file=sys.stderr)
+    resolved = out / "resolved.yaml"
+    ckpt = out / checkpoints.checkpoint_name()
     if args.fresh:
         for path in (ckpt, checkpoints.previous_checkpoint(ckpt)):
             path.unlink(missing_ok=True)
@@ -166,7 +199,8 @@ def main(argv: list[str] | None = None) -> int:
     if t["steps_this_run"] == 0:
         print(f"all chunks were already done in {out}: outputs rewritten from its checkpoint (use --fresh to rerun)")
     print(f"wrote {out}/: {' '.join(p.name for p in written)}")
-    print(f"done: {len(res.ids)} trials x {config.duration:g} s in {wall:.1f} s wall (compile {t['compile_s']:.1f} s, simulate {t['compute_s']:.1f} s at "
+    print(f"done: {len(res.ids)} trials x {config.duration:g} s in {wall:.1f} s wall (trace {t['trace_s']:.1f} s, compile {t['compile_s']:.1f} s, "
+          f"simulate {t['compute_s']:.1f} s at "
           f"{t['env_steps_per_s']:,.0f} env-steps/s), peak memory {_peak_memory_gib():.2f} GiB")
     if res.failed.any():
         print(f"aspjax-sweep: {int(res.failed.sum())} of {len(res.ids)} trials turned non-finite and are marked failed in trials.csv", file=sys.stderr)

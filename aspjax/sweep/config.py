@@ -69,9 +69,10 @@ class SweepConfig:
         for r in self.rates:
             require(0.0 <= r <= 1.0, "rates", f"has value {r!r} outside [0, 1]")
         require(len(set(self.rates)) == len(self.rates), "rates", f"repeats a rate: {list(self.rates)}")
-        require(self.seeds >= 1, "seeds", f"must be >= 1, got {self.seeds!r}")
+        require(1 <= self.seeds < 2**31, "seeds", f"must be in 1..{2**31 - 1} (a uint32 part of each trial's key), got {self.seeds!r}")
         require(self.duration > 0, "duration", f"must be > 0 seconds, got {self.duration!r}")
         require(self.total_steps >= 1, "duration", f"is shorter than one control step ({self.control_dt} s): {self.duration!r}")
+        require(self.total_steps < 2**31, "duration", f"must be under {(2**31 - 1) * self.control_dt:.3g} s (the int32 step counter), got {self.duration!r}")
         require(self.chunk_seconds > 0, "chunk_seconds", f"must be > 0, got {self.chunk_seconds!r}")
         require(self.block_trials is None or self.block_trials >= 1, "block_trials", f"must be >= 1 or null, got {self.block_trials!r}")
         require(self.record_every >= 1, "record_every", f"must be >= 1, got {self.record_every!r}")

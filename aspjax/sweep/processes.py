@@ -12,6 +12,7 @@ one with the fewest). The minimum and the barrier below gather over the trial me
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import jax
 import numpy as np
@@ -77,7 +78,7 @@ class TrialLayout:
     def n_devices(self) -> int:
         return self.sharding.mesh.size
 
-    @property
+    @functools.cached_property
     def order(self) -> np.ndarray:
         """Row -> trial index (padding rows repeat trial 0)."""
         pad = padded_trials(self.n_trials, self.n_devices, self.block) - self.n_trials
@@ -91,7 +92,7 @@ class TrialLayout:
     def single(self) -> bool:
         return jax.process_count() == 1
 
-    @property
+    @functools.cached_property
     def own(self) -> slice:
         """The contiguous block of (padded) rows this process's devices hold."""
         rows = [idx[0].indices(self.n_padded) for idx in self.sharding.addressable_devices_indices_map((self.n_padded,)).values()]

@@ -232,12 +232,15 @@ def run(
         _, saved, traces = checkpoints.load_checkpoint(resume_from, layout.checkpoint_rows, layout.local_rows(carry))
         carry = layout.from_local_rows(saved)
 
-    # compile each distinct chunk shape ahead of time, so compile time is reported apart
+    # trace and compile each distinct chunk shape ahead of time, so both are reported apart
+    # (a warm persistent compilation cache skips the compiling, never the tracing)
     plan, every = chunk_plan(config), config.record_every
     chunk = make_chunk_fn(trial, every, layout.block, layout.sharding)
     t0 = time.perf_counter()
-    compiled = {shape: chunk.lower(carry, rates, keys, records=shape[0], tail=shape[1]).compile() for shape in sorted(set(plan[chunks_done:]))}
-    compile_s = time.perf_counter() - t0
+    lowered = {shape: chunk.lower(carry, rates, keys, records=shape[0], tail=shape[1]) for shape in sorted(set(plan[chunks_done:]))}
+    t1 = time.perf_counter()
+    compiled = {shape: low.compile() for shape, low in lowered.items()}
+    trace_s, compile_s = t1 - t0, time.perf_counter() - t1
 
     steps_done = sum(r * every + t for r, t in plan[:chunks_done])
     compute_s, steps_this_run = 0.0, 0
@@ -247,8 +250,8 @@ def run(
         t0 = time.perf_counter()
         carry, chunk_traces = compiled[plan[i]](carry, rates, keys)
         new = layout.gather(chunk_traces)
-        traces = {k: np.concatenate([traces[k], v], axis=1) if k in traces else v for k, v in new.items()}
         compute_s += time.perf_counter() - t0
+        traces = {k: np.concatenate([traces[k], v], axis=1) if k in traces else v for k, v in new.items()}
         n = plan[i][0] * every + plan[i][1]
         steps_done, steps_this_run = steps_done + n, steps_this_run + n
         if ckpt is not None:
@@ -258,7 +261,7 @@ def run(
 
     state, metrics = layout.gather(carry)
     failed_step = np.asarray(metrics.failed_step).astype(np.int64)
-    timing = {"devices": layout.n_devices, "block_trials": layout.block, "padded_trials": layout.n_padded, "compile_s": compile_s,
+    timing = {"devices": layout.n_devices, "block_trials": layout.block, "padded_trials": layout.n_padded, "trace_s": trace_s, "compile_s": compile_s,
               "compute_s": compute_s, "wall_s": time.perf_counter() - t_start, "steps_this_run": steps_this_run, "steps_done": steps_done,
               "env_steps_per_s": steps_this_run * len(ids) / compute_s if compute_s else 0.0}
     return Results(config, ids, trial_columns(metrics, state.w, trial.w_init, trial.w_target, config.control_dt), traces,

@@ -1,6 +1,7 @@
 """``aspjax-train``: train the touch-reflex network and save it.
 
     aspjax-train [--config train.yaml] [--hidden 10] [--seed 0] [--steps 4000] [--out reflex.npz] [--force]
+        [--compile-cache DIR | --no-compile-cache]
 
 Flags override the YAML; the YAML may hold any TrainConfig field. Exit codes: 0 done,
 1 the trained network misses the tolerance (nothing written), 2 bad input.
@@ -13,6 +14,7 @@ import pathlib
 import sys
 import time
 
+from aspjax import compile_cache
 from aspjax.config import ConfigError, decode, read_yaml
 from aspjax.train.io import ParamsFileError, save_params
 from aspjax.train.reflex import TrainConfig, pattern_table, train_touch_network
@@ -46,11 +48,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--learning-rate", type=float, dest="learning_rate")
     parser.add_argument("--out", default="reflex.npz", help="parameter file to write (default reflex.npz)")
     parser.add_argument("--force", action="store_true", help="overwrite --out if it exists")
+    compile_cache.add_arguments(parser)
     args = parser.parse_args(argv)
     try:
         config = load_train_config(args.config, {"hidden": args.hidden, "seed": args.seed, "steps": args.steps, "learning_rate": args.learning_rate})
         if pathlib.Path(args.out).exists() and not args.force:
             raise ConfigError(f"{args.out}: exists; pass --force to overwrite it")
+        compile_cache.from_arguments(args)
         t0 = time.perf_counter()
         params = train_touch_network(config)
         elapsed = time.perf_counter() - t0
