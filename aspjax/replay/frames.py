@@ -1,0 +1,107 @@
+"""Video frames of a replayed trial: the top view (matplotlib, one figure whose artists are
+updated and blitted over a static background) and the 3-D view (MuJoCo's renderer)."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib import patches
+from matplotlib.collections import LineCollection
+from PIL import Image, ImageDraw
+
+from aspjax.draw import setup_axes
+from aspjax.sim import geometry, robot, sonar_distances
+
+
+class TopView:
+    """Top-down frames: arena, body and heading, the five bumpers lit while touching, the 16
+    sonar rays coloured by their reading, the trail, and a caption (time, collisions so far,
+    degree of association)."""
+
+    def __init__(self, replay, size_px: int = 480):
+        self.r = replay
+        dpi = 96
+        self.fig = plt.figure(figsize=(size_px / dpi, size_px / dpi), dpi=dpi)
+        ax = self.fig.add_axes([0.0, 0.0, 1.0, 0.92])
+        setup_axes(ax, replay.arena)
+        ax.set_axis_off()
+        self.trail = ax.plot([], [], color="tab:green", lw=0.8, alpha=0.7)[0]
+        self.body = ax.add_patch(patches.Circle((0, 0), robot.BODY_RADIUS, fill=False, ec="tab:red", lw=1.4))
+        self.heading = ax.plot([], [], color="tab:red", lw=2.0)[0]
+        self.bumpers = [ax.add_patch(patches.Circle((0, 0), robot.BUMPER_RADIUS, lw=0)) for _ in robot.BUMPER_XY]
+        self.rays = ax.add_collection(LineCollection([], lw=1.0))
+        self.cmap = plt.get_cmap("plasma")
+        self.dynamic = [self.trail, self.body, self.heading, *self.bumpers, self.rays]
+        for artist in self.dynamic:
+            artist.set_animated(True)
+        self.fig.canvas.draw()
+        self.background = self.fig.canvas.copy_from_bbox(self.fig.bbox)
+        # the caption is drawn by Pillow: matplotlib's text layout would be most of a frame's time
+        from PIL import ImageFont
+        from matplotlib import font_manager
+
+        self.font = ImageFont.truetype(font_manager.findfont("DejaVu Sans Mono"), size=max(10, size_px // 40))
+
+    def frame(self, step: int) -> np.ndarray:
+        """The RGB image (H, W, 3) after control step ``step`` (0-based) of the trial."""
+        r = self.r
+        pose = r.pose[step].astype(np.float64)
+        trail = np.concatenate([r.start_pose[None, :2], r.pose[: step + 1, :2]])
+        self.trail.set_data(trail[:, 0], trail[:, 1])
+        self.body.center = geometry.to_world(pose, np.array([[robot.BODY_OFFSET_X, 0.0]]), xp=np)[0]
+        tip = pose[:2] + 0.2 * np.array([np.cos(pose[2]), np.sin(pose[2])])
+        self.heading.set_data([pose[0], tip[0]], [pose[1], tip[1]])
+        for patch, centre, pressed in zip(self.bumpers, geometry.to_world(pose, robot.BUMPER_XY, xp=np), r.touch[step] > 0):
+            patch.center = centre
+            patch.set_facecolor("tab:orange" if pressed else "tab:blue")
+            patch.set_alpha(0.9 if pressed else 0.35)
+        origins = geometry.to_world(pose, robot.SONAR_XY, xp=np)
+        dirs = geometry.directions(pose, robot.SONAR_ANGLE, xp=np)
+        length = np.minimum(sonar_distances(r.arena, pose, xp=np), robot.SONAR_RANGE)
+        self.rays.set_segments(np.stack([origins, origins + length[:, None] * dirs], axis=1))
+        self.rays.set_color(self.cmap(0.15 + 0.85 * np.clip(r.sonar[step], 0, 1)))
+        canvas = self.fig.canvas
+        canvas.restore_region(self.background)
+        for artist in self.dynamic:
+            self.fig.draw_artist(artist)
+        image = Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3])
+        t = (step + 1) * r.config.control_dt
+        caption = f"t {t:6.1f} s   collisions {int(r.collisions[step]):5d}   association {float(r.association[step]):.2f}"
+        ImageDraw.Draw(image).text((image.width // 2, image.height * 0.04), caption, fill=(0, 0, 0), font=self.font, anchor="mm")
+        return np.asarray(image)
+
+    def close(self) -> None:
+        plt.close(self.fig)
+
+
+class MujocoView:
+    """Frames from MuJoCo's own renderer on the project's MJCF, a camera above and behind
+    the arena's centre. Needs an OpenGL backend (headless: ``MUJOCO_GL=egl``)."""
+
+    def __init__(self, replay, size_px: int = 480):
+        import mujoco
+
+        from aspjax.sim import make_env
+
+        self.model = make_env(replay.config.arena, replay.config.world).mj_model
+        self.data = mujoco.MjData(self.model)
+        self.renderer = mujoco.Renderer(self.model, size_px, size_px)
+        self.camera = mujoco.MjvCamera()
+        self.camera.lookat[:] = (0.0, 0.0, 0.0)
+        self.camera.distance, self.camera.elevation, self.camera.azimuth = 3.6, -55.0, 90.0
+        self.options = mujoco.MjvOption()
+        self.options.flags[mujoco.mjtVisFlag.mjVIS_RANGEFINDER] = False  # MuJoCo draws them unbounded, not to 0.5 m
+        self.r = replay
+        self.mujoco = mujoco
+
+    def frame(self, step: int) -> np.ndarray:
+        self.data.qpos[:] = self.r.pose[step]
+        self.mujoco.mj_forward(self.model, self.data)
+        self.renderer.update_scene(self.data, self.camera, self.options)
+        return self.renderer.render().copy()
+
+    def close(self) -> None:
+        self.renderer.close()

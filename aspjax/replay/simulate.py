@@ -1,0 +1,94 @@
+"""Re-simulating one trial of a sweep, step by step, with the numbers of its trials.csv row.
+
+A trial's rounding depends on the block it ran in (docs/metrics.md), so the trial is
+re-run together with the rest of its block, exactly as the sweep ran it, and only its own
+per-step record is kept.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import pathlib
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from aspjax.config import ConfigError
+from aspjax.metrics import degree_of_association
+from aspjax.sim import make_env
+from aspjax.sweep.config import SweepConfig, load_config
+from aspjax.sweep.rollout import load_network, trial_identities
+from aspjax.trial import make_trial
+
+
+@dataclasses.dataclass(frozen=True)
+class TrialReplay:
+    """One trial's per-step record (arrays of (steps, ...)), after each control step."""
+
+    config: SweepConfig
+    index: int  # row in trials.csv
+    start_pose: np.ndarray  # (3,)
+    pose: np.ndarray  # (steps, 3)
+    touch: np.ndarray  # (steps, 5) bumpers u1..u5 read at the step
+    sonar: np.ndarray  # (steps, 16) distance readings / 1024 (zeros for the bell)
+    collisions: np.ndarray  # (steps,) collisions so far
+    path_length: np.ndarray  # (steps,) metres so far
+    association: np.ndarray  # (steps,) degree of association
+    arena: object
+
+
+def load_sweep(folder: str | pathlib.Path) -> SweepConfig:
+    """The config a sweep folder was run with (its resolved.yaml)."""
+    path = pathlib.Path(folder) / "resolved.yaml"
+    if not path.is_file():
+        raise ConfigError(f"{folder}: no resolved.yaml here (not an aspjax-sweep output folder)")
+    return load_config(path)
+
+
+def find_trial(config: SweepConfig, start: int, rate: float, seed: int) -> int:
+    """The trials.csv row of (start pose, rate, seed); ConfigError naming what exists."""
+    ids = trial_identities(config)
+    hit = np.flatnonzero((ids.pose_number == start) & np.isclose(ids.rate, rate) & (ids.seed == seed))
+    if len(hit) != 1:
+        raise ConfigError(f"no trial start {start}, rate {rate:g}, seed {seed} in this sweep: start poses {list(config.start_poses)}, "
+                          f"rates {[float(r) for r in config.rates]}, seeds 0..{config.seeds - 1}")
+    return int(hit[0])
+
+
+def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
+    """Re-run trial ``index`` of ``config`` with its block and return its per-step record."""
+    from aspjax.sweep.processes import TrialLayout, trial_sharding
+    from aspjax.sweep.rollout import blockwise
+
+    env = make_env(config.arena, config.world)
+    trial = make_trial(env, load_network(config), config.sensitivity_matrix(), clamp=config.clamp, conditioned=config.conditioned,
+                       bell=config.bell, blind_after=config.blind_after, dissociation_rate=config.dissociation_rate)
+    ids = trial_identities(config)
+    block = config.trials_per_block
+    full = TrialLayout(trial_sharding(1), len(ids), block)
+    rows = full.order[(index // block) * block:(index // block + 1) * block]  # the trial's block, padding included
+    layout = TrialLayout(trial_sharding(1), len(rows), block)
+    pick = lambda x: np.asarray(x)[rows]
+    keys = jnp.asarray(ids.key_data(config.base_seed)[rows])
+    rates = jnp.asarray(ids.rate[rows])
+    poses = jnp.asarray(pick(env.start_poses[ids.pose_number - 1].astype(np.float32)))
+    sonar_input = config.conditioned == "sonar"
+
+    def run_one(pose, rate, raw_key):
+        key = jax.random.wrap_key_data(raw_key)
+
+        def one_step(c, _):
+            state, metrics = c
+            state, record = trial.step(state, rate, key)
+            metrics = trial.accumulate(metrics, record)
+            out = (record.pose, record.touch, record.conditioned if sonar_input else jnp.zeros(16, jnp.float32),
+                   metrics.collisions, metrics.path_length, degree_of_association(record.weights, trial.w_init, trial.w_target))
+            return (state, metrics), out
+
+        carry = (trial.init(pose), trial.init_metrics(pose))
+        return jax.lax.scan(one_step, carry, None, length=config.total_steps)[1]
+
+    run = jax.jit(blockwise(jax.vmap(run_one), block, layout.sharding))
+    out = jax.tree_util.tree_map(lambda x: np.asarray(x)[index % block], run(poses, rates, keys))
+    return TrialReplay(config, index, np.asarray(env.start_poses[ids.pose_number[index] - 1]), *out, arena=env.arena)
