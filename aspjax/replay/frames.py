@@ -43,7 +43,7 @@ class TopView:
         from PIL import ImageFont
         from matplotlib import font_manager
 
-        self.font = ImageFont.truetype(font_manager.findfont("DejaVu Sans Mono"), size=max(10, size_px // 40))
+        self.font = ImageFont.truetype(font_manager.findfont("DejaVu Sans Mono"), size=max(8, size_px // 36))
 
     def frame(self, step: int) -> np.ndarray:
         """The RGB image (H, W, 3) after control step ``step`` (0-based) of the trial."""
@@ -69,7 +69,9 @@ class TopView:
             self.fig.draw_artist(artist)
         image = Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3])
         t = (step + 1) * r.config.control_dt
-        caption = f"t {t:6.1f} s   collisions {int(r.collisions[step]):5d}   association {float(r.association[step]):.2f}"
+        caption = f"{t:5.1f} s  {int(r.collisions[step]):4d} collisions  association {float(r.association[step]):.2f}"
+        if r.config.conditioned == "bell":
+            caption += "  BELL" if r.bell[step] > 0.5 else "      "
         ImageDraw.Draw(image).text((image.width // 2, image.height * 0.04), caption, fill=(0, 0, 0), font=self.font, anchor="mm")
         return np.asarray(image)
 

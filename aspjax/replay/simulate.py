@@ -31,7 +31,8 @@ class TrialReplay:
     start_pose: np.ndarray  # (3,)
     pose: np.ndarray  # (steps, 3)
     touch: np.ndarray  # (steps, 5) bumpers u1..u5 read at the step
-    sonar: np.ndarray  # (steps, 16) distance readings / 1024 (zeros for the bell)
+    sonar: np.ndarray  # (steps, 16) distance readings / 1024 (zeros when the bell is conditioned)
+    bell: np.ndarray  # (steps,) the bell's input (zeros when the sonars are conditioned)
     collisions: np.ndarray  # (steps,) collisions so far
     path_length: np.ndarray  # (steps,) metres so far
     association: np.ndarray  # (steps,) degree of association
@@ -82,7 +83,8 @@ def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
             state, metrics = c
             state, record = trial.step(state, rate, key)
             metrics = trial.accumulate(metrics, record)
-            out = (record.pose, record.touch, record.conditioned if sonar_input else jnp.zeros(16, jnp.float32),
+            cs = record.conditioned
+            out = (record.pose, record.touch, cs if sonar_input else jnp.zeros(16, cs.dtype), jnp.zeros((), cs.dtype) if sonar_input else cs[0],
                    metrics.collisions, metrics.path_length, degree_of_association(record.weights, trial.w_init, trial.w_target))
             return (state, metrics), out
 

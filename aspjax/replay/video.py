@@ -19,8 +19,8 @@ def write_video(path: str | pathlib.Path, frames: Iterable[np.ndarray], fps: flo
     if path.suffix == ".gif":
         from PIL import Image
 
-        images = [Image.fromarray(f).quantize(colors=128, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE) for f in frames]
-        images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0, optimize=False)
+        images = [Image.fromarray(f).quantize(colors=64, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE) for f in frames]
+        images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0, optimize=True)
         return len(images)
     if path.suffix == ".mp4":
         import imageio.v2 as imageio
