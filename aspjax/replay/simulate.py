@@ -16,10 +16,8 @@ import numpy as np
 
 from aspjax.config import ConfigError
 from aspjax.metrics import degree_of_association
-from aspjax.sim import make_env
 from aspjax.sweep.config import SweepConfig, load_config
-from aspjax.sweep.rollout import load_network, trial_identities
-from aspjax.trial import make_trial
+from aspjax.sweep.rollout import build_trial, trial_identities
 
 
 @dataclasses.dataclass(frozen=True)
@@ -62,9 +60,7 @@ def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
     from aspjax.sweep.processes import TrialLayout, trial_sharding
     from aspjax.sweep.rollout import blockwise
 
-    env = make_env(config.arena, config.world)
-    trial = make_trial(env, load_network(config), config.sensitivity_matrix(), clamp=config.clamp, conditioned=config.conditioned,
-                       bell=config.bell, blind_after=config.blind_after, dissociation_rate=config.dissociation_rate)
+    env, _, trial = build_trial(config)
     ids = trial_identities(config)
     block = config.trials_per_block
     full = TrialLayout(trial_sharding(1), len(ids), block)

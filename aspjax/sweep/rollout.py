@@ -23,7 +23,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from aspjax.metrics import Metrics, degree_of_association, trial_columns
-from aspjax.sim import make_env
+from aspjax.sim import Env, make_env
 from aspjax.sweep import checkpoints
 from aspjax.sweep.config import SweepConfig
 from aspjax.sweep.processes import TrialLayout, trial_sharding
@@ -138,6 +138,15 @@ def load_network(config: SweepConfig) -> Params:
     return load_params(config.network)[0] if config.network is not None else train_touch_network(config.train)
 
 
+def build_trial(config: SweepConfig) -> tuple[Env, Params, Trial]:
+    """The world, the network and the bound trial that ``config`` describes."""
+    env = make_env(config.arena, config.world)
+    net = load_network(config)
+    trial = make_trial(env, net, config.sensitivity_matrix(), clamp=config.clamp, conditioned=config.conditioned,
+                       bell=config.bell, blind_after=config.blind_after, dissociation_rate=config.dissociation_rate)
+    return env, net, trial
+
+
 def blockwise(fn: Callable, block: int, sharding: jax.sharding.NamedSharding) -> Callable:
     """``fn`` (a batched function of ``block`` trials) over a trial axis sharded on ``sharding``'s
     mesh: each device runs its share as ``lax.map`` over blocks of ``block`` trials.
@@ -211,10 +220,7 @@ def run(
     cover only the steps done.
     """
     t_start = time.perf_counter()
-    env = make_env(config.arena, config.world)
-    net = load_network(config)
-    trial = make_trial(env, net, config.sensitivity_matrix(), clamp=config.clamp, conditioned=config.conditioned,
-                       bell=config.bell, blind_after=config.blind_after, dissociation_rate=config.dissociation_rate)
+    env, net, trial = build_trial(config)
     ids = trial_identities(config)
     layout = TrialLayout(trial_sharding(devices), len(ids), config.trials_per_block)
     rates, keys = layout.put(ids.rate), layout.put(ids.key_data(config.base_seed))
