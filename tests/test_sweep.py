@@ -119,6 +119,23 @@ def test_resume_after_sigkill_gives_identical_results(tmp_path, write_config):
     assert (tmp_path / "killed" / "trials.csv").read_text() == (tmp_path / "ref" / "trials.csv").read_text()
 
 
+def test_unreadable_checkpoint_is_moved_aside_and_the_run_starts_over(tmp_path, smoke, write_config):
+    cfg = write_config(seeds=1, duration=0.32)
+    out = tmp_path / "o"
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    cmd = [sys.executable, "-m", "aspjax.sweep.cli", str(cfg), "--out", str(out), "--quiet"]
+    assert subprocess.run(cmd, env=env, capture_output=True).returncode == 0
+    reference = (out / "trials.csv").read_text()
+    (out / "trials.csv").unlink()
+    (out / checkpoints.CHECKPOINT).write_bytes(b"PK\x03\x04 truncated")
+    res = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr[-2000:]
+    notes = [line for line in res.stderr.splitlines() if "cannot be read" in line]
+    assert len(notes) == 1 and "starting over" in notes[0]
+    assert (out / "checkpoint.npz.unreadable").read_bytes() == b"PK\x03\x04 truncated"
+    assert (out / "trials.csv").read_text() == reference
+
+
 def test_other_config_in_same_folder_refused_unless_fresh(tmp_path, capsys, smoke, read_csv):
     out = tmp_path / "o"
     assert sweep_main([str(smoke), "--out", str(out), "--quiet", "--seeds", "1", "--duration", "0.32"]) == 0

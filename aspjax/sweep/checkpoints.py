@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import os
 import pathlib
+from typing import Callable
 
 import jax
 import jax.numpy as jnp
@@ -75,12 +76,18 @@ def checkpoint_meta(path: pathlib.Path) -> dict | None:
         return None
 
 
-def resume_point(path: pathlib.Path | None, fingerprint: str, layout: TrialLayout) -> tuple[int, pathlib.Path | None]:
+def resume_point(path: pathlib.Path | None, fingerprint: str, layout: TrialLayout,
+                 note: Callable[[str], None] = lambda message: None) -> tuple[int, pathlib.Path | None]:
     """``(chunks done, checkpoint to load)`` to resume from: the latest chunk that every
-    process holds a checkpoint of with this config's ``fingerprint``; ``(0, None)`` for none."""
+    process holds a checkpoint of with this config's ``fingerprint``; ``(0, None)`` for none.
+    A checkpoint that cannot be read is moved aside (``*.unreadable``) and ``note`` told."""
     usable = {}  # chunks done -> this process's checkpoint of this config
     for candidate in ([] if path is None else [path, previous_checkpoint(path)]):
         meta = checkpoint_meta(candidate)
+        if meta is None and candidate.exists():
+            aside = candidate.with_name(candidate.name + ".unreadable")
+            os.replace(candidate, aside)
+            note(f"{candidate} cannot be read (moved aside to {aside.name}); starting over")
         if meta is not None and meta["fingerprint"] == fingerprint:
             usable.setdefault(meta["chunks_done"], candidate)
     agreed = process_min(max(usable, default=0), layout.sharding)

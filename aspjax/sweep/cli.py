@@ -177,7 +177,8 @@ def _run_in(out, config, args, lead, quiet, sharding, lock, t_start) -> int:
               f"{config.duration:g} s each, on {layout}, in {out}{' (resuming)' if resume else ''}", file=sys.stderr)
     bar = ProgressBar(config.control_dt, quiet)
     try:
-        res = rollout.run(config, out, on_progress=bar.update, devices=args.devices)
+        res = rollout.run(config, out, on_progress=bar.update, devices=args.devices,
+                          on_note=lambda message: print(f"aspjax-sweep: note: {message}", file=sys.stderr))
     except (ParamsFileError, ValueError) as err:  # ValueError: e.g. a checkpoint of another process layout
         return _error(err)
     except KeyboardInterrupt:

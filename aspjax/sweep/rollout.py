@@ -206,6 +206,7 @@ def run(
     on_progress: Callable[[Progress], None] | None = None,
     stop_after_chunks: int | None = None,
     devices: int | None = None,
+    on_note: Callable[[str], None] = lambda message: None,
 ) -> Results:
     """Run every trial of ``config`` as one batched rollout.
 
@@ -215,7 +216,8 @@ def run(
     the same whatever the device or process count; padding trials are dropped. With
     ``out_dir`` a checkpoint is written there after each chunk and an existing one of the
     same config fingerprint is resumed (one process: whatever the device count; several:
-    with the same layout). ``on_progress`` is called after compiling and after each chunk.
+    with the same layout; an unreadable one is moved aside and ``on_note`` told). ``on_progress``
+    is called after compiling and after each chunk.
     ``stop_after_chunks`` stops early (for tests of resuming); the returned Results then
     cover only the steps done.
     """
@@ -232,7 +234,7 @@ def run(
     if out_dir is not None:
         pathlib.Path(out_dir).mkdir(parents=True, exist_ok=True)
         ckpt = pathlib.Path(out_dir) / checkpoints.checkpoint_name()
-    chunks_done, resume_from = checkpoints.resume_point(ckpt, config.fingerprint(), layout)
+    chunks_done, resume_from = checkpoints.resume_point(ckpt, config.fingerprint(), layout, on_note)
     traces = {}  # name -> (n, records so far, ...)
     if resume_from is not None:
         _, saved, traces = checkpoints.load_checkpoint(resume_from, layout.checkpoint_rows, layout.local_rows(carry))
