@@ -155,6 +155,14 @@ def make_trial(
     return Trial(init=init, step=step, init_metrics=init_metrics, accumulate=meter, w_init=w_init, w_target=w_target)
 
 
+def measured_step(trial: Trial, carry: tuple[TrialState, Metrics], rate: jax.Array, key: jax.Array):
+    """One control step with its metrics added (the wrapper every rollout scans):
+    ``((state, metrics), rate, key) -> ((state, metrics), record)``."""
+    state, metrics = carry
+    state, record = trial.step(state, rate, key)
+    return (state, trial.accumulate(metrics, record)), record
+
+
 def run_single(env: Env, net: Params, sensitivity, pose, rate: float, key: jax.Array, steps: int, clamp: bool = True, **trial_options):
     """One trial with its full per-step record: ``(final TrialState, final Metrics,
     StepRecord of (steps, ...))``. ``trial_options`` go to :func:`make_trial`."""
@@ -162,12 +170,7 @@ def run_single(env: Env, net: Params, sensitivity, pose, rate: float, key: jax.A
 
     @jax.jit
     def go(pose, rate, key):
-        def body(carry, _):
-            state, metrics = carry
-            state, record = trial.step(state, rate, key)
-            return (state, trial.accumulate(metrics, record)), record
-
-        (state, metrics), records = jax.lax.scan(body, (trial.init(pose), trial.init_metrics(pose)), None, length=steps)
+        (state, metrics), records = jax.lax.scan(lambda c, _: measured_step(trial, c, rate, key), (trial.init(pose), trial.init_metrics(pose)), None, length=steps)
         return state, metrics, records
 
     return go(jnp.asarray(pose, jnp.float32), jnp.float32(rate), key)

@@ -18,6 +18,7 @@ from aspjax.config import ConfigError
 from aspjax.metrics import degree_of_association
 from aspjax.sweep.config import SweepConfig, load_config
 from aspjax.sweep.rollout import build_trial, trial_identities
+from aspjax.trial import measured_step
 
 
 @dataclasses.dataclass(frozen=True)
@@ -63,30 +64,27 @@ def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
     env, _, trial = build_trial(config)
     ids = trial_identities(config)
     block = config.trials_per_block
-    full = TrialLayout(trial_sharding(1), len(ids), block)
-    rows = full.order[(index // block) * block:(index // block + 1) * block]  # the trial's block, padding included
-    layout = TrialLayout(trial_sharding(1), len(rows), block)
-    pick = lambda x: np.asarray(x)[rows]
+    sharding = trial_sharding(1)
+    order = TrialLayout(sharding, len(ids), block).order
+    rows = order[(index // block) * block:(index // block + 1) * block]  # the trial's block, padding included
     keys = jnp.asarray(ids.key_data(config.base_seed)[rows])
     rates = jnp.asarray(ids.rate[rows])
-    poses = jnp.asarray(pick(env.start_poses[ids.pose_number - 1].astype(np.float32)))
+    poses = jnp.asarray(env.start_poses[ids.pose_number[rows] - 1].astype(np.float32))
     sonar_input = config.conditioned == "sonar"
 
     def run_one(pose, rate, raw_key):
         key = jax.random.wrap_key_data(raw_key)
 
         def one_step(c, _):
-            state, metrics = c
-            state, record = trial.step(state, rate, key)
-            metrics = trial.accumulate(metrics, record)
-            cs = record.conditioned
+            c, record = measured_step(trial, c, rate, key)
+            metrics, cs = c[1], record.conditioned
             out = (record.pose, record.touch, cs if sonar_input else jnp.zeros(16, cs.dtype), jnp.zeros((), cs.dtype) if sonar_input else cs[0],
                    metrics.collisions, metrics.path_length, degree_of_association(record.weights, trial.w_init, trial.w_target))
-            return (state, metrics), out
+            return c, out
 
         carry = (trial.init(pose), trial.init_metrics(pose))
         return jax.lax.scan(one_step, carry, None, length=config.total_steps)[1]
 
-    run = jax.jit(blockwise(jax.vmap(run_one), block, layout.sharding))
+    run = jax.jit(blockwise(jax.vmap(run_one), block, sharding))
     out = jax.tree_util.tree_map(lambda x: np.asarray(x)[index % block], run(poses, rates, keys))
     return TrialReplay(config, index, np.asarray(env.start_poses[ids.pose_number[index] - 1]), *out, arena=env.arena)

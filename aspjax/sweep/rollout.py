@@ -30,7 +30,7 @@ from aspjax.sweep.processes import TrialLayout, trial_sharding
 from aspjax.train.io import load_params
 from aspjax.train.network import Params
 from aspjax.train.reflex import train_touch_network
-from aspjax.trial import StepRecord, Trial, make_trial
+from aspjax.trial import StepRecord, Trial, make_trial, measured_step
 
 
 def rate_code(rate: float) -> int:
@@ -174,9 +174,7 @@ def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding) -> Call
     ``records * record_every + tail`` steps; ``carry`` is (TrialState, Metrics) per trial."""
     def run_one(carry, rate, key, records: int, tail: int):
         def one_step(c, _):
-            state, metrics = c
-            state, record = trial.step(state, rate, key)
-            return (state, trial.accumulate(metrics, record)), record
+            return measured_step(trial, c, rate, key)
 
         def sample(c, _):
             c, recs = jax.lax.scan(one_step, c, None, length=record_every)
