@@ -6,12 +6,27 @@ and inside a batch; in a chaotic closed loop those last-bit differences grow int
 different trajectories. Written as an explicit chain of additions, each trial's
 arithmetic is the same whatever shares its batch (tests/test_sweep.py checks it).
 Use these on the small axes of the per-step code.
+
+:data:`COMPILER_OPTIONS` are the XLA options every rollout is compiled with.
 """
 
 from __future__ import annotations
 
 import jax
 import jax.numpy as jnp
+
+#: XLA options for the per-step rollouts (``jax.jit(..., compiler_options=...)``). XLA's
+#: CPU backend hands small dots and reductions to YNNPACK by default; for this model's
+#: batched 3x3 rotations and 16 x 25 ray tests those library calls cost more than XLA's
+#: own loops (benchmarks/profile_step.py: ~20 % of an env-step), and switching them off
+#: changes no result bit (docs/metrics.md, Speed). Per computation, not in XLA_FLAGS,
+#: so the engine compiles the same way whatever the user's environment or importing code.
+COMPILER_OPTIONS = {"xla_cpu_experimental_ynn_fusion_type": ""}
+
+
+def jit(fn, **jit_kwargs):
+    """``jax.jit(fn, **jit_kwargs)`` with :data:`COMPILER_OPTIONS` (for the top-level rollouts)."""
+    return jax.jit(fn, compiler_options=COMPILER_OPTIONS, **jit_kwargs)
 
 
 def ordered_sum(x: jax.Array, axis: int = -1) -> jax.Array:

@@ -21,7 +21,7 @@ import jax.numpy as jnp
 
 from aspjax.config import require
 from aspjax.metrics import Metrics, TRAP_SECONDS, accumulate, distance, init_metrics
-from aspjax.numerics import matvec
+from aspjax.numerics import jit, matvec
 from aspjax.plasticity import asp_update, clamp_net, target_weights
 from aspjax.sim import robot
 from aspjax.sim.env import Env, State
@@ -168,7 +168,7 @@ def run_single(env: Env, net: Params, sensitivity, pose, rate: float, key: jax.A
     StepRecord of (steps, ...))``. ``trial_options`` go to :func:`make_trial`."""
     trial = make_trial(env, net, sensitivity, clamp, **trial_options)
 
-    @jax.jit
+    @jit
     def go(pose, rate, key):
         (state, metrics), records = jax.lax.scan(lambda c, _: measured_step(trial, c, rate, key), (trial.init(pose), trial.init_metrics(pose)), None, length=steps)
         return state, metrics, records

@@ -25,6 +25,7 @@ import mujoco
 import mujoco.batch
 import numpy as np
 
+from aspjax import numerics
 from aspjax.sim import make_env, robot
 from aspjax.sim import geometry
 
@@ -57,7 +58,7 @@ def mjx_path(env, poses, steps, devices=1):
         shard = jax.sharding.NamedSharding(mesh, jax.sharding.PartitionSpec("robots"))
         poses, keys = jax.device_put(poses, shard), jax.device_put(keys, shard)
     t0 = time.perf_counter()
-    compiled = jax.jit(rollout).lower(poses, keys).compile()
+    compiled = numerics.jit(rollout).lower(poses, keys).compile()  # as the engine compiles
     compile_s = time.perf_counter() - t0
 
     def run():

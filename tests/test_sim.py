@@ -340,3 +340,32 @@ def test_head_on_contact_is_blind_to_touch():
             state = step(state, jnp.array([1.3, 1.3]), None)
         assert min_body_gap(env, np.asarray(state.pose)) < 1e-4  # pressed against the wall
         assert bool(np.asarray(sense(state)[0]).any()) == expect_touch, yaw_deg
+
+
+def test_mjx_copy_without_sensor_frames_steps_bit_identically():
+    """The MJX model leaves out the sonar sites, rangefinders and bumper spheres (nothing in
+    MJX reads them); its dynamics must be those of the full model to the last bit, against
+    walls too."""
+    from mujoco import mjx
+
+    from aspjax.sim.model import build_model
+
+    env = make_env("corridor")
+    full = build_model(env.arena)
+    full.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_SENSOR
+    lean = env.mjx_model
+    assert (lean.nsite, lean.nsensor, lean.ngeom) == (0, 0, full.ngeom - len(robot.BUMPER_NAMES))
+    commands = jnp.asarray(wall_driving_commands(400, np.random.default_rng(3)), jnp.float32)
+
+    def rollout(model, pose):
+        def body(data, cmd):
+            data = mjx.step(model, data.replace(qvel=env.body_velocity(data.qpos, cmd)))
+            return data, data.qpos
+
+        return jax.lax.scan(body, mjx.make_data(model).replace(qpos=pose), commands)[1]
+
+    poses = jnp.asarray(env.start_poses, jnp.float32)
+    ours = np.asarray(jax.jit(jax.vmap(lambda p: rollout(lean, p)))(poses))
+    ref = np.asarray(jax.jit(jax.vmap(lambda p: rollout(mjx.put_model(full), p)))(poses))
+    assert sum(min_body_gap(env, q) < 1e-3 for t in ref for q in t[::4]) > 20  # it presses walls
+    np.testing.assert_array_equal(ours, ref)

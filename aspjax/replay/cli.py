@@ -13,7 +13,6 @@ unwritable output, no OpenGL for --view 3d).
 
 from __future__ import annotations
 
-import argparse
 import os
 import pathlib
 import sys
@@ -21,6 +20,7 @@ import time
 import warnings
 
 from aspjax import compile_cache
+from aspjax.config import CliParser
 
 
 def _error(message) -> int:
@@ -57,7 +57,7 @@ def _check_renderer() -> str | None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="aspjax-replay", description="Write a video of one trial of a sweep.")
+    parser = CliParser(prog="aspjax-replay", description="Write a video of one trial of a sweep.")
     parser.add_argument("sweep", help="a folder written by aspjax-sweep (holding resolved.yaml)")
     parser.add_argument("--start", type=int, required=True, help="start pose (1-based)")
     parser.add_argument("--rate", type=float, required=True, help="association rate")

@@ -14,6 +14,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from aspjax import numerics
 from aspjax.config import ConfigError
 from aspjax.metrics import degree_of_association
 from aspjax.sweep.config import SweepConfig, load_config
@@ -85,6 +86,6 @@ def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
         carry = (trial.init(pose), trial.init_metrics(pose))
         return jax.lax.scan(one_step, carry, None, length=config.total_steps)[1]
 
-    run = jax.jit(blockwise(jax.vmap(run_one), block, sharding))
+    run = numerics.jit(blockwise(jax.vmap(run_one), block, sharding))
     out = jax.tree_util.tree_map(lambda x: np.asarray(x)[index % block], run(poses, rates, keys))
     return TrialReplay(config, index, np.asarray(env.start_poses[ids.pose_number[index] - 1]), *out, arena=env.arena)

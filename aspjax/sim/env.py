@@ -29,6 +29,9 @@ from aspjax.sim.arenas import Arena, get_arena
 from aspjax.sim.model import build_model
 
 
+MAX_SUBSTEPS = 64
+
+
 @dataclasses.dataclass(frozen=True)
 class EnvConfig:
     """World settings (the sweep config's ``world:`` section); ``make_env(arena, **overrides)``
@@ -41,11 +44,13 @@ class EnvConfig:
     max_wheel_speed: float = robot.MAX_WHEEL_SPEED  # rad/s
 
     def __post_init__(self):
-        require(self.control_dt > 0, "control_dt", f"must be > 0 seconds, got {self.control_dt!r}")
-        require(self.substeps >= 1, "substeps", f"must be >= 1, got {self.substeps!r}")
+        require(0 < self.control_dt <= 1.0, "control_dt", f"must be in (0, 1] seconds, got {self.control_dt!r}")
+        require(1 <= self.substeps <= MAX_SUBSTEPS, "substeps",
+                f"must be in 1..{MAX_SUBSTEPS} (each substep is traced and compiled into the step), got {self.substeps!r}")
         require(0.0 <= self.slip_noise < 1.0, "slip_noise", f"must be in [0, 1), got {self.slip_noise!r}")
         require(0.0 <= self.sonar_noise < 1.0, "sonar_noise", f"must be in [0, 1), got {self.sonar_noise!r}")
-        require(self.max_wheel_speed > 0, "max_wheel_speed", f"must be > 0 rad/s, got {self.max_wheel_speed!r}")
+        require(0 < self.max_wheel_speed <= 100.0, "max_wheel_speed",
+                f"must be in (0, 100] rad/s (the Pioneer 2's is {robot.MAX_WHEEL_SPEED:g}), got {self.max_wheel_speed!r}")
 
 
 @jax.tree_util.register_dataclass
@@ -161,9 +166,8 @@ def make_env(arena: str = "corridor", config: EnvConfig | None = None, **overrid
     arena_def = get_arena(arena)
     config = decode(EnvConfig, {**to_plain(config or EnvConfig()), **overrides}, "make_env")
     mj_model = build_model(arena_def, config.control_dt, config.substeps)
-    # The MJX copy skips MuJoCo's own sensors: sense() computes them in closed form.
-    mjx_source = build_model(arena_def, config.control_dt, config.substeps)
-    mjx_source.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_SENSOR
+    # The MJX copy has no sensors, sites or bumper spheres: sense() computes them in closed form.
+    mjx_source = build_model(arena_def, config.control_dt, config.substeps, sensors=False)
     # on this process's own device: in a multi-process run jax.devices()[0] may be another host's
     mjx_model = mjx.put_model(mjx_source, device=jax.local_devices()[0])
     return Env(arena=arena_def, config=config, mj_model=mj_model, mjx_model=mjx_model)

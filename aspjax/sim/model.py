@@ -17,8 +17,14 @@ PLANE_Z = robot.SONAR_HEIGHT
 MAX_CONTACT_POINTS = 4
 
 
-def build_mjcf(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int = 1) -> str:
-    """The MJCF text of the robot in ``arena``."""
+def build_mjcf(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int = 1, sensors: bool = True) -> str:
+    """The MJCF text of the robot in ``arena``.
+
+    ``sensors=False`` leaves out the bumper spheres (massless, colliding with nothing), the
+    sonar sites and their rangefinders: the MJX copy, whose sensors are computed in closed
+    form (env.py), so kinematics does not transform 21 frames nobody reads (the dynamics are
+    bit-identical, tests/test_sim.py).
+    """
     z = PLANE_Z
     walls = "\n".join(
         f'    <geom name="wall{i}" type="capsule" size="{arena.wall_radius}" '
@@ -34,7 +40,9 @@ def build_mjcf(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int
         f'      <site name="sonar{i}" pos="{x} {y} {z}" zaxis="{np.cos(a):.9f} {np.sin(a):.9f} 0" size="0.01"/>'
         for i, ((x, y), a) in enumerate(zip(robot.SONAR_XY, robot.SONAR_ANGLE))
     )
-    sensors = "\n".join(f'    <rangefinder name="sonar{i}" site="sonar{i}"/>' for i in range(len(robot.SONAR_XY)))
+    rangefinders = "\n".join(f'    <rangefinder name="sonar{i}" site="sonar{i}"/>' for i in range(len(robot.SONAR_XY)))
+    if not sensors:
+        bumpers = sites = rangefinders = ""
     return f"""<mujoco model="pioneer2_{arena.name}">
   <compiler angle="radian"/>
   <option timestep="{control_dt / substeps}" gravity="0 0 0" integrator="Euler"
@@ -64,12 +72,12 @@ def build_mjcf(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int
     </body>
   </worldbody>
   <sensor>
-{sensors}
+{rangefinders}
   </sensor>
 </mujoco>
 """
 
 
-def build_model(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int = 1) -> mujoco.MjModel:
+def build_model(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int = 1, sensors: bool = True) -> mujoco.MjModel:
     """Compile :func:`build_mjcf`."""
-    return mujoco.MjModel.from_xml_string(build_mjcf(arena, control_dt, substeps))
+    return mujoco.MjModel.from_xml_string(build_mjcf(arena, control_dt, substeps, sensors))

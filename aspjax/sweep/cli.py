@@ -15,7 +15,6 @@ run, a folder in use by another run); 3 some trials turned non-finite (marked fa
 
 from __future__ import annotations
 
-import argparse
 import os
 import pathlib
 import resource
@@ -23,6 +22,10 @@ import sys
 import time
 
 from aspjax import compile_cache
+from aspjax.config import CliParser
+
+MAX_CPU_DEVICES = 256
+MAX_PROCESSES = 1024
 
 
 def _peak_memory_gib() -> float:
@@ -68,7 +71,7 @@ def default_cpu_devices(config) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="aspjax-sweep", description="Run a conditioning sweep (start poses x association rates x seeds) as one batched rollout.")
+    parser = CliParser(prog="aspjax-sweep", description="Run a conditioning sweep (start poses x association rates x seeds) as one batched rollout.")
     parser.add_argument("config", help="sweep YAML, e.g. configs/paper.yaml")
     parser.add_argument("--seeds", type=int, help="runs per (start pose, rate)")
     parser.add_argument("--duration", type=float, help="seconds of simulated time per trial")
@@ -84,20 +87,24 @@ def main(argv: list[str] | None = None) -> int:
     compile_cache.add_arguments(parser)
     args = parser.parse_args(argv)
     t_start = time.perf_counter()
-    if args.cpu_devices is not None and args.cpu_devices < 1:
-        return _error(f"--cpu-devices must be >= 1, got {args.cpu_devices}")
+    if args.cpu_devices is not None and not 1 <= args.cpu_devices <= MAX_CPU_DEVICES:
+        return _error(f"--cpu-devices must be in 1..{MAX_CPU_DEVICES} (XLA starts threads for each), got {args.cpu_devices}")
     multi = [args.coordinator, args.num_processes, args.process_id]
     if any(v is not None for v in multi):
         if any(v is None for v in multi):
             return _error("a multi-host run needs all of --coordinator, --num-processes and --process-id")
-        if not (args.num_processes >= 1 and 0 <= args.process_id < args.num_processes):
+        if not 1 <= args.num_processes <= MAX_PROCESSES:
+            return _error(f"--num-processes must be in 1..{MAX_PROCESSES}, got {args.num_processes}")
+        if not 0 <= args.process_id < args.num_processes:
             return _error(f"--process-id must be in 0..{args.num_processes - 1}, got {args.process_id}")
+        host, _, port = args.coordinator.rpartition(":")
+        if not (host and port.isdigit() and 1 <= int(port) <= 65535):
+            return _error(f"--coordinator must be HOST:PORT with a port in 1..65535, got {args.coordinator!r}")
     lead = args.process_id in (None, 0)  # process 0 writes the outputs and talks
     quiet = args.quiet or not lead
 
     # loading the config starts no JAX backend, so the CPU device count can still be set
-    from aspjax.sweep.config import ConfigError, dump_config, load_config
-    from aspjax.train.io import ParamsFileError
+    from aspjax.sweep.config import ConfigError, load_config
 
     try:
         config = load_config(args.config, {"seeds": args.seeds, "duration": args.duration, "block_trials": args.block_trials})

@@ -73,11 +73,15 @@ class SweepConfig:
         require(self.duration > 0, "duration", f"must be > 0 seconds, got {self.duration!r}")
         require(self.total_steps >= 1, "duration", f"is shorter than one control step ({self.control_dt} s): {self.duration!r}")
         require(self.total_steps < 2**31, "duration", f"must be under {(2**31 - 1) * self.control_dt:.3g} s (the int32 step counter), got {self.duration!r}")
-        require(self.chunk_seconds > 0, "chunk_seconds", f"must be > 0, got {self.chunk_seconds!r}")
-        require(self.block_trials is None or self.block_trials >= 1, "block_trials", f"must be >= 1 or null, got {self.block_trials!r}")
-        require(self.record_every >= 1, "record_every", f"must be >= 1, got {self.record_every!r}")
+        require(self.chunk_seconds >= self.control_dt, "chunk_seconds", f"must be >= one control step ({self.control_dt:g} s), got {self.chunk_seconds!r}")
+        require(self.block_trials is None or 1 <= self.block_trials <= self.n_trials, "block_trials",
+                f"must be in 1..{self.n_trials} (the trial count) or null, got {self.block_trials!r}")
+        require(1 <= self.record_every <= self.total_steps, "record_every",
+                f"must be in 1..{self.total_steps} (the trial's control steps), got {self.record_every!r}")
+        require(-2**63 <= self.base_seed < 2**63, "base_seed", f"must be a 64-bit integer (jax.random.key), got {self.base_seed!r}")
         require(0.0 <= self.dissociation_rate <= 1.0, "dissociation_rate", f"has value {self.dissociation_rate!r} outside [0, 1]")
-        require(self.blind_after is None or self.blind_after >= 0, "blind_after", f"must be >= 0 seconds or null, got {self.blind_after!r}")
+        require(self.blind_after is None or 0 <= self.blind_after <= self.duration, "blind_after",
+                f"must be in [0, duration = {self.duration:g}] seconds or null (never), got {self.blind_after!r}")
         require(self.conditioned in NAMED_SENSITIVITY, "conditioned", f"has unknown value {self.conditioned!r}; valid: sonar, bell")
         rows, named = (16 if self.conditioned == "sonar" else 1), NAMED_SENSITIVITY[self.conditioned]
         s = self.sensitivity
@@ -90,6 +94,8 @@ class SweepConfig:
                 raise InvalidValue("sensitivity", f"must be a {rows} x 5 matrix of numbers, got {s!r}") from None
             require(m.shape == (rows, 5), "sensitivity", f"must be {rows} x 5 (rows = conditioned inputs, columns u1..u5), got shape {m.shape}")
             require(bool(np.all(np.isfinite(m)) and np.all(m >= 0)), "sensitivity", f"must be finite and non-negative, got min {np.nanmin(m)!r}")
+            f32 = float(np.finfo(np.float32).max)
+            require(bool(np.all(m <= f32)), "sensitivity", f"must be at most {f32:.4g} (float32), got max {m.max()!r}")
             set_("sensitivity", tuple(tuple(float(v) for v in row) for row in m))
 
     # -- derived ----------------------------------------------------------------------

@@ -22,6 +22,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from aspjax import numerics
 from aspjax.metrics import Metrics, degree_of_association, trial_columns
 from aspjax.sim import Env, make_env
 from aspjax.sweep import checkpoints
@@ -188,7 +189,7 @@ def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding) -> Call
 
     # every leaf (zero-size ones too) keeps the trial axis sharded, so chunk i's output
     # is exactly the input chunk i + 1 was compiled for
-    @functools.partial(jax.jit, static_argnames=("records", "tail"), out_shardings=sharding)
+    @functools.partial(numerics.jit, static_argnames=("records", "tail"), out_shardings=sharding)
     def chunk(carry, rates, raw_keys, records: int, tail: int):
         def run_block(c, r, k):
             return jax.vmap(lambda c, r, k: run_one(c, r, jax.random.wrap_key_data(k), records, tail))(c, r, k)
@@ -226,7 +227,7 @@ def run(
     rates, keys = layout.put(ids.rate), layout.put(ids.key_data(config.base_seed))
     poses = layout.put(env.start_poses[ids.pose_number - 1].astype(np.float32))
     init = jax.vmap(lambda pose: (trial.init(pose), trial.init_metrics(pose)))
-    carry = jax.jit(blockwise(init, layout.block, layout.sharding), out_shardings=layout.sharding)(poses)
+    carry = numerics.jit(blockwise(init, layout.block, layout.sharding), out_shardings=layout.sharding)(poses)
 
     ckpt = None
     if out_dir is not None:

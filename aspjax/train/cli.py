@@ -9,12 +9,12 @@ Flags override the YAML; the YAML may hold any TrainConfig field. Exit codes: 0 
 
 from __future__ import annotations
 
-import argparse
 import pathlib
 import sys
 import time
 
 from aspjax import compile_cache
+from aspjax.config import CliParser
 from aspjax.config import ConfigError, decode, read_yaml
 from aspjax.train.io import ParamsFileError, save_params
 from aspjax.train.reflex import TrainConfig, pattern_table, train_touch_network
@@ -40,7 +40,7 @@ def format_table(table, tolerance: float) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="aspjax-train", description="Train the touch-only reflex network (paper Section 4.1).")
+    parser = CliParser(prog="aspjax-train", description="Train the touch-only reflex network (paper Section 4.1).")
     parser.add_argument("--config", help="YAML with TrainConfig fields")
     parser.add_argument("--hidden", type=int, help="tanh hidden units (default 10)")
     parser.add_argument("--seed", type=int, help="PRNG seed (default 0)")

@@ -27,10 +27,11 @@ class TrainConfig:
     tolerance: float = 0.05  # rad/s, every pattern must be within this of its target
 
     def __post_init__(self):
-        require(self.hidden >= 1, "hidden", f"must be >= 1, got {self.hidden!r}")
-        require(self.steps >= 1, "steps", f"must be >= 1, got {self.steps!r}")
-        require(self.learning_rate > 0, "learning_rate", f"must be > 0, got {self.learning_rate!r}")
-        require(self.tolerance > 0, "tolerance", f"must be > 0 rad/s, got {self.tolerance!r}")
+        require(1 <= self.hidden <= 1024, "hidden", f"must be in 1..1024 (every trial carries hidden x 16 conditioned weights), got {self.hidden!r}")
+        require(-2**63 <= self.seed < 2**63, "seed", f"must be a 64-bit integer (jax.random.key), got {self.seed!r}")
+        require(1 <= self.steps <= 10**7, "steps", f"must be in 1..10000000 Adam steps, got {self.steps!r}")
+        require(0 < self.learning_rate <= 1, "learning_rate", f"must be in (0, 1], got {self.learning_rate!r}")
+        require(0 < self.tolerance <= 10, "tolerance", f"must be in (0, 10] rad/s, got {self.tolerance!r}")
 
 
 def reflex_dataset() -> tuple[np.ndarray, np.ndarray]:
