@@ -120,10 +120,11 @@ def test_checkpoint_of_another_process_layout_is_refused_in_one_line(tmp_path):
     states = {"pose": np.arange(90, dtype=np.float32).reshape(30, 3)}
     traces = {"xy": np.ones((30, 4, 2), np.float32)}
     path = tmp_path / "checkpoint-0-of-2.npz"
-    checkpoints.save_checkpoint(path, 1, "f", [0, 30], states, traces)
-    meta, loaded, loaded_traces = checkpoints.load_checkpoint(path, [0, 30], {"pose": np.zeros((30, 3), np.float32)})
-    assert meta["chunks_done"] == 1 and np.array_equal(loaded["pose"], states["pose"])
-    assert np.array_equal(loaded_traces["xy"], traces["xy"])
+    finished = {"collisions": np.arange(60)}
+    checkpoints.save_checkpoint(path, 1, "f", [0, 30], states, traces, finished, wave_blocks=3)
+    meta, loaded, loaded_traces, loaded_rows = checkpoints.load_checkpoint(path, [0, 30], {"pose": np.zeros((30, 3), np.float32)})
+    assert meta["chunks_done"] == 1 and meta["wave_blocks"] == 3 and np.array_equal(loaded["pose"], states["pose"])
+    assert np.array_equal(loaded_traces["xy"], traces["xy"]) and np.array_equal(loaded_rows["collisions"], finished["collisions"])
     with pytest.raises(ValueError, match=r"rows 0\.\.29.*rows 0\.\.59.*--fresh") as err:
         checkpoints.load_checkpoint(path, [0, 60], {"pose": np.zeros((60, 3), np.float32)})
     assert "\n" not in str(err.value)

@@ -1,4 +1,5 @@
-"""Checkpoints of a sweep: every batched state leaf and the traces so far, after each chunk.
+"""Checkpoints of a sweep, after each chunk: every batched state leaf and the traces so far
+of the wave running, and the trials.csv rows of the waves finished before it.
 
 One file per process (``checkpoint.npz`` for one process), written to a temporary name,
 fsynced and renamed. With several processes each also keeps its checkpoint of the chunk
@@ -17,7 +18,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aspjax.sweep.processes import TrialLayout, process_min
+from aspjax.sweep.processes import process_min
 
 CHECKPOINT = "checkpoint.npz"
 
@@ -35,12 +36,17 @@ def previous_checkpoint(path: pathlib.Path) -> pathlib.Path:
 
 
 def save_checkpoint(path: pathlib.Path, chunks_done: int, fingerprint: str, rows: list[int], states,
-                    traces: dict[str, np.ndarray], keep_previous: bool = False) -> None:
-    """Write ``states`` (a pytree of this process's rows) and ``traces`` (name -> array)."""
+                    traces: dict[str, np.ndarray], finished: dict[str, np.ndarray] | None = None, wave_blocks: int = 1,
+                    keep_previous: bool = False) -> None:
+    """Write ``states`` (a pytree of this process's rows of the running wave), ``traces``
+    (name -> array) and ``finished`` (trials.csv column -> rows of the finished waves)."""
     leaves = jax.tree_util.tree_leaves(states)
+    finished = finished or {}
     arrays = {f"state_{i}": np.asarray(leaf) for i, leaf in enumerate(leaves)}
     arrays.update({f"trace_{name}": np.asarray(v) for name, v in traces.items()})
-    meta = {"chunks_done": chunks_done, "fingerprint": fingerprint, "n_leaves": len(leaves), "rows": rows, "traces": list(traces)}
+    arrays.update({f"row_{name}": np.asarray(v) for name, v in finished.items()})
+    meta = {"chunks_done": chunks_done, "fingerprint": fingerprint, "n_leaves": len(leaves), "rows": rows, "traces": list(traces),
+            "finished": list(finished), "wave_blocks": wave_blocks}
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "wb") as f:
         np.savez(f, meta=np.array(json.dumps(meta)), **arrays)
@@ -52,19 +58,20 @@ def save_checkpoint(path: pathlib.Path, chunks_done: int, fingerprint: str, rows
 
 
 def load_checkpoint(path: pathlib.Path, rows: list[int], template):
-    """``(meta, states like template, traces)`` from :func:`save_checkpoint`'s file; a
-    one-line ValueError if it holds other rows or another state layout."""
+    """``(meta, states like template, traces, finished rows)`` from :func:`save_checkpoint`'s
+    file; a one-line ValueError if it holds other rows or another state layout."""
     with np.load(path, allow_pickle=False) as data:
         meta = json.loads(str(data["meta"]))
         leaves_t, treedef = jax.tree_util.tree_flatten(template)
-        if meta["n_leaves"] != len(leaves_t) or "traces" not in meta:
+        if meta["n_leaves"] != len(leaves_t) or "finished" not in meta:
             raise ValueError(f"{path}: checkpoint does not match this engine's state layout; pass --fresh")
         if meta["rows"] != rows:
             raise ValueError(f"{path} holds trial rows {meta['rows'][0]}..{meta['rows'][1] - 1}, but this process now owns rows "
                              f"{rows[0]}..{rows[1] - 1}; restart every process with the devices it had (--cpu-devices, --devices) or pass --fresh")
         leaves = [jnp.asarray(data[f"state_{i}"], dtype=t.dtype) for i, t in enumerate(leaves_t)]
         traces = {name: np.asarray(data[f"trace_{name}"]) for name in meta["traces"]}
-    return meta, jax.tree_util.tree_unflatten(treedef, leaves), traces
+        finished = {name: np.asarray(data[f"row_{name}"]) for name in meta["finished"]}
+    return meta, jax.tree_util.tree_unflatten(treedef, leaves), traces, finished
 
 
 def checkpoint_meta(path: pathlib.Path) -> dict | None:
@@ -76,7 +83,7 @@ def checkpoint_meta(path: pathlib.Path) -> dict | None:
         return None
 
 
-def resume_point(path: pathlib.Path | None, fingerprint: str, layout: TrialLayout,
+def resume_point(path: pathlib.Path | None, fingerprint: str, sharding: jax.sharding.NamedSharding,
                  note: Callable[[str], None] = lambda message: None) -> tuple[int, pathlib.Path | None]:
     """``(chunks done, checkpoint to load)`` to resume from: the latest chunk that every
     process holds a checkpoint of with this config's ``fingerprint``; ``(0, None)`` for none.
@@ -90,7 +97,7 @@ def resume_point(path: pathlib.Path | None, fingerprint: str, layout: TrialLayou
             note(f"{candidate} cannot be read (moved aside to {aside.name}); starting over")
         if meta is not None and meta["fingerprint"] == fingerprint:
             usable.setdefault(meta["chunks_done"], candidate)
-    agreed = process_min(max(usable, default=0), layout.sharding)
+    agreed = process_min(max(usable, default=0), sharding)
     if agreed == 0:
         return 0, None
     if agreed not in usable:

@@ -32,6 +32,30 @@ def _peak_memory_gib() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20  # KiB on Linux
 
 
+def available_memory() -> int:
+    """Bytes this process may still allocate: the kernel's MemAvailable, or less under a
+    cgroup (container) memory limit."""
+    limits = []
+    try:
+        for line in open("/proc/meminfo"):
+            if line.startswith("MemAvailable:"):
+                limits.append(int(line.split()[1]) * 1024)
+    except OSError:
+        limits.append(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    try:
+        limit, used = (pathlib.Path("/sys/fs/cgroup", f).read_text().strip() for f in ("memory.max", "memory.current"))
+        if limit != "max":
+            limits.append(int(limit) - int(used))
+    except (OSError, ValueError):
+        pass
+    return min(limits)
+
+
+def _out_of_memory(err: BaseException) -> bool:
+    """A failed allocation: Python's MemoryError or XLA's RESOURCE_EXHAUSTED."""
+    return isinstance(err, MemoryError) or "RESOURCE_EXHAUSTED" in str(err) or "Out of memory" in str(err)
+
+
 def _error(message) -> int:
     print(f"aspjax-sweep: error: {message}", file=sys.stderr)
     return 2
@@ -84,6 +108,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--coordinator", metavar="HOST:PORT", help="multi-host run: address of process 0 (jax.distributed)")
     parser.add_argument("--num-processes", type=int, help="multi-host run: number of processes")
     parser.add_argument("--process-id", type=int, help="multi-host run: this process's index, 0..num-processes-1")
+    parser.add_argument("--ignore-memory-estimate", action="store_true", help="run even when the estimated memory exceeds what is available")
     compile_cache.add_arguments(parser)
     args = parser.parse_args(argv)
     t_start = time.perf_counter()
@@ -141,6 +166,23 @@ def main(argv: list[str] | None = None) -> int:
             previous = None
         if previous != config.fingerprint() and not args.fresh:
             return _error(f"{out} holds results of a different config; pass --fresh to replace them or choose --out")
+    from aspjax.sweep import checkpoints, rollout
+
+    meta = checkpoints.checkpoint_meta(out / checkpoints.checkpoint_name())
+    resume = meta is not None and meta["fingerprint"] == config.fingerprint()
+    n_dev, block = sharding.mesh.size, config.trials_per_block
+    needed, available = rollout.memory_estimate(config, n_dev), available_memory()
+    if not quiet:
+        n_waves = -(-config.n_trials // (rollout.wave_blocks(config.n_trials, block) * block))
+        padded = processes.padded_trials(config.n_trials, n_dev, block) if n_waves == 1 else None
+        layout = f"{n_dev} device(s) x blocks of {block} trials"
+        layout += f", {n_waves} waves" if n_waves > 1 else f" ({padded - config.n_trials} of them padding)" if padded > config.n_trials else ""
+        print(f"aspjax-sweep: {config.n_trials:,} trials ({len(config.start_poses)} start poses x {len(config.rates)} rates x {config.seeds} seeds), "
+              f"{config.duration:g} s each, {config.n_trials * config.total_steps:.3g} env-steps, on {layout}; memory about "
+              f"{needed / 2**30:.1f} GiB of {available / 2**30:.1f} GiB available; in {out}{' (resuming)' if resume else ''}", file=sys.stderr)
+    if needed > available and not args.ignore_memory_estimate:
+        return _error(f"this sweep needs about {needed / 2**30:.3g} GiB of memory but {available / 2**30:.3g} GiB are available; "
+                      "run fewer trials (--seeds) or pass --ignore-memory-estimate")
     lock = FolderLock(out, ".aspjax-sweep.lock" if jax.process_count() == 1 else f".aspjax-sweep-{jax.process_index()}-of-{jax.process_count()}.lock")
     try:
         lock.acquire()
@@ -172,22 +214,19 @@ def _run_in(out, config, args, lead, quiet, sharding, lock, t_start) -> int:
     if lead:
         resolved.write_text(dump_config(config))
 
-    if not quiet:
-        meta = checkpoints.checkpoint_meta(ckpt)
-        resume = meta is not None and meta["fingerprint"] == config.fingerprint()
-        n_dev, block = sharding.mesh.size, config.trials_per_block
-        padded = processes.padded_trials(config.n_trials, n_dev, block)
-        layout = f"{n_dev} device(s) x {padded // n_dev // block} block(s) of {block} trials"
-        if padded > config.n_trials:
-            layout += f", {padded - config.n_trials} of them padding"
-        print(f"aspjax-sweep: {config.n_trials} trials ({len(config.start_poses)} start poses x {len(config.rates)} rates x {config.seeds} seeds), "
-              f"{config.duration:g} s each, on {layout}, in {out}{' (resuming)' if resume else ''}", file=sys.stderr)
     bar = ProgressBar(config.control_dt, quiet)
     try:
         res = rollout.run(config, out, on_progress=bar.update, devices=args.devices,
                           on_note=lambda message: print(f"aspjax-sweep: note: {message}", file=sys.stderr))
     except (ParamsFileError, ValueError) as err:  # ValueError: e.g. a checkpoint of another process layout
         return _error(err)
+    except Exception as err:  # an allocation that failed despite the estimate: the checkpoints so far stay
+        if not _out_of_memory(err):
+            raise
+        print(f"aspjax-sweep: error: out of memory ({type(err).__name__}: {str(err).splitlines()[0][:160] if str(err) else 'allocation failed'}); "
+              f"the checkpoint in {out} keeps the chunks done: rerun the same command to resume, with fewer --cpu-devices or smaller "
+              "block_trials", file=sys.stderr)
+        return 3
     except KeyboardInterrupt:
         print(f"\naspjax-sweep: interrupted; run the same command again to resume from the last checkpoint in {out}", file=sys.stderr)
         return 130

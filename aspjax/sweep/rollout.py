@@ -199,6 +199,74 @@ def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding) -> Call
     return chunk
 
 
+#: Trials simulated together before their results are written out and the next wave
+#: starts: memory is bounded by the wave, not the sweep (docs/metrics.md).
+WAVE_TRIALS = 2048
+
+
+def wave_blocks(n_trials: int, block: int, wave_trials: int = WAVE_TRIALS) -> int:
+    """Blocks per wave: the largest divisor of the sweep's block count that holds at most
+    ``wave_trials`` trials (at least one block). A divisor, so every wave has the same
+    padded shape and one compiled chunk serves them all; the waves are consecutive runs
+    of blocks, the same whatever the device layout."""
+    n_blocks = -(-n_trials // block)
+    return max(b for b in range(1, n_blocks + 1) if n_blocks % b == 0 and (b == 1 or b * block <= wave_trials))
+
+
+def memory_estimate(config: SweepConfig, n_devices: int, wave_trials: int = WAVE_TRIALS) -> int:
+    """Bytes a run of ``config`` is expected to need at its peak, from the shapes of one
+    trial's state and trace sample (``jax.eval_shape``: nothing is trained or allocated) and
+    the trial counts only: a fixed base for JAX and the compiled program, the wave's state
+    (on the devices and its checkpoint copy) and traces (as gathered, concatenated and
+    saved), every trial's trials.csv row, and the rows of one rate a figure reads back.
+    Calibrated in benchmarks/sweep_memory.py."""
+    env = make_env(config.arena, config.world)
+    shapes = jax.eval_shape(lambda: load_network(config))  # traced, not trained
+    net = jax.tree_util.tree_map(lambda x: jnp.zeros(x.shape, x.dtype), shapes)
+    trial = make_trial(env, net, config.sensitivity_matrix(), clamp=config.clamp, conditioned=config.conditioned, bell=config.bell,
+                       blind_after=config.blind_after, dissociation_rate=config.dissociation_rate)
+    pose, rate, key = jnp.zeros(3, jnp.float32), jnp.float32(0), jax.random.key(0)
+    carry = jax.eval_shape(lambda p: (trial.init(p), trial.init_metrics(p)), pose)
+    (_, metrics), record = jax.eval_shape(lambda c: measured_step(trial, c, rate, key), carry)
+    sample = jax.eval_shape(lambda r, m: trace_sample(trial, r, m), record, metrics)
+    nbytes = lambda tree: sum(x.size * x.dtype.itemsize for x in jax.tree_util.tree_leaves(tree))
+    n, block = config.n_trials, config.trials_per_block
+    wave = wave_blocks(n, block, wave_trials) * block
+    from aspjax.sweep.processes import padded_trials
+
+    wave_padded = padded_trials(min(n, wave), n_devices, block)
+    records = sum(r for r, _ in chunk_plan(config))
+    trace_row = records * nbytes(sample)
+    base = 1 << 30
+    return int(base + wave_padded * (3 * nbytes(carry) + 3 * trace_row) + n * 400 + -(-n // len(config.rates)) * trace_row)
+
+
+class TraceStore:
+    """The traces of every trial, ``(n_trials, records, ...)`` per name, filled wave by
+    wave: ``.npy`` files under ``folder`` (memory-mapped, so a sweep's traces never need to
+    fit in memory), or host arrays when ``folder`` is None."""
+
+    def __init__(self, folder: pathlib.Path | None, n_trials: int, records: int):
+        self.folder, self.n, self.records, self.arrays = folder, n_trials, records, {}
+
+    def write(self, start: int, traces: dict[str, np.ndarray]) -> None:
+        """Rows ``start ..`` of every trace (a finished wave's, all its records)."""
+        for name, values in traces.items():
+            if name not in self.arrays:
+                shape, dtype = (self.n, self.records) + values.shape[2:], values.dtype
+                if self.folder is None:
+                    self.arrays[name] = np.zeros(shape, dtype)
+                else:
+                    self.folder.mkdir(parents=True, exist_ok=True)
+                    path = self.folder / f"{name}.npy"
+                    old = np.load(path, mmap_mode="r+") if path.exists() else None
+                    fits = old is not None and old.shape == shape and old.dtype == dtype
+                    self.arrays[name] = old if fits else np.lib.format.open_memmap(path, mode="w+", dtype=dtype, shape=shape)
+            self.arrays[name][start:start + len(values)] = values
+            if self.folder is not None:
+                self.arrays[name].flush()
+
+
 def run(
     config: SweepConfig,
     out_dir: str | os.PathLike | None = None,
@@ -206,70 +274,121 @@ def run(
     stop_after_chunks: int | None = None,
     devices: int | None = None,
     on_note: Callable[[str], None] = lambda message: None,
+    wave_trials: int = WAVE_TRIALS,
 ) -> Results:
-    """Run every trial of ``config`` as one batched rollout.
+    """Run every trial of ``config`` as one batched rollout, wave by wave.
 
     The trial axis is sharded over ``devices`` local devices per process (all when None;
     see :func:`aspjax.sweep.processes.trial_sharding`), each device running its share in
     blocks of ``config.trials_per_block`` trials (:func:`blockwise`), so the results are
-    the same whatever the device or process count; padding trials are dropped. With
-    ``out_dir`` a checkpoint is written there after each chunk and an existing one of the
-    same config fingerprint is resumed (one process: whatever the device count; several:
-    with the same layout; an unreadable one is moved aside and ``on_note`` told). ``on_progress``
-    is called after compiling and after each chunk.
+    the same whatever the device or process count; padding trials are dropped. Sweeps of
+    more than ``wave_trials`` trials run in waves of whole blocks (:func:`wave_blocks`;
+    the paper's 450 trials are one wave): a wave's per-trial rows are kept and its traces
+    written out (to ``out_dir/traces/*.npy``) before the next starts, so memory does not
+    grow with the number of trials beyond those rows. Results do not depend on the wave
+    size. With ``out_dir`` a checkpoint is written there after each chunk and an existing
+    one of the same config fingerprint is resumed (one process: whatever the device count;
+    several: with the same layout; an unreadable one is moved aside and ``on_note`` told).
+    ``on_progress`` is called after compiling and after each chunk.
     ``stop_after_chunks`` stops early (for tests of resuming); the returned Results then
-    cover only the steps done.
+    cover only the trials finished.
     """
     t_start = time.perf_counter()
     env, net, trial = build_trial(config)
     ids = trial_identities(config)
-    layout = TrialLayout(trial_sharding(devices), len(ids), config.trials_per_block)
-    rates, keys = layout.put(ids.rate), layout.put(ids.key_data(config.base_seed))
-    poses = layout.put(env.start_poses[ids.pose_number - 1].astype(np.float32))
-    init = jax.vmap(lambda pose: (trial.init(pose), trial.init_metrics(pose)))
-    carry = numerics.jit(blockwise(init, layout.block, layout.sharding), out_shardings=layout.sharding)(poses)
+    n, fingerprint = len(ids), config.fingerprint()
+    sharding = trial_sharding(devices)
+    key_data = ids.key_data(config.base_seed)
+    start_poses = env.start_poses[ids.pose_number - 1].astype(np.float32)
+    init = numerics.jit(blockwise(jax.vmap(lambda pose: (trial.init(pose), trial.init_metrics(pose))), config.trials_per_block, sharding),
+                        out_shardings=sharding)
 
     ckpt = None
     if out_dir is not None:
         pathlib.Path(out_dir).mkdir(parents=True, exist_ok=True)
         ckpt = pathlib.Path(out_dir) / checkpoints.checkpoint_name()
-    chunks_done, resume_from = checkpoints.resume_point(ckpt, config.fingerprint(), layout, on_note)
-    traces = {}  # name -> (n, records so far, ...)
+    done_chunks, resume_from = checkpoints.resume_point(ckpt, fingerprint, sharding, on_note)
+    meta = checkpoints.checkpoint_meta(resume_from) if resume_from is not None else None
+    per_wave = meta["wave_blocks"] if meta else wave_blocks(n, config.trials_per_block, wave_trials)
+    wave_size = per_wave * config.trials_per_block
+    n_waves = -(-n // wave_size)
+    plan, every = chunk_plan(config), config.record_every
+    steps_of = [r * every + t for r, t in plan]
+    lead = jax.process_index() == 0
+    store = TraceStore(None if out_dir is None else pathlib.Path(out_dir) / "traces", n, sum(r for r, _ in plan)) if lead else None
+    rows = {}  # trials.csv column -> (n,) host array, filled as waves finish
+
+    def wave_inputs(w: int):
+        lo, hi = w * wave_size, min(n, (w + 1) * wave_size)
+        layout = TrialLayout(sharding, hi - lo, config.trials_per_block)
+        carry = init(layout.put(start_poses[lo:hi]))
+        return lo, hi, layout, carry, layout.put(ids.rate[lo:hi]), layout.put(key_data[lo:hi])
+
+    wave = 0 if not done_chunks else (done_chunks - 1) // len(plan)
+    lo, hi, layout, carry, rates, keys = wave_inputs(wave)
+    traces = {}  # name -> (wave trials, records so far, ...)
     if resume_from is not None:
-        _, saved, traces = checkpoints.load_checkpoint(resume_from, layout.checkpoint_rows, layout.local_rows(carry))
+        _, saved, traces, rows = checkpoints.load_checkpoint(resume_from, layout.checkpoint_rows, layout.local_rows(carry))
         carry = layout.from_local_rows(saved)
 
     # trace and compile each distinct chunk shape ahead of time, so both are reported apart
     # (a warm persistent compilation cache skips the compiling, never the tracing)
-    plan, every = chunk_plan(config), config.record_every
-    chunk = make_chunk_fn(trial, every, layout.block, layout.sharding)
+    chunk = make_chunk_fn(trial, every, layout.block, sharding)
     t0 = time.perf_counter()
-    lowered = {shape: chunk.lower(carry, rates, keys, records=shape[0], tail=shape[1]) for shape in sorted(set(plan[chunks_done:]))}
+    lowered = {shape: chunk.lower(carry, rates, keys, records=shape[0], tail=shape[1]) for shape in sorted(set(plan))}
     t1 = time.perf_counter()
     compiled = {shape: low.compile() for shape, low in lowered.items()}
     trace_s, compile_s = t1 - t0, time.perf_counter() - t1
 
-    steps_done = sum(r * every + t for r, t in plan[:chunks_done])
-    compute_s, steps_this_run = 0.0, 0
+    n_chunks = len(plan)
+    trial_steps = lambda chunks: sum(min(wave_size, n - (c // n_chunks) * wave_size) * steps_of[c % n_chunks] for c in range(chunks))
+    g = done_chunks  # chunks done over all waves; the checkpoint holds the wave of the last one
+    steps_done, compute_s, steps_this_run, chunks_run = trial_steps(g), 0.0, 0, 0
     report = on_progress or (lambda progress: None)
-    report(Progress(steps_done, config.total_steps, 0, 0.0, len(ids)))
-    for i in range(chunks_done, len(plan) if stop_after_chunks is None else min(len(plan), stop_after_chunks)):
+    report(Progress(steps_done / n, config.total_steps, 0, 0.0, n))
+    finished = wave * wave_size  # trials whose rows are in ``rows``
+    while True:
+        if g - wave * n_chunks == n_chunks:  # the wave is complete: keep its rows, write its traces
+            _finish_wave(trial, config, layout.gather(carry), traces, lo, rows, store, n)
+            finished, wave = hi, wave + 1
+            if wave == n_waves:
+                break
+            lo, hi, layout, carry, rates, keys = wave_inputs(wave)
+            traces = {}
+            continue
+        if stop_after_chunks is not None and chunks_run >= stop_after_chunks:
+            break
         t0 = time.perf_counter()
-        carry, chunk_traces = compiled[plan[i]](carry, rates, keys)
+        carry, chunk_traces = compiled[plan[g % n_chunks]](carry, rates, keys)
         new = layout.gather(chunk_traces)
         compute_s += time.perf_counter() - t0
         traces = {k: np.concatenate([traces[k], v], axis=1) if k in traces else v for k, v in new.items()}
-        n = plan[i][0] * every + plan[i][1]
-        steps_done, steps_this_run = steps_done + n, steps_this_run + n
+        steps_this_run += (hi - lo) * steps_of[g % n_chunks]
+        g, chunks_run = g + 1, chunks_run + 1
+        steps_done = trial_steps(g)
         if ckpt is not None:
-            checkpoints.save_checkpoint(ckpt, i + 1, config.fingerprint(), layout.checkpoint_rows, layout.local_rows(carry), traces,
-                                        keep_previous=not layout.single)
-        report(Progress(steps_done, config.total_steps, steps_this_run, compute_s, len(ids)))
+            checkpoints.save_checkpoint(ckpt, g, fingerprint, layout.checkpoint_rows, layout.local_rows(carry), traces,
+                                        rows, wave_blocks=per_wave, keep_previous=not layout.single)
+        report(Progress(steps_done / n, config.total_steps, steps_this_run / n, compute_s, n))
 
-    state, metrics = layout.gather(carry)
-    failed_step = np.asarray(metrics.failed_step).astype(np.int64)
-    timing = {"devices": layout.n_devices, "block_trials": layout.block, "padded_trials": layout.n_padded, "trace_s": trace_s, "compile_s": compile_s,
-              "compute_s": compute_s, "wall_s": time.perf_counter() - t_start, "steps_this_run": steps_this_run, "steps_done": steps_done,
-              "env_steps_per_s": steps_this_run * len(ids) / compute_s if compute_s else 0.0}
-    return Results(config, ids, trial_columns(metrics, state.w, trial.w_init, trial.w_target, config.control_dt), traces,
-                   failed_step >= 0, failed_step, timing, net)
+    failed_step = rows["failed_step"][:finished] if rows else np.zeros(0, np.int64)
+    metrics = {k: v[:finished] for k, v in rows.items() if k != "failed_step"}
+    kept = {k: v[:finished] for k, v in (store.arrays if store is not None else {}).items()}
+    timing = {"devices": layout.n_devices, "block_trials": layout.block, "padded_trials": layout.n_padded * n_waves, "waves": n_waves,
+              "wave_trials": wave_size, "trace_s": trace_s, "compile_s": compile_s, "compute_s": compute_s,
+              "wall_s": time.perf_counter() - t_start, "steps_this_run": steps_this_run / n, "steps_done": steps_done / n,
+              "env_steps_per_s": steps_this_run / compute_s if compute_s else 0.0}
+    done_ids = Identities(ids.pose_number[:finished], ids.rate[:finished], ids.seed[:finished])
+    return Results(config, done_ids, metrics, kept, failed_step >= 0, failed_step, timing, net)
+
+
+def _finish_wave(trial: Trial, config: SweepConfig, final, traces, lo: int, rows: dict, store: TraceStore | None, n: int) -> None:
+    """Add a finished wave's trials.csv rows (from its final ``(state, metrics)`` on the
+    host) to ``rows`` at ``lo``, and write its traces to ``store``."""
+    state, metrics = final
+    columns = trial_columns(metrics, state.w, trial.w_init, trial.w_target, config.control_dt)
+    columns["failed_step"] = np.asarray(metrics.failed_step).astype(np.int64)
+    for name, values in columns.items():
+        rows.setdefault(name, np.zeros(n, values.dtype))[lo:lo + len(values)] = values
+    if store is not None:
+        store.write(lo, traces)
