@@ -157,3 +157,49 @@ def test_replay_flags_have_ranges(tmp_path, capsys, sweep_folder, flag, value):
     code = _exit_code(replay_main, [str(sweep_folder), "--out", str(out)] + [x for kv in args.items() for x in kv])
     _one_line_exit_2(code, capsys)
     assert not out.exists()
+
+
+# --- memory ------------------------------------------------------------------------
+
+
+def test_a_sweep_too_big_for_memory_is_refused_before_anything_is_written(tmp_path, smoke):
+    """A real process: 1.5e9 trials pass every key's range but not the memory plan."""
+    import os
+    import subprocess
+    import sys
+
+    out = tmp_path / "out"
+    res = subprocess.run([sys.executable, "-m", "aspjax.sweep.cli", str(smoke), "--seeds", "100000000", "--out", str(out)],
+                         capture_output=True, text=True, timeout=300, env={**os.environ, "JAX_PLATFORMS": "cpu"})
+    assert res.returncode == 2, res.stderr
+    plan, error = res.stderr.strip().splitlines()
+    assert "1,500,000,000 trials" in plan and "env-steps" in plan and "GiB available" in plan
+    assert "needs about" in error and "--ignore-memory-estimate" in error and "Traceback" not in res.stderr
+    assert not out.exists()
+
+
+def test_an_allocation_failure_is_one_line_exit_3_and_the_run_resumes(tmp_path, capsys, monkeypatch, smoke):
+    """A failed allocation mid-run (injected after the first checkpoint, as MemoryError)
+    ends in one line and exit 3; the same command then resumes to the same trials.csv."""
+    from aspjax.sweep import checkpoints
+
+    assert sweep_main([str(smoke), "--out", str(tmp_path / "clean"), "--quiet"]) == 0
+    original, calls = checkpoints.save_checkpoint, []
+
+    def fail_on_the_second(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 2:
+            raise MemoryError("injected")
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(checkpoints, "save_checkpoint", fail_on_the_second)
+    out = tmp_path / "oom"
+    capsys.readouterr()
+    assert sweep_main([str(smoke), "--out", str(out), "--quiet"]) == 3
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "out of memory" in err and "resume" in err and "Traceback" not in err
+    assert (out / "checkpoint.npz").exists() and not (out / "trials.csv").exists()
+    monkeypatch.setattr(checkpoints, "save_checkpoint", original)
+    assert sweep_main([str(smoke), "--out", str(out)]) == 0
+    assert "(resuming)" in capsys.readouterr().err
+    assert (out / "trials.csv").read_text() == (tmp_path / "clean" / "trials.csv").read_text()

@@ -101,6 +101,26 @@ def test_resume_after_stop_equals_uninterrupted(tmp_path, smoke):
     assert rollout.differing_results(full, resumed) == []
 
 
+def test_waves_give_the_same_results_and_resume_across_wave_boundaries(tmp_path, smoke):
+    """60 trials in blocks of 30 as 2 waves of one block (and as 1 wave): bit-identical,
+    also when stopped inside the first wave and again inside the second, and resumed."""
+    config = load_config(smoke, {"seeds": 4, "duration": 3.2})  # 2 chunks per wave
+    whole = rollout.run(config, tmp_path / "one")
+    assert whole.timing["waves"] == 1
+    waves = rollout.run(config, tmp_path / "two", wave_trials=30)
+    assert waves.timing["waves"] == 2 and waves.timing["wave_trials"] == 30
+    assert rollout.differing_results(whole, waves) == []
+    assert (tmp_path / "two" / "traces" / "xy.npy").exists()
+    first = rollout.run(config, tmp_path / "stopped", wave_trials=30, stop_after_chunks=1)
+    assert len(first.ids) == 0  # no wave finished yet
+    second = rollout.run(config, tmp_path / "stopped", wave_trials=30, stop_after_chunks=2)
+    assert len(second.ids) == 30  # the first wave finished, the second started
+    rest = rollout.run(config, tmp_path / "stopped", wave_trials=3000)  # the checkpoint's waves win
+    assert rest.timing["waves"] == 2 and rollout.differing_results(whole, rest) == []
+    for name in whole.metrics:
+        np.testing.assert_array_equal(whole.metrics[name], rest.metrics[name], err_msg=name)
+
+
 def test_resume_after_sigkill_gives_identical_results(tmp_path, write_config):
     cfg = write_config("kill", duration=16.0, chunk_seconds=1.6, seeds=1)
     env = dict(os.environ, PYTHONUNBUFFERED="1")

@@ -171,7 +171,12 @@ def main(argv: list[str] | None = None) -> int:
     meta = checkpoints.checkpoint_meta(out / checkpoints.checkpoint_name())
     resume = meta is not None and meta["fingerprint"] == config.fingerprint()
     n_dev, block = sharding.mesh.size, config.trials_per_block
-    needed, available = rollout.memory_estimate(config, n_dev), available_memory()
+    from aspjax.train.io import ParamsFileError
+
+    try:
+        needed, available = rollout.memory_estimate(config, n_dev), available_memory()
+    except ParamsFileError as err:
+        return _error(err)
     if not quiet:
         n_waves = -(-config.n_trials // (rollout.wave_blocks(config.n_trials, block) * block))
         padded = processes.padded_trials(config.n_trials, n_dev, block) if n_waves == 1 else None

@@ -1,0 +1,48 @@
+"""Peak memory of a sweep against its number of trials: the paper's sweep with 30, 300 and
+3,000 seeds (450, 4,500 and 45,000 trials), each a real ``aspjax-sweep`` process, side by
+side with the estimate the CLI prints in its first line.
+
+    python benchmarks/sweep_memory.py [--duration 60] [--seeds 30 300 3000] [--config configs/paper.yaml]
+
+Memory is the process's peak resident set (``done:`` line); the compilation cache is off,
+so every run includes compiling (the largest transient). Sweeps beyond 2,048 trials run
+in waves (aspjax/sweep/rollout.py), so the peak should stay flat beyond the per-trial rows.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import subprocess
+import sys
+import tempfile
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--config", default="configs/paper.yaml")
+    parser.add_argument("--duration", type=float, default=60.0)
+    parser.add_argument("--seeds", type=int, nargs="+", default=[30, 300, 3000])
+    args = parser.parse_args()
+    print(f"{args.config} at {args.duration:g} s per trial, one process each, no compilation cache")
+    print(f"{'trials':>8} {'waves':>6} {'estimate GiB':>13} {'peak GiB':>9} {'wall s':>7}  done line")
+    for seeds in args.seeds:
+        with tempfile.TemporaryDirectory() as out:
+            cmd = [sys.executable, "-m", "aspjax.sweep.cli", args.config, "--seeds", str(seeds), "--duration", str(args.duration),
+                   "--out", out, "--no-compile-cache"]
+            res = subprocess.run(cmd, capture_output=True, text=True)
+        if res.returncode != 0:
+            print(f"{seeds} seeds: exit {res.returncode}: {res.stderr.strip().splitlines()[-1]}")
+            continue
+        first = res.stderr.splitlines()[0]
+        estimate = float(re.search(r"memory about ([\d.]+) GiB", first).group(1))
+        waves = re.search(r"(\d+) waves", first)
+        done = next(line for line in res.stdout.splitlines() if line.startswith("done:"))
+        peak = float(re.search(r"peak memory ([\d.]+) GiB", done).group(1))
+        wall = float(re.search(r"in ([\d.]+) s wall", done).group(1))
+        trials = int(re.search(r"done: (\d+) trials", done).group(1))
+        print(f"{trials:>8,} {int(waves.group(1)) if waves else 1:>6} {estimate:>13.2f} {peak:>9.2f} {wall:>7.1f}  {done}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
