@@ -243,8 +243,9 @@ def memory_estimate(config: SweepConfig, n_devices: int, wave_trials: int = WAVE
 
 class TraceStore:
     """The traces of every trial, ``(n_trials, records, ...)`` per name, filled wave by
-    wave: ``.npy`` files under ``folder`` (memory-mapped, so a sweep's traces never need to
-    fit in memory), or host arrays when ``folder`` is None."""
+    wave: ``.npy`` files under ``folder``, written with plain file writes and read back
+    memory-mapped (``arrays``), so a sweep's traces never need to fit in memory; or host
+    arrays when ``folder`` is None."""
 
     def __init__(self, folder: pathlib.Path | None, n_trials: int, records: int):
         self.folder, self.n, self.records, self.arrays = folder, n_trials, records, {}
@@ -252,19 +253,22 @@ class TraceStore:
     def write(self, start: int, traces: dict[str, np.ndarray]) -> None:
         """Rows ``start ..`` of every trace (a finished wave's, all its records)."""
         for name, values in traces.items():
+            shape, dtype = (self.n, self.records) + values.shape[2:], values.dtype
+            if self.folder is None:
+                self.arrays.setdefault(name, np.zeros(shape, dtype))[start:start + len(values)] = values
+                continue
+            path = self.folder / f"{name}.npy"
             if name not in self.arrays:
-                shape, dtype = (self.n, self.records) + values.shape[2:], values.dtype
-                if self.folder is None:
-                    self.arrays[name] = np.zeros(shape, dtype)
-                else:
-                    self.folder.mkdir(parents=True, exist_ok=True)
-                    path = self.folder / f"{name}.npy"
-                    old = np.load(path, mmap_mode="r+") if path.exists() else None
-                    fits = old is not None and old.shape == shape and old.dtype == dtype
-                    self.arrays[name] = old if fits else np.lib.format.open_memmap(path, mode="w+", dtype=dtype, shape=shape)
-            self.arrays[name][start:start + len(values)] = values
-            if self.folder is not None:
-                self.arrays[name].flush()
+                self.folder.mkdir(parents=True, exist_ok=True)
+                old = np.load(path, mmap_mode="r") if path.exists() else None
+                if old is None or old.shape != shape or old.dtype != dtype:
+                    del old
+                    np.lib.format.open_memmap(path, mode="w+", dtype=dtype, shape=shape).flush()  # header + sparse file
+                self.arrays[name] = np.load(path, mmap_mode="r")
+            row = int(np.prod(shape[1:])) * dtype.itemsize
+            with open(path, "r+b") as f:  # not through the mapping: written pages never count as this process's memory
+                f.seek(self.arrays[name].offset + start * row)
+                f.write(np.ascontiguousarray(values).tobytes())
 
 
 def run(
