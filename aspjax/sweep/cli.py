@@ -2,14 +2,19 @@
 
     aspjax-sweep configs/paper.yaml [--seeds N] [--duration S] [--block-trials B] [--out DIR] [--fresh] [--quiet]
         [--devices N] [--cpu-devices N] [--coordinator HOST:PORT --num-processes P --process-id I]
-        [--compile-cache DIR | --no-compile-cache]
+        [--compile-cache DIR | --no-compile-cache] [--ignore-memory-estimate]
+
+The first line gives the trial count, env-steps, device layout, waves and a memory
+estimate; a sweep whose estimate exceeds the available memory is refused before anything is
+written.
 
 Compiled programs are kept in JAX's persistent compilation cache (aspjax/compile_cache.py),
 so a second run of the same config skips compiling. While a run works in ``--out`` it holds
 a lock there (aspjax/sweep/lock.py): a second run on the same folder is refused.
 
 Exit codes: 0 done; 2 bad input (config, network file, a folder holding another config's
-run, a folder in use by another run); 3 some trials turned non-finite (marked failed, the others finished); 130 interrupted
+run, a folder in use by another run, an estimate beyond the available memory); 3 some trials turned non-finite (marked failed,
+the others finished), or an allocation failed (the checkpoint stays: rerun to resume); 130 interrupted
 (rerun the same command to resume).
 """
 
