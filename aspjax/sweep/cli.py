@@ -183,7 +183,7 @@ def main(argv: list[str] | None = None) -> int:
     except ParamsFileError as err:
         return _error(err)
     if not quiet:
-        n_waves = -(-config.n_trials // (rollout.wave_blocks(config.n_trials, block) * block))
+        n_waves = rollout.wave_count(config.n_trials, block)
         padded = processes.padded_trials(config.n_trials, n_dev, block) if n_waves == 1 else None
         layout = f"{n_dev} device(s) x blocks of {block} trials"
         layout += f", {n_waves} waves" if n_waves > 1 else f" ({padded - config.n_trials} of them padding)" if padded > config.n_trials else ""

@@ -27,7 +27,7 @@ from aspjax.metrics import Metrics, degree_of_association, trial_columns
 from aspjax.sim import Env, make_env
 from aspjax.sweep import checkpoints
 from aspjax.sweep.config import SweepConfig
-from aspjax.sweep.processes import TrialLayout, trial_sharding
+from aspjax.sweep.processes import TrialLayout, padded_trials, trial_sharding
 from aspjax.train.io import load_params
 from aspjax.train.network import Params
 from aspjax.train.reflex import train_touch_network
@@ -213,6 +213,11 @@ def wave_blocks(n_trials: int, block: int, wave_trials: int = WAVE_TRIALS) -> in
     return max(b for b in range(1, n_blocks + 1) if n_blocks % b == 0 and (b == 1 or b * block <= wave_trials))
 
 
+def wave_count(n_trials: int, block: int, wave_trials: int = WAVE_TRIALS) -> int:
+    """How many waves of :func:`wave_blocks` blocks the sweep runs in."""
+    return -(-n_trials // (wave_blocks(n_trials, block, wave_trials) * block))
+
+
 def memory_estimate(config: SweepConfig, n_devices: int, wave_trials: int = WAVE_TRIALS) -> int:
     """Bytes a run of ``config`` is expected to need at its peak, from the shapes of one
     trial's state and trace sample (``jax.eval_shape``: nothing is trained or allocated) and
@@ -232,8 +237,6 @@ def memory_estimate(config: SweepConfig, n_devices: int, wave_trials: int = WAVE
     nbytes = lambda tree: sum(x.size * x.dtype.itemsize for x in jax.tree_util.tree_leaves(tree))
     n, block = config.n_trials, config.trials_per_block
     wave = wave_blocks(n, block, wave_trials) * block
-    from aspjax.sweep.processes import padded_trials
-
     wave_padded = padded_trials(min(n, wave), n_devices, block)
     records = sum(r for r, _ in chunk_plan(config))
     trace_row = records * nbytes(sample)
@@ -315,7 +318,7 @@ def run(
     meta = checkpoints.checkpoint_meta(resume_from) if resume_from is not None else None
     per_wave = meta["wave_blocks"] if meta else wave_blocks(n, config.trials_per_block, wave_trials)
     wave_size = per_wave * config.trials_per_block
-    n_waves = -(-n // wave_size)
+    n_waves = -(-n // wave_size)  # wave_count, but with the checkpoint's wave size on a resume
     plan, every = chunk_plan(config), config.record_every
     steps_of = [r * every + t for r, t in plan]
     lead = jax.process_index() == 0
@@ -345,9 +348,9 @@ def run(
     trace_s, compile_s = t1 - t0, time.perf_counter() - t1
 
     n_chunks = len(plan)
-    trial_steps = lambda chunks: sum(min(wave_size, n - (c // n_chunks) * wave_size) * steps_of[c % n_chunks] for c in range(chunks))
     g = done_chunks  # chunks done over all waves; the checkpoint holds the wave of the last one
-    steps_done, compute_s, steps_this_run, chunks_run = trial_steps(g), 0.0, 0, 0
+    steps_done = sum(min(wave_size, n - (c // n_chunks) * wave_size) * steps_of[c % n_chunks] for c in range(g))  # trial-steps
+    compute_s, steps_this_run, chunks_run = 0.0, 0, 0
     report = on_progress or (lambda progress: None)
     report(Progress(steps_done / n, config.total_steps, 0, 0.0, n))
     finished = wave * wave_size  # trials whose rows are in ``rows``
@@ -368,8 +371,8 @@ def run(
         compute_s += time.perf_counter() - t0
         traces = {k: np.concatenate([traces[k], v], axis=1) if k in traces else v for k, v in new.items()}
         steps_this_run += (hi - lo) * steps_of[g % n_chunks]
+        steps_done += (hi - lo) * steps_of[g % n_chunks]
         g, chunks_run = g + 1, chunks_run + 1
-        steps_done = trial_steps(g)
         if ckpt is not None:
             checkpoints.save_checkpoint(ckpt, g, fingerprint, layout.checkpoint_rows, layout.local_rows(carry), traces,
                                         rows, wave_blocks=per_wave, keep_previous=not layout.single)
