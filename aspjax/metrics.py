@@ -22,6 +22,10 @@ GRID_CELL = 0.05  # m, explored-area grid
 GRID_N = int(round(2 * HALF_SIZE / GRID_CELL))  # 40 x 40 cells over the floor
 TRAP_RADIUS = 0.3  # m
 TRAP_SECONDS = 60.0
+TRAP_COLLISIONS = 3  # collisions within one confinement that make it a trap
+REFRACTORY_SECONDS = 1.0  # s: a contact starting sooner after the last one is the same collision
+REST_SPEED = 0.01  # m/s: slower than this ...
+REST_TURN_RATE = 0.05  # rad/s: ... and turning slower than this, untouched, is "at rest"
 
 #: The per-trial columns of trials.csv, in order (docs/metrics.md).
 METRIC_COLUMNS = (
@@ -31,10 +35,15 @@ METRIC_COLUMNS = (
     "path_length_m",
     "dead_end_time_s",
     "dead_end_turning_time_s",
-    "trapped",
-    "trapped_at_s",
+    "confined",
+    "confined_at_s",
     "mean_conditioned_weight",
     "degree_of_association",
+    "trapped",
+    "trapped_at_s",
+    "collisions_refractory",
+    "rest_time_s",
+    "free_time_s",
 )
 
 
@@ -51,9 +60,14 @@ class Metrics:
     visited: jax.Array  # bool (GRID_N * GRID_N,): cells the body centre has been in
     trap_anchor: jax.Array  # (2,) the point the robot has stayed near since trap_since
     trap_since: jax.Array  # int32
-    trapped_step: jax.Array  # int32: first step at which it had stayed 60 s within 0.3 m; -1 never
+    confined_step: jax.Array  # int32: first step at which it had stayed 60 s within 0.3 m; -1 never
     failed_step: jax.Array  # int32: first step with a non-finite state; -1 never
     touching: jax.Array  # bool: any bumper touching at the last step (for the onsets)
+    trap_collisions: jax.Array  # int32: collisions since trap_since
+    trapped_step: jax.Array  # int32: first step confined with >= TRAP_COLLISIONS collisions in the stay; -1 never
+    collisions_refractory: jax.Array  # int32: onsets more than REFRACTORY_SECONDS after the last contact
+    last_touch_step: jax.Array  # int32: the last step with a bumper touching
+    rest_steps: jax.Array  # int32: steps at rest (not moving, not turning, not touching)
 
 
 def body_centre(pose: jax.Array) -> jax.Array:
@@ -90,18 +104,25 @@ def init_metrics(pose: jax.Array) -> Metrics:
         visited=jnp.zeros(GRID_N * GRID_N, bool).at[grid_index(body_centre(pose))].set(True),
         trap_anchor=pose[:2],
         trap_since=jnp.int32(0),
-        trapped_step=jnp.int32(-1),
+        confined_step=jnp.int32(-1),
         failed_step=jnp.int32(-1),
         touching=jnp.bool_(False),
+        trap_collisions=jnp.int32(0),
+        trapped_step=jnp.int32(-1),
+        collisions_refractory=jnp.int32(0),
+        last_touch_step=jnp.int32(-(2**30)),
+        rest_steps=jnp.int32(0),
     )
 
 
-def accumulate(m: Metrics, record, dead_end_zones: jax.Array, trap_steps: int) -> Metrics:
+def accumulate(m: Metrics, record, dead_end_zones: jax.Array, control_dt: float) -> Metrics:
     """``m`` with one step's :class:`aspjax.trial.StepRecord` added.
 
-    ``dead_end_zones`` (z, 4) boxes x_min, y_min, x_max, y_max of the arena;
-    ``trap_steps`` control steps within ``TRAP_RADIUS`` that count as trapped.
+    ``dead_end_zones`` (z, 4) boxes x_min, y_min, x_max, y_max of the arena (empty boxes
+    pad the table); ``control_dt`` the step in seconds (the time thresholds are in seconds).
     """
+    trap_steps = int(round(TRAP_SECONDS / control_dt))
+    refractory_steps = int(round(REFRACTORY_SECONDS / control_dt))
     t, pose, speeds = record.step, record.pose, record.speeds
     touching = jnp.any(record.touch > 0)
     onset = touching & ~m.touching
@@ -112,9 +133,13 @@ def accumulate(m: Metrics, record, dead_end_zones: jax.Array, trap_steps: int) -
     turning = jnp.abs(speeds[1] - speeds[0]) > jnp.abs(speeds[1] + speeds[0])
     far = distance(pose[:2], m.trap_anchor) > TRAP_RADIUS
     since = jnp.where(far, t, m.trap_since)
-    trapped_now = (t - since >= trap_steps) & (m.trapped_step < 0)
+    confined_now = (t - since >= trap_steps) & (m.confined_step < 0)
+    trap_collisions = jnp.where(far, 0, m.trap_collisions) + onset.astype(jnp.int32)
+    trapped_now = (t - since >= trap_steps) & (trap_collisions >= TRAP_COLLISIONS) & (m.trapped_step < 0)
+    separate = onset & (t - 1 - m.last_touch_step > refractory_steps)  # t - 1: the step the touch was read
     finite = jnp.all(jnp.isfinite(pose)) & jnp.all(jnp.isfinite(record.weights))
     moved = record.moved
+    at_rest = ~touching & (moved < REST_SPEED * control_dt) & (record.turned < REST_TURN_RATE * control_dt)
     return Metrics(
         collisions=m.collisions + onset.astype(jnp.int32),
         contact_steps=m.contact_steps + touching.astype(jnp.int32),
@@ -124,9 +149,14 @@ def accumulate(m: Metrics, record, dead_end_zones: jax.Array, trap_steps: int) -
         visited=m.visited.at[grid_index(body_centre(pose))].set(True),
         trap_anchor=jnp.where(far, pose[:2], m.trap_anchor),
         trap_since=since,
-        trapped_step=jnp.where(trapped_now, t, m.trapped_step),
+        confined_step=jnp.where(confined_now, t, m.confined_step),
         failed_step=jnp.where(~finite & (m.failed_step < 0), t, m.failed_step),
         touching=touching,
+        trap_collisions=trap_collisions,
+        trapped_step=jnp.where(trapped_now, t, m.trapped_step),
+        collisions_refractory=m.collisions_refractory + separate.astype(jnp.int32),
+        last_touch_step=jnp.where(touching, t - 1, m.last_touch_step),
+        rest_steps=m.rest_steps + at_rest.astype(jnp.int32),
     )
 
 
@@ -168,11 +198,15 @@ def explored_area(visited: np.ndarray) -> np.ndarray:
     return swept.sum(axis=(-2, -1)) * GRID_CELL**2
 
 
-def trial_columns(m: Metrics, w: np.ndarray, w_init, w_target, control_dt: float) -> dict[str, np.ndarray]:
+def trial_columns(m: Metrics, w: np.ndarray, w_init, w_target, hidden, control_dt: float, duration: float) -> dict[str, np.ndarray]:
     """The :data:`METRIC_COLUMNS` of trials (host arrays with a leading trial axis) from
-    their final accumulators ``m`` and conditioned weights ``w`` (n, H, q)."""
+    their final accumulators ``m``, conditioned weights ``w`` (n, H, q), w' and w'' (n, H, q)
+    and own hidden units ``hidden`` (n,) (rows past them are padding)."""
     dt = control_dt
-    association = jax.jit(jax.vmap(degree_of_association, (0, None, None)))(w, w_init, w_target)
+    association = jax.jit(jax.vmap(degree_of_association))(w, w_init, w_target)
+    w = np.asarray(w).astype(np.float64)
+    own = np.arange(w.shape[1])[None, :] < np.asarray(hidden)[:, None]  # (n, H)
+    mean_weight = (w * own[:, :, None]).sum(axis=(1, 2)) / (np.asarray(hidden) * w.shape[2])
     columns = {
         "collisions": np.asarray(m.collisions).astype(np.int64),
         "contact_time_s": np.asarray(m.contact_steps) * dt,
@@ -180,10 +214,16 @@ def trial_columns(m: Metrics, w: np.ndarray, w_init, w_target, control_dt: float
         "path_length_m": np.asarray(m.path_length).astype(np.float64),
         "dead_end_time_s": np.asarray(m.dead_end_steps) * dt,
         "dead_end_turning_time_s": np.asarray(m.dead_end_turn_steps) * dt,
-        "trapped": np.asarray(m.trapped_step) >= 0,
-        "trapped_at_s": np.where(np.asarray(m.trapped_step) >= 0, np.asarray(m.trapped_step) * dt, np.nan),
-        "mean_conditioned_weight": np.asarray(w).astype(np.float64).mean(axis=(1, 2)),
+        "confined": np.asarray(m.confined_step) >= 0,
+        "confined_at_s": np.where(np.asarray(m.confined_step) >= 0, np.asarray(m.confined_step) * dt, np.nan),
+        "mean_conditioned_weight": mean_weight,
         # on the host's unpadded arrays: the same numbers whatever the device layout
         "degree_of_association": np.asarray(association).astype(np.float64),
+        "trapped": np.asarray(m.trapped_step) >= 0,
+        "trapped_at_s": np.where(np.asarray(m.trapped_step) >= 0, np.asarray(m.trapped_step) * dt, np.nan),
+        "collisions_refractory": np.asarray(m.collisions_refractory).astype(np.int64),
+        "rest_time_s": np.asarray(m.rest_steps) * dt,
+        # the rest of the trial: neither touching nor at rest
+        "free_time_s": (int(round(duration / dt)) - np.asarray(m.contact_steps) - np.asarray(m.rest_steps)) * dt,
     }
     return columns

@@ -13,19 +13,18 @@ same numbers.
 from __future__ import annotations
 
 import dataclasses
-import functools
 from typing import Callable, NamedTuple
 
 import jax
 import jax.numpy as jnp
 
 from aspjax.config import require
-from aspjax.metrics import Metrics, TRAP_SECONDS, accumulate, distance, init_metrics
+from aspjax.metrics import Metrics, accumulate, distance, init_metrics
 from aspjax.numerics import jit, matvec
 from aspjax.plasticity import asp_update, clamp_net, target_weights
 from aspjax.sim import robot
-from aspjax.sim.env import Env, State
-from aspjax.train.network import N_TOUCH, Params, readout, trained_bounds
+from aspjax.sim.env import Env, State, World
+from aspjax.train.network import N_TOUCH, Params, pad_hidden, readout, trained_bounds
 
 
 @jax.tree_util.register_dataclass
@@ -38,12 +37,62 @@ class TrialState:
     step: jax.Array  # int32 control steps done
 
 
+@jax.tree_util.register_dataclass
+@dataclasses.dataclass(frozen=True)
+class TrialParams:
+    """Everything a trial's step reads that may differ between the trials of one compiled
+    program, as arrays: its world (walls, noise) and its trained network, padded to a common
+    hidden size with zero units (they add exact zeros and ASP keeps them at zero), with the
+    network's conditioned weights w' and targets w'' (Eq. 5) and its Eq. 9 bounds."""
+
+    world: World
+    net: Params  # (H_pad, ...) padded
+    w_init: jax.Array  # (H_pad, q) w'
+    w_target: jax.Array  # (H_pad, q) w'' (Eq. 5)
+    lo: jax.Array  # (H_pad,) Eq. 9 bounds
+    hi: jax.Array
+    hidden: jax.Array  # int32: the network's own hidden units (the rest is padding)
+
+
+#: Networks are padded to a multiple of this many hidden units, alone or in a study: XLA
+#: vectorises a 10-wide and a 20-wide layer differently (last-bit differences), so a network
+#: computes bit for bit the same whatever it shares a program with only at a common width.
+HIDDEN_PAD = 32
+
+
+def padded_hidden(hidden: int) -> int:
+    """``hidden`` rounded up to a multiple of :data:`HIDDEN_PAD`."""
+    return -(-hidden // HIDDEN_PAD) * HIDDEN_PAD
+
+
+def trial_params(env: Env, net: Params, sensitivity, conditioned: str = "sonar", hidden: int | None = None) -> TrialParams:
+    """The :class:`TrialParams` of ``net`` in ``env``'s world, the network padded with zero
+    units to ``padded_hidden(hidden)`` (default: its own size). ``conditioned`` as in
+    :func:`make_trial`."""
+    own = net.w1.shape[0]
+    net = pad_hidden(net, padded_hidden(own if hidden is None else hidden))
+    w_us = net.w1[:, :N_TOUCH]
+    if conditioned == "sonar":
+        w_init = net.w1[:, N_TOUCH:]
+    elif conditioned == "bell":
+        w_init = jnp.zeros((net.w1.shape[0], 1), net.w1.dtype)  # the bell, appended at w' = 0
+    else:
+        raise ValueError(f"conditioned must be 'sonar' or 'bell', got {conditioned!r}")
+    sensitivity = jnp.asarray(sensitivity, jnp.float32)
+    if sensitivity.shape != (w_init.shape[1], N_TOUCH):
+        raise ValueError(f"sensitivity must be ({w_init.shape[1]}, {N_TOUCH}) for {conditioned}, got {sensitivity.shape}")
+    lo, hi = trained_bounds(net)  # Eq. 9, from the weights as trained
+    return TrialParams(world=env.world, net=net, w_init=w_init, w_target=target_weights(w_us, sensitivity), lo=lo, hi=hi,
+                       hidden=jnp.int32(own))
+
+
 class StepRecord(NamedTuple):
     """Everything one control step records; metrics and traces are taken from it by name."""
 
     step: jax.Array  # int32: control steps done after this one
     pose: jax.Array  # (3,) after the step
     moved: jax.Array  # m the axle centre moved in this step
+    turned: jax.Array  # rad the heading turned in this step (absolute)
     touch: jax.Array  # (5,) bumpers u1..u5 read at the start of the step
     speeds: jax.Array  # (2,) commanded wheel speeds (rad/s)
     conditioned: jax.Array  # (q,) conditioned inputs c of this step
@@ -82,15 +131,15 @@ class BellSchedule:
 
 
 class Trial(NamedTuple):
-    """``init(pose) -> TrialState``; ``step(state, rate, key) -> (state, StepRecord)``;
-    ``init_metrics(pose) -> Metrics``; ``accumulate(metrics, record) -> Metrics``."""
+    """``init(pose, params) -> TrialState``; ``step(state, rate, key, params) -> (state,
+    StepRecord)``; ``init_metrics(pose) -> Metrics``; ``accumulate(metrics, record, params)
+    -> Metrics``; ``params``: the :class:`TrialParams` of the env and network it was made with."""
 
-    init: Callable[[jax.Array], TrialState]
+    init: Callable[[jax.Array, TrialParams], TrialState]
     step: Callable[..., tuple[TrialState, StepRecord]]
     init_metrics: Callable[[jax.Array], Metrics]
-    accumulate: Callable[[Metrics, StepRecord], Metrics]
-    w_init: jax.Array  # (H, q) w'
-    w_target: jax.Array  # (H, q) w'' (Eq. 5)
+    accumulate: Callable[[Metrics, StepRecord, TrialParams], Metrics]
+    params: TrialParams
 
 
 def make_trial(
@@ -109,30 +158,25 @@ def make_trial(
     sensors, raw / 1024, q = 16; from ``blind_after`` seconds on they read 0) or ``"bell"``
     (one binary input following ``bell``, the authors' experiment 1; q = 1, appended with
     zero weights). ``dissociation_rate`` is beta of :func:`aspjax.plasticity.asp_update`.
-    ``step`` takes the association rate alpha (Eq. 2) and the trial's key.
+    ``step`` takes the association rate alpha (Eq. 2), the trial's key and its
+    :class:`TrialParams` (``Trial.params``, or another world's and network's from
+    :func:`trial_params` with the same structure: one compiled step serves them all).
     """
+    params = trial_params(env, net, sensitivity, conditioned)
     sensitivity = jnp.asarray(sensitivity, jnp.float32)
-    w_us = net.w1[:, :N_TOUCH]
-    if conditioned == "sonar":
-        w_init = net.w1[:, N_TOUCH:]
-    elif conditioned == "bell":
-        w_init = jnp.zeros((net.w1.shape[0], 1), net.w1.dtype)  # the bell, appended at w' = 0
+    if conditioned == "bell":
         bell = bell or BellSchedule()
-    else:
-        raise ValueError(f"conditioned must be 'sonar' or 'bell', got {conditioned!r}")
-    if sensitivity.shape != (w_init.shape[1], N_TOUCH):
-        raise ValueError(f"sensitivity must be ({w_init.shape[1]}, {N_TOUCH}) for {conditioned}, got {sensitivity.shape}")
     dt = env.config.control_dt
     blind_step = None if blind_after is None else int(round(blind_after / dt))
-    w_target = target_weights(w_us, sensitivity)  # Eq. 5
-    lo, hi = trained_bounds(net)  # Eq. 9, from the weights as trained
 
-    def init(pose: jax.Array) -> TrialState:
-        return TrialState(sim=env.reset(jnp.asarray(pose, jnp.float32)), w=w_init, step=jnp.int32(0))
+    def init(pose: jax.Array, p: TrialParams) -> TrialState:
+        return TrialState(sim=env.reset(jnp.asarray(pose, jnp.float32)), w=p.w_init, step=jnp.int32(0))
 
-    def step(state: TrialState, rate: jax.Array, key: jax.Array) -> tuple[TrialState, StepRecord]:
+    def step(state: TrialState, rate: jax.Array, key: jax.Array, p: TrialParams) -> tuple[TrialState, StepRecord]:
+        net = p.net
+        w_us = net.w1[:, :N_TOUCH]
         key_sonar, key_slip = jax.random.split(jax.random.fold_in(key, state.step))
-        touch, sonar = env.sense(state.sim, key_sonar)
+        touch, sonar = env.sense(state.sim, key_sonar, p.world)
         if conditioned == "sonar":
             c = sonar / robot.SONAR_MAX_RESPONSE
             if blind_step is not None:
@@ -141,26 +185,30 @@ def make_trial(
             c = bell.bell(state.step * dt, jnp.any(touch > 0))[None]
         net_in = matvec(w_us, touch) + matvec(state.w, c) + net.b1  # Eq. 1 with the current conditioned weights
         if clamp:
-            net_in = clamp_net(net_in, lo, hi)  # Eq. 9
+            net_in = clamp_net(net_in, p.lo, p.hi)  # Eq. 9
         speeds = readout(net, net_in)
-        sim = env.step(state.sim, speeds, key_slip)
-        w = asp_update(state.w, w_init, w_target, touch, c, sensitivity, rate, dissociation_rate)  # Eq. 8
+        sim = env.step(state.sim, speeds, key_slip, p.world)
+        w = asp_update(state.w, p.w_init, p.w_target, touch, c, sensitivity, rate, dissociation_rate)  # Eq. 8
         t = state.step + 1
-        record = StepRecord(step=t, pose=sim.pose, moved=distance(sim.pose[:2], state.sim.pose[:2]), touch=touch,
+        record = StepRecord(step=t, pose=sim.pose, moved=distance(sim.pose[:2], state.sim.pose[:2]),
+                            turned=jnp.abs(sim.pose[2] - state.sim.pose[2]), touch=touch,
                             speeds=speeds, conditioned=c, weights=w)
         return TrialState(sim=sim, w=w, step=t), record
 
-    zones = jnp.asarray(env.arena.dead_end_zones, jnp.float32)
-    meter = functools.partial(accumulate, dead_end_zones=zones, trap_steps=int(round(TRAP_SECONDS / dt)))
-    return Trial(init=init, step=step, init_metrics=init_metrics, accumulate=meter, w_init=w_init, w_target=w_target)
+    def meter(metrics: Metrics, record: StepRecord, p: TrialParams) -> Metrics:
+        return accumulate(metrics, record, p.world.dead_end_zones, dt)
+
+    return Trial(init=init, step=step, init_metrics=init_metrics, accumulate=meter, params=params)
 
 
-def measured_step(trial: Trial, carry: tuple[TrialState, Metrics], rate: jax.Array, key: jax.Array):
+def measured_step(trial: Trial, carry: tuple[TrialState, Metrics], rate: jax.Array, key: jax.Array, params: TrialParams | None = None):
     """One control step with its metrics added (the wrapper every rollout scans):
-    ``((state, metrics), rate, key) -> ((state, metrics), record)``."""
+    ``((state, metrics), rate, key[, params]) -> ((state, metrics), record)``; ``params``
+    default ``trial.params``."""
+    params = trial.params if params is None else params
     state, metrics = carry
-    state, record = trial.step(state, rate, key)
-    return (state, trial.accumulate(metrics, record)), record
+    state, record = trial.step(state, rate, key, params)
+    return (state, trial.accumulate(metrics, record, params)), record
 
 
 def run_single(env: Env, net: Params, sensitivity, pose, rate: float, key: jax.Array, steps: int, clamp: bool = True, **trial_options):
@@ -170,7 +218,8 @@ def run_single(env: Env, net: Params, sensitivity, pose, rate: float, key: jax.A
 
     @jit
     def go(pose, rate, key):
-        (state, metrics), records = jax.lax.scan(lambda c, _: measured_step(trial, c, rate, key), (trial.init(pose), trial.init_metrics(pose)), None, length=steps)
+        (state, metrics), records = jax.lax.scan(lambda c, _: measured_step(trial, c, rate, key), (trial.init(pose, trial.params), trial.init_metrics(pose)),
+                                                 None, length=steps)
         return state, metrics, records
 
     return go(jnp.asarray(pose, jnp.float32), jnp.float32(rate), key)

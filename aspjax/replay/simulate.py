@@ -18,7 +18,7 @@ from aspjax import numerics
 from aspjax.config import ConfigError
 from aspjax.metrics import degree_of_association
 from aspjax.sweep.config import SweepConfig, load_config
-from aspjax.sweep.rollout import build_trial, trial_identities
+from aspjax.sweep.rollout import build_trial, start_pose_table, trial_identities
 from aspjax.trial import measured_step
 
 
@@ -52,7 +52,7 @@ def find_trial(config: SweepConfig, start: int, rate: float, seed: int) -> int:
     ids = trial_identities(config)
     hit = np.flatnonzero((ids.pose_number == start) & np.isclose(ids.rate, rate) & (ids.seed == seed))
     if len(hit) != 1:
-        raise ConfigError(f"no trial start {start}, rate {rate:g}, seed {seed} in this sweep: start poses {list(config.start_poses)}, "
+        raise ConfigError(f"no trial start {start}, rate {rate:g}, seed {seed} in this sweep: start poses {list(config.pose_numbers)}, "
                           f"rates {[float(r) for r in config.rates]}, seeds 0..{config.seeds - 1}")
     return int(hit[0])
 
@@ -70,7 +70,9 @@ def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
     rows = order[(index // block) * block:(index // block + 1) * block]  # the trial's block, padding included
     keys = jnp.asarray(ids.key_data(config.base_seed)[rows])
     rates = jnp.asarray(ids.rate[rows])
-    poses = jnp.asarray(env.start_poses[ids.pose_number[rows] - 1].astype(np.float32))
+    table = start_pose_table(config, env)
+    starts = np.stack([table[p] for p in ids.pose_number]).astype(np.float32)
+    poses = jnp.asarray(starts[rows])
     sonar_input = config.conditioned == "sonar"
 
     def run_one(pose, rate, raw_key):
@@ -80,12 +82,12 @@ def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
             c, record = measured_step(trial, c, rate, key)
             metrics, cs = c[1], record.conditioned
             out = (record.pose, record.touch, cs if sonar_input else jnp.zeros(16, cs.dtype), jnp.zeros((), cs.dtype) if sonar_input else cs[0],
-                   metrics.collisions, metrics.path_length, degree_of_association(record.weights, trial.w_init, trial.w_target))
+                   metrics.collisions, metrics.path_length, degree_of_association(record.weights, trial.params.w_init, trial.params.w_target))
             return c, out
 
-        carry = (trial.init(pose), trial.init_metrics(pose))
+        carry = (trial.init(pose, trial.params), trial.init_metrics(pose))
         return jax.lax.scan(one_step, carry, None, length=config.total_steps)[1]
 
     run = numerics.jit(blockwise(jax.vmap(run_one), block, sharding))
     out = jax.tree_util.tree_map(lambda x: np.asarray(x)[index % block], run(poses, rates, keys))
-    return TrialReplay(config, index, np.asarray(env.start_poses[ids.pose_number[index] - 1]), *out, arena=env.arena)
+    return TrialReplay(config, index, starts[index].astype(np.float64), *out, arena=env.arena)

@@ -25,7 +25,7 @@ with contextlib.redirect_stdout(io.StringIO()):
 
 from aspjax.config import decode, require, to_plain
 from aspjax.sim import geometry, robot
-from aspjax.sim.arenas import Arena, get_arena
+from aspjax.sim.arenas import WALL_RADIUS, Arena, get_arena, padded_walls, padded_zones
 from aspjax.sim.model import build_model
 
 
@@ -42,6 +42,7 @@ class EnvConfig:
     slip_noise: float = robot.SLIP_NOISE  # +- fraction of each wheel's commanded speed
     sonar_noise: float = robot.SONAR_NOISE  # lookup-table noise fraction at the range
     max_wheel_speed: float = robot.MAX_WHEEL_SPEED  # rad/s
+    bumper_colliders: bool = False  # True: the bumper spheres collide with the walls, as in Webots (docs/modelling.md)
 
     def __post_init__(self):
         require(0 < self.control_dt <= 1.0, "control_dt", f"must be in (0, 1] seconds, got {self.control_dt!r}")
@@ -51,6 +52,40 @@ class EnvConfig:
         require(0.0 <= self.sonar_noise < 1.0, "sonar_noise", f"must be in [0, 1), got {self.sonar_noise!r}")
         require(0 < self.max_wheel_speed <= 100.0, "max_wheel_speed",
                 f"must be in (0, 100] rad/s (the Pioneer 2's is {robot.MAX_WHEEL_SPEED:g}), got {self.max_wheel_speed!r}")
+
+
+#: The mjx.Model fields that change with the arena's walls (every other field is the same
+#: for arenas with the same number of walls): they are per-trial data, so trials in
+#: different arenas run in one compiled program (as MuJoCo Playground batches models).
+WALL_MODEL_FIELDS = ("geom_pos", "geom_quat", "geom_size", "geom_rbound", "geom_aabb")  # (geom_rbound_hfield: static, read for height fields only)
+
+
+def _get_field(model, path: str):
+    for part in path.split("."):
+        model = getattr(model, part)
+    return model
+
+
+def _with_fields(model, fields: dict):
+    """``model`` with the dotted-path fields of ``fields`` replaced."""
+    for path, value in fields.items():
+        head, _, rest = path.partition(".")
+        model = model.replace(**{head: _with_fields(getattr(model, head), {rest: value}) if rest else value})
+    return model
+
+
+@jax.tree_util.register_dataclass
+@dataclasses.dataclass(frozen=True)
+class World:
+    """What differs between the worlds of one compiled program, as arrays: the arena's walls
+    (padded to a common count with walls out of reach), its dead-end zones (padded with empty
+    boxes), the noise levels and the MJX model's wall fields. Build with :meth:`Env.world`."""
+
+    walls: jax.Array  # (W, 4) capsule centre lines
+    dead_end_zones: jax.Array  # (Z, 4)
+    slip_noise: jax.Array  # () fraction
+    sonar_noise: jax.Array  # () fraction
+    model_fields: dict  # WALL_MODEL_FIELDS -> mjx.Model arrays
 
 
 @jax.tree_util.register_dataclass
@@ -81,13 +116,15 @@ def sonar_response(distance: jax.Array, noise_fraction: float = 0.0, key: jax.Ar
     return jnp.clip(noisy, 0.0, robot.SONAR_MAX_RESPONSE)
 
 
-def sonar_distances(arena: Arena, pose, xp=jnp):
+def sonar_distances(arena: Arena | None, pose, xp=jnp, walls=None):
     """(16,) distance from each sonar site of the robot at ``pose`` along its ray to the
-    nearest wall of ``arena`` (1e6 if none); ``xp=numpy`` for host code (figures)."""
+    nearest wall of ``arena`` (or of the ``walls`` array; 1e6 if none); ``xp=numpy`` for host
+    code (figures)."""
     dtype = pose.dtype
+    walls = arena.walls if walls is None else walls
     origins = geometry.to_world(pose, xp.asarray(robot.SONAR_XY, dtype), xp=xp)
     dirs = geometry.directions(pose, xp.asarray(robot.SONAR_ANGLE, dtype), xp=xp)
-    return geometry.ray_stadium_distance(origins, dirs, xp.asarray(arena.walls, dtype), arena.wall_radius, xp=xp)
+    return geometry.ray_stadium_distance(origins, dirs, xp.asarray(walls, dtype), WALL_RADIUS, xp=xp)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -99,10 +136,24 @@ class Env:
     mj_model: mujoco.MjModel
     mjx_model: Any
 
+    n_walls: int  # walls in the model, the arena's padded with walls out of reach
+    n_zones: int
+
     @property
     def start_poses(self) -> np.ndarray:
-        """(k, 3) start poses (x, y, yaw): k = 3 for ``corridor``, 1 for ``openbox``."""
+        """(k, 3) named start poses (x, y, yaw): 3 for the default ``corridor``, 1 for ``openbox``."""
         return self.arena.start_poses
+
+    @property
+    def world(self) -> World:
+        """This env's :class:`World` (its arena padded to ``n_walls`` walls, its noise)."""
+        return World(
+            walls=jnp.asarray(padded_walls(self.arena, self.n_walls), jnp.float32),
+            dead_end_zones=jnp.asarray(padded_zones(self.arena, self.n_zones), jnp.float32),
+            slip_noise=jnp.float32(self.config.slip_noise),
+            sonar_noise=jnp.float32(self.config.sonar_noise),
+            model_fields={name: _get_field(self.mjx_model, name) for name in WALL_MODEL_FIELDS},
+        )
 
     # -- dynamics -------------------------------------------------------------------
     def reset(self, pose: jax.Array) -> State:
@@ -117,60 +168,73 @@ class Env:
         turn = robot.WHEEL_RADIUS * (right - left) / robot.AXLE_LENGTH
         return jnp.stack([forward * jnp.cos(pose[2]), forward * jnp.sin(pose[2]), turn])
 
-    def step(self, state: State, wheel_speeds: jax.Array, key: jax.Array | None) -> State:
+    def step(self, state: State, wheel_speeds: jax.Array, key: jax.Array | None, world: World | None = None) -> State:
         """One control step: clip to +-max speed, slip noise from ``key``, then physics.
 
         The drive is kinematic: each physics step the wheels set the body velocity and the
         walls' contact constraints remove what would go into them (docs/modelling.md).
-        ``key=None`` turns slip noise off.
+        ``key=None`` turns slip noise off. ``world`` (default: this env's) gives the walls
+        and the noise level, so one compiled step serves trials in different arenas.
         """
         cfg = self.config
+        world = self.world if world is None else world
         dtype = state.data.qpos.dtype
         speeds = jnp.clip(jnp.asarray(wheel_speeds, dtype), -cfg.max_wheel_speed, cfg.max_wheel_speed)
         if key is not None:
-            slip = jax.random.uniform(key, (2,), dtype, -cfg.slip_noise, cfg.slip_noise)
+            slip = jax.random.uniform(key, (2,), dtype, -world.slip_noise, world.slip_noise)
             speeds = speeds * (1.0 + slip)
+        model = _with_fields(self.mjx_model, world.model_fields)
         data = state.data
         for _ in range(cfg.substeps):
             data = data.replace(qvel=self.body_velocity(data.qpos, speeds))
-            data = mjx.step(self.mjx_model, data)
+            data = mjx.step(model, data)
         return State(data=data)
 
     # -- sensors ----------------------------------------------------------------------
-    def sonar_distances(self, pose: jax.Array) -> jax.Array:
+    def sonar_distances(self, pose: jax.Array, world: World | None = None) -> jax.Array:
         """(16,) distance from each sonar site along its ray to the nearest wall (1e6 if none)."""
-        return sonar_distances(self.arena, pose)
+        return sonar_distances(None, pose, walls=(self.world if world is None else world).walls)
 
-    def bumper_clearance(self, pose: jax.Array) -> jax.Array:
+    def bumper_clearance(self, pose: jax.Array, world: World | None = None) -> jax.Array:
         """(5,) gap between each bumper sphere and the nearest wall (negative = overlap)."""
         dtype = pose.dtype
+        walls = (self.world if world is None else world).walls
         centres = geometry.to_world(pose, jnp.asarray(robot.BUMPER_XY, dtype))
-        dist = geometry.point_segment_distance(centres, jnp.asarray(self.arena.walls, dtype))
-        return dist.min(axis=-1) - self.arena.wall_radius - robot.BUMPER_RADIUS
+        dist = geometry.point_segment_distance(centres, jnp.asarray(walls, dtype))
+        return dist.min(axis=-1) - WALL_RADIUS - robot.BUMPER_RADIUS
 
-    def sense(self, state: State, key: jax.Array | None = None) -> tuple[jax.Array, jax.Array]:
+    def sense(self, state: State, key: jax.Array | None = None, world: World | None = None) -> tuple[jax.Array, jax.Array]:
         """``(touch, sonar)``: touch (5,) in {0, 1} (u1...u5), sonar (16,) raw in [0, 1024]
         (ds0...ds15 = c1...c16). Noise-free when ``key`` is None."""
+        world = self.world if world is None else world
         pose = state.pose
-        touch = (self.bumper_clearance(pose) < 0.0).astype(pose.dtype)
-        sonar = sonar_response(self.sonar_distances(pose), self.config.sonar_noise, key)
+        touch = (self.bumper_clearance(pose, world) < 0.0).astype(pose.dtype)
+        sonar = sonar_response(self.sonar_distances(pose, world), world.sonar_noise, key)
         return touch, sonar
 
 
-def make_env(arena: str = "corridor", config: EnvConfig | None = None, **overrides: Any) -> Env:
-    """The Pioneer 2 world in ``arena`` ("corridor" or "openbox").
+def make_env(arena: str = "corridor", config: EnvConfig | None = None, *, corridor_width: float | None = None,
+             dead_end_depth: float | None = None, n_walls: int | None = None, n_zones: int | None = None, **overrides: Any) -> Env:
+    """The Pioneer 2 world in ``arena`` (a layout of :data:`aspjax.sim.arenas.ARENAS`, with
+    its ``corridor_width`` and ``dead_end_depth``; None: the layout's defaults).
 
     ``config`` (default :class:`EnvConfig`) with ``overrides`` replacing its fields; an
     unknown arena or field, or a value out of range, is a ValueError naming the valid ones.
+    ``n_walls`` / ``n_zones`` pad the walls and dead-end zones to a count shared by the
+    arenas of one compiled program (default: the arena's own).
     """
-    arena_def = get_arena(arena)
+    arena_def = get_arena(arena, corridor_width, dead_end_depth)
     config = decode(EnvConfig, {**to_plain(config or EnvConfig()), **overrides}, "make_env")
-    mj_model = build_model(arena_def, config.control_dt, config.substeps)
-    # The MJX copy has no sensors, sites or bumper spheres: sense() computes them in closed form.
-    mjx_source = build_model(arena_def, config.control_dt, config.substeps, sensors=False)
+    n_walls = len(arena_def.walls) if n_walls is None else n_walls
+    n_zones = max(1, len(arena_def.dead_end_zones)) if n_zones is None else n_zones
+    walls = dataclasses.replace(arena_def, walls=padded_walls(arena_def, n_walls))
+    mj_model = build_model(walls, config.control_dt, config.substeps, bumper_colliders=config.bumper_colliders)
+    # The MJX copy has no sensors or sites (sense() computes them in closed form), and bumper
+    # spheres only when they collide.
+    mjx_source = build_model(walls, config.control_dt, config.substeps, sensors=False, bumper_colliders=config.bumper_colliders)
     # on this process's own device: in a multi-process run jax.devices()[0] may be another host's
     mjx_model = mjx.put_model(mjx_source, device=jax.local_devices()[0])
-    return Env(arena=arena_def, config=config, mj_model=mj_model, mjx_model=mjx_model)
+    return Env(arena=arena_def, config=config, mj_model=mj_model, mjx_model=mjx_model, n_walls=n_walls, n_zones=n_zones)
 
 
-__all__ = ["Env", "EnvConfig", "State", "make_env", "sonar_distances", "sonar_response"]
+__all__ = ["Env", "EnvConfig", "State", "World", "make_env", "sonar_distances", "sonar_response"]

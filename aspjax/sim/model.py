@@ -17,13 +17,16 @@ PLANE_Z = robot.SONAR_HEIGHT
 MAX_CONTACT_POINTS = 4
 
 
-def build_mjcf(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int = 1, sensors: bool = True) -> str:
+def build_mjcf(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int = 1, sensors: bool = True,
+               bumper_colliders: bool = False) -> str:
     """The MJCF text of the robot in ``arena``.
 
     ``sensors=False`` leaves out the bumper spheres (massless, colliding with nothing), the
     sonar sites and their rangefinders: the MJX copy, whose sensors are computed in closed
     form (env.py), so kinematics does not transform 21 frames nobody reads (the dynamics are
-    bit-identical, tests/test_sim.py).
+    bit-identical, tests/test_sim.py). ``bumper_colliders=True`` makes the bumper spheres
+    collide with the walls (the authors' world file gives each TouchSensor a boundingObject
+    and physics); they are then kept whatever ``sensors`` says.
     """
     z = PLANE_Z
     walls = "\n".join(
@@ -33,7 +36,7 @@ def build_mjcf(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int
     )
     bumpers = "\n".join(
         f'      <geom name="bumper_{name}" type="sphere" size="{robot.BUMPER_RADIUS}" '
-        f'pos="{x} {y} {z}" contype="0" conaffinity="0" mass="0" material="bumper"/>'
+        f'pos="{x} {y} {z}" contype="0" conaffinity="{int(bumper_colliders)}" mass="0" material="bumper"/>'
         for name, (x, y) in zip(robot.BUMPER_NAMES, robot.BUMPER_XY)
     )
     sites = "\n".join(
@@ -42,7 +45,8 @@ def build_mjcf(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int
     )
     rangefinders = "\n".join(f'    <rangefinder name="sonar{i}" site="sonar{i}"/>' for i in range(len(robot.SONAR_XY)))
     if not sensors:
-        bumpers = sites = rangefinders = ""
+        sites = rangefinders = ""
+        bumpers = bumpers if bumper_colliders else ""
     return f"""<mujoco model="pioneer2_{arena.name}">
   <compiler angle="radian"/>
   <option timestep="{control_dt / substeps}" gravity="0 0 0" integrator="Euler"
@@ -78,6 +82,7 @@ def build_mjcf(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int
 """
 
 
-def build_model(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int = 1, sensors: bool = True) -> mujoco.MjModel:
+def build_model(arena: Arena, control_dt: float = robot.CONTROL_DT, substeps: int = 1, sensors: bool = True,
+                bumper_colliders: bool = False) -> mujoco.MjModel:
     """Compile :func:`build_mjcf`."""
-    return mujoco.MjModel.from_xml_string(build_mjcf(arena, control_dt, substeps, sensors))
+    return mujoco.MjModel.from_xml_string(build_mjcf(arena, control_dt, substeps, sensors, bumper_colliders))

@@ -13,6 +13,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from aspjax.sweep.config import pose_label
 from aspjax.sweep.tables import find_row, mean_std, rate_str
 
 #: The paper's reported reductions in collisions against AR 0 (Section 4.2).
@@ -20,9 +21,12 @@ PAPER_REDUCTION = {0.01: 70.0, 1.0: 96.0}
 AGREE_POINTS = 15.0  # a reduction within this many percentage points of the paper's "agrees"
 DOUBLED = (1.6, 2.5)  # explored-area ratio that counts as "about doubled"
 VERDICTS = ("agrees", "agrees pooled, not per start", "same direction, different size", "partly", "disagrees")
+#: Verdicts under which a claim "holds" in a variant (claims.md counts them).
+HOLDS = ("agrees", "agrees pooled, not per start")
 
 
 class Claim(NamedTuple):
+    key: str  # short identifier (claims.csv)
     paper: str  # the paper's claim
     ours: str  # our numbers
     verdict: str  # one of VERDICTS
@@ -68,30 +72,34 @@ def claims(cfg, rows: list[dict]) -> list[Claim]:
         if r is None or base is None:
             continue
         ours = -r["collisions_change_pct"]
-        per_start = [-get(rate, p)["collisions_change_pct"] for p in cfg.start_poses]
-        starts = ", ".join(f"start {p}: {v:.0f}%" for p, v in zip(cfg.start_poses, per_start))
-        out.append(Claim(f"AR {rate:g}: about {paper:.0f}% fewer collisions than AR 0",
+        per_start = [-get(rate, p)["collisions_change_pct"] for p in cfg.pose_numbers]
+        starts = ", ".join(f"start {p}: {v:.0f}%" for p, v in zip(cfg.pose_numbers, per_start))
+        out.append(Claim(f"reduction_ar{rate:g}", f"AR {rate:g}: about {paper:.0f}% fewer collisions than AR 0",
                          f"{ours:.0f}% fewer pooled ({mean_std(r, 'collisions')} vs {mean_std(base, 'collisions')}); {starts} fewer",
                          reduction_verdict(ours, paper, per_start),
-                         baseline_note + motion_note(rate) + " The pooled mean is dominated by start 3's corner trap at AR 0."))
+                         baseline_note + motion_note(rate) + " A start that traps the AR-0 robot dominates the pooled mean."))
 
-    # AR 0.001 worse than the larger rates, from trapping, persistent from start 3
+    # AR 0.001 worse than the larger rates, from trapping, persistent from one start (the paper's start 3)
     positive = [x for x in cfg.rates if x > 0.001]
     r001 = get(0.001)
-    if r001 is not None and positive:
+    if r001 is not None and positive and len(cfg.pose_numbers) > 1:
         others = [get(x)["collisions_mean"] for x in positive]
         worse = r001["collisions_mean"] > max(others)
-        t3 = trapped(0.001, 3) if 3 in cfg.start_poses else np.nan
-        t_other = np.nanmean([trapped(0.001, p) for p in cfg.start_poses if p != 3]) if len(cfg.start_poses) > 1 else np.nan
+        per_pose = {p: trapped(0.001, p) for p in cfg.pose_numbers}
+        worst = max(per_pose, key=per_pose.get)
+        t_worst = per_pose[worst]
+        t_other = np.nanmean([v for p, v in per_pose.items() if p != worst])
+        persistent = t_worst >= 50.0 and t_worst > t_other
         ours = (f"{mean_std(r001, 'collisions')} vs {', '.join(f'{o:.1f}' for o in others)} at AR {', '.join(f'{x:g}' for x in positive)}; "
-                f"trapped {t3:.0f}% of runs from start 3, {t_other:.0f}% from the others")
-        verdict = "agrees" if worse and t3 > t_other else ("partly" if worse or t3 > t_other else "disagrees")
+                f"trapped {t_worst:.0f}% of runs from start {pose_label(worst)}, {t_other:.0f}% from the others")
+        verdict = "agrees" if worse and persistent else ("partly" if worse or persistent else "disagrees")
         reason = (
             "At AR 0.001 the association grows slowly (degree "
             f"{r001['degree_of_association_mean']:.2f} after {cfg.duration:.0f} s), so the robot behaves much as at AR 0; "
-            "our start 3 faces a corner, which the touch reflex alone cannot leave (it backs straight out and drives straight back)."
+            "trapped = 60 s within 0.3 m with at least 3 collisions (docs/metrics.md). A start facing a corner is one the touch reflex "
+            "alone cannot leave (it backs straight out and drives straight back)."
         )
-        out.append(Claim("AR 0.001 worse than the other positive ARs, because the robot gets trapped in a corner (persistently from start 3)",
+        out.append(Claim("ar0.001_worse", "AR 0.001 worse than the other positive ARs, because the robot gets trapped in a corner (persistently from one start)",
                          ours, verdict, reason))
 
     # explored area about doubled
@@ -102,7 +110,7 @@ def claims(cfg, rows: list[dict]) -> list[Claim]:
         verdict = "agrees" if DOUBLED[0] <= ratio <= DOUBLED[1] else ("same direction, different size" if ratio > 1 else "disagrees")
         why = ("trapped AR-0 robots sweep little, so the ratio is large." if ratio > DOUBLED[1]
                else "the AR-0 robot already travels far in our arena." if ratio < DOUBLED[0] else "—")
-        out.append(Claim("Explored area about doubled with ASP",
+        out.append(Claim("area_doubled", "Explored area about doubled with ASP",
                          f"x{ratio:.2f} (AR >= 0.01: {np.mean(areas):.2f} m² vs AR 0: {base['explored_area_m2_mean']:.2f} m²)", verdict,
                          "Explored area is the floor swept by the body on a 5 cm grid; " + why))
 
@@ -111,7 +119,7 @@ def claims(cfg, rows: list[dict]) -> list[Claim]:
     dead = [get(x)["dead_end_time_s_mean"] for x in cfg.rates]
     increasing = all(b >= a for a, b in zip(turn, turn[1:]))
     out.append(Claim(
-        "The higher the AR, the more time spent turning carefully in the dead ends",
+        "dead_end_turning", "The higher the AR, the more time spent turning carefully in the dead ends",
         "turning in dead ends (s): " + ", ".join(f"{t:.1f}" for t in turn) + "; in dead ends (s): " + ", ".join(f"{d:.1f}" for d in dead)
         + f" for AR {', '.join(rate_str(x) for x in cfg.rates)}",
         "agrees" if increasing else ("partly" if turn[-1] > turn[0] else "disagrees"),
@@ -121,14 +129,14 @@ def claims(cfg, rows: list[dict]) -> list[Claim]:
     # lines close regardless of start position for AR >= 0.01
     spread, close = [], []
     for x in pos_rates:
-        means = [get(x, p)["collisions_mean"] for p in cfg.start_poses]
+        means = [get(x, p)["collisions_mean"] for p in cfg.pose_numbers]
         spread.append(np.max(means) - np.min(means))
         close.append(spread[-1] <= max(5.0, 0.5 * np.mean(means)))
     if spread:
         out.append(Claim(
-            "For AR 0.01-1 the collision counts are about the same from every start position, with low standard deviation",
+            "starts_close", "For AR 0.01-1 the collision counts are about the same from every start position, with low standard deviation",
             "spread of the per-start means: " + ", ".join(f"{s:.1f}" for s in spread) + f" collisions for AR {', '.join(rate_str(x) for x in pos_rates)}",
             "agrees" if all(close) else ("partly" if any(close) else "disagrees"),
-            "Our three start poses are our own choice (no world file is public). Large spreads and standard deviations come from a few "
+            "The start poses are our own choice (no world file is public). Large spreads and standard deviations come from a few "
             "trials that bump repeatedly in a dead-end corner before the association is strong enough (see trials.csv)."))
     return out

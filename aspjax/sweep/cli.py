@@ -178,11 +178,28 @@ def main(argv: list[str] | None = None) -> int:
     n_dev, block = sharding.mesh.size, config.trials_per_block
     from aspjax.train.io import ParamsFileError
 
+    study = None
+    if config.variants is not None:
+        import dataclasses
+
+        from aspjax.sweep.config import variant_configs
+        from aspjax.sweep.study import programs_of
+
+        study = variant_configs(config, args.config)
+        groups = programs_of([c for _, c in study])
+        largest = max(len(g) for g in groups)
+        sizing = dataclasses.replace(config, variants=None, seeds=config.seeds * largest)  # the largest program's trial count
     try:
-        needed, available = rollout.memory_estimate(config, n_dev), available_memory()
+        needed, available = rollout.memory_estimate(sizing if study else config, n_dev), available_memory()
     except ParamsFileError as err:
         return _error(err)
-    if not quiet:
+    if not quiet and study:
+        n_all = config.n_trials * len(study)
+        print(f"aspjax-sweep: robustness study: {len(study)} variants x {config.n_trials} trials ({len(config.pose_numbers)} start poses x "
+              f"{len(config.rates)} rates x {config.seeds} seeds) = {n_all:,} trials, {config.duration:g} s each, {n_all * config.total_steps:.3g} env-steps, "
+              f"in {len(groups)} compiled program(s), {n_dev} device(s) x blocks of {block} trials; memory about {needed / 2**30:.1f} GiB of "
+              f"{available / 2**30:.1f} GiB available; in {out}", file=sys.stderr)
+    elif not quiet:
         n_waves = rollout.wave_count(config.n_trials, block)
         padded = processes.padded_trials(config.n_trials, n_dev, block) if n_waves == 1 else None
         layout = f"{n_dev} device(s) x blocks of {block} trials"
@@ -225,9 +242,20 @@ def _run_in(out, config, args, lead, quiet, sharding, lock, t_start) -> int:
         resolved.write_text(dump_config(config))
 
     bar = ProgressBar(config.control_dt, quiet)
+    note = lambda message: print(f"aspjax-sweep: note: {message}", file=sys.stderr)
     try:
-        res = rollout.run(config, out, on_progress=bar.update, devices=args.devices,
-                          on_note=lambda message: print(f"aspjax-sweep: note: {message}", file=sys.stderr))
+        if config.variants is not None:
+            from aspjax.sweep import study
+
+            def on_program(k, n, names):
+                bar.close()
+                bar.bar = None
+                if not quiet:
+                    print(f"aspjax-sweep: program {k + 1} of {n}: {len(names)} variant(s): {', '.join(names)}", file=sys.stderr)
+
+            res = study.run_study(config, out, on_progress=bar.update, on_note=note, devices=args.devices, on_program=on_program)
+        else:
+            res = rollout.run(config, out, on_progress=bar.update, devices=args.devices, on_note=note)
     except (ParamsFileError, ValueError) as err:  # ValueError: e.g. a checkpoint of another process layout
         return _error(err)
     except Exception as err:  # an allocation that failed despite the estimate: the checkpoints so far stay
@@ -243,16 +271,31 @@ def _run_in(out, config, args, lead, quiet, sharding, lock, t_start) -> int:
     finally:
         bar.close()
     if lead:
-        written = [resolved] + report.write_outputs(out, res)
+        if config.variants is not None:
+            from aspjax.sweep.study import write_study_outputs
+
+            written = [resolved] + write_study_outputs(out, res)
+        else:
+            written = [resolved] + report.write_outputs(out, res)
     if jax.process_count() > 1:
         # every process leaves together once the outputs are written, then shuts the
         # distributed runtime down itself rather than at interpreter exit
         processes.sync_processes(sharding)
         jax.distributed.shutdown()
+    failed = sum(int(r.failed.sum()) for r in res.results) if config.variants is not None else int(res.failed.sum())
     if not lead:
-        return 3 if res.failed.any() else 0
-    t = res.timing
+        return 3 if failed else 0
     wall = time.perf_counter() - t_start
+    if config.variants is not None:
+        t = res.timing
+        print(f"wrote {out}/: {' '.join(p.name for p in written)}")
+        print(f"done: {t['trials']:,} trials ({len(res.names)} variants) x {config.duration:g} s in {wall:.1f} s wall; {t['programs']} program(s) "
+              f"compiled in {t['compile_s']:.1f} s (trace {t['trace_s']:.1f} s); simulate {t['compute_s']:.1f} s at {t['env_steps_per_s']:,.0f} env-steps/s; "
+              f"peak memory {_peak_memory_gib():.2f} GiB")
+        if failed:
+            print(f"aspjax-sweep: {failed} trials turned non-finite and are marked failed in trials.csv", file=sys.stderr)
+        return 3 if failed else 0
+    t = res.timing
     if t["steps_this_run"] == 0:
         print(f"all chunks were already done in {out}: outputs rewritten from its checkpoint (use --fresh to rerun)")
     print(f"wrote {out}/: {' '.join(p.name for p in written)}")

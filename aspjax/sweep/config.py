@@ -11,9 +11,10 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
+import itertools
 import json
 import pathlib
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import yaml
@@ -29,6 +30,13 @@ from aspjax.trial import BellSchedule
 BELL_UNIFORM_SENSITIVITY = np.full((1, 5), 0.2, np.float32)
 #: Named sensitivity matrices, per kind of conditioned input.
 NAMED_SENSITIVITY = {"sonar": "table1", "bell": "uniform"}
+#: Random start pose i (1-based) has pose number RANDOM_POSE_BASE + i (named poses are 1..k).
+RANDOM_POSE_BASE = 100
+#: Keys a ``variants:`` section may vary as data (one compiled program for all their values) ...
+DATA_KEYS = ("arena", "corridor_width", "dead_end_depth", "network", "train.hidden", "train.seed", "train.steps",
+             "train.learning_rate", "train.tolerance", "world.slip_noise", "world.sonar_noise")
+#: ... and those that change the model's structure (one program per value).
+STRUCTURE_KEYS = ("world.bumper_colliders",)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -36,8 +44,11 @@ class SweepConfig:
     """One sweep: start poses x association rates x seeds, each trial ``duration`` seconds."""
 
     name: str = "sweep"
-    arena: str = "corridor"
-    start_poses: tuple[int, ...] = (1, 2, 3)  # 1-based, as in the paper
+    arena: str = "corridor"  # a layout of aspjax.sim.arenas.ARENAS
+    corridor_width: float | None = None  # m, wall face to wall face; null: the layout's default (0.7)
+    dead_end_depth: float | None = None  # m, straight length of each dead end; null: the layout's default (0.2)
+    start_poses: tuple[int, ...] = (1, 2, 3)  # named start poses, 1-based, as in the paper
+    random_starts: int = 0  # seeded random start poses in free space, added after the named ones
     rates: tuple[float, ...] = (0.0, 0.001, 0.01, 0.1, 1.0)
     seeds: int = 30  # runs per (start pose, rate)
     duration: float = 300.0  # s per trial
@@ -54,16 +65,23 @@ class SweepConfig:
     chunk_seconds: float = 12.0  # simulated seconds between checkpoints
     record_every: int = 5  # control steps between trace samples (pose, collisions, association)
     block_trials: int | None = None  # trials simulated together as one vmapped block; None: trials_per_block's rule
+    variants: Any = None  # a robustness study: {grid: {key: [values]}, named: [{name: ..., key: value}]} (variant_configs)
 
     def __post_init__(self):
         set_ = lambda k, v: object.__setattr__(self, k, v)  # normalise (frozen): lists and arrays from Python callers
         set_("start_poses", tuple(int(p) for p in self.start_poses))
         set_("rates", tuple(float(r) for r in self.rates))
         require(self.arena in ARENAS, "arena", f"has unknown value {self.arena!r}; valid: {', '.join(sorted(ARENAS))}")
-        n_poses = len(get_arena(self.arena).start_poses)
-        require(len(self.start_poses) > 0, "start_poses", "must be a non-empty list")
+        try:
+            arena = get_arena(self.arena, self.corridor_width, self.dead_end_depth)
+        except ValueError as err:
+            raise InvalidValue("corridor_width" if "width" in str(err) else "dead_end_depth", f"is out of range: {err}") from None
+        n_poses = len(arena.start_poses)
+        require(0 <= self.random_starts <= 1000, "random_starts", f"must be in 0..1000, got {self.random_starts!r}")
+        require(len(self.start_poses) + self.random_starts > 0, "start_poses", "must be a non-empty list, or random_starts > 0")
         for p in self.start_poses:
-            require(1 <= p <= n_poses, "start_poses", f"has unknown start pose {p!r}; {self.arena} has poses 1..{n_poses}")
+            require(1 <= p <= n_poses, "start_poses", f"has unknown start pose {p!r}; {arena.label} has "
+                    + (f"named poses 1..{n_poses}" if n_poses else "no named poses (use random_starts)"))
         require(len(set(self.start_poses)) == len(self.start_poses), "start_poses", f"repeats a pose: {list(self.start_poses)}")
         require(len(self.rates) > 0, "rates", "must be a non-empty list")
         for r in self.rates:
@@ -108,8 +126,14 @@ class SweepConfig:
         return int(round(self.duration / self.control_dt))
 
     @property
+    def pose_numbers(self) -> tuple[int, ...]:
+        """Every start's pose number: the named ones, then RANDOM_POSE_BASE + 1, + 2, ..."""
+        return self.start_poses + tuple(RANDOM_POSE_BASE + i + 1 for i in range(self.random_starts))
+
+    @property
     def n_trials(self) -> int:
-        return len(self.start_poses) * len(self.rates) * self.seeds
+        """Trials of one variant (the whole sweep without ``variants``)."""
+        return len(self.pose_numbers) * len(self.rates) * self.seeds
 
     @property
     def trials_per_block(self) -> int:
@@ -143,10 +167,76 @@ class SweepConfig:
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()
 
 
+def pose_label(pose_number: int) -> str:
+    """``1`` for a named start pose, ``r1`` for random start pose 1."""
+    return f"r{pose_number - RANDOM_POSE_BASE}" if pose_number > RANDOM_POSE_BASE else str(pose_number)
+
+
+def _set_path(raw: dict, path: str, value) -> None:
+    *parents, leaf = path.split(".")
+    for key in parents:
+        raw = raw.setdefault(key, {})
+        if not isinstance(raw, dict):
+            raise ConfigError(f"variants: key '{path}': '{key}' is not a section")
+    raw[leaf] = value
+
+
+def variant_configs(config: SweepConfig, where: str = "config", base_dir: pathlib.Path | None = None) -> list[tuple[str, SweepConfig]]:
+    """The variants of a robustness study, as (name, config): every combination of the
+    ``variants.grid`` values, then each of ``variants.named``, each on top of ``config``'s
+    other settings and validated like any config. Without ``variants``: ``[(name, config)]``."""
+    spec = config.variants
+    if spec is None:
+        return [(config.name, config)]
+    if not isinstance(spec, dict) or not set(spec) <= {"grid", "named"} or not spec:
+        raise ConfigError(f"{where}: key 'variants' must be a mapping with 'grid' (key -> list of values) and/or 'named' (a list of mappings)")
+    grid, named = spec.get("grid") or {}, spec.get("named") or []
+    if not isinstance(grid, dict) or not all(isinstance(v, list) and v for v in grid.values()):
+        raise ConfigError(f"{where}: key 'variants.grid' must map each key to a non-empty list of values")
+    if not isinstance(named, list) or not all(isinstance(v, dict) and isinstance(v.get("name"), str) for v in named):
+        raise ConfigError(f"{where}: key 'variants.named' must be a list of mappings, each with a 'name'")
+    allowed = DATA_KEYS + STRUCTURE_KEYS
+    for key in [*grid, *(k for v in named for k in v if k != "name")]:
+        if key not in allowed:
+            raise ConfigError(f"{where}: key 'variants' cannot vary '{key}'; it may vary: {', '.join(allowed)}")
+    base = to_plain(config)
+    base.pop("variants")
+    combos = [dict(zip(grid, values)) for values in itertools.product(*grid.values())] if grid else []
+    choices = [(",".join(f"{k.split('.')[-1]}={v}" for k, v in combo.items()), combo) for combo in combos]
+    choices += [(v["name"], {k: x for k, x in v.items() if k != "name"}) for v in named]
+    names = [n for n, _ in choices]
+    if len(set(names)) != len(names):
+        raise ConfigError(f"{where}: key 'variants' names a variant twice: {sorted(n for n in set(names) if names.count(n) > 1)}")
+    out = []
+    for name, overrides in choices:
+        raw = json.loads(json.dumps(base))  # a deep copy
+        for key, value in overrides.items():
+            _set_path(raw, key, value)
+        raw["name"] = name
+        out.append((name, from_dict(raw, f"{where} (variant {name})", base_dir)))
+    return out
+
+
+def structure(config: SweepConfig) -> str:
+    """Everything of ``config`` that variants in one compiled program must share (all but
+    the :data:`DATA_KEYS`, the name and the variants), as a canonical string."""
+    d = to_plain(config)
+    for key in ("name", "variants") + DATA_KEYS:
+        *parents, leaf = key.split(".")
+        node = d
+        for p in parents:
+            node = node[p]
+        node.pop(leaf)
+    return json.dumps(d, sort_keys=True)
+
+
 def from_dict(raw: dict, where: str = "config", base_dir: pathlib.Path | None = None) -> SweepConfig:
     """A validated :class:`SweepConfig` from a plain mapping; a relative ``network`` path is
-    looked up in the working directory, then in ``base_dir`` (the config's folder)."""
+    looked up in the working directory, then in ``base_dir`` (the config's folder). A
+    ``variants`` section is expanded and every variant validated too."""
     config = decode(SweepConfig, raw, where)
+    if config.variants is not None:
+        variant_configs(config, where, base_dir)
     if config.network is not None:
         path = pathlib.Path(config.network)
         if not path.is_absolute() and base_dir is not None and not path.exists():

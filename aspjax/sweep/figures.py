@@ -11,6 +11,7 @@ import numpy as np
 
 from aspjax.draw import setup_axes
 from aspjax.sim.arenas import get_arena
+from aspjax.sweep.config import pose_label
 from aspjax.sweep.tables import find_row, rate_str
 
 
@@ -30,10 +31,10 @@ def plot_metric_by_rate(path, res, rows, metric, ylabel, title, log=False):
     cfg = res.config
     fig, ax = plt.subplots(figsize=(6, 4.2))
     xs = np.arange(len(cfg.rates))
-    for j, p in enumerate(cfg.start_poses):
+    for j, p in enumerate(cfg.pose_numbers):
         means = [find_row(rows, r, p)[f"{metric}_mean"] for r in cfg.rates]
         stds = [find_row(rows, r, p)[f"{metric}_std"] for r in cfg.rates]
-        ax.errorbar(xs + (j - 1) * 0.06, means, yerr=np.nan_to_num(stds), marker="o", capsize=3, label=f"position {p}")
+        ax.errorbar(xs + (j - 1) * 0.06, means, yerr=np.nan_to_num(stds), marker="o", capsize=3, label=f"position {pose_label(p)}")
     _rate_axis(ax, cfg.rates)
     ax.set_ylabel(ylabel)
     if log:  # start poses can differ by 100x; symlog keeps 0 on the axis
@@ -70,14 +71,14 @@ def plot_association(path, res):
 
 def plot_trajectories(path, res, pose_number=None, seed=0):
     cfg = res.config
-    arena = get_arena(cfg.arena)
-    pose_number = pose_number or cfg.start_poses[0]
+    arena = get_arena(cfg.arena, cfg.corridor_width, cfg.dead_end_depth)
+    pose_number = pose_number or cfg.pose_numbers[0]
     n = len(cfg.rates)
     fig, axes = plt.subplots(1, n, figsize=(3.6 * n, 3.9), squeeze=False)
     for ax, rate in zip(axes[0], cfg.rates):
         idx = np.flatnonzero(np.isclose(res.ids.rate, rate) & (res.ids.pose_number == pose_number) & (res.ids.seed == seed))[0]
         setup_axes(ax, arena)
-        xy = np.concatenate([arena.start_poses[pose_number - 1][None, :2], res.traces["xy"][idx]])
+        xy = np.concatenate([res.start_poses[idx][None, :2], res.traces["xy"][idx]])
         coll = np.diff(np.concatenate([[0], res.traces["collisions"][idx]])) > 0
         ax.plot(xy[:, 0], xy[:, 1], color="tab:green", lw=0.6)
         ax.scatter(xy[1:][coll, 0], xy[1:][coll, 1], marker="x", color="black", s=12, zorder=5)
@@ -85,7 +86,7 @@ def plot_trajectories(path, res, pose_number=None, seed=0):
         ax.set_xlabel("")
         ax.set_ylabel("")
         ax.tick_params(labelsize=6)
-    fig.suptitle(f"One trial per rate (start {pose_number}, seed {seed}); x = collision", fontsize=10)
+    fig.suptitle(f"One trial per rate (start {pose_label(pose_number)}, seed {seed}); x = collision", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)

@@ -9,6 +9,8 @@ import numpy as np
 
 from aspjax.sweep import figures, tables
 from aspjax.sweep.claims import AGREE_POINTS, PAPER_REDUCTION, claims, is_paper_setup
+from aspjax.sim.arenas import get_arena
+from aspjax.sweep.config import pose_label
 from aspjax.sweep.figures import record_times
 from aspjax.sweep.tables import find_row, mean_std, rate_str
 
@@ -18,20 +20,22 @@ def write_summary_md(path: pathlib.Path, res, rows) -> None:
     for the paper's set-up, its claims beside ours."""
     cfg = res.config
     lines = [f"# Sweep `{cfg.name}`: {len(res.ids)} trials", ""]
-    lines.append(f"{cfg.arena} arena, start poses {list(cfg.start_poses)}, ARs {list(cfg.rates)}, {cfg.seeds} seeds, {cfg.duration:g} s each. "
+    arena = get_arena(cfg.arena, cfg.corridor_width, cfg.dead_end_depth).label
+    lines.append(f"{arena} arena, start poses {[pose_label(p) for p in cfg.pose_numbers]}, ARs {list(cfg.rates)}, {cfg.seeds} seeds, {cfg.duration:g} s each. "
                  f"Failed trials: {int(res.failed.sum())}. Mean ± std over seeds. Written by `aspjax-sweep`; metric definitions in docs/metrics.md.")
     lines += ["", "## Collisions per run (Fig. 2)", ""]
-    header = "| AR | " + " | ".join(f"start {p}" for p in cfg.start_poses) + " | all | change vs AR 0 | paper |"
-    lines += [header, "|" + "---|" * (len(cfg.start_poses) + 4)]
+    header = "| AR | " + " | ".join(f"start {pose_label(p)}" for p in cfg.pose_numbers) + " | all | change vs AR 0 | paper |"
+    lines += [header, "|" + "---|" * (len(cfg.pose_numbers) + 4)]
     for rate in cfg.rates:
-        cells = [mean_std(find_row(rows, rate, p), "collisions") for p in cfg.start_poses]
+        cells = [mean_std(find_row(rows, rate, p), "collisions") for p in cfg.pose_numbers]
         allr = find_row(rows, rate, "all")
         change = allr["collisions_change_pct"]
         paper = f"-{PAPER_REDUCTION[rate]:.0f}%" if rate in PAPER_REDUCTION else ""
         lines.append(f"| {rate_str(rate)} | " + " | ".join(cells) + f" | {mean_std(allr, 'collisions')} | {'' if rate == 0 else f'{change:+.0f}%'} | {paper} |")
     lines += ["", "## Other metrics (all start poses)", ""]
     names = [("explored_area_m2", "explored area (m²)", "{:.2f}"), ("contact_time_s", "contact time (s)", "{:.1f}"), ("path_length_m", "path (m)", "{:.1f}"),
-             ("dead_end_time_s", "in dead ends (s)", "{:.1f}"), ("dead_end_turning_time_s", "turning in dead ends (s)", "{:.1f}"), ("trapped", "trapped (fraction)", "{:.2f}"),
+             ("dead_end_time_s", "in dead ends (s)", "{:.1f}"), ("dead_end_turning_time_s", "turning in dead ends (s)", "{:.1f}"), ("rest_time_s", "at rest (s)", "{:.1f}"),
+             ("confined", "confined (fraction)", "{:.2f}"), ("trapped", "trapped (fraction)", "{:.2f}"), ("collisions_refractory", "collisions, 1 s refractory", "{:.1f}"),
              ("degree_of_association", "degree of association", "{:.2f}")]
     lines += ["| AR | " + " | ".join(n for _, n, _ in names) + " |", "|" + "---|" * (len(names) + 1)]
     for rate in cfg.rates:
@@ -43,7 +47,7 @@ def write_summary_md(path: pathlib.Path, res, rows) -> None:
         lines += bell_section(res)
     if is_paper_setup(cfg):
         lines += ["", "## The paper's claims, point by point", "", "| paper | ours | verdict | likely reasons |", "|---|---|---|---|"]
-        for claim, ours, verdict, reason in claims(cfg, rows):
+        for _, claim, ours, verdict, reason in claims(cfg, rows):
             lines.append(f"| {claim} | {ours} | **{verdict}** | {reason} |")
         lines += ["", f"'agrees' for a reduction means within {AGREE_POINTS:.0f} percentage points of the paper's. The set-up follows the paper and shared/FACTS.md; nothing was tuned toward the paper's numbers (docs/modelling.md)."]
     elif cfg.dissociation_rate > 0:

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import hashlib
 import os
 import pathlib
 import time
@@ -25,13 +26,14 @@ import numpy as np
 from aspjax import numerics
 from aspjax.metrics import Metrics, degree_of_association, trial_columns
 from aspjax.sim import Env, make_env
+from aspjax.sim.arenas import get_arena, random_start_poses
 from aspjax.sweep import checkpoints
-from aspjax.sweep.config import SweepConfig
+from aspjax.sweep.config import RANDOM_POSE_BASE, SweepConfig
 from aspjax.sweep.processes import TrialLayout, padded_trials, trial_sharding
 from aspjax.train.io import load_params
 from aspjax.train.network import Params
 from aspjax.train.reflex import train_touch_network
-from aspjax.trial import StepRecord, Trial, make_trial, measured_step
+from aspjax.trial import StepRecord, Trial, TrialParams, make_trial, measured_step, trial_params
 
 
 def rate_code(rate: float) -> int:
@@ -52,26 +54,32 @@ def trial_key(base_seed: int, pose_number, rate_id, seed) -> jax.Array:
 
 @dataclasses.dataclass(frozen=True)
 class Identities:
-    pose_number: np.ndarray  # (n,) 1-based start pose
+    pose_number: np.ndarray  # (n,) start pose: 1-based named pose, or RANDOM_POSE_BASE + i for random pose i
     rate: np.ndarray  # (n,) association rate
     seed: np.ndarray  # (n,) run index 0..seeds-1
+    variant: np.ndarray  # (n,) index of the trial's variant in the run (0 for a plain sweep)
 
     def __len__(self) -> int:
         return len(self.rate)
 
+    def take(self, rows) -> "Identities":
+        return Identities(self.pose_number[rows], self.rate[rows], self.seed[rows], self.variant[rows])
+
     def key_data(self, base_seed: int) -> np.ndarray:
-        """(n, key words) raw data of every trial's :func:`trial_key`."""
+        """(n, key words) raw data of every trial's :func:`trial_key`. The variant is not part
+        of it: the same (start, rate, seed) draws the same noise in every variant (common
+        random numbers, so variants are compared trial by trial)."""
         keys = jax.vmap(functools.partial(trial_key, base_seed))(
             jnp.asarray(self.pose_number, jnp.uint32), jnp.asarray([rate_code(r) for r in self.rate], jnp.uint32),
             jnp.asarray(self.seed, jnp.uint32))
         return np.asarray(jax.random.key_data(keys))
 
 
-def trial_identities(config: SweepConfig) -> Identities:
-    """All trials in a fixed order: start pose, then rate, then seed."""
-    grid = [(p, r, s) for p in config.start_poses for r in config.rates for s in range(config.seeds)]
-    p, r, s = zip(*grid)
-    return Identities(np.array(p, np.int32), np.array(r, np.float32), np.array(s, np.int32))
+def trial_identities(config: SweepConfig, n_variants: int = 1) -> Identities:
+    """All trials in a fixed order: variant, then start pose, then rate, then seed."""
+    grid = [(v, p, r, s) for v in range(n_variants) for p in config.pose_numbers for r in config.rates for s in range(config.seeds)]
+    v, p, r, s = zip(*grid)
+    return Identities(np.array(p, np.int32), np.array(r, np.float32), np.array(s, np.int32), np.array(v, np.int32))
 
 
 def chunk_plan(config: SweepConfig) -> list[tuple[int, int]]:
@@ -92,12 +100,12 @@ def chunk_plan(config: SweepConfig) -> list[tuple[int, int]]:
     return plan
 
 
-def trace_sample(trial: Trial, record: StepRecord, metrics: Metrics) -> dict[str, jax.Array]:
+def trace_sample(params: TrialParams, record: StepRecord, metrics: Metrics) -> dict[str, jax.Array]:
     """What a sweep keeps of every ``record_every``-th step (``Results.traces``), by name."""
     return {
         "xy": record.pose[:2],  # axle position
         "collisions": metrics.collisions,  # so far
-        "association": degree_of_association(record.weights, trial.w_init, trial.w_target),
+        "association": degree_of_association(record.weights, params.w_init, params.w_target),
         "speed_sum": record.speeds[0] + record.speeds[1],  # left + right commanded (rad/s)
         "conditioned": record.conditioned.mean(),  # the bell, or mean sonar / 1024
         "touching": jnp.any(record.touch > 0),
@@ -115,7 +123,9 @@ class Results:
     failed: np.ndarray  # (n,) bool
     failed_step: np.ndarray  # (n,) int, -1 if not failed
     timing: dict[str, float]
-    network: Params
+    network: Params  # variant 0's
+    variants: list | None = None  # the SweepConfig of each variant (ids.variant indexes it); None: config alone
+    start_poses: np.ndarray | None = None  # (n, 3) each trial's start pose
 
 
 def differing_results(a: Results, b: Results) -> list[str]:
@@ -139,13 +149,62 @@ def load_network(config: SweepConfig) -> Params:
     return load_params(config.network)[0] if config.network is not None else train_touch_network(config.train)
 
 
+def make_config_env(config: SweepConfig, n_walls: int | None = None, n_zones: int | None = None) -> Env:
+    """The world of ``config`` (its arena and parameters, its ``world:`` section)."""
+    return make_env(config.arena, config.world, corridor_width=config.corridor_width, dead_end_depth=config.dead_end_depth,
+                    n_walls=n_walls, n_zones=n_zones)
+
+
 def build_trial(config: SweepConfig) -> tuple[Env, Params, Trial]:
     """The world, the network and the bound trial that ``config`` describes."""
-    env = make_env(config.arena, config.world)
+    env = make_config_env(config)
     net = load_network(config)
     trial = make_trial(env, net, config.sensitivity_matrix(), clamp=config.clamp, conditioned=config.conditioned,
                        bell=config.bell, blind_after=config.blind_after, dissociation_rate=config.dissociation_rate)
     return env, net, trial
+
+
+def start_pose_table(config: SweepConfig, env: Env) -> dict[int, np.ndarray]:
+    """Pose number -> (x, y, yaw) of every start of ``config`` in ``env``'s arena: the named
+    ones, then ``random_starts`` seeded random ones (:func:`aspjax.sim.arenas.random_start_poses`)."""
+    table = {p: env.start_poses[p - 1] for p in config.start_poses}
+    drawn = random_start_poses(env.arena, config.random_starts, config.base_seed) if config.random_starts else []
+    table.update({RANDOM_POSE_BASE + i + 1: pose for i, pose in enumerate(drawn)})
+    return table
+
+
+class Variants(NamedTuple):
+    """The variants of one compiled program: the bound trial (the structure they share),
+    each variant's :class:`TrialParams` stacked on a leading axis, its start poses, its
+    network and its env."""
+
+    trial: Trial
+    params: TrialParams  # (V, ...) leaves
+    start_poses: np.ndarray  # (V, P, 3), P = config.pose_numbers
+    networks: list
+    envs: list
+
+
+def build_variants(configs: list[SweepConfig]) -> Variants:
+    """Envs, networks and :class:`TrialParams` of ``configs`` (variants that share every
+    structural setting: see :func:`aspjax.sweep.config.structure`), walls, zones and hidden
+    units padded to the largest, so that all run in one compiled program."""
+    first = configs[0]
+    for c in configs[1:]:
+        if (c.pose_numbers, c.rates, c.seeds, c.duration) != (first.pose_numbers, first.rates, first.seeds, first.duration):
+            raise ValueError(f"variant {c.name!r} has other start poses, rates, seeds or duration than {first.name!r}; variants share them")
+    arenas = [get_arena(c.arena, c.corridor_width, c.dead_end_depth) for c in configs]
+    n_walls = max(len(a.walls) for a in arenas)
+    n_zones = max(max(1, len(a.dead_end_zones)) for a in arenas)
+    envs = [make_config_env(c, n_walls, n_zones) for c in configs]
+    nets = [load_network(c) for c in configs]
+    hidden = max(int(n.w1.shape[0]) for n in nets)
+    trial = make_trial(envs[0], nets[0], first.sensitivity_matrix(), clamp=first.clamp, conditioned=first.conditioned,
+                       bell=first.bell, blind_after=first.blind_after, dissociation_rate=first.dissociation_rate)
+    params = [trial_params(e, n, c.sensitivity_matrix(), c.conditioned, hidden) for e, n, c in zip(envs, nets, configs)]
+    stacked = jax.tree_util.tree_map(lambda *x: np.stack([np.asarray(v) for v in x]), *params)
+    poses = np.stack([np.stack([start_pose_table(c, e)[p] for p in c.pose_numbers]) for c, e in zip(configs, envs)]).astype(np.float32)
+    return Variants(trial, stacked, poses, nets, envs)
 
 
 def blockwise(fn: Callable, block: int, sharding: jax.sharding.NamedSharding) -> Callable:
@@ -171,16 +230,17 @@ def blockwise(fn: Callable, block: int, sharding: jax.sharding.NamedSharding) ->
 
 
 def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding) -> Callable:
-    """``chunk(carry, rates, raw_keys, records, tail) -> (carry, traces)``: every trial runs
-    ``records * record_every + tail`` steps; ``carry`` is (TrialState, Metrics) per trial."""
-    def run_one(carry, rate, key, records: int, tail: int):
+    """``chunk(carry, rates, raw_keys, params, records, tail) -> (carry, traces)``: every
+    trial runs ``records * record_every + tail`` steps with its own :class:`TrialParams`;
+    ``carry`` is (TrialState, Metrics) per trial."""
+    def run_one(carry, rate, key, params, records: int, tail: int):
         def one_step(c, _):
-            return measured_step(trial, c, rate, key)
+            return measured_step(trial, c, rate, key, params)
 
         def sample(c, _):
             c, recs = jax.lax.scan(one_step, c, None, length=record_every)
             last = jax.tree_util.tree_map(lambda x: x[-1], recs)  # unused fields are pruned
-            return c, trace_sample(trial, last, c[1])
+            return c, trace_sample(params, last, c[1])
 
         carry, traces = jax.lax.scan(sample, carry, None, length=records)
         if tail:
@@ -190,11 +250,11 @@ def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding) -> Call
     # every leaf (zero-size ones too) keeps the trial axis sharded, so chunk i's output
     # is exactly the input chunk i + 1 was compiled for
     @functools.partial(numerics.jit, static_argnames=("records", "tail"), out_shardings=sharding)
-    def chunk(carry, rates, raw_keys, records: int, tail: int):
-        def run_block(c, r, k):
-            return jax.vmap(lambda c, r, k: run_one(c, r, jax.random.wrap_key_data(k), records, tail))(c, r, k)
+    def chunk(carry, rates, raw_keys, params, records: int, tail: int):
+        def run_block(c, r, k, p):
+            return jax.vmap(lambda c, r, k, p: run_one(c, r, jax.random.wrap_key_data(k), p, records, tail))(c, r, k, p)
 
-        return blockwise(run_block, block, sharding)(carry, rates, raw_keys)
+        return blockwise(run_block, block, sharding)(carry, rates, raw_keys, params)
 
     return chunk
 
@@ -225,15 +285,15 @@ def memory_estimate(config: SweepConfig, n_devices: int, wave_trials: int = WAVE
     (on the devices and its checkpoint copy) and traces (as gathered, concatenated and
     saved), every trial's trials.csv row, and the rows of one rate a figure reads back.
     Calibrated in benchmarks/sweep_memory.py."""
-    env = make_env(config.arena, config.world)
+    env = make_config_env(config)
     shapes = jax.eval_shape(lambda: load_network(config))  # traced, not trained
     net = jax.tree_util.tree_map(lambda x: jnp.zeros(x.shape, x.dtype), shapes)
     trial = make_trial(env, net, config.sensitivity_matrix(), clamp=config.clamp, conditioned=config.conditioned, bell=config.bell,
                        blind_after=config.blind_after, dissociation_rate=config.dissociation_rate)
     pose, rate, key = jnp.zeros(3, jnp.float32), jnp.float32(0), jax.random.key(0)
-    carry = jax.eval_shape(lambda p: (trial.init(p), trial.init_metrics(p)), pose)
+    carry = jax.eval_shape(lambda p: (trial.init(p, trial.params), trial.init_metrics(p)), pose)
     (_, metrics), record = jax.eval_shape(lambda c: measured_step(trial, c, rate, key), carry)
-    sample = jax.eval_shape(lambda r, m: trace_sample(trial, r, m), record, metrics)
+    sample = jax.eval_shape(lambda r, m: trace_sample(trial.params, r, m), record, metrics)
     nbytes = lambda tree: sum(x.size * x.dtype.itemsize for x in jax.tree_util.tree_leaves(tree))
     n, block = config.n_trials, config.trials_per_block
     wave = wave_blocks(n, block, wave_trials) * block
@@ -241,7 +301,7 @@ def memory_estimate(config: SweepConfig, n_devices: int, wave_trials: int = WAVE
     records = sum(r for r, _ in chunk_plan(config))
     trace_row = records * nbytes(sample)
     base = 1 << 30
-    return int(base + wave_padded * (3 * nbytes(carry) + 3 * trace_row) + n * 400 + -(-n // len(config.rates)) * trace_row)
+    return int(base + wave_padded * (3 * nbytes(carry) + nbytes(trial.params) + 3 * trace_row) + n * 400 + -(-n // len(config.rates)) * trace_row)
 
 
 class TraceStore:
@@ -282,8 +342,14 @@ def run(
     devices: int | None = None,
     on_note: Callable[[str], None] = lambda message: None,
     wave_trials: int = WAVE_TRIALS,
+    variants: list[SweepConfig] | None = None,
 ) -> Results:
     """Run every trial of ``config`` as one batched rollout, wave by wave.
+
+    ``variants`` (default ``[config]``): configs that differ only in what can be data
+    (:func:`aspjax.sweep.config.structure`: arena, its parameters, the network, the noise
+    levels) and share ``config``'s poses, rates and seeds; their trials (variant-major) run
+    in the same compiled program, each with its own :class:`TrialParams`.
 
     The trial axis is sharded over ``devices`` local devices per process (all when None;
     see :func:`aspjax.sweep.processes.trial_sharding`), each device running its share in
@@ -301,15 +367,19 @@ def run(
     cover only the trials finished.
     """
     t_start = time.perf_counter()
-    env, net, trial = build_trial(config)
-    ids = trial_identities(config)
-    n, fingerprint = len(ids), config.fingerprint()
+    variants = [config] if variants is None else variants
+    built = build_variants(variants)
+    trial = built.trial
+    ids = trial_identities(config, len(variants))
+    n = len(ids)
+    fingerprint = config.fingerprint() if len(variants) == 1 else hashlib.sha256(" ".join(v.fingerprint() for v in variants).encode()).hexdigest()
     sharding = trial_sharding(devices)
     key_data = ids.key_data(config.base_seed)
-    start_poses = env.start_poses[ids.pose_number - 1].astype(np.float32)
-    init = numerics.jit(blockwise(jax.vmap(lambda pose: (trial.init(pose), trial.init_metrics(pose))), config.trials_per_block, sharding),
+    pose_index = np.searchsorted(np.asarray(config.pose_numbers), ids.pose_number)
+    start_poses = built.start_poses[ids.variant, pose_index]
+    init = numerics.jit(blockwise(jax.vmap(lambda pose, p: (trial.init(pose, p), trial.init_metrics(pose))), config.trials_per_block, sharding),
                         out_shardings=sharding)
-
+    params_of = lambda lo, hi: jax.tree_util.tree_map(lambda x: x[ids.variant[lo:hi]], built.params)  # per trial, host
     ckpt = None
     if out_dir is not None:
         pathlib.Path(out_dir).mkdir(parents=True, exist_ok=True)
@@ -328,11 +398,12 @@ def run(
     def wave_inputs(w: int):
         lo, hi = w * wave_size, min(n, (w + 1) * wave_size)
         layout = TrialLayout(sharding, hi - lo, config.trials_per_block)
-        carry = init(layout.put(start_poses[lo:hi]))
-        return lo, hi, layout, carry, layout.put(ids.rate[lo:hi]), layout.put(key_data[lo:hi])
+        params = jax.tree_util.tree_map(layout.put, params_of(lo, hi))
+        carry = init(layout.put(start_poses[lo:hi]), params)
+        return lo, hi, layout, carry, layout.put(ids.rate[lo:hi]), layout.put(key_data[lo:hi]), params
 
     wave = 0 if not done_chunks else (done_chunks - 1) // len(plan)
-    lo, hi, layout, carry, rates, keys = wave_inputs(wave)
+    lo, hi, layout, carry, rates, keys, params = wave_inputs(wave)
     traces = {}  # name -> (wave trials, records so far, ...)
     if resume_from is not None:
         _, saved, traces, rows = checkpoints.load_checkpoint(resume_from, layout.checkpoint_rows, layout.local_rows(carry))
@@ -342,7 +413,7 @@ def run(
     # (a warm persistent compilation cache skips the compiling, never the tracing)
     chunk = make_chunk_fn(trial, every, layout.block, sharding)
     t0 = time.perf_counter()
-    lowered = {shape: chunk.lower(carry, rates, keys, records=shape[0], tail=shape[1]) for shape in sorted(set(plan))}
+    lowered = {shape: chunk.lower(carry, rates, keys, params, records=shape[0], tail=shape[1]) for shape in sorted(set(plan))}
     t1 = time.perf_counter()
     compiled = {shape: low.compile() for shape, low in lowered.items()}
     trace_s, compile_s = t1 - t0, time.perf_counter() - t1
@@ -356,17 +427,17 @@ def run(
     finished = wave * wave_size  # trials whose rows are in ``rows``
     while True:
         if g - wave * n_chunks == n_chunks:  # the wave is complete: keep its rows, write its traces
-            _finish_wave(trial, config, layout.gather(carry), traces, lo, rows, store, n)
+            _finish_wave(params_of(lo, hi), config, layout.gather(carry), traces, lo, rows, store, n)
             finished, wave = hi, wave + 1
             if wave == n_waves:
                 break
-            lo, hi, layout, carry, rates, keys = wave_inputs(wave)
+            lo, hi, layout, carry, rates, keys, params = wave_inputs(wave)
             traces = {}
             continue
         if stop_after_chunks is not None and chunks_run >= stop_after_chunks:
             break
         t0 = time.perf_counter()
-        carry, chunk_traces = compiled[plan[g % n_chunks]](carry, rates, keys)
+        carry, chunk_traces = compiled[plan[g % n_chunks]](carry, rates, keys, params)
         new = layout.gather(chunk_traces)
         compute_s += time.perf_counter() - t0
         traces = {k: np.concatenate([traces[k], v], axis=1) if k in traces else v for k, v in new.items()}
@@ -385,15 +456,16 @@ def run(
               "wave_trials": wave_size, "trace_s": trace_s, "compile_s": compile_s, "compute_s": compute_s,
               "wall_s": time.perf_counter() - t_start, "steps_this_run": steps_this_run / n, "steps_done": steps_done / n,
               "env_steps_per_s": steps_this_run / compute_s if compute_s else 0.0}
-    done_ids = Identities(ids.pose_number[:finished], ids.rate[:finished], ids.seed[:finished])
-    return Results(config, done_ids, metrics, kept, failed_step >= 0, failed_step, timing, net)
+    done_ids = ids.take(slice(0, finished))
+    return Results(config, done_ids, metrics, kept, failed_step >= 0, failed_step, timing, built.networks[0],
+                   variants=variants if len(variants) > 1 else None, start_poses=start_poses[:finished])
 
 
-def _finish_wave(trial: Trial, config: SweepConfig, final, traces, lo: int, rows: dict, store: TraceStore | None, n: int) -> None:
-    """Add a finished wave's trials.csv rows (from its final ``(state, metrics)`` on the
-    host) to ``rows`` at ``lo``, and write its traces to ``store``."""
+def _finish_wave(params: TrialParams, config: SweepConfig, final, traces, lo: int, rows: dict, store: TraceStore | None, n: int) -> None:
+    """Add a finished wave's trials.csv rows (from its final ``(state, metrics)`` and its
+    trials' params on the host) to ``rows`` at ``lo``, and write its traces to ``store``."""
     state, metrics = final
-    columns = trial_columns(metrics, state.w, trial.w_init, trial.w_target, config.control_dt)
+    columns = trial_columns(metrics, state.w, params.w_init, params.w_target, params.hidden, config.control_dt, config.duration)
     columns["failed_step"] = np.asarray(metrics.failed_step).astype(np.int64)
     for name, values in columns.items():
         rows.setdefault(name, np.zeros(n, values.dtype))[lo:lo + len(values)] = values

@@ -10,9 +10,9 @@ import numpy as np
 
 from aspjax.metrics import METRIC_COLUMNS
 
-#: Metrics summarised per group (trapped_at_s is undefined for most trials).
-SUMMARY_METRICS = [m for m in METRIC_COLUMNS if m != "trapped_at_s"]
-_INTEGER_COLUMNS = ("collisions", "trapped")
+#: Metrics summarised per group (the *_at_s times are undefined for most trials).
+SUMMARY_METRICS = [m for m in METRIC_COLUMNS if not m.endswith("_at_s")]
+INTEGER_COLUMNS = ("collisions", "confined", "trapped", "collisions_refractory")
 
 
 def rate_str(rate) -> str:
@@ -29,7 +29,7 @@ def write_trials_csv(path: pathlib.Path, res) -> None:
             row = [i, int(res.ids.pose_number[i]), rate_str(res.ids.rate[i]), int(res.ids.seed[i])]
             for m in METRIC_COLUMNS:
                 v = res.metrics[m][i]
-                row.append(int(v) if m in _INTEGER_COLUMNS else ("" if np.isnan(v) else f"{float(v):.6g}"))
+                row.append(int(v) if m in INTEGER_COLUMNS else ("" if np.isnan(v) else f"{float(v):.6g}"))
             row += [int(res.failed[i]), int(res.failed_step[i])]
             w.writerow(row)
 
@@ -40,7 +40,7 @@ def group_stats(res) -> list[dict]:
     collisions against AR 0 of the same start pose."""
     rows = []
     ok = ~res.failed
-    poses = list(res.config.start_poses)
+    poses = list(res.config.pose_numbers)
     base = {}
     for rate in res.config.rates:
         for pose in poses + ["all"]:

@@ -61,6 +61,17 @@ def trained_bounds(params: Params) -> tuple[jax.Array, jax.Array]:
     return net_bounds(params.w1, params.b1, 0.0, 1.0)
 
 
+def pad_hidden(params: Params, hidden: int) -> Params:
+    """``params`` with zero hidden units appended up to ``hidden``: each adds an exact zero to
+    the outputs (zero first-layer row and bias, zero output column), and ASP keeps its
+    conditioned weights at zero (their w'' is zero, Eq. 5), so the network computes the same."""
+    extra = hidden - params.w1.shape[0]
+    if extra < 0:
+        raise ValueError(f"cannot pad a network of {params.w1.shape[0]} hidden units to {hidden}")
+    pad = lambda x, axis: jnp.concatenate([x, jnp.zeros(x.shape[:axis] + (extra,) + x.shape[axis + 1:], x.dtype)], axis=axis)
+    return Params(w1=pad(params.w1, 0), b1=pad(params.b1, 0), w2=pad(params.w2, 1), b2=params.b2) if extra else params
+
+
 def extend_inputs(params: Params, n_new: int = N_SONAR) -> Params:
     """Append ``n_new`` inputs with zero first-layer weights (the authors' w' = 0)."""
     hidden = params.w1.shape[0]
