@@ -1,5 +1,6 @@
 """The sweep: smoke run end to end, batch independence, resume, bad configs, failed trials."""
 
+import dataclasses
 import os
 import signal
 import subprocess
@@ -16,7 +17,8 @@ from aspjax.sweep.cli import main as sweep_main
 from aspjax.sweep.config import from_dict
 
 TRIAL_COLUMNS = ["trial", "start_pose", "rate", "seed", "collisions", "contact_time_s", "explored_area_m2", "path_length_m", "dead_end_time_s",
-                 "dead_end_turning_time_s", "trapped", "trapped_at_s", "mean_conditioned_weight", "degree_of_association", "failed", "failed_step"]
+                 "dead_end_turning_time_s", "confined", "confined_at_s", "mean_conditioned_weight", "degree_of_association", "trapped", "trapped_at_s",
+                 "collisions_refractory", "rest_time_s", "free_time_s", "failed", "failed_step"]
 OUTPUTS = ["resolved.yaml", "trials.csv", "summary.csv", "summary.md", "fig2.png", "explored_area.png", "association.png", "trajectories.png"]
 
 
@@ -265,11 +267,11 @@ def test_non_finite_trials_marked_failed_others_finish(tmp_path, capsys, monkeyp
 
     original = arenas._corridor
 
-    def corridor_with_a_broken_pose():
-        a = original()
+    def corridor_with_a_broken_pose(width=None, depth=None):
+        a = original(width, depth)
         poses = a.start_poses.copy()
         poses[1] = np.nan  # start pose 2 cannot be simulated
-        return arenas.Arena(a.name, a.walls, poses, a.dead_end_zones)
+        return dataclasses.replace(a, start_poses=poses)
 
     monkeypatch.setitem(arenas.ARENAS, "corridor", corridor_with_a_broken_pose)
     out = tmp_path / "f"

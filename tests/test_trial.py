@@ -30,14 +30,17 @@ def test_metrics_agree_with_the_records(trained_net, corridor):
 def test_rate_zero_keeps_weights_and_rate_positive_associates(trained_net, corridor):
     pose = corridor.start_poses[2]
     trial = make_trial(corridor, trained_net, TABLE_1_SENSITIVITY)
-    association = lambda w: float(degree_of_association(w, trial.w_init, trial.w_target))
+    association = lambda w: float(degree_of_association(w, trial.params.w_init, trial.params.w_target))
     zero, _, _ = run_single(corridor, trained_net, TABLE_1_SENSITIVITY, pose, 0.0, jax.random.key(1), STEPS)
-    np.testing.assert_array_equal(zero.w, trained_net.w1[:, 5:])
+    hidden = trained_net.w1.shape[0]
+    np.testing.assert_array_equal(zero.w[:hidden], trained_net.w1[:, 5:])  # the rest: zero padding units
     assert association(zero.w) == 0.0
     one, _, _ = run_single(corridor, trained_net, TABLE_1_SENSITIVITY, pose, 0.1, jax.random.key(1), STEPS)
     assert 0.0 < association(one.w) <= 1.0
     # c6 and c11 have no sensitivity: their weights never move
     np.testing.assert_array_equal(one.w[:, [5, 10]], 0.0)
+    # ASP keeps the padding units' weights at zero (their w'' is zero, Eq. 5)
+    assert one.w.shape[0] > hidden and not np.any(np.asarray(one.w[hidden:]))
 
 
 def test_explored_area_of_a_single_cell_is_the_body_disc():
@@ -55,4 +58,6 @@ def test_trapped_in_the_corner_is_detected(trained_net, corridor):
     # start 3 faces the bottom-left corner; without association the reflex backs straight
     # out and drives straight back in (docs/modelling.md)
     _, m, _ = run_single(corridor, trained_net, TABLE_1_SENSITIVITY, corridor.start_poses[2], 0.0, jax.random.key(2), 2200)
-    assert int(m.trapped_step) == int(round(60 / 0.032))
+    assert int(m.confined_step) == int(round(60 / 0.032))  # 60 s within 0.3 m
+    # and bumping: trapped (>= 3 collisions within the stay) as soon as it is confined
+    assert int(m.collisions) >= 3 and int(m.trapped_step) == int(m.confined_step)

@@ -45,6 +45,37 @@ def reduction_verdict(ours: float, paper: float, per_start: list[float]) -> str:
     return "same direction, different size" if ours > 0 else "disagrees"
 
 
+#: The other definitions of a "detected collision" (docs/metrics.md), computed in every run:
+#: metric -> (claim key suffix, words).
+OTHER_COLLISION_DEFINITIONS = {
+    "collisions_refractory": ("refractory", "collisions = onsets at least 1 s after the last contact"),
+    "contact_time_s": ("contact", "collisions = time in contact"),
+}
+
+
+def reduction_claims(cfg, rows: list[dict], metric: str = "collisions", note: str = "", motion_note=lambda rate: "") -> list[Claim]:
+    """The paper's two reductions (AR 0.01: -70 %, AR 1: -96 % against AR 0) measured with
+    ``metric`` (``collisions``, or one of :data:`OTHER_COLLISION_DEFINITIONS`)."""
+    get = lambda rate, pose="all": find_row(rows, rate, pose)
+    suffix, words = ("", "") if metric == "collisions" else OTHER_COLLISION_DEFINITIONS[metric]
+    change = lambda r, b: 100.0 * (r[f"{metric}_mean"] - b[f"{metric}_mean"]) / b[f"{metric}_mean"] if b[f"{metric}_mean"] else np.nan
+    out = []
+    for rate, paper in PAPER_REDUCTION.items():
+        r, base = get(rate), get(0.0)
+        if r is None or base is None:
+            continue
+        ours = -change(r, base)
+        per_start = [-change(get(rate, p), get(0.0, p)) for p in cfg.pose_numbers]
+        starts = ", ".join(f"start {pose_label(p)}: {v:.0f}%" for p, v in zip(cfg.pose_numbers, per_start))
+        fmt = "{:.1f}"
+        out.append(Claim(f"reduction_ar{rate:g}" + (f"_{suffix}" if suffix else ""),
+                         f"AR {rate:g}: about {paper:.0f}% fewer collisions than AR 0" + (f" ({words})" if words else ""),
+                         f"{ours:.0f}% fewer pooled ({mean_std(r, metric, fmt)} vs {mean_std(base, metric, fmt)}); {starts} fewer",
+                         reduction_verdict(ours, paper, per_start),
+                         note + motion_note(rate) + " A start that traps the AR-0 robot dominates the pooled mean."))
+    return out
+
+
 def claims(cfg, rows: list[dict]) -> list[Claim]:
     """Every claim whose rates ``cfg`` has, point by point, from the numbers in ``rows``."""
     out = []
@@ -67,17 +98,7 @@ def claims(cfg, rows: list[dict]) -> list[Claim]:
                 "the learned sonar response, a graded 'virtual touch', cancels the reflex's forward drive and the robot comes to rest "
                 "facing a wall, so part of the drop in collisions is a drop in motion.")
 
-    for rate, paper in PAPER_REDUCTION.items():
-        r = get(rate)
-        if r is None or base is None:
-            continue
-        ours = -r["collisions_change_pct"]
-        per_start = [-get(rate, p)["collisions_change_pct"] for p in cfg.pose_numbers]
-        starts = ", ".join(f"start {p}: {v:.0f}%" for p, v in zip(cfg.pose_numbers, per_start))
-        out.append(Claim(f"reduction_ar{rate:g}", f"AR {rate:g}: about {paper:.0f}% fewer collisions than AR 0",
-                         f"{ours:.0f}% fewer pooled ({mean_std(r, 'collisions')} vs {mean_std(base, 'collisions')}); {starts} fewer",
-                         reduction_verdict(ours, paper, per_start),
-                         baseline_note + motion_note(rate) + " A start that traps the AR-0 robot dominates the pooled mean."))
+    out += reduction_claims(cfg, rows, "collisions", baseline_note, motion_note)
 
     # AR 0.001 worse than the larger rates, from trapping, persistent from one start (the paper's start 3)
     positive = [x for x in cfg.rates if x > 0.001]

@@ -80,7 +80,7 @@ class ProgressBar:
 
         done = p.steps_done * self.dt
         if self.bar is None:
-            self.bar = tqdm(total=p.total_steps * self.dt, initial=done, file=sys.stderr, dynamic_ncols=True,
+            self.bar = tqdm(total=p.total_steps * self.dt, initial=done, file=sys.stderr, dynamic_ncols=True, miniters=1,
                             bar_format="[{bar:30}] {n:6.1f}/{total:g} s simulated | {desc} | {remaining} left")
         rate = p.steps_this_run * p.n_trials / p.compute_s if p.compute_s > 0 else 0.0
         self.bar.set_description_str(f"{p.n_trials} trials | {rate:,.0f} env-steps/s", refresh=False)

@@ -202,7 +202,9 @@ def variant_configs(config: SweepConfig, where: str = "config", base_dir: pathli
     base = to_plain(config)
     base.pop("variants")
     combos = [dict(zip(grid, values)) for values in itertools.product(*grid.values())] if grid else []
-    choices = [(",".join(f"{k.split('.')[-1]}={v}" for k, v in combo.items()), combo) for combo in combos]
+    short = {"arena": "", "corridor_width": "w=", "dead_end_depth": "d="}
+    label = lambda k, v: f"{short[k]}{v}" if k in short else f"{k.split('.')[-1]}={v}"
+    choices = [(" ".join(label(k, v) for k, v in combo.items()), combo) for combo in combos]
     choices += [(v["name"], {k: x for k, x in v.items() if k != "name"}) for v in named]
     names = [n for n, _ in choices]
     if len(set(names)) != len(names):

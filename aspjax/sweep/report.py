@@ -8,7 +8,7 @@ import pathlib
 import numpy as np
 
 from aspjax.sweep import figures, tables
-from aspjax.sweep.claims import AGREE_POINTS, PAPER_REDUCTION, claims, is_paper_setup
+from aspjax.sweep.claims import AGREE_POINTS, OTHER_COLLISION_DEFINITIONS, PAPER_REDUCTION, claims, is_paper_setup, reduction_claims
 from aspjax.sim.arenas import get_arena
 from aspjax.sweep.config import pose_label
 from aspjax.sweep.figures import record_times
@@ -47,7 +47,8 @@ def write_summary_md(path: pathlib.Path, res, rows) -> None:
         lines += bell_section(res)
     if is_paper_setup(cfg):
         lines += ["", "## The paper's claims, point by point", "", "| paper | ours | verdict | likely reasons |", "|---|---|---|---|"]
-        for _, claim, ours, verdict, reason in claims(cfg, rows):
+        others = [c for m in OTHER_COLLISION_DEFINITIONS for c in reduction_claims(cfg, rows, m)]
+        for _, claim, ours, verdict, reason in claims(cfg, rows) + others:
             lines.append(f"| {claim} | {ours} | **{verdict}** | {reason} |")
         lines += ["", f"'agrees' for a reduction means within {AGREE_POINTS:.0f} percentage points of the paper's. The set-up follows the paper and shared/FACTS.md; nothing was tuned toward the paper's numbers (docs/modelling.md)."]
     elif cfg.dissociation_rate > 0:

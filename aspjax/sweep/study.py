@@ -20,7 +20,7 @@ import numpy as np
 
 from aspjax.sim.arenas import get_arena
 from aspjax.sweep import rollout, tables
-from aspjax.sweep.claims import HOLDS, VERDICTS, claims
+from aspjax.sweep.claims import HOLDS, OTHER_COLLISION_DEFINITIONS, VERDICTS, claims, reduction_claims
 from aspjax.sweep.config import DATA_KEYS, STRUCTURE_KEYS, SweepConfig, pose_label, structure, variant_configs
 
 #: Colours of the verdicts in claims.png (green holds, amber in between, red fails).
@@ -78,6 +78,42 @@ def variant_view(study: StudyResults, v: int) -> rollout.Results:
                            res.failed[rows], res.failed_step[rows], res.timing, res.network, start_poses=res.start_poses[rows])
 
 
+#: docs/modelling.md, "The paper sweep's arena": the AR-0 criterion and its thresholds.
+BASELINE_REACH = 0.5  # at least this fraction of AR-0 trials spend time in a dead end
+BASELINE_TIE = 0.02  # free-time fractions this close are a tie, broken by the smaller explored area
+GEOMETRY_KEYS = ("arena", "corridor_width", "dead_end_depth")
+
+
+def baseline_table(study: StudyResults) -> list[dict]:
+    """Per geometry-only variant (every setting but the geometry as in the study's base), its
+    AR-0 numbers and the criterion of docs/modelling.md; exactly one row has ``chosen``.
+    Reads AR-0 trials only: no ASP outcome enters the choice."""
+    base = dataclasses.replace(study.config, variants=None, name="base")
+    strip = lambda c: dataclasses.replace(c, name="base", variants=None, **{k: getattr(base, k) for k in GEOMETRY_KEYS})
+    rows = []
+    for v, (name, cfg) in enumerate(zip(study.names, study.configs)):
+        if strip(cfg) != base:
+            continue
+        view = variant_view(study, v)
+        at0 = (view.ids.rate == 0.0) & ~view.failed
+        arena = get_arena(cfg.arena, cfg.corridor_width, cfg.dead_end_depth)
+        rows.append({"variant": name, "arena": cfg.arena, "corridor_width_m": arena.corridor_width, "dead_end_depth_m": arena.dead_end_depth,
+                     "ar0_trials": int(at0.sum()),
+                     "reaches_dead_end": float(np.mean(view.metrics["dead_end_time_s"][at0] > 0)),
+                     "free_fraction": float(np.mean(view.metrics["free_time_s"][at0]) / cfg.duration),
+                     "contact_fraction": float(np.mean(view.metrics["contact_time_s"][at0]) / cfg.duration),
+                     "explored_area_m2": float(np.mean(view.metrics["explored_area_m2"][at0]))})
+    eligible = [r for r in rows if r["reaches_dead_end"] >= BASELINE_REACH]
+    for r in rows:
+        r["meets_reach"] = r in eligible
+        r["chosen"] = False
+    if eligible:
+        best = max(r["free_fraction"] for r in eligible)
+        tied = [r for r in eligible if r["free_fraction"] >= best - BASELINE_TIE]
+        min(tied, key=lambda r: r["explored_area_m2"])["chosen"] = True
+    return rows
+
+
 def varied_keys(config: SweepConfig) -> list[str]:
     """The keys the study varies, in the order they first appear."""
     spec = config.variants or {}
@@ -88,6 +124,9 @@ def varied_keys(config: SweepConfig) -> list[str]:
 
 
 def _value(cfg: SweepConfig, key: str):
+    """``cfg``'s value of a dotted key; the geometry keys resolved (null -> the layout's default)."""
+    if key in ("corridor_width", "dead_end_depth"):
+        return getattr(get_arena(cfg.arena, cfg.corridor_width, cfg.dead_end_depth), key)
     node = cfg
     for part in key.split("."):
         node = getattr(node, part)
@@ -99,12 +138,11 @@ def write_study_outputs(out: pathlib.Path, study: StudyResults) -> list[pathlib.
     keys = varied_keys(study.config)
     views = [variant_view(study, v) for v in range(len(study.names))]
     stats = [tables.group_stats(view) for view in views]
-    verdicts = [claims(view.config, rows) for view, rows in zip(views, stats)]
+    verdicts = [claims(view.config, rows) + [c for m in OTHER_COLLISION_DEFINITIONS for c in reduction_claims(view.config, rows, m)]
+                for view, rows in zip(views, stats)]
 
     def describe(cfg):
-        arena = get_arena(cfg.arena, cfg.corridor_width, cfg.dead_end_depth)
-        return {"arena": cfg.arena, **{k: _value(cfg, k) for k in keys if k != "arena"},
-                "corridor_width_m": arena.corridor_width, "dead_end_depth_m": arena.dead_end_depth}
+        return {"arena": cfg.arena, **{k: _value(cfg, k) for k in keys if k != "arena"}}
 
     paths = []
     path = out / "variants.csv"
@@ -161,6 +199,27 @@ def write_study_outputs(out: pathlib.Path, study: StudyResults) -> list[pathlib.
     path = out / "claims.md"
     path.write_text("\n".join(lines) + "\n")
     paths.append(path)
+
+    baseline = baseline_table(study)
+    if baseline:
+        path = out / "baseline.csv"
+        with open(path, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(baseline[0]))
+            w.writeheader()
+            for r in baseline:
+                w.writerow({k: f"{v:.4g}" if isinstance(v, float) else v for k, v in r.items()})
+        paths.append(path)
+        chosen = [r for r in baseline if r["chosen"]]
+        lines += ["", "## The paper sweep's arena, by the AR-0 baseline alone", "",
+                  f"Criterion (docs/modelling.md): at AR 0 at least {BASELINE_REACH:.0%} of trials reach a dead end; then the most time moving "
+                  f"freely; ties within {BASELINE_TIE} go to the smaller explored area. AR-0 trials only (baseline.csv).", "",
+                  "| variant | reaches a dead end | moving freely | in contact | explored (m²) |", "|---|---|---|---|---|"]
+        for r in sorted(baseline, key=lambda r: -r["free_fraction"]):
+            mark = " **(chosen)**" if r["chosen"] else "" if r["meets_reach"] else " (fails 1)"
+            lines.append(f"| {r['variant']}{mark} | {r['reaches_dead_end']:.2f} | {r['free_fraction']:.2f} | {r['contact_fraction']:.2f} | {r['explored_area_m2']:.2f} |")
+        if not chosen:
+            lines.append("\nNo geometry meets criterion 1.")
+        (out / "claims.md").write_text("\n".join(lines) + "\n")
 
     path = out / "claims.png"
     _plot_claims(path, study.names, claim_keys, table)

@@ -1,0 +1,127 @@
+"""The robustness study: the arena family, random starts, variants as data (padding exactly
+neutral), the variants section's validation, and a short run of configs/robustness.yaml."""
+
+import pathlib
+
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from aspjax.sim import make_env
+from aspjax.sim.arenas import LAYOUTS, START_CLEARANCE, _pose_clearance, free_space_mask, get_arena, random_start_poses
+from aspjax.sweep import rollout
+from aspjax.sweep.cli import main as sweep_main
+from aspjax.sweep.config import from_dict, load_config, variant_configs
+from aspjax.sweep.study import programs_of
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+@pytest.mark.parametrize("name", list(LAYOUTS))
+@pytest.mark.parametrize("width, depth", [(0.55, 0.1), (0.7, None), (0.9, 0.3)])
+def test_every_layout_builds_and_random_starts_are_clear_and_reachable(name, width, depth):
+    arena = get_arena(name, width, depth)
+    assert arena.corridor_width == width and len(arena.dead_end_zones) == 2
+    poses = random_start_poses(arena, 3, seed=7)
+    np.testing.assert_array_equal(poses, random_start_poses(arena, 3, seed=7))  # seeded
+    assert not np.array_equal(poses, random_start_poses(arena, 3, seed=8))
+    centres, reached = free_space_mask(arena)
+    for pose in poses:
+        assert _pose_clearance(arena, pose) >= START_CLEARANCE
+        body = pose[:2] + (-0.0447) * np.array([np.cos(pose[2]), np.sin(pose[2])])
+        assert reached[np.argmin(np.linalg.norm(centres - body, axis=1))]  # in the free space reached from the open area
+    make_env(name, corridor_width=width, dead_end_depth=depth)  # MuJoCo compiles it
+
+
+def test_layout_parameters_out_of_range_are_refused():
+    with pytest.raises(ValueError, match="corridor_width must be in"):
+        get_arena("corridor", 0.4)
+    with pytest.raises(ValueError, match="leaves less than"):
+        get_arena("corridor", 0.9, 0.5)
+    with pytest.raises(ValueError, match="openbox has no corridor"):
+        get_arena("openbox", 0.7)
+
+
+def test_padded_walls_change_no_sensor_reading():
+    plain, padded = make_env("corridor"), make_env("corridor", n_walls=41)
+    assert padded.world.walls.shape == (41, 4) and plain.world.walls.shape == (25, 4)
+    poses = jnp.asarray(random_start_poses(plain.arena, 16, 3), jnp.float32)
+    for f in ("sonar_distances", "bumper_clearance"):
+        a = np.asarray([getattr(plain, f)(p) for p in poses])
+        b = np.asarray([getattr(padded, f)(p) for p in poses])
+        np.testing.assert_array_equal(a, b)
+
+
+BASE = dict(arena="corridor", start_poses=[], random_starts=1, rates=[0.0, 0.1], seeds=2, duration=10.0, record_every=125)
+
+
+def test_a_variant_computes_the_same_alone_and_beside_another_arena_and_network():
+    """Padding walls (25 -> 41), zones and hidden units (10 and 20 -> 32) is exactly neutral,
+    and each variant's trials are bit for bit those of its own sweep."""
+    corridor = from_dict(BASE)
+    other = from_dict(dict(BASE, arena="horseshoe", corridor_width=0.55, train={"hidden": 20}, world={"slip_noise": 0.2}))
+    both = rollout.run(corridor, variants=[corridor, other])
+    for v, config in enumerate([corridor, other]):
+        alone = rollout.run(config)
+        mine = both.ids.variant == v
+        for name, values in alone.metrics.items():
+            np.testing.assert_array_equal(values, both.metrics[name][mine], err_msg=f"variant {v}: {name}")
+    assert not np.array_equal(both.metrics["path_length_m"][both.ids.variant == 0], both.metrics["path_length_m"][both.ids.variant == 1])
+
+
+def test_variants_must_share_starts_rates_and_seeds():
+    with pytest.raises(ValueError, match="variants share them"):
+        rollout.build_variants([from_dict(BASE), from_dict(dict(BASE, seeds=3))])
+
+
+@pytest.mark.parametrize("variants, words", [
+    ({"grid": {"seeds": [1, 2]}}, "cannot vary 'seeds'"),
+    ({"grid": {"train.hidden": 5}}, "non-empty list"),
+    ({"grid": {"train.hidden": [0]}}, "variant hidden=0"),
+    ({"grid": {"corridor_width": [0.3]}}, "corridor_width"),
+    ({"named": [{"train.hidden": 5}]}, "with a 'name'"),
+    ({"named": [{"name": "a"}, {"name": "a"}]}, "twice"),
+    ({"other": 1}, "'grid'"),
+    ({"grid": {"arena": ["bay"]}, "named": [{"name": "x", "world.nosuch": 1}]}, "cannot vary 'world.nosuch'"),
+])
+def test_bad_variants_are_one_line_errors(tmp_path, capsys, variants, words):
+    import yaml
+
+    path = tmp_path / "study.yaml"
+    path.write_text(yaml.safe_dump(dict(BASE, variants=variants)))
+    assert sweep_main([str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and words in err, err
+    assert not (tmp_path / "out").exists()
+
+
+def test_the_study_config_declares_at_least_24_variants_in_two_programs():
+    config = load_config(ROOT / "configs" / "robustness.yaml")
+    named = variant_configs(config)
+    assert len(named) >= 24 and config.n_trials == 450
+    assert {c.arena for _, c in named} == set(LAYOUTS)
+    programs = programs_of([c for _, c in named])
+    assert len(programs) == 2  # everything is data except the bumper colliders
+
+
+def test_a_short_run_of_the_study_config_writes_every_output(tmp_path, capsys, read_csv):
+    out = tmp_path / "study"
+    argv = [str(ROOT / "configs" / "robustness.yaml"), "--seeds", "2", "--duration", "30", "--out", str(out), "--quiet"]
+    assert sweep_main(argv) == 0
+    printed = capsys.readouterr().out
+    assert "2 program(s) compiled in" in printed
+    names = [n for n, _ in variant_configs(load_config(ROOT / "configs" / "robustness.yaml"))]
+    rows = read_csv(out / "variants.csv")
+    assert {r["variant"] for r in rows} == set(names) and "arena" in rows[0] and "corridor_width" in rows[0]
+    assert len(rows) == len(names) * 5 * 4  # AR x (3 starts + all)
+    claims = read_csv(out / "claims.csv")
+    assert {"variant", "claim", "verdict"} <= set(claims[0])
+    assert len({c["claim"] for c in claims}) >= 6 and {c["variant"] for c in claims} == set(names)
+    text = (out / "claims.md").read_text()
+    assert f"of {len(names)}**" in text
+    assert (out / "claims.png").stat().st_size > 10_000
+    assert len(read_csv(out / "trials.csv")) == len(names) * 3 * 5 * 2
+    # resumed: a second run finds every chunk done and writes the same tables
+    before = (out / "variants.csv").read_bytes()
+    assert sweep_main(argv) == 0
+    assert (out / "variants.csv").read_bytes() == before
