@@ -1,4 +1,4 @@
-# Extinction in the corridor: the paper's set-up (configs/paper.yaml), but the distance
+# Extinction in the corridor: the first reproduction's set-up (configs/paper_corridor.yaml), but the distance
 # sensors go blind (read 0) half-way through each trial while the bumps go on, so Eq. 7
 # dissociates what was learned.
 arena: corridor

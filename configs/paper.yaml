@@ -1,7 +1,12 @@
 # The paper's Section 4 experiment (Fig. 2): 3 start positions x 5 association rates
-# x 30 runs x 5 minutes in the corridor arena.
-arena: corridor
-start_poses: [1, 2, 3]
+# x 30 runs x 5 minutes. The arena is the member of the family (docs/modelling.md) that
+# the AR-0 baseline criterion picked in the robustness study (sweeps/robustness/baseline.csv:
+# bay, 0.9 m wide, 0.3 m deep dead ends); the starts are its three seeded random ones.
+arena: bay
+corridor_width: 0.9
+dead_end_depth: 0.3
+start_poses: []
+random_starts: 3
 rates: [0.0, 0.001, 0.01, 0.1, 1.0]
 seeds: 30
 duration: 300.0        # s: 9375 control steps of 32 ms

@@ -1,4 +1,4 @@
-# The paper's experiment (configs/paper.yaml) with the opt-in CS-without-US dissociation
+# The first reproduction's experiment (configs/paper_corridor.yaml) with the opt-in CS-without-US dissociation
 # term of aspjax.plasticity.asp_update (beta = 0.01, docs/modelling.md), which the paper
 # describes and leaves out.
 arena: corridor

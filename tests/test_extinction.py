@@ -48,6 +48,7 @@ def test_bell_and_dissociation_configs_load(root):
     assert dis.blind_after == dis.duration / 2 and dis.conditioned == "sonar"
     assert load_config(root / "configs" / "paper_unpaired.yaml").dissociation_rate > 0
     assert load_config(root / "configs" / "paper.yaml").dissociation_rate == 0.0
+    assert load_config(root / "configs" / "paper_corridor.yaml").dissociation_rate == 0.0
 
 
 def test_blinding_dissociates_in_closed_loop(smoke):

@@ -21,6 +21,7 @@ import warnings
 
 from aspjax import compile_cache
 from aspjax.config import CliParser
+from aspjax.sweep.config import parse_pose_label
 
 
 def _error(message) -> int:
@@ -59,7 +60,7 @@ def _check_renderer() -> str | None:
 def main(argv: list[str] | None = None) -> int:
     parser = CliParser(prog="aspjax-replay", description="Write a video of one trial of a sweep.")
     parser.add_argument("sweep", help="a folder written by aspjax-sweep (holding resolved.yaml)")
-    parser.add_argument("--start", type=int, required=True, help="start pose (1-based)")
+    parser.add_argument("--start", type=parse_pose_label, required=True, help="start pose: 1, 2, ... (named) or r1, r2, ... (random)")
     parser.add_argument("--rate", type=float, required=True, help="association rate")
     parser.add_argument("--seed", type=int, required=True, help="seed (run index)")
     parser.add_argument("--from", dest="start_s", type=float, default=0.0, help="first second of the trial to show (default 0)")

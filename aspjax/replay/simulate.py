@@ -17,7 +17,7 @@ import numpy as np
 from aspjax import numerics
 from aspjax.config import ConfigError
 from aspjax.metrics import degree_of_association
-from aspjax.sweep.config import SweepConfig, load_config
+from aspjax.sweep.config import SweepConfig, load_config, pose_label
 from aspjax.sweep.rollout import build_trial, start_pose_table, trial_identities
 from aspjax.trial import measured_step
 
@@ -44,7 +44,10 @@ def load_sweep(folder: str | pathlib.Path) -> SweepConfig:
     path = pathlib.Path(folder) / "resolved.yaml"
     if not path.is_file():
         raise ConfigError(f"{folder}: no resolved.yaml here (not an aspjax-sweep output folder)")
-    return load_config(path)
+    config = load_config(path)
+    if config.variants is not None:
+        raise ConfigError(f"{folder} holds a robustness study; replay runs the trials of one sweep (run a variant as its own config)")
+    return config
 
 
 def find_trial(config: SweepConfig, start: int, rate: float, seed: int) -> int:
@@ -52,7 +55,7 @@ def find_trial(config: SweepConfig, start: int, rate: float, seed: int) -> int:
     ids = trial_identities(config)
     hit = np.flatnonzero((ids.pose_number == start) & np.isclose(ids.rate, rate) & (ids.seed == seed))
     if len(hit) != 1:
-        raise ConfigError(f"no trial start {start}, rate {rate:g}, seed {seed} in this sweep: start poses {list(config.pose_numbers)}, "
+        raise ConfigError(f"no trial start {pose_label(start)}, rate {rate:g}, seed {seed} in this sweep: start poses {[pose_label(p) for p in config.pose_numbers]}, "
                           f"rates {[float(r) for r in config.rates]}, seeds 0..{config.seeds - 1}")
     return int(hit[0])
 

@@ -72,7 +72,8 @@ def reduction_claims(cfg, rows: list[dict], metric: str = "collisions", note: st
                          f"AR {rate:g}: about {paper:.0f}% fewer collisions than AR 0" + (f" ({words})" if words else ""),
                          f"{ours:.0f}% fewer pooled ({mean_std(r, metric, fmt)} vs {mean_std(base, metric, fmt)}); {starts} fewer",
                          reduction_verdict(ours, paper, per_start),
-                         note + motion_note(rate) + " A start that traps the AR-0 robot dominates the pooled mean."))
+                         (note + motion_note(rate) + " A start that traps the AR-0 robot dominates the pooled mean.") if note else
+                         f"The same reduction with {words}: docs/metrics.md."))
     return out
 
 

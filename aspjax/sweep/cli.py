@@ -288,6 +288,8 @@ def _run_in(out, config, args, lead, quiet, sharding, lock, t_start) -> int:
     wall = time.perf_counter() - t_start
     if config.variants is not None:
         t = res.timing
+        if t["compute_s"] == 0:
+            print(f"all chunks were already done in {out}: outputs rewritten from its checkpoints (use --fresh to rerun)")
         print(f"wrote {out}/: {' '.join(p.name for p in written)}")
         print(f"done: {t['trials']:,} trials ({len(res.names)} variants) x {config.duration:g} s in {wall:.1f} s wall; {t['programs']} program(s) "
               f"compiled in {t['compile_s']:.1f} s (trace {t['trace_s']:.1f} s); simulate {t['compute_s']:.1f} s at {t['env_steps_per_s']:,.0f} env-steps/s; "

@@ -172,6 +172,16 @@ def pose_label(pose_number: int) -> str:
     return f"r{pose_number - RANDOM_POSE_BASE}" if pose_number > RANDOM_POSE_BASE else str(pose_number)
 
 
+def parse_pose_label(text: str) -> int:
+    """The pose number of a label: ``3`` -> 3, ``r1`` -> RANDOM_POSE_BASE + 1 (argparse type)."""
+    import argparse
+
+    try:
+        return RANDOM_POSE_BASE + int(text[1:]) if text.startswith("r") else int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"a start pose is a number (1, 2, ...) or r1, r2, ... for random starts, got {text!r}") from None
+
+
 def _set_path(raw: dict, path: str, value) -> None:
     *parents, leaf = path.split(".")
     for key in parents:

@@ -1,7 +1,10 @@
 name: bell_unpaired
 arena: openbox
+corridor_width: null
+dead_end_depth: null
 start_poses:
 - 1
+random_starts: 0
 rates:
 - 0.01
 - 0.1
@@ -30,7 +33,9 @@ world:
   slip_noise: 0.1
   sonar_noise: 0.1
   max_wheel_speed: 10.0
+  bumper_colliders: false
 base_seed: 0
 chunk_seconds: 12.0
 record_every: 1
 block_trials: null
+variants: null

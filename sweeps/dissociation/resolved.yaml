@@ -1,9 +1,12 @@
 name: dissociation
 arena: corridor
+corridor_width: null
+dead_end_depth: null
 start_poses:
 - 1
 - 2
 - 3
+random_starts: 0
 rates:
 - 0.0
 - 0.001
@@ -34,7 +37,9 @@ world:
   slip_noise: 0.1
   sonar_noise: 0.1
   max_wheel_speed: 10.0
+  bumper_colliders: false
 base_seed: 0
 chunk_seconds: 12.0
 record_every: 5
 block_trials: null
+variants: null

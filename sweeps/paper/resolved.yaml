@@ -1,9 +1,9 @@
 name: paper
-arena: corridor
-start_poses:
-- 1
-- 2
-- 3
+arena: bay
+corridor_width: 0.9
+dead_end_depth: 0.3
+start_poses: []
+random_starts: 3
 rates:
 - 0.0
 - 0.001
@@ -34,7 +34,9 @@ world:
   slip_noise: 0.1
   sonar_noise: 0.1
   max_wheel_speed: 10.0
+  bumper_colliders: false
 base_seed: 0
 chunk_seconds: 12.0
 record_every: 5
 block_trials: null
+variants: null

@@ -1,0 +1,45 @@
+name: paper_corridor
+arena: corridor
+corridor_width: null
+dead_end_depth: null
+start_poses:
+- 1
+- 2
+- 3
+random_starts: 0
+rates:
+- 0.0
+- 0.001
+- 0.01
+- 0.1
+- 1.0
+seeds: 30
+duration: 300.0
+conditioned: sonar
+sensitivity: table1
+bell:
+  phase_seconds: 60.0
+  period: 10.0
+  pressed: 3.0
+blind_after: null
+dissociation_rate: 0.0
+clamp: true
+network: null
+train:
+  hidden: 10
+  seed: 0
+  steps: 4000
+  learning_rate: 0.01
+  tolerance: 0.05
+world:
+  control_dt: 0.032
+  substeps: 1
+  slip_noise: 0.1
+  sonar_noise: 0.1
+  max_wheel_speed: 10.0
+  bumper_colliders: false
+base_seed: 0
+chunk_seconds: 12.0
+record_every: 5
+block_trials: null
+variants: null
