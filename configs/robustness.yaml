@@ -15,7 +15,7 @@ train: {hidden: 10, seed: 0, steps: 4000}
 world: {slip_noise: 0.1, sonar_noise: 0.1}
 base_seed: 0
 chunk_seconds: 60.0
-record_every: 9375      # one trace sample per trial: the study keeps no time courses
+record_every: 375       # a trace sample every 12 s (the study keeps few time courses); >= 12 s trials with --duration
 variants:
   grid:
     arena: [corridor, horseshoe, bay]

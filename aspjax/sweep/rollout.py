@@ -238,8 +238,11 @@ def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding) -> Call
             return measured_step(trial, c, rate, key, params)
 
         def sample(c, _):
-            c, recs = jax.lax.scan(one_step, c, None, length=record_every)
-            last = jax.tree_util.tree_map(lambda x: x[-1], recs)  # unused fields are pruned
+            # only the last step's record is kept: the others are never stacked (a scan's
+            # stacked outputs are not pruned; for long record_every they cost GiBs)
+            if record_every > 1:
+                c = jax.lax.scan(lambda c, _: (one_step(c, None)[0], None), c, None, length=record_every - 1)[0]
+            c, last = one_step(c, None)
             return c, trace_sample(params, last, c[1])
 
         carry, traces = jax.lax.scan(sample, carry, None, length=records)
