@@ -34,8 +34,8 @@ from aspjax import numerics
 from aspjax.plasticity import asp_update, clamp_net
 from aspjax.sim.env import State
 from aspjax.sweep.config import load_config
-from aspjax.sweep.rollout import build_trial, trial_identities, trial_key, rate_code
-from aspjax.train.network import N_TOUCH, readout, trained_bounds
+from aspjax.sweep.rollout import build_trial, rate_code, start_pose_table, trial_identities, trial_key
+from aspjax.train.network import N_TOUCH, readout
 from aspjax.trial import measured_step
 
 
@@ -74,8 +74,10 @@ def main() -> None:
     keys = jax.vmap(lambda p, r, s: trial_key(config.base_seed, p, r, s))(
         jnp.asarray(ids.pose_number, jnp.uint32), jnp.asarray([rate_code(r) for r in ids.rate], jnp.uint32), jnp.asarray(ids.seed, jnp.uint32))
     rates = jnp.asarray(ids.rate)
-    poses = jnp.asarray(env.start_poses[ids.pose_number - 1], jnp.float32)
-    carry = jax.vmap(lambda p: (trial.init(p), trial.init_metrics(p)))(poses)
+    table = start_pose_table(config, env)
+    poses = jnp.asarray(np.stack([table[p] for p in ids.pose_number]), jnp.float32)
+    params = trial.params  # the network as the rollout runs it: padded to trial.HIDDEN_PAD units
+    carry = jax.vmap(lambda p: (trial.init(p, params), trial.init_metrics(p)))(poses)
 
     @jax.jit
     def warm(carry):
@@ -91,9 +93,10 @@ def main() -> None:
     # inputs the non-physics parts need, from the warmed-up states
     touch, sonar = jax.vmap(env.sense)(state.sim, keys)
     c = sonar / 1024.0
+    net = params.net
     w_us = net.w1[:, :N_TOUCH]
-    lo, hi = trained_bounds(net)
-    _, record = jax.vmap(lambda s, r, k: trial.step(s, r, k))(state, rates, keys)
+    lo, hi = params.lo, params.hi
+    _, record = jax.vmap(lambda s, r, k: trial.step(s, r, k, params))(state, rates, keys)
 
     def network(w, t, c):
         return readout(net, clamp_net(w_us @ t + w @ c + net.b1, lo, hi))
@@ -114,7 +117,7 @@ def main() -> None:
 
     parts = {
         "whole measured step (trial.step + metrics)": (lambda cm: v(lambda c, r, k: measured_step(trial, c, r, k)[0])(cm, rates, keys), carry),
-        "trial.step (no metrics)": (lambda s: v(lambda s, r, k: trial.step(s, r, k)[0])(s, rates, keys), state),
+        "trial.step (no metrics)": (lambda s: v(lambda s, r, k: trial.step(s, r, k, params)[0])(s, rates, keys), state),
         "env.step (drive, slip noise, mjx.step)": (lambda s: v(lambda s, k: env.step(s, jnp.full(2, 3.0), k))(s, keys), state.sim),
         "mjx.step alone": (lambda d: v(lambda d: mjx.step(m, d))(d), data),
         "no stage (pose update only)": (mjx_prefix(0), data),
@@ -126,8 +129,8 @@ def main() -> None:
         "  sonar distances (16 rays)": (lambda p: nudge(p, v(env.sonar_distances)(p)), pose),
         "  bumper clearance (5 spheres)": (lambda p: nudge(p, v(env.bumper_clearance)(p)), pose),
         "network (Eq. 1, Eq. 9 clamp, readout)": (lambda w: nudge(w, v(network)(w, touch, c)), state.w),
-        "ASP update (Eq. 8)": (lambda w: v(lambda w, t, c, r: asp_update(w, trial.w_init, trial.w_target, t, c, config.sensitivity_matrix(), r))(w, touch, c, rates), state.w),
-        "metrics (accumulate)": (lambda mt: v(trial.accumulate)(mt, record), metrics),
+        "ASP update (Eq. 8)": (lambda w: v(lambda w, t, c, r: asp_update(w, params.w_init, params.w_target, t, c, config.sensitivity_matrix(), r))(w, touch, c, rates), state.w),
+        "metrics (accumulate)": (lambda mt: v(lambda m, rec: trial.accumulate(m, rec, params))(mt, record), metrics),
     })
     print(f"{n} trials of {args.config} on 1 CPU device, {args.steps} steps per part, median of {args.repeats}; "
           f"jax {jax.__version__}")

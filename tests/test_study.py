@@ -70,7 +70,7 @@ def test_a_variant_computes_the_same_alone_and_beside_another_arena_and_network(
 
 
 def test_variants_must_share_starts_rates_and_seeds():
-    with pytest.raises(ValueError, match="variants share them"):
+    with pytest.raises(ValueError, match="more than data"):
         rollout.build_variants([from_dict(BASE), from_dict(dict(BASE, seeds=3))])
 
 

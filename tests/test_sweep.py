@@ -12,7 +12,7 @@ import pytest
 import yaml
 
 from aspjax.sweep import checkpoints, load_config, rollout
-from aspjax.sweep.claims import VERDICTS, claims
+from aspjax.sweep.claims import OTHER_COLLISION_DEFINITIONS, VERDICTS, claims, reduction_claims
 from aspjax.sweep.cli import main as sweep_main
 from aspjax.sweep.config import from_dict
 
@@ -53,9 +53,13 @@ def test_smoke_end_to_end(tmp_path, capsys, smoke, read_csv):
     # the claims table holds every claim with the verdict its numbers give
     md = (out / "summary.md").read_text()
     shown = [line.split(" | ")[2].strip("*") for line in md.splitlines() if line.startswith("| ") and " | **" in line]
-    expected = [c.verdict for c in claims(load_config(smoke), summary_rows(read_csv, out / "summary.csv"))]
+    config, rows = load_config(smoke), summary_rows(read_csv, out / "summary.csv")
+    expected = [c.verdict for c in claims(config, rows)]
     assert len(expected) == 6 and set(expected) <= set(VERDICTS)
-    assert shown == expected
+    # then the two reductions under each other definition of a collision
+    others = [c.verdict for m in OTHER_COLLISION_DEFINITIONS for c in reduction_claims(config, rows, m)]
+    assert len(others) == 4
+    assert shown == expected + others
     assert load_config(out / "resolved.yaml").fingerprint() == load_config(smoke).fingerprint()
 
 

@@ -1,10 +1,12 @@
 """Closed-loop check of the trained reflex: one 5-minute trial per start pose at
 association rate 0 (no ASP) in each arena, trajectory drawn with collision points.
 
-    python -m aspjax.draw.closed_loop [--params reflex.npz] [--out docs] [--seed 0]
+    python -m aspjax.draw.closed_loop [--params reflex.npz] [--out docs] [--seed 0] [--config configs/paper.yaml]
 
 Without --params a network is trained on the fly with the default TrainConfig.
-Writes closed_loop_<arena>.png.
+Writes closed_loop_<arena>.png for each arena at its defaults (its named start poses, or
+three seeded random ones where it has none), and closed_loop_<config name>.png for the
+arena and starts of ``--config``.
 """
 
 from __future__ import annotations
@@ -24,6 +26,9 @@ from aspjax.draw.world import draw_robot, setup_axes
 from aspjax.metrics import collision_onsets, explored_area
 from aspjax.plasticity import TABLE_1_SENSITIVITY
 from aspjax.sim import ARENAS, make_env, robot
+from aspjax.sim.arenas import random_start_poses
+from aspjax.sweep.config import load_config, pose_label
+from aspjax.sweep.rollout import make_config_env, start_pose_table
 from aspjax.train.io import ParamsFileError, load_params
 from aspjax.train.reflex import TrainConfig, train_touch_network
 from aspjax.trial import run_single
@@ -47,6 +52,8 @@ def draw_trace(ax, arena, records, m, title: str, control_dt: float) -> None:
     )
     if int(m.trapped_step) >= 0:
         ax.annotate(f"trapped from {int(m.trapped_step) * dt:.0f} s", (0.02, 0.02), xycoords="axes fraction", fontsize=8, color="tab:red")
+    elif int(m.confined_step) >= 0:
+        ax.annotate(f"confined (not bumping) from {int(m.confined_step) * dt:.0f} s", (0.02, 0.02), xycoords="axes fraction", fontsize=8, color="tab:orange")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -55,6 +62,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", default="docs")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--seconds", type=float, default=robot.TRIAL_STEPS * robot.CONTROL_DT)
+    parser.add_argument("--config", default="configs/paper.yaml", help="also draw this sweep config's arena and starts")
     args = parser.parse_args(argv)
     try:
         net = load_params(args.params)[0] if args.params else train_touch_network(TrainConfig())
@@ -64,17 +72,26 @@ def main(argv: list[str] | None = None) -> int:
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     steps = int(round(args.seconds / robot.CONTROL_DT))
+    jobs = []
     for arena in ARENAS:
         env = make_env(arena)
-        n = len(env.start_poses)
+        named = [(str(i + 1), p) for i, p in enumerate(env.start_poses)]
+        jobs.append((arena, env, named or [(f"r{i + 1}", p) for i, p in enumerate(random_start_poses(env.arena, 3, 0))]))
+    if args.config:
+        config = load_config(args.config)
+        env = make_config_env(config)
+        table = start_pose_table(config, env)
+        jobs.append((config.name, env, [(pose_label(p), table[p]) for p in config.pose_numbers]))
+    for name, env, starts in jobs:
+        n = len(starts)
         fig, axes = plt.subplots(1, n, figsize=(5.2 * n, 5.6), squeeze=False)
-        for i, pose in enumerate(env.start_poses):
+        for i, (label, pose) in enumerate(starts):
             key = jax.random.fold_in(jax.random.key(args.seed), i)
             _, metrics, records = run_single(env, net, TABLE_1_SENSITIVITY, pose, 0.0, key, steps)
-            draw_trace(axes[0, i], env.arena, records, metrics, f"{arena}, start {i + 1}, AR 0, {args.seconds:.0f} s", env.config.control_dt)
+            draw_trace(axes[0, i], env.arena, records, metrics, f"{env.arena.label}, start {label}, AR 0, {args.seconds:.0f} s", env.config.control_dt)
         axes[0, 0].legend(loc="upper right", fontsize=7)
         fig.tight_layout()
-        path = out / f"closed_loop_{arena}.png"
+        path = out / f"closed_loop_{name}.png"
         fig.savefig(path, dpi=100)
         plt.close(fig)
         print(f"wrote {path}")

@@ -57,21 +57,8 @@ class EnvConfig:
 #: The mjx.Model fields that change with the arena's walls (every other field is the same
 #: for arenas with the same number of walls): they are per-trial data, so trials in
 #: different arenas run in one compiled program (as MuJoCo Playground batches models).
-WALL_MODEL_FIELDS = ("geom_pos", "geom_quat", "geom_size", "geom_rbound", "geom_aabb")  # (geom_rbound_hfield: static, read for height fields only)
-
-
-def _get_field(model, path: str):
-    for part in path.split("."):
-        model = getattr(model, part)
-    return model
-
-
-def _with_fields(model, fields: dict):
-    """``model`` with the dotted-path fields of ``fields`` replaced."""
-    for path, value in fields.items():
-        head, _, rest = path.partition(".")
-        model = model.replace(**{head: _with_fields(getattr(model, head), {rest: value}) if rest else value})
-    return model
+#: (``_impl.geom_rbound_hfield`` differs too, but is static and read for height fields only.)
+WALL_MODEL_FIELDS = ("geom_pos", "geom_quat", "geom_size", "geom_rbound", "geom_aabb")
 
 
 @jax.tree_util.register_dataclass
@@ -152,7 +139,7 @@ class Env:
             dead_end_zones=jnp.asarray(padded_zones(self.arena, self.n_zones), jnp.float32),
             slip_noise=jnp.float32(self.config.slip_noise),
             sonar_noise=jnp.float32(self.config.sonar_noise),
-            model_fields={name: _get_field(self.mjx_model, name) for name in WALL_MODEL_FIELDS},
+            model_fields={name: getattr(self.mjx_model, name) for name in WALL_MODEL_FIELDS},
         )
 
     # -- dynamics -------------------------------------------------------------------
@@ -183,7 +170,7 @@ class Env:
         if key is not None:
             slip = jax.random.uniform(key, (2,), dtype, -world.slip_noise, world.slip_noise)
             speeds = speeds * (1.0 + slip)
-        model = _with_fields(self.mjx_model, world.model_fields)
+        model = self.mjx_model.replace(**world.model_fields)
         data = state.data
         for _ in range(cfg.substeps):
             data = data.replace(qvel=self.body_velocity(data.qpos, speeds))

@@ -28,7 +28,7 @@ from aspjax.metrics import Metrics, degree_of_association, trial_columns
 from aspjax.sim import Env, make_env
 from aspjax.sim.arenas import get_arena, random_start_poses
 from aspjax.sweep import checkpoints
-from aspjax.sweep.config import RANDOM_POSE_BASE, SweepConfig
+from aspjax.sweep.config import RANDOM_POSE_BASE, SweepConfig, structure
 from aspjax.sweep.processes import TrialLayout, padded_trials, trial_sharding
 from aspjax.train.io import load_params
 from aspjax.train.network import Params
@@ -124,7 +124,6 @@ class Results:
     failed_step: np.ndarray  # (n,) int, -1 if not failed
     timing: dict[str, float]
     network: Params  # variant 0's
-    variants: list | None = None  # the SweepConfig of each variant (ids.variant indexes it); None: config alone
     start_poses: np.ndarray | None = None  # (n, 3) each trial's start pose
 
 
@@ -191,8 +190,9 @@ def build_variants(configs: list[SweepConfig]) -> Variants:
     units padded to the largest, so that all run in one compiled program."""
     first = configs[0]
     for c in configs[1:]:
-        if (c.pose_numbers, c.rates, c.seeds, c.duration) != (first.pose_numbers, first.rates, first.seeds, first.duration):
-            raise ValueError(f"variant {c.name!r} has other start poses, rates, seeds or duration than {first.name!r}; variants share them")
+        if structure(c) != structure(first):
+            raise ValueError(f"variant {c.name!r} differs from {first.name!r} in more than data (aspjax.sweep.config.DATA_KEYS): "
+                             "start poses, rates, seeds, duration, bumpers, ...; variants of one program share them")
     arenas = [get_arena(c.arena, c.corridor_width, c.dead_end_depth) for c in configs]
     n_walls = max(len(a.walls) for a in arenas)
     n_zones = max(max(1, len(a.dead_end_zones)) for a in arenas)
@@ -461,7 +461,7 @@ def run(
               "env_steps_per_s": steps_this_run / compute_s if compute_s else 0.0}
     done_ids = ids.take(slice(0, finished))
     return Results(config, done_ids, metrics, kept, failed_step >= 0, failed_step, timing, built.networks[0],
-                   variants=variants if len(variants) > 1 else None, start_poses=start_poses[:finished])
+                   start_poses=start_poses[:finished])
 
 
 def _finish_wave(params: TrialParams, config: SweepConfig, final, traces, lo: int, rows: dict, store: TraceStore | None, n: int) -> None:
