@@ -38,6 +38,18 @@ def test_replay_has_the_numbers_of_its_trials_csv_row(sweep_dir, read_csv):
         assert np.all(np.diff(replay.collisions) >= 0)
 
 
+def test_replay_is_bit_for_bit_the_sweeps_trajectory(sweep_dir):
+    """Every recorded position of the sweep (traces/xy.npy) equals the replay's, bit for bit,
+    for trials with ASP at work (where constant-folded network inputs would round differently)."""
+    config = load_sweep(sweep_dir)
+    xy = np.load(sweep_dir / "traces" / "xy.npy")
+    every = config.record_every
+    for start, rate in [(1, 1.0), (2, 0.01), (3, 0.1)]:
+        i = find_trial(config, start, rate, 0)
+        replay = replay_trial(config, i)
+        np.testing.assert_array_equal(replay.pose[every - 1::every, :2], xy[i])
+
+
 def test_twenty_seconds_at_ten_fps_is_a_200_frame_gif(sweep_dir, tmp_path, capsys):
     out = tmp_path / "a.gif"
     assert replay_main([str(sweep_dir), "--start", "3", "--rate", "0", "--seed", "0", "--seconds", "20", "--fps", "10", "--out", str(out)]) == 0

@@ -18,7 +18,7 @@ from aspjax import numerics
 from aspjax.config import ConfigError
 from aspjax.metrics import degree_of_association
 from aspjax.sweep.config import SweepConfig, load_config, pose_label
-from aspjax.sweep.rollout import build_trial, start_pose_table, trial_identities
+from aspjax.sweep.rollout import build_variants, trial_identities
 from aspjax.trial import measured_step
 
 
@@ -65,7 +65,8 @@ def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
     from aspjax.sweep.processes import TrialLayout, trial_sharding
     from aspjax.sweep.rollout import blockwise
 
-    env, _, trial = build_trial(config)
+    built = build_variants([config])  # as the sweep builds it: world and network are per-trial data
+    trial, env = built.trial, built.envs[0]
     ids = trial_identities(config)
     block = config.trials_per_block
     sharding = trial_sharding(1)
@@ -73,24 +74,24 @@ def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
     rows = order[(index // block) * block:(index // block + 1) * block]  # the trial's block, padding included
     keys = jnp.asarray(ids.key_data(config.base_seed)[rows])
     rates = jnp.asarray(ids.rate[rows])
-    table = start_pose_table(config, env)
-    starts = np.stack([table[p] for p in ids.pose_number]).astype(np.float32)
+    starts = built.start_poses[0, np.searchsorted(np.asarray(config.pose_numbers), ids.pose_number)]
     poses = jnp.asarray(starts[rows])
+    params = jax.tree_util.tree_map(lambda x: jnp.asarray(x[np.zeros(len(rows), int)]), built.params)  # passed as data, as in the sweep
     sonar_input = config.conditioned == "sonar"
 
-    def run_one(pose, rate, raw_key):
+    def run_one(pose, rate, raw_key, p):
         key = jax.random.wrap_key_data(raw_key)
 
         def one_step(c, _):
-            c, record = measured_step(trial, c, rate, key)
+            c, record = measured_step(trial, c, rate, key, p)
             metrics, cs = c[1], record.conditioned
             out = (record.pose, record.touch, cs if sonar_input else jnp.zeros(16, cs.dtype), jnp.zeros((), cs.dtype) if sonar_input else cs[0],
-                   metrics.collisions, metrics.path_length, degree_of_association(record.weights, trial.params.w_init, trial.params.w_target))
+                   metrics.collisions, metrics.path_length, degree_of_association(record.weights, p.w_init, p.w_target))
             return c, out
 
-        carry = (trial.init(pose, trial.params), trial.init_metrics(pose))
+        carry = (trial.init(pose, p), trial.init_metrics(pose))
         return jax.lax.scan(one_step, carry, None, length=config.total_steps)[1]
 
     run = numerics.jit(blockwise(jax.vmap(run_one), block, sharding))
-    out = jax.tree_util.tree_map(lambda x: np.asarray(x)[index % block], run(poses, rates, keys))
+    out = jax.tree_util.tree_map(lambda x: np.asarray(x)[index % block], run(poses, rates, keys, params))
     return TrialReplay(config, index, starts[index].astype(np.float64), *out, arena=env.arena)

@@ -37,7 +37,7 @@ world:
   bumper_colliders: false
 base_seed: 0
 chunk_seconds: 60.0
-record_every: 9375
+record_every: 375
 block_trials: null
 variants:
   grid:
