@@ -83,6 +83,7 @@ def test_variants_must_share_starts_rates_and_seeds():
     ({"named": [{"name": "a"}, {"name": "a"}]}, "twice"),
     ({"other": 1}, "'grid'"),
     ({"grid": {"arena": ["bay"]}, "named": [{"name": "x", "world.nosuch": 1}]}, "cannot vary 'world.nosuch'"),
+    ({"grid": {"train.seed": list(range(40)), "train.steps": list(range(1, 41))}}, "1,600 variants; at most 1000"),
 ])
 def test_bad_variants_are_one_line_errors(tmp_path, capsys, variants, words):
     import yaml

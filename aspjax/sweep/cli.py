@@ -286,26 +286,20 @@ def _run_in(out, config, args, lead, quiet, sharding, lock, t_start) -> int:
     if not lead:
         return 3 if failed else 0
     wall = time.perf_counter() - t_start
-    if config.variants is not None:
-        t = res.timing
-        if t["compute_s"] == 0:
-            print(f"all chunks were already done in {out}: outputs rewritten from its checkpoints (use --fresh to rerun)")
-        print(f"wrote {out}/: {' '.join(p.name for p in written)}")
-        print(f"done: {t['trials']:,} trials ({len(res.names)} variants) x {config.duration:g} s in {wall:.1f} s wall; {t['programs']} program(s) "
+    study, t = config.variants is not None, res.timing
+    n_trials = t["trials"] if study else len(res.ids)
+    if (t["compute_s"] if study else t["steps_this_run"]) == 0:
+        print(f"all chunks were already done in {out}: outputs rewritten from its checkpoint(s) (use --fresh to rerun)")
+    print(f"wrote {out}/: {' '.join(p.name for p in written)}")
+    if study:
+        print(f"done: {n_trials:,} trials ({len(res.names)} variants) x {config.duration:g} s in {wall:.1f} s wall; {t['programs']} program(s) "
               f"compiled in {t['compile_s']:.1f} s (trace {t['trace_s']:.1f} s); simulate {t['compute_s']:.1f} s at {t['env_steps_per_s']:,.0f} env-steps/s; "
               f"peak memory {_peak_memory_gib():.2f} GiB")
-        if failed:
-            print(f"aspjax-sweep: {failed} trials turned non-finite and are marked failed in trials.csv", file=sys.stderr)
-        return 3 if failed else 0
-    t = res.timing
-    if t["steps_this_run"] == 0:
-        print(f"all chunks were already done in {out}: outputs rewritten from its checkpoint (use --fresh to rerun)")
-    print(f"wrote {out}/: {' '.join(p.name for p in written)}")
-    print(f"done: {len(res.ids)} trials x {config.duration:g} s in {wall:.1f} s wall (trace {t['trace_s']:.1f} s, compile {t['compile_s']:.1f} s, "
-          f"simulate {t['compute_s']:.1f} s at "
-          f"{t['env_steps_per_s']:,.0f} env-steps/s), peak memory {_peak_memory_gib():.2f} GiB")
-    if res.failed.any():
-        print(f"aspjax-sweep: {int(res.failed.sum())} of {len(res.ids)} trials turned non-finite and are marked failed in trials.csv", file=sys.stderr)
+    else:
+        print(f"done: {n_trials} trials x {config.duration:g} s in {wall:.1f} s wall (trace {t['trace_s']:.1f} s, compile {t['compile_s']:.1f} s, "
+              f"simulate {t['compute_s']:.1f} s at {t['env_steps_per_s']:,.0f} env-steps/s), peak memory {_peak_memory_gib():.2f} GiB")
+    if failed:
+        print(f"aspjax-sweep: {failed} of {n_trials} trials turned non-finite and are marked failed in trials.csv", file=sys.stderr)
         return 3
     return 0
 

@@ -37,6 +37,7 @@ DATA_KEYS = ("arena", "corridor_width", "dead_end_depth", "network", "train.hidd
              "train.learning_rate", "train.tolerance", "world.slip_noise", "world.sonar_noise")
 #: ... and those that change the model's structure (one program per value).
 STRUCTURE_KEYS = ("world.bumper_colliders",)
+MAX_VARIANTS = 1000
 
 
 @dataclasses.dataclass(frozen=True)
@@ -211,6 +212,9 @@ def variant_configs(config: SweepConfig, where: str = "config", base_dir: pathli
             raise ConfigError(f"{where}: key 'variants' cannot vary '{key}'; it may vary: {', '.join(allowed)}")
     base = to_plain(config)
     base.pop("variants")
+    n_grid = int(np.prod([len(v) for v in grid.values()])) if grid else 0
+    if n_grid + len(named) > MAX_VARIANTS:
+        raise ConfigError(f"{where}: key 'variants' declares {n_grid + len(named):,} variants; at most {MAX_VARIANTS} (each is validated and padded into its program)")
     combos = [dict(zip(grid, values)) for values in itertools.product(*grid.values())] if grid else []
     short = {"arena": "", "corridor_width": "w=", "dead_end_depth": "d="}
     label = lambda k, v: f"{short[k]}{v}" if k in short else f"{k.split('.')[-1]}={v}"

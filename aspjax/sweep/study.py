@@ -176,7 +176,7 @@ def write_study_outputs(out: pathlib.Path, study: StudyResults) -> list[pathlib.
              f"x {study.config.seeds} seeds, {study.config.duration:g} s each) = {study.timing['trials']:,} trials in {study.timing['programs']} compiled "
              f"program(s). A claim *holds* in a variant when its verdict is {' or '.join(repr(h) for h in HOLDS)}; verdicts and thresholds as in "
              "summary.md (aspjax/sweep/claims.py). Written by `aspjax-sweep`; per-variant numbers in variants.csv and claims.csv.", "",
-             "| claim | holds in | partly / other direction | fails |", "|---|---|---|---|"]
+             "| claim | holds in | same direction, other size, or partly | disagrees |", "|---|---|---|---|"]
     for key in claim_keys:
         got = [table[(n, key)].verdict for n in study.names if (n, key) in table]
         holds = sum(v in HOLDS for v in got)
