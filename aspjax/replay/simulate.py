@@ -74,9 +74,9 @@ def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
     rows = order[(index // block) * block:(index // block + 1) * block]  # the trial's block, padding included
     keys = jnp.asarray(ids.key_data(config.base_seed)[rows])
     rates = jnp.asarray(ids.rate[rows])
-    starts = built.start_poses[0, np.searchsorted(np.asarray(config.pose_numbers), ids.pose_number)]
+    starts = built.trial_starts(config, ids)
     poses = jnp.asarray(starts[rows])
-    params = jax.tree_util.tree_map(lambda x: jnp.asarray(x[np.zeros(len(rows), int)]), built.params)  # passed as data, as in the sweep
+    params = jax.tree_util.tree_map(jnp.asarray, built.trial_params(ids.variant[rows]))  # passed as data, as in the sweep
     sonar_input = config.conditioned == "sonar"
 
     def run_one(pose, rate, raw_key, p):

@@ -183,6 +183,14 @@ class Variants(NamedTuple):
     networks: list
     envs: list
 
+    def trial_starts(self, config: SweepConfig, ids: Identities) -> np.ndarray:
+        """(n, 3) each trial's start pose, from its variant and pose number."""
+        return self.start_poses[ids.variant, np.searchsorted(np.asarray(config.pose_numbers), ids.pose_number)]
+
+    def trial_params(self, variant: np.ndarray) -> TrialParams:
+        """Each trial's :class:`TrialParams` (host arrays, trial axis first), from its variant index."""
+        return jax.tree_util.tree_map(lambda x: x[variant], self.params)
+
 
 def build_variants(configs: list[SweepConfig]) -> Variants:
     """Envs, networks and :class:`TrialParams` of ``configs`` (variants that share every
@@ -378,11 +386,10 @@ def run(
     fingerprint = config.fingerprint() if len(variants) == 1 else hashlib.sha256(" ".join(v.fingerprint() for v in variants).encode()).hexdigest()
     sharding = trial_sharding(devices)
     key_data = ids.key_data(config.base_seed)
-    pose_index = np.searchsorted(np.asarray(config.pose_numbers), ids.pose_number)
-    start_poses = built.start_poses[ids.variant, pose_index]
+    start_poses = built.trial_starts(config, ids)
     init = numerics.jit(blockwise(jax.vmap(lambda pose, p: (trial.init(pose, p), trial.init_metrics(pose))), config.trials_per_block, sharding),
                         out_shardings=sharding)
-    params_of = lambda lo, hi: jax.tree_util.tree_map(lambda x: x[ids.variant[lo:hi]], built.params)  # per trial, host
+    params_of = lambda lo, hi: built.trial_params(ids.variant[lo:hi])
     ckpt = None
     if out_dir is not None:
         pathlib.Path(out_dir).mkdir(parents=True, exist_ok=True)

@@ -232,9 +232,7 @@ def write_study_outputs(out: pathlib.Path, study: StudyResults) -> list[pathlib.
         for name, view in zip(study.names, views):
             for i in range(len(view.ids)):
                 row = [name, pose_label(int(view.ids.pose_number[i])), tables.rate_str(view.ids.rate[i]), int(view.ids.seed[i])]
-                for m in tables.METRIC_COLUMNS:
-                    v = view.metrics[m][i]
-                    row.append(int(v) if m in tables.INTEGER_COLUMNS else ("" if np.isnan(v) else f"{float(v):.6g}"))
+                row += [tables.metric_cell(m, view.metrics[m][i]) for m in tables.METRIC_COLUMNS]
                 w.writerow(row + [int(view.failed[i])])
     paths.append(path)
     return paths

@@ -20,6 +20,11 @@ def rate_str(rate) -> str:
     return f"{float(rate):g}"
 
 
+def metric_cell(metric: str, value) -> int | str:
+    """A metric's trials.csv cell: integers as such, other numbers to 6 digits, NaN empty."""
+    return int(value) if metric in INTEGER_COLUMNS else ("" if np.isnan(value) else f"{float(value):.6g}")
+
+
 def write_trials_csv(path: pathlib.Path, res) -> None:
     """One row per trial: identity, every metric of :data:`METRIC_COLUMNS`, failure."""
     with open(path, "w", newline="") as f:
@@ -27,9 +32,7 @@ def write_trials_csv(path: pathlib.Path, res) -> None:
         w.writerow(["trial", "start_pose", "rate", "seed", *METRIC_COLUMNS, "failed", "failed_step"])
         for i in range(len(res.ids)):
             row = [i, int(res.ids.pose_number[i]), rate_str(res.ids.rate[i]), int(res.ids.seed[i])]
-            for m in METRIC_COLUMNS:
-                v = res.metrics[m][i]
-                row.append(int(v) if m in INTEGER_COLUMNS else ("" if np.isnan(v) else f"{float(v):.6g}"))
+            row += [metric_cell(m, res.metrics[m][i]) for m in METRIC_COLUMNS]
             row += [int(res.failed[i]), int(res.failed_step[i])]
             w.writerow(row)
 
