@@ -7,10 +7,13 @@ sonar plus a touch reflex), 450 robots in ``corridor``. The MJX path is one
 model's rangefinder sensors on the same sites.
 
     python benchmarks/step_throughput.py [--robots 450] [--steps 500] [--repeats 3] [--cpu-devices 2]
+                                         [--drive kinematic|dynamic|both]
 
 C's batch uses 2 threads (2 cores); XLA runs one jitted rollout on one core, so the MJX path
 is also timed with the robots sharded over 2 CPU devices (``jax.sharding``), the
-like-for-like use of this 2-core machine.
+like-for-like use of this 2-core machine. ``--drive both`` times the kinematic and the
+dynamic drive (aspjax.sim.drive) in the same run, each path against itself, and prints
+``dynamic / kinematic env-steps/s ratio = X`` per path.
 """
 
 from __future__ import annotations
@@ -26,8 +29,7 @@ import mujoco.batch
 import numpy as np
 
 from aspjax import numerics
-from aspjax.sim import make_env, robot
-from aspjax.sim import geometry
+from aspjax.sim import drive, geometry, make_env, robot
 
 GAIN = np.random.default_rng(0).normal(0.0, 1.0, (16, 2)) * 0.003  # sonar -> wheel speeds
 
@@ -71,12 +73,14 @@ def c_path(env, poses, steps, threads):
     n = len(poses)
     batch = mujoco.batch.Batch(env.mj_model, nsim=n, nthread=threads)
     qpos, qvel, sensordata = batch.bind("qpos"), batch.bind("qvel"), batch.bind("sensordata")
+    qfrc = batch.bind("qfrc_applied")
     walls, rng = env.arena.walls, np.random.default_rng(0)
     cfg = env.config
 
     def run():
         qpos[:] = poses
         qvel[:] = 0.0
+        qfrc[:] = 0.0
         batch.forward()
         for _ in range(steps):
             pose = np.array(qpos)
@@ -90,10 +94,10 @@ def c_path(env, poses, steps, threads):
             touch = (clearance < 0).astype(np.float64)
             speeds = np.clip(controller(touch, sonar, np), -cfg.max_wheel_speed, cfg.max_wheel_speed)
             speeds *= 1.0 + rng.uniform(-cfg.slip_noise, cfg.slip_noise, speeds.shape)
-            forward = robot.WHEEL_RADIUS * speeds.sum(-1) / 2
-            qvel[:, 0] = forward * np.cos(pose[:, 2])
-            qvel[:, 1] = forward * np.sin(pose[:, 2])
-            qvel[:, 2] = robot.WHEEL_RADIUS * (speeds[:, 1] - speeds[:, 0]) / robot.AXLE_LENGTH
+            if cfg.drive == "dynamic":  # drive.py's laws take (component, robot) arrays
+                qfrc[:] = drive.traction_force(pose.T, np.array(qvel).T, speeds.T, cfg.control_dt).T
+            else:
+                qvel[:] = drive.kinematic_velocity(pose.T, speeds.T).T
             batch.step()
         return np.array(qpos)
 
@@ -107,37 +111,46 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--cpu-devices", type=int, default=2, help="also time MJX sharded over this many CPU devices (1: skip)")
+    parser.add_argument("--drive", choices=[*drive.DRIVES, "both"], default="kinematic",
+                        help="the drive to time; both: each in the same run, and their ratio")
     args = parser.parse_args()
     if args.cpu_devices > 1:  # before JAX starts its backend
         jax.config.update("jax_num_cpu_devices", args.cpu_devices)
 
-    env = make_env("corridor")
-    poses = np.repeat(env.start_poses, -(-args.robots // 3), axis=0)[: args.robots]
+    drives = list(drive.DRIVES) if args.drive == "both" else [args.drive]
     work = args.robots * args.steps
-    paths = {"MJX, 1 device": mjx_path(env, poses, args.steps)}
-    if args.cpu_devices > 1:
-        paths[f"MJX, {args.cpu_devices} CPU devices"] = mjx_path(env, poses, args.steps, args.cpu_devices)
-    run_c = c_path(env, poses, args.steps, args.threads)
+    paths = {}
+    for name in drives:
+        env = make_env("corridor", drive=name)
+        poses = np.repeat(env.start_poses, -(-args.robots // 3), axis=0)[: args.robots]
+        paths[(name, "MJX, 1 device")] = mjx_path(env, poses, args.steps)
+        if args.cpu_devices > 1:
+            paths[(name, f"MJX, {args.cpu_devices} CPU devices")] = mjx_path(env, poses, args.steps, args.cpu_devices)
+        paths[(name, f"C batch ({args.threads} threads)")] = (0.0, c_path(env, poses, args.steps, args.threads))
     print(f"{args.robots} robots x {args.steps} control steps in corridor; jax {jax.__version__}, "
           f"mujoco {mujoco.__version__}, {os.cpu_count()} CPUs")
-    for name, (compile_s, _) in paths.items():
-        print(f"{name}: compile {compile_s:.2f} s (not counted below)")
+    for (name, path), (compile_s, _) in paths.items():
+        if compile_s:
+            print(f"{name} drive, {path}: compile {compile_s:.2f} s (not counted below)")
     for _, run in paths.values():
-        run()
-    run_c()  # warm-up
-    rates = {name: [] for name in paths}
-    c_rates = []
-    for i in range(args.repeats):
-        for name, (_, run) in paths.items():
-            t0 = time.perf_counter(); run(); rates[name].append(work / (time.perf_counter() - t0))
-        t0 = time.perf_counter(); run_c(); c_rates.append(work / (time.perf_counter() - t0))
-        line = "   ".join(f"{name} {rates[name][-1]:>9,.0f}" for name in paths)
-        print(f"  run {i + 1}: {line}   C batch ({args.threads} threads) {c_rates[-1]:>9,.0f} env-steps/s")
-    c = np.median(c_rates)
-    print(f"median C batch ({args.threads} threads): {c:,.0f} env-steps/s")
-    for name in paths:
-        m = np.median(rates[name])
-        print(f"median {name}: {m:,.0f} env-steps/s, ratio MJX / C = {m / c:.2f}")
+        run()  # warm-up
+    rates = {key: [] for key in paths}
+    for i in range(args.repeats):  # interleaved, so the machine's noise hits every path alike
+        for key, (_, run) in paths.items():
+            t0 = time.perf_counter(); run(); rates[key].append(work / (time.perf_counter() - t0))
+        print(f"  run {i + 1}: " + "   ".join(f"{name} {path} {rates[(name, path)][-1]:>9,.0f}" for name, path in paths)
+              + " env-steps/s")
+    median = {key: float(np.median(r)) for key, r in rates.items()}
+    for name in drives:
+        c = median[(name, f"C batch ({args.threads} threads)")]
+        print(f"{name} drive: median C batch ({args.threads} threads): {c:,.0f} env-steps/s")
+        for (n, path), m in median.items():
+            if n == name and path.startswith("MJX"):
+                print(f"{name} drive: median {path}: {m:,.0f} env-steps/s, ratio MJX / C = {m / c:.2f}")
+    if len(drives) == 2:
+        for path in dict.fromkeys(p for _, p in paths):
+            ratio = median[("dynamic", path)] / median[("kinematic", path)]
+            print(f"{path}: dynamic / kinematic env-steps/s ratio = {ratio:.2f}")
 
 
 if __name__ == "__main__":

@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from aspjax.sim import make_env, robot, sonar_response
+from aspjax.sim import drive, make_env, robot, sonar_response
 from aspjax.sim.arenas import HALF_SIZE
 
 ARENAS = ["corridor", "openbox"]
@@ -149,14 +149,17 @@ def test_sonar_matches_mj_ray(env):
     assert hits > 1000  # the poses really exercise the rays
 
 
-def c_rollout(m, qpos0, commands):
+def c_rollout(m, qpos0, commands, drive_name="kinematic"):
+    """MuJoCo C on the same model, driven by the same drive law (aspjax.sim.drive in NumPy)."""
     d = mujoco.MjData(m)
     d.qpos[:] = qpos0
     out = []
-    for left, right in commands:
-        left, right = np.clip([left, right], -robot.MAX_WHEEL_SPEED, robot.MAX_WHEEL_SPEED)
-        forward = robot.WHEEL_RADIUS * (left + right) / 2
-        d.qvel[:] = [forward * np.cos(d.qpos[2]), forward * np.sin(d.qpos[2]), robot.WHEEL_RADIUS * (right - left) / robot.AXLE_LENGTH]
+    for command in commands:
+        speeds = np.clip(command, -robot.MAX_WHEEL_SPEED, robot.MAX_WHEEL_SPEED)
+        if drive_name == "dynamic":
+            d.qfrc_applied[:] = drive.traction_force(d.qpos, d.qvel, speeds, m.opt.timestep)
+        else:
+            d.qvel[:] = drive.kinematic_velocity(d.qpos, speeds)
         mujoco.mj_step(m, d)
         out.append(d.qpos.copy())
     return np.array(out)
@@ -174,17 +177,24 @@ def wall_driving_commands(steps, rng):
     return np.array(cmds[:steps], dtype=np.float64)
 
 
-@pytest.mark.parametrize("arena", ARENAS)
-def test_rollout_matches_mj_step(arena):
-    """2000 control steps into walls: MJX against MuJoCo C on the same model.
+#: (drive, control steps, bound on the position error in m): the kinematic drive over 64 s;
+#: the dynamic one over the 10 s of issue 13 (it agrees to ~4 um there; its frictional
+#: contacts make longer runs chaotic, so last-bit differences grow without bound).
+PARITY_CASES = [("kinematic", 2000, 1e-3), ("dynamic", 313, 1e-4)]
 
-    Run in float64 (jax_enable_x64), where they agree to ~4 um. In float32 rounding alone
-    makes them differ by up to ~0.7 mm over the same 2000 steps, too close to the 1 mm
-    bound to be a stable test.
+
+@pytest.mark.parametrize("drive_name,steps,bound", PARITY_CASES)
+@pytest.mark.parametrize("arena", ARENAS)
+def test_rollout_matches_mj_step(arena, drive_name, steps, bound):
+    """Control steps into walls: MJX against MuJoCo C on the same model and drive law.
+
+    Run in float64 (jax_enable_x64), where the kinematic drive agrees to ~4 um over 2000
+    steps. In float32 rounding alone makes it differ by up to ~0.7 mm over the same 2000
+    steps, too close to the 1 mm bound to be a stable test.
     """
     with jax.enable_x64(True):
-        env = make_env(arena)
-        commands = wall_driving_commands(2000, np.random.default_rng(1))
+        env = make_env(arena, drive=drive_name)
+        commands = wall_driving_commands(steps, np.random.default_rng(1))
         pose0 = env.start_poses[0]
 
         def rollout(pose, commands):
@@ -195,11 +205,12 @@ def test_rollout_matches_mj_step(arena):
             return jax.lax.scan(body, env.reset(pose), commands)[1]
 
         ours = np.asarray(jax.jit(rollout)(jnp.asarray(pose0), jnp.asarray(commands)))
-        ref = c_rollout(env.mj_model, pose0, commands)
+        ref = c_rollout(env.mj_model, pose0, commands, drive_name)
         contact_steps = sum(1 for q in ref if min_body_gap(env, q) < 1e-3)
-        assert contact_steps > 200  # it really drives into walls
+        assert contact_steps > steps / 10  # it really drives into walls
         err = np.abs(ours[:, :2] - ref[:, :2]).max()
-        assert err < 1e-3, err
+        assert err < bound, err
+        assert np.abs(ours[:, 2] - ref[:, 2]).max() < 10 * bound
 
 
 def min_body_gap(env, pose):
@@ -369,3 +380,111 @@ def test_mjx_copy_without_sensor_frames_steps_bit_identically():
     ref = np.asarray(jax.jit(jax.vmap(lambda p: rollout(mjx.put_model(full), p)))(poses))
     assert sum(min_body_gap(env, q) < 1e-3 for t in ref for q in t[::4]) > 20  # it presses walls
     np.testing.assert_array_equal(ours, ref)
+
+
+# --- the dynamic drive (issue 13) ---------------------------------------------------
+
+
+def scan_poses(env, pose, commands, key=None):
+    """qpos and qvel after each control step (slip noise from ``key``: one key a step)."""
+    keys = None if key is None else jax.random.split(key, len(commands))
+
+    def body(state, xs):
+        cmd, k = xs
+        state = env.step(state, cmd, k)
+        return state, (state.data.qpos, state.data.qvel)
+
+    return jax.lax.scan(body, env.reset(pose), (commands, keys))[1]
+
+
+#: Fast straight, a left curve, straight, a right curve: 10 s inside openbox, never near a wall.
+FREE_DRIVING = [([8.0, 8.0], 25), ([1.0, 4.0], 120), ([4.0, 4.0], 40), ([4.0, 1.5], 128)]
+
+
+def test_dynamic_drive_follows_the_kinematic_path_on_free_driving():
+    """Same commanded wheel speeds, no walls touched: after each start-up transient (ground
+    friction caps the acceleration) the dynamic drive moves at the differential-drive
+    velocity of the commanded speeds, and its path stays within 2 % of the kinematic
+    drive's over 2.5 m."""
+    commands = jnp.asarray([c for c, n in FREE_DRIVING for _ in range(n)])
+    pose = jnp.asarray([-0.5, -0.65, 0.0])
+    with jax.enable_x64(True):
+        kinematic, dynamic = (make_env("openbox", drive=name) for name in drive.DRIVES)
+        q_kin, _ = (np.asarray(a) for a in jax.jit(lambda p: scan_poses(kinematic, p, commands))(pose))
+        q_dyn, v_dyn = (np.asarray(a) for a in jax.jit(lambda p: scan_poses(dynamic, p, commands))(pose))
+    assert min(min_body_gap(kinematic, q) for q in np.concatenate([q_kin, q_dyn])) > 0.05  # never near a wall
+    path = np.linalg.norm(np.diff(q_kin[:, :2], axis=0), axis=1).sum()
+    assert path > 2.5
+    assert np.abs(q_dyn[:, :2] - q_kin[:, :2]).max() < 0.02 * path
+    target = np.array([drive.kinematic_velocity(q, c) for q, c in zip(np.vstack([pose, q_dyn[:-1]]), np.asarray(commands))])
+    start = 0
+    for _, n in FREE_DRIVING:  # a few steps into every segment: the commanded velocity
+        np.testing.assert_allclose(v_dyn[start + 5:start + n], target[start + 5:start + n], atol=1e-6)
+        start += n
+    # from rest at full speed it takes several steps to get there (mu N caps the push)
+    reached = np.linalg.norm(v_dyn[:5, :2], axis=1) / np.linalg.norm(target[:5, :2], axis=1)
+    assert reached[0] < 0.6 and np.all(np.diff(reached) >= 0) and reached[-1] > 0.999
+
+
+@pytest.mark.parametrize("angle_deg", [30, 45, 60])
+def test_a_wall_hit_at_an_angle_turns_the_dynamic_robot(angle_deg):
+    """Driving straight at the wall x = 1 at 30-60 degrees from its normal: the wall pushes on
+    the body's centre, 4.5 cm behind the axle, while ground friction holds the wheels, so
+    the dynamic robot turns until it faces the wall (measured: by 29.7, 44.5, 58.5 degrees);
+    the kinematic one slides along the wall at its own heading."""
+    commands = jnp.full((250, 2), 3.0)
+    pose = jnp.asarray([0.4, -0.4, np.deg2rad(angle_deg)], jnp.float32)
+    turned = {}
+    for name in drive.DRIVES:
+        env = make_env("openbox", drive=name, slip_noise=0.0)
+        qpos = np.asarray(jax.jit(lambda p: scan_poses(env, p, commands))(pose)[0])
+        assert min(min_body_gap(env, q) for q in qpos) < 1e-3  # it did hit the wall
+        turned[name] = np.rad2deg(qpos[-1, 2]) - angle_deg
+    assert abs(turned["kinematic"]) < 1e-3
+    assert -angle_deg - 2.0 < turned["dynamic"] < -0.9 * angle_deg  # turned to face the wall
+
+
+def test_dynamic_slip_noise_is_per_wheel_on_the_commanded_speed():
+    """Webots' slipNoise: each wheel's commanded speed times U(1 - s, 1 + s), drawn anew each
+    step. Straight commands then end with a wheel-speed pair inside the band; the two
+    wheels differ, so the robot turns (a common factor could not turn it)."""
+    env = make_env("openbox", drive="dynamic", slip_noise=0.1)
+    commands = jnp.full((40, 2), 3.0)
+    _, qvel = jax.jit(lambda p, k: scan_poses(env, p, commands, k))(jnp.zeros(3), jax.random.key(7))
+    qvel = np.asarray(qvel)[5:]  # past the start-up transient
+    forward = np.hypot(qvel[:, 0], qvel[:, 1])
+    nominal = 3.0 * robot.WHEEL_RADIUS
+    assert np.all(forward > 0.9 * nominal - 1e-6) and np.all(forward < 1.1 * nominal + 1e-6)
+    # yaw rate = r (right - left) / axle: inside what two +-10 % wheels can give, and not 0
+    bound = robot.WHEEL_RADIUS * 2 * 0.1 * 3.0 / robot.AXLE_LENGTH
+    assert np.all(np.abs(qvel[:, 2]) <= bound + 1e-6)
+    assert np.abs(qvel[:, 2]).max() > 0.2 * bound
+    assert forward.std() > 0.01 * nominal
+
+
+def test_dynamic_walls_stop_the_robot_at_any_speed():
+    """As for the kinematic drive: full-speed pushes sink the body by at most a couple of cm
+    into the soft contact, never through a wall; at rest it is pushed back out."""
+    env = make_env("corridor", drive="dynamic")
+    rng = np.random.default_rng(5)
+    commands = jnp.asarray(np.concatenate([rng.uniform(-30, 30, (2000, 2)), np.zeros((60, 2))]))
+    traj = np.asarray(jax.jit(jax.vmap(lambda p: scan_poses(env, p, commands)[0]))(jnp.asarray(env.start_poses, jnp.float32)))
+    gaps = np.array([[min_body_gap(env, q) for q in t[::3]] for t in traj])
+    assert gaps.min() > -0.03
+    assert gaps.min() < 0
+    assert min(min_body_gap(env, t[-1]) for t in traj) > -1e-3
+    assert np.all(np.abs(traj[..., :2]) < HALF_SIZE)
+
+
+def test_kinematic_model_is_unchanged_by_the_drive_option():
+    """drive="kinematic" builds today's MJCF (the committed sweeps depend on it)."""
+    from aspjax.sim.model import build_mjcf
+
+    env = make_env("corridor")
+    text = build_mjcf(env.arena)
+    assert "inertial" not in text and 'iterations="1" ls_iterations="1"' in text and "condim=\"3\"" not in text
+    dynamic = build_mjcf(env.arena, drive="dynamic")
+    mass, _, _ = robot.planar_mass_properties()
+    model = make_env("corridor", drive="dynamic").mj_model
+    assert "inertial" in dynamic and abs(model.body("robot").mass[0] - mass) < 1e-9
+    assert abs(mass - (robot.BODY_MASS + 2 * robot.WHEEL_MASS + 5 * robot.BUMPER_MASS)) < 1e-12

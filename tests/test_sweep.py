@@ -190,6 +190,7 @@ BAD = {
     "unknown train key": ({"train": {"hiden": 4}}, "train.hiden"),
     "train hidden < 1": ({"train": {"hidden": 0}}, "train.hidden"),
     "noise out of range": ({"world": {"slip_noise": 1.5}}, "world.slip_noise"),
+    "unknown drive": ({"world": {"drive": "hover"}}, "hover"),
     "world not a mapping": ({"world": 3}, "world"),
     "old noise section": ({"noise": {"slip": 0.1}}, "noise"),
     "bell pressed > period": ({"bell": {"period": 2.0, "pressed": 3.0}}, "bell.pressed"),

@@ -24,7 +24,7 @@ with contextlib.redirect_stdout(io.StringIO()):
     from mujoco import mjx
 
 from aspjax.config import decode, require, to_plain
-from aspjax.sim import geometry, robot
+from aspjax.sim import drive, geometry, robot
 from aspjax.sim.arenas import WALL_RADIUS, Arena, get_arena, padded_walls, padded_zones
 from aspjax.sim.model import build_model
 
@@ -43,6 +43,7 @@ class EnvConfig:
     sonar_noise: float = robot.SONAR_NOISE  # lookup-table noise fraction at the range
     max_wheel_speed: float = robot.MAX_WHEEL_SPEED  # rad/s
     bumper_colliders: bool = False  # True: the bumper spheres collide with the walls, as in Webots (docs/modelling.md)
+    drive: str = "kinematic"  # "kinematic": wheels set the velocity; "dynamic": they push through friction (drive.py)
 
     def __post_init__(self):
         require(0 < self.control_dt <= 1.0, "control_dt", f"must be in (0, 1] seconds, got {self.control_dt!r}")
@@ -50,6 +51,7 @@ class EnvConfig:
                 f"must be in 1..{MAX_SUBSTEPS} (each substep is traced and compiled into the step), got {self.substeps!r}")
         require(0.0 <= self.slip_noise < 1.0, "slip_noise", f"must be in [0, 1), got {self.slip_noise!r}")
         require(0.0 <= self.sonar_noise < 1.0, "sonar_noise", f"must be in [0, 1), got {self.sonar_noise!r}")
+        require(self.drive in drive.DRIVES, "drive", f"must be one of {', '.join(drive.DRIVES)}, got {self.drive!r}")
         require(0 < self.max_wheel_speed <= 100.0, "max_wheel_speed",
                 f"must be in (0, 100] rad/s (the Pioneer 2's is {robot.MAX_WHEEL_SPEED:g}), got {self.max_wheel_speed!r}")
 
@@ -150,16 +152,15 @@ class Env:
 
     def body_velocity(self, pose: jax.Array, wheel_speeds: jax.Array) -> jax.Array:
         """Differential drive: world (vx, vy, yaw rate) from (left, right) wheel speeds in rad/s."""
-        left, right = wheel_speeds[0], wheel_speeds[1]
-        forward = robot.WHEEL_RADIUS * (left + right) / 2.0
-        turn = robot.WHEEL_RADIUS * (right - left) / robot.AXLE_LENGTH
-        return jnp.stack([forward * jnp.cos(pose[2]), forward * jnp.sin(pose[2]), turn])
+        return drive.kinematic_velocity(pose, wheel_speeds, xp=jnp)
 
     def step(self, state: State, wheel_speeds: jax.Array, key: jax.Array | None, world: World | None = None) -> State:
         """One control step: clip to +-max speed, slip noise from ``key``, then physics.
 
-        The drive is kinematic: each physics step the wheels set the body velocity and the
-        walls' contact constraints remove what would go into them (docs/modelling.md).
+        Kinematic drive: each physics step the wheels set the body velocity and the walls'
+        contact constraints remove what would go into them. Dynamic drive: each physics step
+        the wheels' ground friction is applied as a force (drive.traction_force) and MuJoCo
+        integrates the body, walls pushing back with friction (docs/modelling.md).
         ``key=None`` turns slip noise off. ``world`` (default: this env's) gives the walls
         and the noise level, so one compiled step serves trials in different arenas.
         """
@@ -172,8 +173,12 @@ class Env:
             speeds = speeds * (1.0 + slip)
         model = self.mjx_model.replace(**world.model_fields)
         data = state.data
+        dt = cfg.control_dt / cfg.substeps
         for _ in range(cfg.substeps):
-            data = data.replace(qvel=self.body_velocity(data.qpos, speeds))
+            if cfg.drive == "dynamic":
+                data = data.replace(qfrc_applied=drive.traction_force(data.qpos, data.qvel, speeds, dt, xp=jnp))
+            else:
+                data = data.replace(qvel=self.body_velocity(data.qpos, speeds))
             data = mjx.step(model, data)
         return State(data=data)
 
@@ -215,10 +220,11 @@ def make_env(arena: str = "corridor", config: EnvConfig | None = None, *, corrid
     n_walls = len(arena_def.walls) if n_walls is None else n_walls
     n_zones = max(1, len(arena_def.dead_end_zones)) if n_zones is None else n_zones
     walls = dataclasses.replace(arena_def, walls=padded_walls(arena_def, n_walls))
-    mj_model = build_model(walls, config.control_dt, config.substeps, bumper_colliders=config.bumper_colliders)
+    mj_model = build_model(walls, config.control_dt, config.substeps, bumper_colliders=config.bumper_colliders, drive=config.drive)
     # The MJX copy has no sensors or sites (sense() computes them in closed form), and bumper
     # spheres only when they collide.
-    mjx_source = build_model(walls, config.control_dt, config.substeps, sensors=False, bumper_colliders=config.bumper_colliders)
+    mjx_source = build_model(walls, config.control_dt, config.substeps, sensors=False, bumper_colliders=config.bumper_colliders,
+                             drive=config.drive)
     # on this process's own device: in a multi-process run jax.devices()[0] may be another host's
     mjx_model = mjx.put_model(mjx_source, device=jax.local_devices()[0])
     return Env(arena=arena_def, config=config, mj_model=mj_model, mjx_model=mjx_model, n_walls=n_walls, n_zones=n_zones)

@@ -56,6 +56,41 @@ REFLEX_MATRIX.setflags(write=False)
 REFLEX_UNIT = 0.1  # rad/s per unit of REFLEX_MATRIX
 
 
+# --- Dynamic drive (docs/modelling.md, "Dynamic drive"): the authors' world file ---------------
+BODY_MASS = 0.5  # kg, the DifferentialWheels' physics node (openbox.wbt)
+WHEEL_MASS = 0.05  # kg each, a Solid with a bounding cylinder ...
+WHEEL_WIDTH = 0.037  # m ... of radius WHEEL_RADIUS and this width
+BUMPER_MASS = 0.01  # kg each TouchSensor
+CASTER_X = -0.2147  # m, the caster's contact point behind the axle (it carries load, no traction)
+COULOMB_FRICTION = 1.0  # Webots' default ContactProperties coulombFriction, for wheels and walls alike
+GRAVITY = 9.81  # m/s^2
+
+
+def planar_mass_properties() -> tuple[float, float, float]:
+    """``(mass, com_x, inertia)`` of the robot in the plane: total mass (kg), the centre of
+    mass on the robot's x axis (m, it is symmetric in y) and the moment of inertia about the
+    vertical axis through it (kg m^2). Parts as the world file gives them: the body as a solid
+    cylinder of its bounding cylinder, the wheels as solid cylinders, the bumpers as solid
+    spheres (the caster has no physics node: no mass)."""
+    parts = [(BODY_MASS, BODY_OFFSET_X, 0.0, 0.5 * BODY_MASS * BODY_RADIUS**2)]
+    wheel_own = WHEEL_MASS * (3 * WHEEL_RADIUS**2 + WHEEL_WIDTH**2) / 12.0  # cylinder about a diameter
+    parts += [(WHEEL_MASS, 0.0, side * AXLE_LENGTH / 2, wheel_own) for side in (1.0, -1.0)]
+    parts += [(BUMPER_MASS, x, y, 0.4 * BUMPER_MASS * BUMPER_RADIUS**2) for x, y in BUMPER_XY]
+    mass = sum(p[0] for p in parts)
+    com_x = sum(p[0] * p[1] for p in parts) / mass
+    com_y = sum(p[0] * p[2] for p in parts) / mass
+    inertia = sum(m * ((x - com_x) ** 2 + (y - com_y) ** 2) + own for m, x, y, own in parts)
+    return mass, com_x, inertia
+
+
+def drive_wheel_load() -> float:
+    """Normal force (N) on each drive wheel at rest: the weight shared between the axle and the
+    caster by the balance of moments about the axle."""
+    mass, com_x, _ = planar_mass_properties()
+    caster_load = mass * GRAVITY * com_x / CASTER_X
+    return (mass * GRAVITY - caster_load) / 2.0
+
+
 def reflex_wheel_speeds(touch: np.ndarray) -> np.ndarray:
     """The authors' touch reflex in rad/s: ``0.1 * sum_i M[i] (1 - touch_i)``; touch (..., 5)."""
     return REFLEX_UNIT * (1.0 - np.asarray(touch, dtype=np.float64)) @ REFLEX_MATRIX

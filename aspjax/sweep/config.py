@@ -36,7 +36,7 @@ RANDOM_POSE_BASE = 100
 DATA_KEYS = ("arena", "corridor_width", "dead_end_depth", "network", "train.hidden", "train.seed", "train.steps",
              "train.learning_rate", "train.tolerance", "world.slip_noise", "world.sonar_noise")
 #: ... and those that change the model's structure (one program per value).
-STRUCTURE_KEYS = ("world.bumper_colliders",)
+STRUCTURE_KEYS = ("world.bumper_colliders", "world.drive")
 MAX_VARIANTS = 1000
 
 
