@@ -109,3 +109,26 @@ def test_no_sweep_folder_or_unwritable_output(sweep_dir, tmp_path, capsys):
     (tmp_path / "folder.gif").mkdir()
     assert replay_main([str(sweep_dir), *trial, "--out", str(tmp_path / "folder.gif")]) == 2
     assert "is a folder" in capsys.readouterr().err
+
+
+def test_replay_says_when_its_numbers_differ_from_the_sweeps(sweep_dir, tmp_path, capsys):
+    """The dynamic drive's last bits depend on the compiled program (docs/metrics.md): when a
+    replay's counts differ from its trials.csv row, the command says so, with both."""
+    import shutil
+
+    folder = tmp_path / "sweep"
+    shutil.copytree(sweep_dir, folder)
+    config = load_sweep(folder)
+    i = find_trial(config, 3, 0.0, 0)
+    lines = (folder / "trials.csv").read_text().splitlines()
+    cells = lines[i + 1].split(",")
+    assert cells[0] == str(i)
+    cells[4] = str(int(cells[4]) + 7)  # the collisions column, as if the sweep had rounded otherwise
+    lines[i + 1] = ",".join(cells)
+    (folder / "trials.csv").write_text("\n".join(lines) + "\n")
+    args = [str(folder), "--start", "3", "--rate", "0", "--seed", "0", "--seconds", "1", "--fps", "2", "--out", str(tmp_path / "a.gif")]
+    assert replay_main(args) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[-1].startswith(f"note: the sweep recorded {cells[4]} collisions") and "docs/metrics.md" in out[-1]
+    assert replay_main([str(sweep_dir)] + args[1:]) == 0  # the sweep's own numbers: no note
+    assert not capsys.readouterr().out.splitlines()[-1].startswith("note:")

@@ -104,7 +104,7 @@ def main(argv: list[str] | None = None) -> int:
 
     compile_cache.from_arguments(args)
     from aspjax.replay.frames import MujocoView, TopView
-    from aspjax.replay.simulate import replay_trial
+    from aspjax.replay.simulate import recorded_row, replay_trial
     from aspjax.replay.video import write_video
 
     replay = replay_trial(config, index)
@@ -122,6 +122,11 @@ def main(argv: list[str] | None = None) -> int:
     print(f"wrote {out}: {written} frames ({seconds:g} s of trial {index} from {args.start_s:g} s at {args.fps:g} fps, {args.view} view); "
           f"trial: {int(replay.collisions[-1])} collisions, path {float(replay.path_length[-1]):.6g} m; "
           f"simulated in {t_sim - t_start:.1f} s, frames in {time.perf_counter() - t_sim:.1f} s")
+    row = recorded_row(args.sweep, index)
+    collisions, path = int(replay.collisions[-1]), f"{float(replay.path_length[-1]):.6g}"
+    if row is not None and (row["collisions"] != str(collisions) or row["path_length_m"] != path):
+        print(f"note: the sweep recorded {row['collisions']} collisions and a {row['path_length_m']} m path for this trial; the replay "
+              f"runs it in another compiled program, whose last bits differ (docs/metrics.md, Reproducibility)")
     return 0
 
 

@@ -50,6 +50,20 @@ def load_sweep(folder: str | pathlib.Path) -> SweepConfig:
     return config
 
 
+def recorded_row(folder: str | pathlib.Path, index: int) -> dict[str, str] | None:
+    """Row ``index`` of the sweep's trials.csv (None if the file or the row is missing)."""
+    import csv
+
+    path = pathlib.Path(folder) / "trials.csv"
+    if not path.is_file():
+        return None
+    with path.open(newline="") as f:
+        for row in csv.DictReader(f):
+            if row.get("trial") == str(index):
+                return row
+    return None
+
+
 def find_trial(config: SweepConfig, start: int, rate: float, seed: int) -> int:
     """The trials.csv row of (start pose, rate, seed); ConfigError naming what exists."""
     ids = trial_identities(config)
