@@ -1,8 +1,8 @@
 # Which of the paper's claims survive the details it leaves open (issue 12, docs/modelling.md).
 # The paper's sweep (5 ARs x 30 seeds x 300 s) from three seeded random starts per geometry,
-# over the arena family (layout x corridor width x dead-end depth) and, on the default
-# corridor, one other unknown at a time. Every variant but the bumper colliders runs in one
-# compiled program.
+# over the arena family (layout x corridor width x dead-end depth) under each drive
+# (kinematic and dynamic, docs/modelling.md) and, on the default corridor, one other
+# unknown at a time. One compiled program per drive and bumper setting (four in all).
 arena: corridor
 start_poses: []
 random_starts: 3
@@ -21,6 +21,7 @@ variants:
     arena: [corridor, horseshoe, bay]
     corridor_width: [0.55, 0.7, 0.9]
     dead_end_depth: [0.1, 0.3]
+    world.drive: [kinematic, dynamic]
   named:
     - {name: default}
     - {name: hidden5, train.hidden: 5}
@@ -28,3 +29,5 @@ variants:
     - {name: bumper_colliders, world.bumper_colliders: true}
     - {name: noise_off, world.slip_noise: 0.0, world.sonar_noise: 0.0}
     - {name: noise_double, world.slip_noise: 0.2, world.sonar_noise: 0.2}
+    - {name: dynamic, world.drive: dynamic}
+    - {name: dynamic_bumper_colliders, world.drive: dynamic, world.bumper_colliders: true}   # closest to the authors' Webots robot

@@ -96,13 +96,19 @@ def test_bad_variants_are_one_line_errors(tmp_path, capsys, variants, words):
     assert not (tmp_path / "out").exists()
 
 
-def test_the_study_config_declares_at_least_24_variants_in_two_programs():
+def test_the_study_config_declares_at_least_24_variants_per_drive_in_four_programs():
     config = load_config(ROOT / "configs" / "robustness.yaml")
     named = variant_configs(config)
-    assert len(named) >= 24 and config.n_trials == 450
+    assert config.n_trials == 450
     assert {c.arena for _, c in named} == set(LAYOUTS)
+    by_drive = {d: [c for _, c in named if c.world.drive == d] for d in ("kinematic", "dynamic")}
+    assert len(by_drive["kinematic"]) >= 24 and len(by_drive["dynamic"]) >= 18
+    # every geometry of the grid under both drives
+    geometry = lambda c: (c.arena, c.corridor_width, c.dead_end_depth)
+    grid = {geometry(c) for c in by_drive["dynamic"] if c.corridor_width is not None}
+    assert len(grid) == 18 and grid <= {geometry(c) for c in by_drive["kinematic"]}
     programs = programs_of([c for _, c in named])
-    assert len(programs) == 2  # everything is data except the bumper colliders
+    assert len(programs) == 4  # everything is data but the drive and the bumper colliders
 
 
 def test_a_short_run_of_the_study_config_writes_every_output(tmp_path, capsys, read_csv):
@@ -110,7 +116,7 @@ def test_a_short_run_of_the_study_config_writes_every_output(tmp_path, capsys, r
     argv = [str(ROOT / "configs" / "robustness.yaml"), "--seeds", "2", "--duration", "30", "--out", str(out), "--quiet"]
     assert sweep_main(argv) == 0
     printed = capsys.readouterr().out
-    assert "2 program(s) compiled in" in printed
+    assert "4 program(s) compiled in" in printed
     names = [n for n, _ in variant_configs(load_config(ROOT / "configs" / "robustness.yaml"))]
     rows = read_csv(out / "variants.csv")
     assert {r["variant"] for r in rows} == set(names) and "arena" in rows[0] and "corridor_width" in rows[0]
