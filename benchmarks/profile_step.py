@@ -10,6 +10,9 @@ parts, the scan's own overhead), so the whole step is timed too.
 
     python benchmarks/profile_step.py [--config configs/paper.yaml] [--steps 200] [--repeats 5]
 
+With a config of the dynamic drive (configs/paper_dynamic.yaml) the MJX stages are those
+of its frictional model and the drive's traction law is timed too.
+
 Prints microseconds per env-step (core-microseconds: one device) and each part's share
 of the full measured step.
 """
@@ -32,6 +35,7 @@ with contextlib.redirect_stdout(io.StringIO()):
 
 from aspjax import numerics
 from aspjax.plasticity import asp_update, clamp_net
+from aspjax.sim.drive import traction_force
 from aspjax.sim.env import State
 from aspjax.sweep.config import load_config
 from aspjax.sweep.rollout import build_trial, rate_code, start_pose_table, trial_identities, trial_key
@@ -124,6 +128,10 @@ def main() -> None:
     }
     for k, stage in enumerate(MJX_STAGES, 1):
         parts[f"  + {stage.__name__}"] = (mjx_prefix(k), data)
+    if env.config.drive == "dynamic":
+        dt = env.config.control_dt / env.config.substeps
+        push = lambda d: traction_force(d.qpos, d.qvel, jnp.full(2, 3.0), dt, xp=jnp)
+        parts["traction force (dynamic drive)"] = (lambda d: v(lambda d: d.replace(qvel=d.qvel + 1e-12 * jnp.sum(push(d))))(d), data)
     parts.update({
         "env.sense: sonar + bumpers + noise": (lambda p: nudge(p, jnp.concatenate(v(lambda p, k: env.sense(State(data=data0.replace(qpos=p)), k))(p, keys), -1)), pose),
         "  sonar distances (16 rays)": (lambda p: nudge(p, v(env.sonar_distances)(p)), pose),

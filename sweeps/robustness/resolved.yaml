@@ -35,6 +35,7 @@ world:
   sonar_noise: 0.1
   max_wheel_speed: 10.0
   bumper_colliders: false
+  drive: kinematic
 base_seed: 0
 chunk_seconds: 60.0
 record_every: 375
@@ -52,6 +53,9 @@ variants:
     dead_end_depth:
     - 0.1
     - 0.3
+    world.drive:
+    - kinematic
+    - dynamic
   named:
   - name: default
   - name: hidden5
@@ -66,3 +70,8 @@ variants:
   - name: noise_double
     world.slip_noise: 0.2
     world.sonar_noise: 0.2
+  - name: dynamic
+    world.drive: dynamic
+  - name: dynamic_bumper_colliders
+    world.drive: dynamic
+    world.bumper_colliders: true
