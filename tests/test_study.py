@@ -113,7 +113,9 @@ def test_the_study_config_declares_at_least_24_variants_per_drive_in_four_progra
 
 def test_a_short_run_of_the_study_config_writes_every_output(tmp_path, capsys, read_csv):
     out = tmp_path / "study"
-    argv = [str(ROOT / "configs" / "robustness.yaml"), "--seeds", "2", "--duration", "30", "--out", str(out), "--quiet"]
+    # the shortest run the config allows (record_every 375 = 12 s), one seed: its four
+    # programs' compilation is most of the time
+    argv = [str(ROOT / "configs" / "robustness.yaml"), "--seeds", "1", "--duration", "12", "--out", str(out), "--quiet"]
     assert sweep_main(argv) == 0
     printed = capsys.readouterr().out
     assert "4 program(s) compiled in" in printed
@@ -127,7 +129,7 @@ def test_a_short_run_of_the_study_config_writes_every_output(tmp_path, capsys, r
     text = (out / "claims.md").read_text()
     assert f"of {len(names)}**" in text
     assert (out / "claims.png").stat().st_size > 10_000
-    assert len(read_csv(out / "trials.csv")) == len(names) * 3 * 5 * 2
+    assert len(read_csv(out / "trials.csv")) == len(names) * 3 * 5 * 1
     # resumed: a second run finds every chunk done and writes the same tables
     before = (out / "variants.csv").read_bytes()
     assert sweep_main(argv) == 0

@@ -145,7 +145,23 @@ class Progress(NamedTuple):
 
 def load_network(config: SweepConfig) -> Params:
     """The config's network file, or the touch reflex trained with ``config.train``."""
-    return load_params(config.network)[0] if config.network is not None else train_touch_network(config.train)
+    return load_params(config.network)[0] if config.network is not None else _trained_network(config.train)
+
+
+_TRAINED: dict = {}
+
+
+def _trained_network(train) -> Params:
+    """Training is a pure function of its config, so the variants of a study that share a
+    ``train:`` section train it once per process (configs/robustness.yaml: 3 networks for
+    44 variants; training each anew took 22 s of every run). Only concrete networks are
+    kept (memory_estimate traces this under ``jax.eval_shape``)."""
+    net = _TRAINED.get(train)
+    if net is None:
+        net = train_touch_network(train)
+        if not any(isinstance(leaf, jax.core.Tracer) for leaf in jax.tree_util.tree_leaves(net)):
+            _TRAINED[train] = net
+    return net
 
 
 def make_config_env(config: SweepConfig, n_walls: int | None = None, n_zones: int | None = None) -> Env:
@@ -421,9 +437,11 @@ def run(
 
     # trace and compile each distinct chunk shape ahead of time, so both are reported apart
     # (a warm persistent compilation cache skips the compiling, never the tracing)
+    # (a run whose every chunk is in the checkpoint only rewrites its outputs: nothing to compile)
     chunk = make_chunk_fn(trial, every, layout.block, sharding)
+    shapes = sorted(set(plan)) if done_chunks < n_waves * len(plan) else []
     t0 = time.perf_counter()
-    lowered = {shape: chunk.lower(carry, rates, keys, params, records=shape[0], tail=shape[1]) for shape in sorted(set(plan))}
+    lowered = {shape: chunk.lower(carry, rates, keys, params, records=shape[0], tail=shape[1]) for shape in shapes}
     t1 = time.perf_counter()
     compiled = {shape: low.compile() for shape, low in lowered.items()}
     trace_s, compile_s = t1 - t0, time.perf_counter() - t1
