@@ -56,7 +56,7 @@ REFLEX_MATRIX.setflags(write=False)
 REFLEX_UNIT = 0.1  # rad/s per unit of REFLEX_MATRIX
 
 
-# --- Dynamic drive (docs/modelling.md, "Dynamic drive"): the authors' world file ---------------
+# --- The dynamic drive (docs/modelling.md, "Drive"): the authors' world file ------------------
 BODY_MASS = 0.5  # kg, the DifferentialWheels' physics node (openbox.wbt)
 WHEEL_MASS = 0.05  # kg each, a Solid with a bounding cylinder ...
 WHEEL_WIDTH = 0.037  # m ... of radius WHEEL_RADIUS and this width

@@ -436,8 +436,8 @@ def run(
         carry = layout.from_local_rows(saved)
 
     # trace and compile each distinct chunk shape ahead of time, so both are reported apart
-    # (a warm persistent compilation cache skips the compiling, never the tracing)
-    # (a run whose every chunk is in the checkpoint only rewrites its outputs: nothing to compile)
+    # (a warm persistent compilation cache skips the compiling, never the tracing); a run
+    # whose every chunk is in the checkpoint only rewrites its outputs and compiles nothing
     chunk = make_chunk_fn(trial, every, layout.block, sharding)
     shapes = sorted(set(plan)) if done_chunks < n_waves * len(plan) else []
     t0 = time.perf_counter()
