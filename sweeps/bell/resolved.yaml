@@ -34,6 +34,7 @@ world:
   sonar_noise: 0.1
   max_wheel_speed: 10.0
   bumper_colliders: false
+  drive: kinematic
 base_seed: 0
 chunk_seconds: 12.0
 record_every: 1
