@@ -61,11 +61,10 @@ def test_a_variant_computes_the_same_alone_and_beside_another_arena_and_network(
     corridor = from_dict(BASE)
     other = from_dict(dict(BASE, arena="horseshoe", corridor_width=0.55, train={"hidden": 20}, world={"slip_noise": 0.2}))
     both = rollout.run(corridor, variants=[corridor, other])
-    for v, config in enumerate([corridor, other]):
-        alone = rollout.run(config)
-        mine = both.ids.variant == v
-        for name, values in alone.metrics.items():
-            np.testing.assert_array_equal(values, both.metrics[name][mine], err_msg=f"variant {v}: {name}")
+    # the corridor variant is the padded one in both ways (walls 25 -> 41, hidden 10 -> 32)
+    alone = rollout.run(corridor)
+    for name, values in alone.metrics.items():
+        np.testing.assert_array_equal(values, both.metrics[name][both.ids.variant == 0], err_msg=name)
     assert not np.array_equal(both.metrics["path_length_m"][both.ids.variant == 0], both.metrics["path_length_m"][both.ids.variant == 1])
 
 
@@ -111,6 +110,35 @@ def test_the_study_config_declares_at_least_24_variants_per_drive_in_four_progra
     assert len(programs) == 4  # everything is data but the drive and the bumper colliders
 
 
+#: A two-variant study of one program: the same program as the test above runs (compiled once).
+SMALL_STUDY = dict(BASE, variants={"named": [{"name": "corridor"}, {"name": "other", "arena": "horseshoe", "corridor_width": 0.55,
+                                                                   "train.hidden": 20, "world.slip_noise": 0.2}]})
+
+
+def test_a_small_study_writes_every_output_and_a_rerun_rewrites_them(tmp_path, capsys, read_csv):
+    import yaml
+
+    path, out = tmp_path / "study.yaml", tmp_path / "study"
+    path.write_text(yaml.safe_dump(SMALL_STUDY))
+    argv = [str(path), "--out", str(out), "--quiet"]
+    assert sweep_main(argv) == 0
+    assert "1 program(s) compiled in" in capsys.readouterr().out
+    rows = read_csv(out / "variants.csv")
+    assert {r["variant"] for r in rows} == {"corridor", "other"} and "arena" in rows[0] and "corridor_width" in rows[0]
+    assert len(rows) == 2 * 2 * 2  # variants x AR x (1 start + all)
+    claims = read_csv(out / "claims.csv")
+    assert {"variant", "claim", "verdict"} <= set(claims[0]) and {c["variant"] for c in claims} == {"corridor", "other"}
+    assert "of 2**" in (out / "claims.md").read_text()
+    assert (out / "claims.png").stat().st_size > 10_000
+    trials = read_csv(out / "trials.csv")
+    assert len(trials) == 2 * 1 * 2 * 2
+    before = (out / "variants.csv").read_bytes()
+    assert sweep_main(argv) == 0  # every chunk done: the outputs are rewritten, nothing compiled
+    assert "already done" in capsys.readouterr().out
+    assert (out / "variants.csv").read_bytes() == before
+
+
+@pytest.mark.slow  # its 4 programs compile for minutes; the small study above runs by default
 def test_a_short_run_of_the_study_config_writes_every_output(tmp_path, capsys, read_csv):
     out = tmp_path / "study"
     # the shortest run the config allows (record_every 375 = 12 s), one seed: its four

@@ -72,6 +72,7 @@ def _single(config_dict):
     return rollout.run(from_dict(config_dict))
 
 
+@pytest.mark.slow  # layout independence is checked bit for bit in the default run (test_distributed.py)
 def test_batch_independence_over_30_seconds(smoke):
     """A trial run alone agrees with the same trial inside a 30-trial batch over 30 s.
 
@@ -127,6 +128,7 @@ def test_waves_give_the_same_results_and_resume_across_wave_boundaries(tmp_path,
         np.testing.assert_array_equal(whole.metrics[name], rest.metrics[name], err_msg=name)
 
 
+@pytest.mark.slow  # resuming is checked in process by default (test_resume_after_stop_equals_uninterrupted)
 def test_resume_after_sigkill_gives_identical_results(tmp_path, write_config):
     cfg = write_config("kill", duration=16.0, chunk_seconds=1.6, seeds=1)
     env = dict(os.environ, PYTHONUNBUFFERED="1")
@@ -145,32 +147,33 @@ def test_resume_after_sigkill_gives_identical_results(tmp_path, write_config):
     assert (tmp_path / "killed" / "trials.csv").read_text() == (tmp_path / "ref" / "trials.csv").read_text()
 
 
-def test_unreadable_checkpoint_is_moved_aside_and_the_run_starts_over(tmp_path, smoke, write_config):
+def test_unreadable_checkpoint_is_moved_aside_and_the_run_starts_over(tmp_path, capsys, write_config):
     cfg = write_config(seeds=1, duration=0.32)
     out = tmp_path / "o"
-    env = dict(os.environ, PYTHONUNBUFFERED="1")
-    cmd = [sys.executable, "-m", "aspjax.sweep.cli", str(cfg), "--out", str(out), "--quiet"]
-    assert subprocess.run(cmd, env=env, capture_output=True).returncode == 0
+    argv = [str(cfg), "--out", str(out), "--quiet"]
+    assert sweep_main(argv) == 0
     reference = (out / "trials.csv").read_text()
     (out / "trials.csv").unlink()
     (out / checkpoints.CHECKPOINT).write_bytes(b"PK\x03\x04 truncated")
-    res = subprocess.run(cmd, env=env, capture_output=True, text=True)
-    assert res.returncode == 0, res.stderr[-2000:]
-    notes = [line for line in res.stderr.splitlines() if "cannot be read" in line]
+    capsys.readouterr()
+    assert sweep_main(argv) == 0
+    notes = [line for line in capsys.readouterr().err.splitlines() if "cannot be read" in line]
     assert len(notes) == 1 and "starting over" in notes[0]
     assert (out / "checkpoint.npz.unreadable").read_bytes() == b"PK\x03\x04 truncated"
     assert (out / "trials.csv").read_text() == reference
 
 
-def test_other_config_in_same_folder_refused_unless_fresh(tmp_path, capsys, smoke, read_csv):
+def test_other_config_in_same_folder_refused_unless_fresh(tmp_path, capsys, smoke, write_config, read_csv):
     out = tmp_path / "o"
     assert sweep_main([str(smoke), "--out", str(out), "--quiet", "--seeds", "1", "--duration", "0.32"]) == 0
     before = (out / "trials.csv").read_text()
-    assert sweep_main([str(smoke), "--out", str(out), "--quiet", "--seeds", "2", "--duration", "0.32"]) == 2
+    other = write_config(seeds=1, duration=0.32, base_seed=7)  # other noise, same compiled program
+    assert sweep_main([str(other), "--out", str(out), "--quiet"]) == 2
     assert "different config" in capsys.readouterr().err
     assert (out / "trials.csv").read_text() == before
-    assert sweep_main([str(smoke), "--out", str(out), "--quiet", "--seeds", "2", "--duration", "0.32", "--fresh"]) == 0
-    assert len(read_csv(out / "trials.csv")) == 30
+    assert sweep_main([str(other), "--out", str(out), "--quiet", "--fresh"]) == 0
+    assert len(read_csv(out / "trials.csv")) == 15 and (out / "trials.csv").read_text() != before
+    assert load_config(out / "resolved.yaml").base_seed == 7
 
 
 BAD = {

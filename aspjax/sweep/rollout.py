@@ -403,8 +403,8 @@ def run(
     sharding = trial_sharding(devices)
     key_data = ids.key_data(config.base_seed)
     start_poses = built.trial_starts(config, ids)
-    init = numerics.jit(blockwise(jax.vmap(lambda pose, p: (trial.init(pose, p), trial.init_metrics(pose))), config.trials_per_block, sharding),
-                        out_shardings=sharding)
+    networks = hashlib.sha256(b"".join(np.asarray(x).tobytes() for x in jax.tree_util.tree_leaves(built.networks))).hexdigest()
+    init, chunk = _programs((fingerprint, networks, config.record_every, config.trials_per_block, sharding), trial, config, sharding)
     params_of = lambda lo, hi: built.trial_params(ids.variant[lo:hi])
     ckpt = None
     if out_dir is not None:
@@ -438,7 +438,6 @@ def run(
     # trace and compile each distinct chunk shape ahead of time, so both are reported apart
     # (a warm persistent compilation cache skips the compiling, never the tracing); a run
     # whose every chunk is in the checkpoint only rewrites its outputs and compiles nothing
-    chunk = make_chunk_fn(trial, every, layout.block, sharding)
     shapes = sorted(set(plan)) if done_chunks < n_waves * len(plan) else []
     t0 = time.perf_counter()
     lowered = {shape: chunk.lower(carry, rates, keys, params, records=shape[0], tail=shape[1]) for shape in shapes}
@@ -487,6 +486,24 @@ def run(
     done_ids = ids.take(slice(0, finished))
     return Results(config, done_ids, metrics, kept, failed_step >= 0, failed_step, timing, built.networks[0],
                    start_poses=start_poses[:finished])
+
+
+_PROGRAMS: dict = {}
+MAX_KEPT_PROGRAMS = 8
+
+
+def _programs(key, trial: Trial, config: SweepConfig, sharding) -> tuple[Callable, Callable]:
+    """The jitted ``init`` and chunk functions of a run, kept per process for runs of the same
+    configs (fingerprints and network weights in ``key``): jit's own caches then skip
+    re-tracing them, as when a stopped run is resumed in the same process."""
+    if key not in _PROGRAMS:
+        if len(_PROGRAMS) >= MAX_KEPT_PROGRAMS:
+            _PROGRAMS.pop(next(iter(_PROGRAMS)))
+        block = config.trials_per_block
+        init = numerics.jit(blockwise(jax.vmap(lambda pose, p: (trial.init(pose, p), trial.init_metrics(pose))), block, sharding),
+                            out_shardings=sharding)
+        _PROGRAMS[key] = init, make_chunk_fn(trial, config.record_every, block, sharding)
+    return _PROGRAMS[key]
 
 
 def _finish_wave(params: TrialParams, config: SweepConfig, final, traces, lo: int, rows: dict, store: TraceStore | None, n: int) -> None:
