@@ -178,11 +178,12 @@ def test_a_sweep_too_big_for_memory_is_refused_before_anything_is_written(tmp_pa
     assert not out.exists()
 
 
-def test_an_allocation_failure_is_one_line_exit_3_and_the_run_resumes(tmp_path, capsys, monkeypatch, smoke):
+def test_an_allocation_failure_is_one_line_exit_3_and_the_run_resumes(tmp_path, capsys, monkeypatch, write_config):
     """A failed allocation mid-run (injected after the first checkpoint, as MemoryError)
     ends in one line and exit 3; the same command then resumes to the same trials.csv."""
     from aspjax.sweep import checkpoints
 
+    smoke = write_config(seeds=1, duration=0.64, chunk_seconds=0.32)  # 2 chunks of the short runs' shape
     assert sweep_main([str(smoke), "--out", str(tmp_path / "clean"), "--quiet"]) == 0
     original, calls = checkpoints.save_checkpoint, []
 

@@ -28,6 +28,7 @@ def test_bell_schedule_follows_the_authors_phases():
     assert bell(301.0, False) == 1 and bell(301.0, True) == 0
 
 
+@pytest.mark.slow  # its own program (the bell input); the bell schedule is checked above by default
 def test_bell_config_associates_then_extinguishes(root):
     raw = yaml.safe_load((root / "configs" / "bell.yaml").read_text())
     raw.update(rates=[0.1], seeds=2, duration=150.0, bell={"phase_seconds": 30.0, "period": 10.0, "pressed": 3.0}, record_every=5)

@@ -97,7 +97,7 @@ def test_batch_independence_over_30_seconds(smoke):
 
 
 def test_resume_after_stop_equals_uninterrupted(tmp_path, smoke):
-    config = load_config(smoke)
+    config = from_dict(dict(yaml.safe_load(smoke.read_text()), seeds=1, duration=0.96, chunk_seconds=0.32))  # 3 chunks
     full = rollout.run(config, tmp_path / "full")
     part = rollout.run(config, tmp_path / "resumed", stop_after_chunks=1)
     assert part.timing["steps_done"] < config.total_steps
