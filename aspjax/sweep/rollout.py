@@ -403,8 +403,7 @@ def run(
     sharding = trial_sharding(devices)
     key_data = ids.key_data(config.base_seed)
     start_poses = built.trial_starts(config, ids)
-    networks = hashlib.sha256(b"".join(np.asarray(x).tobytes() for x in jax.tree_util.tree_leaves(built.networks))).hexdigest()
-    init, chunk = _programs((fingerprint, networks, config.record_every, config.trials_per_block, sharding), trial, config, sharding)
+    init, chunk = _programs(trial, config, sharding, fingerprint, built.networks)
     params_of = lambda lo, hi: built.trial_params(ids.variant[lo:hi])
     ckpt = None
     if out_dir is not None:
@@ -492,14 +491,16 @@ _PROGRAMS: dict = {}
 MAX_KEPT_PROGRAMS = 8
 
 
-def _programs(key, trial: Trial, config: SweepConfig, sharding) -> tuple[Callable, Callable]:
-    """The jitted ``init`` and chunk functions of a run, kept per process for runs of the same
-    configs (fingerprints and network weights in ``key``): jit's own caches then skip
-    re-tracing them, as when a stopped run is resumed in the same process."""
+def _programs(trial: Trial, config: SweepConfig, sharding, fingerprint: str, networks: list) -> tuple[Callable, Callable]:
+    """The jitted ``init`` and chunk functions of a run, kept per process (the last
+    ``MAX_KEPT_PROGRAMS`` built) for runs of the same configs and network weights: jit's own
+    caches then skip re-tracing them, as when a stopped run is resumed in the same process."""
+    weights = hashlib.sha256(b"".join(np.asarray(x).tobytes() for x in jax.tree_util.tree_leaves(networks))).hexdigest()
+    block = config.trials_per_block
+    key = (fingerprint, weights, config.record_every, block, sharding)
     if key not in _PROGRAMS:
         if len(_PROGRAMS) >= MAX_KEPT_PROGRAMS:
             _PROGRAMS.pop(next(iter(_PROGRAMS)))
-        block = config.trials_per_block
         init = numerics.jit(blockwise(jax.vmap(lambda pose, p: (trial.init(pose, p), trial.init_metrics(pose))), block, sharding),
                             out_shardings=sharding)
         _PROGRAMS[key] = init, make_chunk_fn(trial, config.record_every, block, sharding)
