@@ -24,7 +24,7 @@ with contextlib.redirect_stdout(io.StringIO()):
     from mujoco import mjx
 
 from aspjax.config import decode, require, to_plain
-from aspjax.sim import drive, geometry, robot
+from aspjax.sim import drive, geometry, robot, small_linalg
 from aspjax.sim.arenas import WALL_RADIUS, Arena, get_arena, padded_walls, padded_zones
 from aspjax.sim.model import build_model
 
@@ -87,6 +87,13 @@ class State:
     @property
     def pose(self) -> jax.Array:
         return self.data.qpos[:3]
+
+
+def physics_step(model: Any, data: mjx.Data) -> mjx.Data:
+    """``mjx.step`` with its 3x3 Cholesky factorisations and solves unrolled
+    (small_linalg.py: LAPACK's per-matrix calls were a quarter of an env-step on the CPU)."""
+    with small_linalg.unrolled_cholesky():
+        return mjx.step(model, data)
 
 
 def sonar_response(distance: jax.Array, noise_fraction: float = 0.0, key: jax.Array | None = None) -> jax.Array:
@@ -179,7 +186,7 @@ class Env:
                 data = data.replace(qfrc_applied=drive.traction_force(data.qpos, data.qvel, speeds, dt, xp=jnp))
             else:
                 data = data.replace(qvel=self.body_velocity(data.qpos, speeds))
-            data = mjx.step(model, data)
+            data = physics_step(model, data)
         return State(data=data)
 
     # -- sensors ----------------------------------------------------------------------
@@ -230,4 +237,4 @@ def make_env(arena: str = "corridor", config: EnvConfig | None = None, *, corrid
     return Env(arena=arena_def, config=config, mj_model=mj_model, mjx_model=mjx_model, n_walls=n_walls, n_zones=n_zones)
 
 
-__all__ = ["Env", "EnvConfig", "State", "World", "make_env", "sonar_distances", "sonar_response"]
+__all__ = ["Env", "EnvConfig", "State", "World", "make_env", "physics_step", "sonar_distances", "sonar_response"]
