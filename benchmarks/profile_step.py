@@ -5,7 +5,8 @@ Every part (an MJX stage, the sensors, the network, the ASP update, the metrics)
 taken after a warm-up rollout (robots spread over the arena, some against walls). The
 scan carries each part's own output into its next call, so XLA cannot hoist the work out
 of the loop. Parts are timed one after another in each repeat and the median is kept;
-compile time is excluded. The parts' sum need not equal the whole step (fusion across
+compile time is excluded. Every part is traced as ``Env.step`` traces ``mjx.step``: with
+its small Cholesky factorisations unrolled (aspjax/sim/small_linalg.py). The parts' sum need not equal the whole step (fusion across
 parts, the scan's own overhead), so the whole step is timed too.
 
     python benchmarks/profile_step.py [--config configs/paper.yaml] [--steps 200] [--repeats 5]
@@ -35,6 +36,7 @@ with contextlib.redirect_stdout(io.StringIO()):
 
 from aspjax import numerics
 from aspjax.plasticity import asp_update, clamp_net
+from aspjax.sim import small_linalg
 from aspjax.sim.drive import traction_force
 from aspjax.sim.env import State
 from aspjax.sweep.config import load_config
@@ -53,7 +55,8 @@ MJX_STAGES = (smooth.kinematics, smooth.com_pos, smooth.crb, smooth.factor_m, co
 def timed(fn, carry, steps, repeats):
     """Median seconds of ``steps`` calls of ``fn`` over a carried value (compiled first)."""
     loop = numerics.jit(lambda c: jax.lax.scan(lambda c, _: (fn(c), None), c, None, length=steps)[0])
-    compiled = loop.lower(carry).compile()
+    with small_linalg.unrolled_cholesky():  # the stages' linear algebra as Env.step traces it
+        compiled = loop.lower(carry).compile()
     jax.block_until_ready(compiled(carry))
     times = []
     for _ in range(repeats):

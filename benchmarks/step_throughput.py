@@ -7,20 +7,24 @@ sonar plus a touch reflex), 450 robots in ``corridor``. The MJX path is one
 model's rangefinder sensors on the same sites.
 
     python benchmarks/step_throughput.py [--robots 450] [--steps 500] [--repeats 3] [--cpu-devices 2]
-                                         [--drive kinematic|dynamic|both]
+                                         [--drive kinematic|dynamic|both] [--with-lapack]
 
 C's batch uses 2 threads (2 cores); XLA runs one jitted rollout on one core, so the MJX path
 is also timed with the robots sharded over 2 CPU devices (``jax.sharding``), the
 like-for-like use of this 2-core machine. ``--drive both`` times the kinematic and the
 dynamic drive (aspjax.sim.drive) in the same run, each path against itself, and prints
-``dynamic / kinematic env-steps/s ratio = X`` per path.
+``dynamic / kinematic env-steps/s ratio = X`` per path. ``--with-lapack`` also times the MJX
+path as it was before aspjax/sim/small_linalg.py (plain ``mjx.step``, LAPACK's Cholesky
+calls), side by side, and prints ``unrolled / LAPACK env-steps/s ratio = X``.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import time
+from unittest import mock
 
 import jax
 import jax.numpy as jnp
@@ -29,7 +33,7 @@ import mujoco.batch
 import numpy as np
 
 from aspjax import numerics
-from aspjax.sim import drive, geometry, make_env, robot
+from aspjax.sim import drive, env as env_module, geometry, make_env, robot
 
 GAIN = np.random.default_rng(0).normal(0.0, 1.0, (16, 2)) * 0.003  # sonar -> wheel speeds
 
@@ -39,7 +43,7 @@ def controller(touch, sonar, xp):
     return 5.0 + sonar @ xp.asarray(GAIN, sonar.dtype) + robot.REFLEX_UNIT * (-touch) @ xp.asarray(robot.REFLEX_MATRIX, sonar.dtype)
 
 
-def mjx_path(env, poses, steps, devices=1):
+def mjx_path(env, poses, steps, devices=1, lapack=False):
     def rollout(poses, keys):
         states = jax.vmap(env.reset)(poses)
 
@@ -60,7 +64,9 @@ def mjx_path(env, poses, steps, devices=1):
         shard = jax.sharding.NamedSharding(mesh, jax.sharding.PartitionSpec("robots"))
         poses, keys = jax.device_put(poses, shard), jax.device_put(keys, shard)
     t0 = time.perf_counter()
-    compiled = numerics.jit(rollout).lower(poses, keys).compile()  # as the engine compiles
+    # lapack: Env.step as it was before small_linalg.py, calling plain mjx.step
+    with mock.patch.object(env_module, "physics_step", env_module.mjx.step) if lapack else contextlib.nullcontext():
+        compiled = numerics.jit(rollout).lower(poses, keys).compile()  # as the engine compiles
     compile_s = time.perf_counter() - t0
 
     def run():
@@ -113,6 +119,8 @@ def main() -> None:
     parser.add_argument("--cpu-devices", type=int, default=2, help="also time MJX sharded over this many CPU devices (1: skip)")
     parser.add_argument("--drive", choices=[*drive.DRIVES, "both"], default="kinematic",
                         help="the drive to time; both: each in the same run, and their ratio")
+    parser.add_argument("--with-lapack", action="store_true",
+                        help="also time plain mjx.step (LAPACK's Cholesky calls), the step before small_linalg.py")
     args = parser.parse_args()
     if args.cpu_devices > 1:  # before JAX starts its backend
         jax.config.update("jax_num_cpu_devices", args.cpu_devices)
@@ -123,9 +131,13 @@ def main() -> None:
     for name in drives:
         env = make_env("corridor", drive=name)
         poses = np.repeat(env.start_poses, -(-args.robots // 3), axis=0)[: args.robots]
-        paths[(name, "MJX, 1 device")] = mjx_path(env, poses, args.steps)
+        layouts = {"MJX, 1 device": 1}
         if args.cpu_devices > 1:
-            paths[(name, f"MJX, {args.cpu_devices} CPU devices")] = mjx_path(env, poses, args.steps, args.cpu_devices)
+            layouts[f"MJX, {args.cpu_devices} CPU devices"] = args.cpu_devices
+        for path, devices in layouts.items():
+            paths[(name, path)] = mjx_path(env, poses, args.steps, devices)
+            if args.with_lapack:
+                paths[(name, path + " LAPACK")] = mjx_path(env, poses, args.steps, devices, lapack=True)
         paths[(name, f"C batch ({args.threads} threads)")] = (0.0, c_path(env, poses, args.steps, args.threads))
     print(f"{args.robots} robots x {args.steps} control steps in corridor; jax {jax.__version__}, "
           f"mujoco {mujoco.__version__}, {os.cpu_count()} CPUs")
@@ -147,6 +159,10 @@ def main() -> None:
         for (n, path), m in median.items():
             if n == name and path.startswith("MJX"):
                 print(f"{name} drive: median {path}: {m:,.0f} env-steps/s, ratio MJX / C = {m / c:.2f}")
+    if args.with_lapack:
+        for (name, path), m in median.items():
+            if path.startswith("MJX") and not path.endswith("LAPACK"):
+                print(f"{name} drive, {path}: unrolled / LAPACK env-steps/s ratio = {m / median[(name, path + ' LAPACK')]:.2f}")
     if len(drives) == 2:
         for path in dict.fromkeys(p for _, p in paths):
             ratio = median[("dynamic", path)] / median[("kinematic", path)]
