@@ -3,9 +3,9 @@
 MJX factorises the robot's 3x3 mass matrix and its Newton solver's 3x3 Hessian with
 ``jax.scipy.linalg.cho_factor`` / ``cho_solve``. On the CPU each of these lowers to a LAPACK
 custom call that XLA runs matrix by matrix over the batch: ~0.3 us per factorisation and
-~0.45 us per triangular solve per trial (``benchmarks/profile_step.py``), six such calls
-per kinematic step (nine with the dynamic drive), about a quarter of a whole env-step.
-Written out as scalar arithmetic (n(n+1)/2 square roots and divisions at most for n = 3),
+~0.45 us per triangular solve per trial (timed alone over 450 matrices; docs/metrics.md,
+Speed), six such calls per kinematic step (nine with the dynamic drive), about a quarter of
+a whole env-step. Written out as scalar arithmetic (3 square roots and 3 divisions for n = 3),
 the same factorisation fuses with the code around it and costs next to nothing.
 
 :func:`unrolled_cholesky` is a context manager under which ``jax.scipy.linalg.cho_factor``
