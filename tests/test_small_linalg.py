@@ -1,5 +1,7 @@
 """The unrolled small Cholesky (aspjax/sim/small_linalg.py) against LAPACK, and its use in Env.step."""
 
+from unittest import mock
+
 import jax
 import jax.numpy as jnp
 import jax.scipy.linalg
@@ -7,7 +9,8 @@ import numpy as np
 import pytest
 
 from aspjax import numerics
-from aspjax.sim import make_env, small_linalg
+from aspjax.sim import env as env_module, make_env, small_linalg
+from aspjax.sim.env import mjx
 
 
 def lapack_calls(jitted, *args) -> int:
@@ -66,8 +69,6 @@ def test_the_swap_lasts_only_the_context_and_survives_errors():
 def test_env_step_has_no_lapack_call_and_follows_plain_mjx_step(drive):
     """The compiled step holds no LAPACK custom call, and 300 steps into and along the
     corridor's walls stay within float32 rounding of plain mjx.step's trajectory."""
-    from aspjax.sim.env import mjx
-
     env = make_env("corridor", drive=drive)
     poses = jnp.asarray(env.start_poses, jnp.float32)
     speeds = jnp.asarray([[4.0, 4.0], [5.0, 3.0], [3.0, 6.0]], jnp.float32)
@@ -83,18 +84,11 @@ def test_env_step_has_no_lapack_call_and_follows_plain_mjx_step(drive):
     ours = rollout(lambda s, w: env.step(s, w, None))
     assert lapack_calls(ours, poses) == 0
 
-    def plain(state, wheels):  # Env.step with LAPACK's factorisations
-        data = state.data
-        if drive == "dynamic":
-            from aspjax.sim import drive as drive_law
-            data = data.replace(qfrc_applied=drive_law.traction_force(data.qpos, data.qvel, wheels, env.config.control_dt, xp=jnp))
-        else:
-            data = data.replace(qvel=env.body_velocity(data.qpos, wheels))
-        return type(state)(data=mjx.step(env.mjx_model, data))
-
-    reference = rollout(plain)
-    assert lapack_calls(reference, poses) >= 6  # 2 factorisations and 4 solves per step at least
-    got, want = np.asarray(ours(poses)), np.asarray(reference(poses))
+    with mock.patch.object(env_module, "physics_step", mjx.step):  # Env.step with LAPACK's factorisations
+        reference = rollout(lambda s, w: env.step(s, w, None))
+        assert lapack_calls(reference, poses) >= 6  # 2 factorisations and 4 solves per step at least
+        want = np.asarray(reference(poses))  # traced inside the patch too
+    got = np.asarray(ours(poses))
     moved = np.abs(want[-1, :, :2] - want[0, :, :2]).max()
     assert moved > 0.5  # the robots went somewhere (and into walls: the corridor is 0.6 m wide)
     np.testing.assert_allclose(got, want, atol=1e-4)

@@ -14,7 +14,7 @@ and ``cho_solve`` are these unrolled versions for matrices of up to
 changes the functions only while tracing is inside the context (restored on exit, also on
 an error), serialises that tracing between threads, and hands every call it does not
 handle (bigger or batched matrices) to JAX's own functions, so code traced elsewhere
-meanwhile computes the same thing. The results equal LAPACK's to float32 rounding (the
+meanwhile computes the same thing (up to float32 rounding). The results equal LAPACK's to float32 rounding (the
 same algorithm, a different order of the last additions; tests/test_small_linalg.py).
 """
 
@@ -46,12 +46,12 @@ def cholesky_lower(a: jax.Array) -> jax.Array:
     positive definite gives NaN entries (LAPACK's path gives an all-NaN factor)."""
     n = a.shape[-1]
     a = (a + a.T) * 0.5
+    zero = jnp.zeros((), a.dtype)
     low = [[None] * n for _ in range(n)]
     for j in range(n):
-        low[j][j] = jnp.sqrt(a[j, j] - sum((low[j][k] * low[j][k] for k in range(j)), jnp.zeros((), a.dtype)))
+        low[j][j] = jnp.sqrt(a[j, j] - sum((low[j][k] * low[j][k] for k in range(j)), zero))
         for i in range(j + 1, n):
-            low[i][j] = (a[i, j] - sum((low[i][k] * low[j][k] for k in range(j)), jnp.zeros((), a.dtype))) / low[j][j]
-    zero = jnp.zeros((), a.dtype)
+            low[i][j] = (a[i, j] - sum((low[i][k] * low[j][k] for k in range(j)), zero)) / low[j][j]
     return jnp.stack([jnp.stack([low[i][j] if j <= i else zero for j in range(n)]) for i in range(n)])
 
 
@@ -76,12 +76,13 @@ def cho_solve(c_and_lower, b, overwrite_b: bool = False, check_finite: bool = Tr
         return _LAPACK_CHO_SOLVE(c_and_lower, b, overwrite_b=overwrite_b, check_finite=check_finite)
     low = factor if lower else factor.T
     n = factor.shape[0]
+    zero = jnp.zeros_like(b[0])
     y = [None] * n
     for i in range(n):  # L y = b
-        y[i] = (b[i] - sum((low[i, k] * y[k] for k in range(i)), jnp.zeros_like(b[0]))) / low[i, i]
+        y[i] = (b[i] - sum((low[i, k] * y[k] for k in range(i)), zero)) / low[i, i]
     x = [None] * n
     for i in reversed(range(n)):  # L^T x = y
-        x[i] = (y[i] - sum((low[k, i] * x[k] for k in range(i + 1, n)), jnp.zeros_like(b[0]))) / low[i, i]
+        x[i] = (y[i] - sum((low[k, i] * x[k] for k in range(i + 1, n)), zero)) / low[i, i]
     return jnp.stack(x)
 
 
