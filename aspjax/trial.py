@@ -99,6 +99,15 @@ class StepRecord(NamedTuple):
     weights: jax.Array  # (H, q) conditioned weights after this step's update (Eq. 8)
 
 
+def blank_record(state: TrialState) -> StepRecord:
+    """A :class:`StepRecord` of zeros, shaped and typed as ``Trial.step`` records it from
+    ``state``: the record's shapes without tracing a step, which costs ~1 s of MJX tracing
+    (``aspjax.sweep.rollout.memory_estimate``; tests/test_trial.py checks both agree)."""
+    real = lambda *shape: jnp.zeros(shape, state.sim.pose.dtype)
+    return StepRecord(step=jnp.zeros_like(state.step), pose=jnp.zeros_like(state.sim.pose), moved=real(), turned=real(),
+                      touch=real(N_TOUCH), speeds=real(2), conditioned=real(state.w.shape[-1]), weights=jnp.zeros_like(state.w))
+
+
 @dataclasses.dataclass(frozen=True)
 class BellSchedule:
     """The authors' experiment 1 (shared/FACTS.md): five phases of ``phase_seconds`` each.

@@ -7,7 +7,7 @@ import pytest
 
 from aspjax.metrics import GRID_CELL, GRID_N, collision_onsets, degree_of_association, explored_area
 from aspjax.plasticity import TABLE_1_SENSITIVITY
-from aspjax.trial import make_trial, run_single
+from aspjax.trial import blank_record, make_trial, run_single
 
 STEPS = 1500  # 48 s
 
@@ -61,3 +61,18 @@ def test_trapped_in_the_corner_is_detected(trained_net, corridor):
     assert int(m.confined_step) == int(round(60 / 0.032))  # 60 s within 0.3 m
     # and bumping: trapped (>= 3 collisions within the stay) as soon as it is confined
     assert int(m.collisions) >= 3 and int(m.trapped_step) == int(m.confined_step)
+
+
+@pytest.mark.parametrize("conditioned", ["sonar", "bell"])
+def test_blank_record_is_shaped_as_the_steps_record(trained_net, corridor, conditioned):
+    # memory_estimate sizes the traces from blank_record instead of tracing a step
+    env = corridor
+    sensitivity = TABLE_1_SENSITIVITY if conditioned == "sonar" else np.ones((1, 5), np.float32)
+    trial = make_trial(env, trained_net, sensitivity, conditioned=conditioned)
+    state = trial.init(env.start_poses[0], trial.params)
+    _, record = jax.eval_shape(lambda s: trial.step(s, 0.1, jax.random.key(0), trial.params), state)
+    blank = blank_record(state)
+    assert jax.tree_util.tree_structure(blank) == jax.tree_util.tree_structure(record)
+    for name, got, want in zip(record._fields, blank, record):
+        assert (got.shape, got.dtype) == (want.shape, want.dtype), name
+        assert not np.any(np.asarray(got)), name

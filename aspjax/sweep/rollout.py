@@ -33,7 +33,7 @@ from aspjax.sweep.processes import TrialLayout, padded_trials, trial_sharding
 from aspjax.train.io import load_params
 from aspjax.train.network import Params
 from aspjax.train.reflex import train_touch_network
-from aspjax.trial import StepRecord, Trial, TrialParams, make_trial, measured_step, trial_params
+from aspjax.trial import StepRecord, Trial, TrialParams, blank_record, make_trial, measured_step, trial_params
 
 
 def rate_code(rate: float) -> int:
@@ -154,8 +154,9 @@ _TRAINED: dict = {}
 def _trained_network(train) -> Params:
     """Training is a pure function of its config, so the variants of a study that share a
     ``train:`` section train it once per process (configs/robustness.yaml: 3 networks for
-    44 variants; training each anew took 22 s of every run). Only concrete networks are
-    kept (memory_estimate traces this under ``jax.eval_shape``)."""
+    44 variants; training each anew took 22 s of every run), and a sweep's memory estimate
+    and its run train it once. Only concrete networks are kept (a caller tracing this under
+    ``jax.eval_shape`` gets a traced one)."""
     net = _TRAINED.get(train)
     if net is None:
         net = train_touch_network(train)
@@ -256,30 +257,33 @@ def blockwise(fn: Callable, block: int, sharding: jax.sharding.NamedSharding) ->
 def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding) -> Callable:
     """``chunk(carry, rates, raw_keys, params, records, tail) -> (carry, traces)``: every
     trial runs ``records * record_every + tail`` steps with its own :class:`TrialParams`;
-    ``carry`` is (TrialState, Metrics) per trial."""
-    def run_one(carry, rate, key, params, records: int, tail: int):
-        def one_step(c, _):
-            return measured_step(trial, c, rate, key, params)
+    ``carry`` is (TrialState, Metrics) per trial.
 
-        def sample(c, _):
-            # only the last step's record is kept: the others are never stacked (a scan's
-            # stacked outputs are not pruned; for long record_every they cost GiBs)
-            if record_every > 1:
-                c = jax.lax.scan(lambda c, _: (one_step(c, None)[0], None), c, None, length=record_every - 1)[0]
-            c, last = one_step(c, None)
-            return c, trace_sample(params, last, c[1])
-
-        carry, traces = jax.lax.scan(sample, carry, None, length=records)
-        if tail:
-            carry = jax.lax.scan(lambda c, _: (one_step(c, None)[0], None), carry, None, length=tail)[0]
-        return carry, traces
-
+    The time loops run over the block's vmapped step (scan of vmap), not over one trial's
+    step under vmap: the same program after batching, but vmap of a scan batches the
+    scan's body again at every nesting level, and tracing the chunk took ~2 s longer
+    (docs/metrics.md, Speed)."""
     # every leaf (zero-size ones too) keeps the trial axis sharded, so chunk i's output
     # is exactly the input chunk i + 1 was compiled for
     @functools.partial(numerics.jit, static_argnames=("records", "tail"), out_shardings=sharding)
     def chunk(carry, rates, raw_keys, params, records: int, tail: int):
         def run_block(c, r, k, p):
-            return jax.vmap(lambda c, r, k, p: run_one(c, r, jax.random.wrap_key_data(k), p, records, tail))(c, r, k, p)
+            keys = jax.vmap(jax.random.wrap_key_data)(k)
+            step_block = jax.vmap(lambda c, r, k, p: measured_step(trial, c, r, k, p))
+            advance = lambda c, _: (step_block(c, r, keys, p)[0], None)
+
+            def sample(c, _):
+                # only the last step's record is kept: the others are never stacked (a scan's
+                # stacked outputs are not pruned; for long record_every they cost GiBs)
+                if record_every > 1:
+                    c = jax.lax.scan(advance, c, None, length=record_every - 1)[0]
+                c, last = step_block(c, r, keys, p)
+                return c, jax.vmap(trace_sample)(p, last, c[1])
+
+            c, traces = jax.lax.scan(sample, c, None, length=records)
+            if tail:
+                c = jax.lax.scan(advance, c, None, length=tail)[0]
+            return c, jax.tree_util.tree_map(lambda x: jnp.moveaxis(x, 0, 1), traces)  # (block, records, ...)
 
         return blockwise(run_block, block, sharding)(carry, rates, raw_keys, params)
 
@@ -307,20 +311,18 @@ def wave_count(n_trials: int, block: int, wave_trials: int = WAVE_TRIALS) -> int
 
 def memory_estimate(config: SweepConfig, n_devices: int, wave_trials: int = WAVE_TRIALS) -> int:
     """Bytes a run of ``config`` is expected to need at its peak, from the shapes of one
-    trial's state and trace sample (``jax.eval_shape``: nothing is trained or allocated) and
-    the trial counts only: a fixed base for JAX and the compiled program, the wave's state
+    trial's state and trace sample (``jax.eval_shape`` and :func:`aspjax.trial.blank_record`:
+    no step is traced or run; a network to train is trained, once per process, as the run
+    then needs it anyway) and the trial counts only: a fixed base for JAX and the compiled program, the wave's state
     (on the devices and its checkpoint copy) and traces (as gathered, concatenated and
     saved), every trial's trials.csv row, and the rows of one rate a figure reads back.
     Calibrated in benchmarks/sweep_memory.py."""
     env = make_config_env(config)
-    shapes = jax.eval_shape(lambda: load_network(config))  # traced, not trained
-    net = jax.tree_util.tree_map(lambda x: jnp.zeros(x.shape, x.dtype), shapes)
-    trial = make_trial(env, net, config.sensitivity_matrix(), clamp=config.clamp, conditioned=config.conditioned, bell=config.bell,
+    trial = make_trial(env, load_network(config), config.sensitivity_matrix(), clamp=config.clamp, conditioned=config.conditioned, bell=config.bell,
                        blind_after=config.blind_after, dissociation_rate=config.dissociation_rate)
-    pose, rate, key = jnp.zeros(3, jnp.float32), jnp.float32(0), jax.random.key(0)
+    pose = jnp.zeros(3, jnp.float32)
     carry = jax.eval_shape(lambda p: (trial.init(p, trial.params), trial.init_metrics(p)), pose)
-    (_, metrics), record = jax.eval_shape(lambda c: measured_step(trial, c, rate, key), carry)
-    sample = jax.eval_shape(lambda r, m: trace_sample(trial.params, r, m), record, metrics)
+    sample = jax.eval_shape(lambda c: trace_sample(trial.params, blank_record(c[0]), c[1]), carry)
     nbytes = lambda tree: sum(x.size * x.dtype.itemsize for x in jax.tree_util.tree_leaves(tree))
     n, block = config.n_trials, config.trials_per_block
     wave = wave_blocks(n, block, wave_trials) * block
