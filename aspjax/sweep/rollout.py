@@ -313,13 +313,12 @@ def memory_estimate(config: SweepConfig, n_devices: int, wave_trials: int = WAVE
     """Bytes a run of ``config`` is expected to need at its peak, from the shapes of one
     trial's state and trace sample (``jax.eval_shape`` and :func:`aspjax.trial.blank_record`:
     no step is traced or run; a network to train is trained, once per process, as the run
-    then needs it anyway) and the trial counts only: a fixed base for JAX and the compiled program, the wave's state
-    (on the devices and its checkpoint copy) and traces (as gathered, concatenated and
-    saved), every trial's trials.csv row, and the rows of one rate a figure reads back.
+    then needs it anyway) and the trial counts only: a fixed base for JAX and the compiled
+    program, the wave's state (on the devices and its checkpoint copy) and traces (as
+    gathered, concatenated and saved), every trial's trials.csv row, and the rows of one
+    rate a figure reads back.
     Calibrated in benchmarks/sweep_memory.py."""
-    env = make_config_env(config)
-    trial = make_trial(env, load_network(config), config.sensitivity_matrix(), clamp=config.clamp, conditioned=config.conditioned, bell=config.bell,
-                       blind_after=config.blind_after, dissociation_rate=config.dissociation_rate)
+    _, _, trial = build_trial(config)
     pose = jnp.zeros(3, jnp.float32)
     carry = jax.eval_shape(lambda p: (trial.init(p, trial.params), trial.init_metrics(p)), pose)
     sample = jax.eval_shape(lambda c: trace_sample(trial.params, blank_record(c[0]), c[1]), carry)
