@@ -66,10 +66,9 @@ def test_trapped_in_the_corner_is_detected(trained_net, corridor):
 @pytest.mark.parametrize("conditioned", ["sonar", "bell"])
 def test_blank_record_is_shaped_as_the_steps_record(trained_net, corridor, conditioned):
     # memory_estimate sizes the traces from blank_record instead of tracing a step
-    env = corridor
     sensitivity = TABLE_1_SENSITIVITY if conditioned == "sonar" else np.ones((1, 5), np.float32)
-    trial = make_trial(env, trained_net, sensitivity, conditioned=conditioned)
-    state = trial.init(env.start_poses[0], trial.params)
+    trial = make_trial(corridor, trained_net, sensitivity, conditioned=conditioned)
+    state = trial.init(corridor.start_poses[0], trial.params)
     _, record = jax.eval_shape(lambda s: trial.step(s, 0.1, jax.random.key(0), trial.params), state)
     blank = blank_record(state)
     assert jax.tree_util.tree_structure(blank) == jax.tree_util.tree_structure(record)

@@ -13,9 +13,10 @@ and ``cho_solve`` are these unrolled versions for matrices of up to
 :data:`MAX_UNROLLED_SIZE` rows; :class:`aspjax.sim.Env` traces ``mjx.step`` inside it. It
 changes the functions only while tracing is inside the context (restored on exit, also on
 an error), serialises that tracing between threads, and hands every call it does not
-handle (bigger or batched matrices) to JAX's own functions, so code traced elsewhere
-meanwhile computes the same thing (up to float32 rounding). The results equal LAPACK's to float32 rounding (the
-same algorithm, a different order of the last additions; tests/test_small_linalg.py).
+handle (bigger or batched matrices) to JAX's own functions. Code traced meanwhile in
+another thread may get the unrolled versions too; they equal LAPACK's results to float32
+rounding (the same algorithm, a different order of the last additions;
+tests/test_small_linalg.py).
 """
 
 from __future__ import annotations
