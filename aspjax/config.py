@@ -174,6 +174,36 @@ def decode(cls, raw: Mapping, where: str = "config", prefix: str = ""):
         raise ConfigError(f"{where}: key '{prefix}{err.key}' {err.message}") from None
 
 
+#: A field's role in a study (``dataclasses.field(metadata={ROLE: ...})``): ``DATA`` fields
+#: are per-trial data (variants that differ only in them share one compiled program),
+#: ``STRUCTURE`` fields change the compiled program (one program per value); a field with
+#: neither is fixed for a whole run (a study cannot vary it).
+ROLE, DATA, STRUCTURE = "aspjax_role", "data", "structure"
+
+
+def data_field(default, **kwargs):
+    """A config field that is per-trial data (:data:`ROLE`)."""
+    return dataclasses.field(default=default, metadata={ROLE: DATA}, **kwargs)
+
+
+def structure_field(default, **kwargs):
+    """A config field that changes the compiled program (:data:`ROLE`)."""
+    return dataclasses.field(default=default, metadata={ROLE: STRUCTURE}, **kwargs)
+
+
+def field_roles(cls, prefix: str = "") -> dict[str, str]:
+    """Dotted key -> :data:`DATA` or :data:`STRUCTURE` for every field of ``cls`` (and of its
+    nested config classes) that declares a role, in declaration order."""
+    roles = {}
+    hints = _hints(cls)
+    for f in dataclasses.fields(cls):
+        if ROLE in f.metadata:
+            roles[prefix + f.name] = f.metadata[ROLE]
+        elif dataclasses.is_dataclass(hints.get(f.name)):
+            roles.update(field_roles(hints[f.name], f"{prefix}{f.name}."))
+    return roles
+
+
 def to_plain(value):
     """A config as plain YAML/JSON data: dataclasses -> dicts, tuples -> lists."""
     if dataclasses.is_dataclass(value):

@@ -18,12 +18,11 @@ from typing import Callable, NamedTuple
 import jax
 import jax.numpy as jnp
 
-from aspjax.config import require
 from aspjax.metrics import Metrics, accumulate, distance, init_metrics
 from aspjax.numerics import jit, matvec
 from aspjax.plasticity import asp_update, clamp_net, target_weights
-from aspjax.sim import robot
 from aspjax.sim.env import Env, State, World
+from aspjax.stimulus import BellSchedule, Sonar, Stimulus  # noqa: F401 (BellSchedule: the config section)
 from aspjax.train.network import N_TOUCH, Params, pad_hidden, readout, trained_bounds
 
 
@@ -65,22 +64,17 @@ def padded_hidden(hidden: int) -> int:
     return -(-hidden // HIDDEN_PAD) * HIDDEN_PAD
 
 
-def trial_params(env: Env, net: Params, sensitivity, conditioned: str = "sonar", hidden: int | None = None) -> TrialParams:
+def trial_params(env: Env, net: Params, sensitivity, stimulus: Stimulus = Sonar(), hidden: int | None = None) -> TrialParams:
     """The :class:`TrialParams` of ``net`` in ``env``'s world, the network padded with zero
-    units to ``padded_hidden(hidden)`` (default: its own size). ``conditioned`` as in
-    :func:`make_trial`."""
+    units to ``padded_hidden(hidden)`` (default: its own size); w' is the ``stimulus``'s
+    (:mod:`aspjax.stimulus`) and w'' follows Eq. 5 from the sensitivity S (q, 5)."""
     own = net.w1.shape[0]
     net = pad_hidden(net, padded_hidden(own if hidden is None else hidden))
     w_us = net.w1[:, :N_TOUCH]
-    if conditioned == "sonar":
-        w_init = net.w1[:, N_TOUCH:]
-    elif conditioned == "bell":
-        w_init = jnp.zeros((net.w1.shape[0], 1), net.w1.dtype)  # the bell, appended at w' = 0
-    else:
-        raise ValueError(f"conditioned must be 'sonar' or 'bell', got {conditioned!r}")
+    w_init = stimulus.initial_weights(net)
     sensitivity = jnp.asarray(sensitivity, jnp.float32)
     if sensitivity.shape != (w_init.shape[1], N_TOUCH):
-        raise ValueError(f"sensitivity must be ({w_init.shape[1]}, {N_TOUCH}) for {conditioned}, got {sensitivity.shape}")
+        raise ValueError(f"sensitivity must be ({w_init.shape[1]}, {N_TOUCH}) for {stimulus.kind}, got {sensitivity.shape}")
     lo, hi = trained_bounds(net)  # Eq. 9, from the weights as trained
     return TrialParams(world=env.world, net=net, w_init=w_init, w_target=target_weights(w_us, sensitivity), lo=lo, hi=hi,
                        hidden=jnp.int32(own))
@@ -108,37 +102,6 @@ def blank_record(state: TrialState) -> StepRecord:
                       touch=real(N_TOUCH), speeds=real(2), conditioned=real(state.w.shape[-1]), weights=jnp.zeros_like(state.w))
 
 
-@dataclasses.dataclass(frozen=True)
-class BellSchedule:
-    """The authors' experiment 1 (shared/FACTS.md): five phases of ``phase_seconds`` each.
-
-    1 before association: the key is pressed ``pressed`` s every ``period`` s;
-    2 during association: pressed whenever a collision happens (a bumper touches);
-    3 after association: both; 4 dissociation: never pressed; 5 after dissociation:
-    pressed ``pressed`` s every ``period`` s, only while there is no collision.
-    Time past the fifth phase stays in phase 5.
-    """
-
-    phase_seconds: float = 60.0
-    period: float = 10.0
-    pressed: float = 3.0
-
-    def __post_init__(self):
-        require(self.phase_seconds > 0, "phase_seconds", f"must be > 0 seconds, got {self.phase_seconds!r}")
-        require(self.period > 0, "period", f"must be > 0 seconds, got {self.period!r}")
-        require(0 <= self.pressed <= self.period, "pressed", f"must be in [0, period = {self.period!r}] seconds, got {self.pressed!r}")
-
-    def phase(self, seconds: jax.Array) -> jax.Array:
-        """Phase index 0..4 at time ``seconds``."""
-        return jnp.clip(jnp.floor(seconds / self.phase_seconds), 0, 4).astype(jnp.int32)
-
-    def bell(self, seconds: jax.Array, touching: jax.Array) -> jax.Array:
-        """1.0 while the key is pressed at ``seconds`` given the current touch state."""
-        periodic = jnp.mod(seconds, self.period) < self.pressed
-        choices = jnp.stack([periodic, touching, periodic | touching, jnp.bool_(False), periodic & ~touching])
-        return choices[self.phase(seconds)].astype(jnp.float32)
-
-
 class Trial(NamedTuple):
     """``init(pose, params) -> TrialState``; ``step(state, rate, key, params) -> (state,
     StepRecord)``; ``init_metrics(pose) -> Metrics``; ``accumulate(metrics, record, params)
@@ -151,32 +114,21 @@ class Trial(NamedTuple):
     params: TrialParams
 
 
-def make_trial(
-    env: Env,
-    net: Params,
-    sensitivity,
-    clamp: bool = True,
-    conditioned: str = "sonar",
-    bell: BellSchedule | None = None,
-    blind_after: float | None = None,
-    dissociation_rate: float = 0.0,
-) -> Trial:
+def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus: Stimulus = Sonar(),
+               dissociation_rate: float = 0.0) -> Trial:
     """Bind world, trained network and sensitivity matrix S (q, 5) into a :class:`Trial`.
 
-    ``conditioned`` picks the conditioned inputs c: ``"sonar"`` (the paper's 16 distance
-    sensors, raw / 1024, q = 16; from ``blind_after`` seconds on they read 0) or ``"bell"``
-    (one binary input following ``bell``, the authors' experiment 1; q = 1, appended with
-    zero weights). ``dissociation_rate`` is beta of :func:`aspjax.plasticity.asp_update`.
+    ``stimulus`` is the conditioned stimulus (:mod:`aspjax.stimulus`): :class:`Sonar` (the
+    paper's 16 distance sensors, q = 16) or :class:`Bell` (the authors' experiment 1,
+    q = 1); it reads the inputs c every step. ``clamp`` applies Eq. 9;
+    ``dissociation_rate`` is beta of :func:`aspjax.plasticity.asp_update` (Eq. 8).
     ``step`` takes the association rate alpha (Eq. 2), the trial's key and its
     :class:`TrialParams` (``Trial.params``, or another world's and network's from
     :func:`trial_params` with the same structure: one compiled step serves them all).
     """
-    params = trial_params(env, net, sensitivity, conditioned)
+    params = trial_params(env, net, sensitivity, stimulus)
     sensitivity = jnp.asarray(sensitivity, jnp.float32)
-    if conditioned == "bell":
-        bell = bell or BellSchedule()
     dt = env.config.control_dt
-    blind_step = None if blind_after is None else int(round(blind_after / dt))
 
     def init(pose: jax.Array, p: TrialParams) -> TrialState:
         return TrialState(sim=env.reset(jnp.asarray(pose, jnp.float32)), w=p.w_init, step=jnp.int32(0))
@@ -186,12 +138,7 @@ def make_trial(
         w_us = net.w1[:, :N_TOUCH]
         key_sonar, key_slip = jax.random.split(jax.random.fold_in(key, state.step))
         touch, sonar = env.sense(state.sim, key_sonar, p.world)
-        if conditioned == "sonar":
-            c = sonar / robot.SONAR_MAX_RESPONSE
-            if blind_step is not None:
-                c = jnp.where(state.step >= blind_step, 0.0, c)
-        else:
-            c = bell.bell(state.step * dt, jnp.any(touch > 0))[None]
+        c = stimulus.read(state.step, dt, touch, sonar)
         net_in = matvec(w_us, touch) + matvec(state.w, c) + net.b1  # Eq. 1 with the current conditioned weights
         if clamp:
             net_in = clamp_net(net_in, p.lo, p.hi)  # Eq. 9
@@ -220,10 +167,9 @@ def measured_step(trial: Trial, carry: tuple[TrialState, Metrics], rate: jax.Arr
     return (state, trial.accumulate(metrics, record, params)), record
 
 
-def run_single(env: Env, net: Params, sensitivity, pose, rate: float, key: jax.Array, steps: int, clamp: bool = True, **trial_options):
-    """One trial with its full per-step record: ``(final TrialState, final Metrics,
-    StepRecord of (steps, ...))``. ``trial_options`` go to :func:`make_trial`."""
-    trial = make_trial(env, net, sensitivity, clamp, **trial_options)
+def rollout_trial(trial: Trial, pose, rate: float, key: jax.Array, steps: int):
+    """One trial of ``trial`` (its own :class:`TrialParams`) with its full per-step record:
+    ``(final TrialState, final Metrics, StepRecord of (steps, ...))``."""
 
     @jit
     def go(pose, rate, key):
@@ -232,3 +178,9 @@ def run_single(env: Env, net: Params, sensitivity, pose, rate: float, key: jax.A
         return state, metrics, records
 
     return go(jnp.asarray(pose, jnp.float32), jnp.float32(rate), key)
+
+
+def run_single(env: Env, net: Params, sensitivity, pose, rate: float, key: jax.Array, steps: int, clamp: bool = True, **trial_options):
+    """:func:`rollout_trial` of the trial that ``make_trial(env, net, sensitivity, clamp,
+    **trial_options)`` binds."""
+    return rollout_trial(make_trial(env, net, sensitivity, clamp, **trial_options), pose, rate, key, steps)

@@ -40,7 +40,8 @@ from aspjax.sim import small_linalg
 from aspjax.sim.drive import traction_force
 from aspjax.sim.env import State
 from aspjax.sweep.config import load_config
-from aspjax.sweep.rollout import build_trial, rate_code, start_pose_table, trial_identities, trial_key
+from aspjax.sweep import build
+from aspjax.sweep.identity import rate_code, trial_identities, trial_key
 from aspjax.train.network import N_TOUCH, readout
 from aspjax.trial import measured_step
 
@@ -75,14 +76,14 @@ def main() -> None:
     args = parser.parse_args()
 
     config = load_config(args.config)
-    env, net, trial = build_trial(config)
+    built = build(config)
+    env, trial = built.env, built.trial
     ids = trial_identities(config)
     n = len(ids)
     keys = jax.vmap(lambda p, r, s: trial_key(config.base_seed, p, r, s))(
         jnp.asarray(ids.pose_number, jnp.uint32), jnp.asarray([rate_code(r) for r in ids.rate], jnp.uint32), jnp.asarray(ids.seed, jnp.uint32))
     rates = jnp.asarray(ids.rate)
-    table = start_pose_table(config, env)
-    poses = jnp.asarray(np.stack([table[p] for p in ids.pose_number]), jnp.float32)
+    poses = jnp.asarray(built.start_poses[np.searchsorted(np.asarray(config.pose_numbers), ids.pose_number)], jnp.float32)
     params = trial.params  # the network as the rollout runs it: padded to trial.HIDDEN_PAD units
     carry = jax.vmap(lambda p: (trial.init(p, params), trial.init_metrics(p)))(poses)
 

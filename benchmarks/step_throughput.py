@@ -33,7 +33,8 @@ import mujoco.batch
 import numpy as np
 
 from aspjax import numerics
-from aspjax.sim import drive, env as env_module, geometry, make_env, robot
+from aspjax.sim import EnvConfig, drive, env as env_module, geometry, robot
+from aspjax.sweep import SweepConfig, build
 
 GAIN = np.random.default_rng(0).normal(0.0, 1.0, (16, 2)) * 0.003  # sonar -> wheel speeds
 
@@ -129,7 +130,7 @@ def main() -> None:
     work = args.robots * args.steps
     paths = {}
     for name in drives:
-        env = make_env("corridor", drive=name)
+        env = build(SweepConfig(world=EnvConfig(arena="corridor", drive=name))).env
         poses = np.repeat(env.start_poses, -(-args.robots // 3), axis=0)[: args.robots]
         layouts = {"MJX, 1 device": 1}
         if args.cpu_devices > 1:

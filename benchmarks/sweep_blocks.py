@@ -4,7 +4,7 @@
                                       [--duration 60] [--repeats 2] [--devices 1]
 
 Each device runs its share of the trials as ``lax.map`` over blocks of ``block_trials``
-(aspjax/sweep/rollout.py: ``blockwise``), which makes the results independent of the device
+(aspjax/sweep/program.py: ``blockwise``), which makes the results independent of the device
 count. A block of all the trials is the plain ``vmap`` over the whole batch on one device:
 the ratios against it are what the blocking costs. Compile time is reported apart.
 """
@@ -16,7 +16,7 @@ import dataclasses
 
 import numpy as np
 
-from aspjax.sweep import load_config, rollout
+from aspjax.sweep import load_config, run
 
 
 def main() -> None:
@@ -31,7 +31,7 @@ def main() -> None:
     sim: dict[int, list[float]] = {b: [] for b in args.blocks}
     for i in range(args.repeats):
         for block in args.blocks:
-            res = rollout.run(dataclasses.replace(base, block_trials=block), devices=1)
+            res = run(dataclasses.replace(base, block_trials=block), devices=1)
             t = res.timing
             sim[block].append(t["compute_s"])
             print(f"  run {i + 1}, block {block:4d}: compile {t['compile_s']:.1f} s, simulate {t['compute_s']:.1f} s "

@@ -6,7 +6,7 @@ side with the estimate the CLI prints in its first line.
 
 Memory is the process's peak resident set (``done:`` line); the compilation cache is off,
 so every run includes compiling (the largest transient). Sweeps beyond 2,048 trials run
-in waves (aspjax/sweep/rollout.py), so the peak should stay flat beyond the per-trial rows.
+in waves (aspjax/sweep/driver.py), so the peak should stay flat beyond the per-trial rows.
 """
 
 from __future__ import annotations

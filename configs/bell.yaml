@@ -2,7 +2,6 @@
 # (their key press), in the open box; five one-minute phases: before, during and after
 # association, dissociation, after dissociation. The bell's sensitivity row is uniform
 # over the five bumpers (docs/modelling.md).
-arena: openbox
 start_poses: [1]
 conditioned: bell
 sensitivity: uniform
@@ -12,6 +11,6 @@ seeds: 10
 duration: 300.0
 clamp: true
 train: {hidden: 10, seed: 0, steps: 4000}
-world: {slip_noise: 0.1, sonar_noise: 0.1}
+world: {arena: openbox, slip_noise: 0.1, sonar_noise: 0.1}
 chunk_seconds: 12.0
 record_every: 1        # every step, for the per-step figure

@@ -1,6 +1,5 @@
 # Experiment 1 (bell) with the opt-in CS-without-US dissociation term (beta = 0.01,
 # docs/modelling.md); otherwise identical to configs/bell.yaml.
-arena: openbox
 start_poses: [1]
 conditioned: bell
 sensitivity: uniform
@@ -10,7 +9,7 @@ seeds: 10
 duration: 300.0
 clamp: true
 train: {hidden: 10, seed: 0, steps: 4000}
-world: {slip_noise: 0.1, sonar_noise: 0.1}
+world: {arena: openbox, slip_noise: 0.1, sonar_noise: 0.1}
 chunk_seconds: 12.0
 record_every: 1
 dissociation_rate: 0.01

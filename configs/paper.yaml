@@ -2,9 +2,6 @@
 # x 30 runs x 5 minutes. The arena is the member of the family (docs/modelling.md) that
 # the AR-0 baseline criterion picked in the robustness study (sweeps/robustness/baseline.csv:
 # bay, 0.9 m wide, 0.3 m deep dead ends); the starts are its three seeded random ones.
-arena: bay
-corridor_width: 0.9
-dead_end_depth: 0.3
 start_poses: []
 random_starts: 3
 rates: [0.0, 0.001, 0.01, 0.1, 1.0]
@@ -14,7 +11,7 @@ sensitivity: table1    # the paper's Table 1
 clamp: true            # Eq. 9
 network: null          # train the touch reflex on the fly (aspjax-train's defaults)
 train: {hidden: 10, seed: 0, steps: 4000}
-world: {slip_noise: 0.1, sonar_noise: 0.1}   # Webots slipNoise and sonar lookup-table noise
+world: {arena: bay, corridor_width: 0.9, dead_end_depth: 0.3, slip_noise: 0.1, sonar_noise: 0.1}   # Webots slipNoise and sonar lookup-table noise
 base_seed: 0
 chunk_seconds: 12.0
 record_every: 5

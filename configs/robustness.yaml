@@ -3,7 +3,6 @@
 # over the arena family (layout x corridor width x dead-end depth) under each drive
 # (kinematic and dynamic, docs/modelling.md) and, on the default corridor, one other
 # unknown at a time. One compiled program per drive and bumper setting (four in all).
-arena: corridor
 start_poses: []
 random_starts: 3
 rates: [0.0, 0.001, 0.01, 0.1, 1.0]
@@ -12,15 +11,15 @@ duration: 300.0
 sensitivity: table1
 clamp: true
 train: {hidden: 10, seed: 0, steps: 4000}
-world: {slip_noise: 0.1, sonar_noise: 0.1}
+world: {arena: corridor, slip_noise: 0.1, sonar_noise: 0.1}
 base_seed: 0
 chunk_seconds: 60.0
 record_every: 375       # a trace sample every 12 s (the study keeps few time courses); >= 12 s trials with --duration
 variants:
   grid:
-    arena: [corridor, horseshoe, bay]
-    corridor_width: [0.55, 0.7, 0.9]
-    dead_end_depth: [0.1, 0.3]
+    world.arena: [corridor, horseshoe, bay]
+    world.corridor_width: [0.55, 0.7, 0.9]
+    world.dead_end_depth: [0.1, 0.3]
     world.drive: [kinematic, dynamic]
   named:
     - {name: default}

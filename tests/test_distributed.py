@@ -50,17 +50,17 @@ def test_one_and_two_devices_give_identical_trials(tmp_path, write_config):
 
 
 # The paper's 450 trials for 12 s on 1 and on 2 devices in one process. Without the
-# fixed-size blocks (rollout.blockwise) XLA's CPU backend rounds some vectorised operations
+# fixed-size blocks (program.blockwise) XLA's CPU backend rounds some vectorised operations
 # differently for a batch of 450 than for 2 x 225, and this check fails within these 12 s:
 # the traces of 2 trials differ in the last bits (measured on the previous engine).
 LAYOUTS = """
 import dataclasses, jax
 jax.config.update("jax_num_cpu_devices", 2)
-from aspjax.sweep import load_config, rollout
+from aspjax.sweep import driver, load_config, run
 cfg = dataclasses.replace(load_config("configs/paper.yaml"), duration=12.0)
-one, two = (rollout.run(cfg, devices=d) for d in (1, 2))
+one, two = (run(cfg, devices=d) for d in (1, 2))
 assert (one.timing["devices"], two.timing["devices"]) == (1, 2)
-print("differing:", rollout.differing_results(one, two))
+print("differing:", driver.differing_results(one, two))
 """
 
 

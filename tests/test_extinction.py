@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 import yaml
 
-from aspjax.sweep import load_config, rollout
+from aspjax.sweep import driver, load_config, run
 from aspjax.sweep.cli import main as sweep_main
 from aspjax.sweep.config import from_dict
-from aspjax.trial import BellSchedule
+from aspjax.stimulus import BellSchedule
 
 
 def test_bell_schedule_follows_the_authors_phases():
@@ -32,7 +32,7 @@ def test_bell_schedule_follows_the_authors_phases():
 def test_bell_config_associates_then_extinguishes(root):
     raw = yaml.safe_load((root / "configs" / "bell.yaml").read_text())
     raw.update(rates=[0.1], seeds=2, duration=150.0, bell={"phase_seconds": 30.0, "period": 10.0, "pressed": 3.0}, record_every=5)
-    res = rollout.run(from_dict(raw))
+    res = run(from_dict(raw))
     t = (np.arange(res.traces["association"].shape[1]) + 1) * 5 * 0.032
     end_of = lambda phase: np.flatnonzero(t <= 30.0 * phase)[-1]
     assoc = res.traces["association"]
@@ -43,7 +43,7 @@ def test_bell_config_associates_then_extinguishes(root):
 
 def test_bell_and_dissociation_configs_load(root):
     bell = load_config(root / "configs" / "bell.yaml")
-    assert bell.conditioned == "bell" and bell.sensitivity_matrix().shape == (1, 5) and bell.arena == "openbox"
+    assert bell.conditioned == "bell" and bell.sensitivity_matrix().shape == (1, 5) and bell.world.arena == "openbox"
     np.testing.assert_allclose(bell.sensitivity_matrix().sum(), 1.0)
     dis = load_config(root / "configs" / "dissociation.yaml")
     assert dis.blind_after == dis.duration / 2 and dis.conditioned == "sonar"
@@ -55,7 +55,7 @@ def test_bell_and_dissociation_configs_load(root):
 def test_blinding_dissociates_in_closed_loop(smoke):
     raw = yaml.safe_load(smoke.read_text())
     raw.update(start_poses=[3], rates=[1.0], seeds=2, duration=60.0, blind_after=30.0, chunk_seconds=6.0)
-    res = rollout.run(from_dict(raw))
+    res = run(from_dict(raw))
     t = (np.arange(res.traces["association"].shape[1]) + 1) * 5 * 0.032
     at_blind = res.traces["association"][:, np.flatnonzero(t <= 30.0)[-1]]
     assert np.all(at_blind > 0.1)

@@ -9,10 +9,10 @@ import pytest
 
 from aspjax.sim import make_env
 from aspjax.sim.arenas import LAYOUTS, START_CLEARANCE, _pose_clearance, free_space_mask, get_arena, random_start_poses
-from aspjax.sweep import rollout
+from aspjax.sweep import build_program, run
 from aspjax.sweep.cli import main as sweep_main
 from aspjax.sweep.config import from_dict, load_config, variant_configs
-from aspjax.sweep.study import programs_of
+from aspjax.sweep.builder import programs_of
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -52,17 +52,15 @@ def test_padded_walls_change_no_sensor_reading():
         np.testing.assert_array_equal(a, b)
 
 
-BASE = dict(arena="corridor", start_poses=[], random_starts=1, rates=[0.0, 0.1], seeds=2, duration=10.0, record_every=125)
+BASE = dict(world={"arena": "corridor"}, start_poses=[], random_starts=1, rates=[0.0, 0.1], seeds=2, duration=10.0, record_every=125)
 
 
 def test_a_variant_computes_the_same_alone_and_beside_another_arena_and_network():
     """Padding walls (25 -> 41), zones and hidden units (10 and 20 -> 32) is exactly neutral,
     and each variant's trials are bit for bit those of its own sweep."""
-    corridor = from_dict(BASE)
-    other = from_dict(dict(BASE, arena="horseshoe", corridor_width=0.55, train={"hidden": 20}, world={"slip_noise": 0.2}))
-    both = rollout.run(corridor, variants=[corridor, other])
+    both = run(from_dict(SMALL_STUDY))
     # the corridor variant is the padded one in both ways (walls 25 -> 41, hidden 10 -> 32)
-    alone = rollout.run(corridor)
+    alone = run(from_dict(BASE))
     for name, values in alone.metrics.items():
         np.testing.assert_array_equal(values, both.metrics[name][both.ids.variant == 0], err_msg=name)
     assert not np.array_equal(both.metrics["path_length_m"][both.ids.variant == 0], both.metrics["path_length_m"][both.ids.variant == 1])
@@ -70,18 +68,20 @@ def test_a_variant_computes_the_same_alone_and_beside_another_arena_and_network(
 
 def test_variants_must_share_starts_rates_and_seeds():
     with pytest.raises(ValueError, match="more than data"):
-        rollout.build_variants([from_dict(BASE), from_dict(dict(BASE, seeds=3))])
+        build_program([from_dict(BASE), from_dict(dict(BASE, seeds=3))])
 
 
 @pytest.mark.parametrize("variants, words", [
     ({"grid": {"seeds": [1, 2]}}, "cannot vary 'seeds'"),
     ({"grid": {"train.hidden": 5}}, "non-empty list"),
     ({"grid": {"train.hidden": [0]}}, "variant hidden=0"),
-    ({"grid": {"corridor_width": [0.3]}}, "corridor_width"),
+    ({"grid": {"world.corridor_width": [0.3]}}, "world.corridor_width"),
+    ({"grid": {"corridor_width": [0.3]}}, "world.corridor_width"),  # the old form's key: read, then refused for its value
     ({"named": [{"train.hidden": 5}]}, "with a 'name'"),
     ({"named": [{"name": "a"}, {"name": "a"}]}, "twice"),
     ({"other": 1}, "'grid'"),
-    ({"grid": {"arena": ["bay"]}, "named": [{"name": "x", "world.nosuch": 1}]}, "cannot vary 'world.nosuch'"),
+    ({"grid": {"world.arena": ["bay"]}, "named": [{"name": "x", "world.nosuch": 1}]}, "cannot vary 'world.nosuch'"),
+    ({"grid": {"world.control_dt": [0.016]}}, "cannot vary 'world.control_dt'"),
     ({"grid": {"train.seed": list(range(40)), "train.steps": list(range(1, 41))}}, "1,600 variants; at most 1000"),
 ])
 def test_bad_variants_are_one_line_errors(tmp_path, capsys, variants, words):
@@ -99,19 +99,19 @@ def test_the_study_config_declares_at_least_24_variants_per_drive_in_four_progra
     config = load_config(ROOT / "configs" / "robustness.yaml")
     named = variant_configs(config)
     assert config.n_trials == 450
-    assert {c.arena for _, c in named} == set(LAYOUTS)
+    assert {c.world.arena for _, c in named} == set(LAYOUTS)
     by_drive = {d: [c for _, c in named if c.world.drive == d] for d in ("kinematic", "dynamic")}
     assert len(by_drive["kinematic"]) >= 24 and len(by_drive["dynamic"]) >= 18
     # every geometry of the grid under both drives
-    geometry = lambda c: (c.arena, c.corridor_width, c.dead_end_depth)
-    grid = {geometry(c) for c in by_drive["dynamic"] if c.corridor_width is not None}
+    geometry = lambda c: (c.world.arena, c.world.corridor_width, c.world.dead_end_depth)
+    grid = {geometry(c) for c in by_drive["dynamic"] if c.world.corridor_width is not None}
     assert len(grid) == 18 and grid <= {geometry(c) for c in by_drive["kinematic"]}
     programs = programs_of([c for _, c in named])
     assert len(programs) == 4  # everything is data but the drive and the bumper colliders
 
 
 #: A two-variant study of one program: the same program as the test above runs (compiled once).
-SMALL_STUDY = dict(BASE, variants={"named": [{"name": "corridor"}, {"name": "other", "arena": "horseshoe", "corridor_width": 0.55,
+SMALL_STUDY = dict(BASE, variants={"named": [{"name": "corridor"}, {"name": "other", "world.arena": "horseshoe", "world.corridor_width": 0.55,
                                                                    "train.hidden": 20, "world.slip_noise": 0.2}]})
 
 
@@ -122,9 +122,9 @@ def test_a_small_study_writes_every_output_and_a_rerun_rewrites_them(tmp_path, c
     path.write_text(yaml.safe_dump(SMALL_STUDY))
     argv = [str(path), "--out", str(out), "--quiet"]
     assert sweep_main(argv) == 0
-    assert "1 program(s) compiled in" in capsys.readouterr().out
+    assert "2 variants in 1 program(s)" in capsys.readouterr().out
     rows = read_csv(out / "variants.csv")
-    assert {r["variant"] for r in rows} == {"corridor", "other"} and "arena" in rows[0] and "corridor_width" in rows[0]
+    assert {r["variant"] for r in rows} == {"corridor", "other"} and "world.arena" in rows[0] and "world.corridor_width" in rows[0]
     assert len(rows) == 2 * 2 * 2  # variants x AR x (1 start + all)
     claims = read_csv(out / "claims.csv")
     assert {"variant", "claim", "verdict"} <= set(claims[0]) and {c["variant"] for c in claims} == {"corridor", "other"}
@@ -146,10 +146,10 @@ def test_a_short_run_of_the_study_config_writes_every_output(tmp_path, capsys, r
     argv = [str(ROOT / "configs" / "robustness.yaml"), "--seeds", "1", "--duration", "12", "--out", str(out), "--quiet"]
     assert sweep_main(argv) == 0
     printed = capsys.readouterr().out
-    assert "4 program(s) compiled in" in printed
+    assert "variants in 4 program(s)" in printed
     names = [n for n, _ in variant_configs(load_config(ROOT / "configs" / "robustness.yaml"))]
     rows = read_csv(out / "variants.csv")
-    assert {r["variant"] for r in rows} == set(names) and "arena" in rows[0] and "corridor_width" in rows[0]
+    assert {r["variant"] for r in rows} == set(names) and "world.arena" in rows[0] and "world.corridor_width" in rows[0]
     assert len(rows) == len(names) * 5 * 4  # AR x (3 starts + all)
     claims = read_csv(out / "claims.csv")
     assert {"variant", "claim", "verdict"} <= set(claims[0])

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import yaml
 
-from aspjax.sweep import checkpoints, load_config, rollout
+from aspjax.sweep import checkpoints, driver, load_config, run
 from aspjax.sweep.claims import OTHER_COLLISION_DEFINITIONS, VERDICTS, claims, reduction_claims
 from aspjax.sweep.cli import main as sweep_main
 from aspjax.sweep.config import from_dict
@@ -69,7 +69,7 @@ def test_quiet_silences_progress(tmp_path, capsys, smoke):
 
 
 def _single(config_dict):
-    return rollout.run(from_dict(config_dict))
+    return run(from_dict(config_dict))
 
 
 @pytest.mark.slow  # layout independence is checked bit for bit in the default run (test_distributed.py)
@@ -98,32 +98,32 @@ def test_batch_independence_over_30_seconds(smoke):
 
 def test_resume_after_stop_equals_uninterrupted(tmp_path, smoke):
     config = from_dict(dict(yaml.safe_load(smoke.read_text()), seeds=1, duration=0.96, chunk_seconds=0.32))  # 3 chunks
-    full = rollout.run(config, tmp_path / "full")
-    part = rollout.run(config, tmp_path / "resumed", stop_after_chunks=1)
+    full = run(config, tmp_path / "full")
+    part = run(config, tmp_path / "resumed", stop_after_chunks=1)
     assert part.timing["steps_done"] < config.total_steps
-    resumed = rollout.run(config, tmp_path / "resumed")
+    resumed = run(config, tmp_path / "resumed")
     assert resumed.timing["steps_this_run"] == config.total_steps - part.timing["steps_done"]
     for name in full.metrics:
         np.testing.assert_array_equal(full.metrics[name], resumed.metrics[name], err_msg=name)
-    assert rollout.differing_results(full, resumed) == []
+    assert driver.differing_results(full, resumed) == []
 
 
 def test_waves_give_the_same_results_and_resume_across_wave_boundaries(tmp_path, smoke):
     """60 trials in blocks of 30 as 2 waves of one block (and as 1 wave): bit-identical,
     also when stopped inside the first wave and again inside the second, and resumed."""
     config = load_config(smoke, {"seeds": 4, "duration": 3.2})  # 2 chunks per wave
-    whole = rollout.run(config, tmp_path / "one")
+    whole = run(config, tmp_path / "one")
     assert whole.timing["waves"] == 1
-    waves = rollout.run(config, tmp_path / "two", wave_trials=30)
+    waves = run(config, tmp_path / "two", wave_trials=30)
     assert waves.timing["waves"] == 2 and waves.timing["wave_trials"] == 30
-    assert rollout.differing_results(whole, waves) == []
+    assert driver.differing_results(whole, waves) == []
     assert (tmp_path / "two" / "traces" / "xy.npy").exists()
-    first = rollout.run(config, tmp_path / "stopped", wave_trials=30, stop_after_chunks=1)
+    first = run(config, tmp_path / "stopped", wave_trials=30, stop_after_chunks=1)
     assert len(first.ids) == 0  # no wave finished yet
-    second = rollout.run(config, tmp_path / "stopped", wave_trials=30, stop_after_chunks=2)
+    second = run(config, tmp_path / "stopped", wave_trials=30, stop_after_chunks=2)
     assert len(second.ids) == 30  # the first wave finished, the second started
-    rest = rollout.run(config, tmp_path / "stopped", wave_trials=3000)  # the checkpoint's waves win
-    assert rest.timing["waves"] == 2 and rollout.differing_results(whole, rest) == []
+    rest = run(config, tmp_path / "stopped", wave_trials=3000)  # the checkpoint's waves win
+    assert rest.timing["waves"] == 2 and driver.differing_results(whole, rest) == []
     for name in whole.metrics:
         np.testing.assert_array_equal(whole.metrics[name], rest.metrics[name], err_msg=name)
 
@@ -185,7 +185,9 @@ BAD = {
     "negative sensitivity": ({"sensitivity": [[-1.0] * 5] * 16}, "sensitivity"),
     "seeds < 1": ({"seeds": 0}, "seeds"),
     "duration <= 0": ({"duration": 0}, "duration"),
-    "unknown arena": ({"arena": "maze"}, "maze"),
+    "unknown arena": ({"world": {"arena": "maze"}}, "maze"),
+    "corridor too narrow": ({"world": {"corridor_width": 0.3}}, "world.corridor_width"),
+    "old and new place of a key": ({"arena": "bay", "world": {"arena": "corridor"}}, "twice"),
     "unknown start pose": ({"start_poses": [1, 4]}, "4"),
     "unreadable network": ({"network": "no/such/net.npz"}, "no/such/net.npz"),
     "block_trials < 1": ({"block_trials": 0}, "block_trials"),
@@ -247,7 +249,7 @@ def test_block_size_rule(root, smoke):
 
 def test_blocks_that_do_not_divide_the_trials_are_padded(smoke):
     config = load_config(smoke, {"block_trials": 8, "duration": 0.32})
-    res = rollout.run(config)
+    res = run(config)
     assert res.timing["padded_trials"] == 32 and len(res.ids) == 30
     assert res.traces["xy"].shape[0] == 30 and np.all(np.isfinite(res.traces["xy"]))
 

@@ -7,6 +7,7 @@ import pytest
 
 from aspjax.metrics import GRID_CELL, GRID_N, collision_onsets, degree_of_association, explored_area
 from aspjax.plasticity import TABLE_1_SENSITIVITY
+from aspjax.stimulus import Bell, Sonar
 from aspjax.trial import blank_record, make_trial, run_single
 
 STEPS = 1500  # 48 s
@@ -63,11 +64,11 @@ def test_trapped_in_the_corner_is_detected(trained_net, corridor):
     assert int(m.collisions) >= 3 and int(m.trapped_step) == int(m.confined_step)
 
 
-@pytest.mark.parametrize("conditioned", ["sonar", "bell"])
-def test_blank_record_is_shaped_as_the_steps_record(trained_net, corridor, conditioned):
-    # memory_estimate sizes the traces from blank_record instead of tracing a step
-    sensitivity = TABLE_1_SENSITIVITY if conditioned == "sonar" else np.ones((1, 5), np.float32)
-    trial = make_trial(corridor, trained_net, sensitivity, conditioned=conditioned)
+@pytest.mark.parametrize("stimulus", [Sonar(), Bell()])
+def test_blank_record_is_shaped_as_the_steps_record(trained_net, corridor, stimulus):
+    # memory_plan sizes the traces from blank_record instead of tracing a step
+    sensitivity = stimulus.named_matrix()
+    trial = make_trial(corridor, trained_net, sensitivity, stimulus=stimulus)
     state = trial.init(corridor.start_poses[0], trial.params)
     _, record = jax.eval_shape(lambda s: trial.step(s, 0.1, jax.random.key(0), trial.params), state)
     blank = blank_record(state)

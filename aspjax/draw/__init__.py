@@ -1,8 +1,8 @@
 """Top-down drawings of the robot world (matplotlib): walls, zones, the robot, its rays.
 
-Drawing takes an :class:`aspjax.sim.Arena` and poses, never a simulator. Commands:
-``python -m aspjax.draw.arenas`` (the arena pictures in docs/) and
-``python -m aspjax.draw.closed_loop`` (one AR-0 trial per start pose).
+Drawing takes an :class:`aspjax.sim.Arena` and poses, never a simulator, and runs no
+experiment. Command: ``python -m aspjax.draw.arenas`` (the arena pictures in docs/); one
+AR-0 trial per start pose, run and drawn, is ``python -m aspjax.sweep.closed_loop``.
 """
 
 from aspjax.draw.world import draw_robot, draw_walls, setup_axes

@@ -62,7 +62,8 @@ class TopView:
         dirs = geometry.directions(pose, robot.SONAR_ANGLE, xp=np)
         length = np.minimum(sonar_distances(r.arena, pose, xp=np), robot.SONAR_RANGE)
         self.rays.set_segments(np.stack([origins, origins + length[:, None] * dirs], axis=1))
-        self.rays.set_color(self.cmap(0.15 + 0.85 * np.clip(r.sonar[step], 0, 1)))
+        stimulus = r.config.stimulus
+        self.rays.set_color(self.cmap(0.15 + 0.85 * np.clip(stimulus.ray_levels(r.conditioned[step]), 0, 1)))
         canvas = self.fig.canvas
         canvas.restore_region(self.background)
         for artist in self.dynamic:
@@ -70,8 +71,7 @@ class TopView:
         image = Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3])
         t = (step + 1) * r.config.control_dt
         caption = f"{t:5.1f} s  {int(r.collisions[step]):4d} collisions  association {float(r.association[step]):.2f}"
-        if r.config.conditioned == "bell":
-            caption += "  BELL" if r.bell[step] > 0.5 else "      "
+        caption += stimulus.caption(r.conditioned[step])
         ImageDraw.Draw(image).text((image.width // 2, image.height * 0.04), caption, fill=(0, 0, 0), font=self.font, anchor="mm")
         return np.asarray(image)
 
@@ -80,15 +80,14 @@ class TopView:
 
 
 class MujocoView:
-    """Frames from MuJoCo's own renderer on the project's MJCF, a camera above and behind
+    """Frames from MuJoCo's own renderer on the MJCF of the world the trial ran in (its own
+    walls: the sweep's env, built by :func:`aspjax.sweep.build`), a camera above and behind
     the arena's centre. Needs an OpenGL backend (headless: ``MUJOCO_GL=egl``)."""
 
     def __init__(self, replay, size_px: int = 480):
         import mujoco
 
-        from aspjax.sim import make_env
-
-        self.model = make_env(replay.config.arena, replay.config.world).mj_model
+        self.model = replay.env.mj_model
         self.data = mujoco.MjData(self.model)
         self.renderer = mujoco.Renderer(self.model, size_px, size_px)
         self.camera = mujoco.MjvCamera()

@@ -17,8 +17,9 @@ import numpy as np
 from aspjax import numerics
 from aspjax.config import ConfigError
 from aspjax.metrics import degree_of_association
+from aspjax.sweep.builder import build_program
 from aspjax.sweep.config import SweepConfig, load_config, pose_label
-from aspjax.sweep.rollout import build_variants, trial_identities
+from aspjax.sweep.identity import trial_identities
 from aspjax.trial import measured_step
 
 
@@ -31,12 +32,15 @@ class TrialReplay:
     start_pose: np.ndarray  # (3,)
     pose: np.ndarray  # (steps, 3)
     touch: np.ndarray  # (steps, 5) bumpers u1..u5 read at the step
-    sonar: np.ndarray  # (steps, 16) distance readings / 1024 (zeros when the bell is conditioned)
-    bell: np.ndarray  # (steps,) the bell's input (zeros when the sonars are conditioned)
+    conditioned: np.ndarray  # (steps, q) the conditioned inputs c (the stimulus's: aspjax.stimulus)
     collisions: np.ndarray  # (steps,) collisions so far
     path_length: np.ndarray  # (steps,) metres so far
     association: np.ndarray  # (steps,) degree of association
-    arena: object
+    env: object  # the world the trial ran in (aspjax.sim.Env, padded as in the sweep)
+
+    @property
+    def arena(self):
+        return self.env.arena
 
 
 def load_sweep(folder: str | pathlib.Path) -> SweepConfig:
@@ -44,7 +48,7 @@ def load_sweep(folder: str | pathlib.Path) -> SweepConfig:
     path = pathlib.Path(folder) / "resolved.yaml"
     if not path.is_file():
         raise ConfigError(f"{folder}: no resolved.yaml here (not an aspjax-sweep output folder)")
-    config = load_config(path)
+    config = load_config(path, on_note=lambda message: None)  # an old-form resolved.yaml replays as it ran
     if config.variants is not None:
         raise ConfigError(f"{folder} holds a robustness study; replay runs the trials of one sweep (run a variant as its own config)")
     return config
@@ -77,10 +81,10 @@ def find_trial(config: SweepConfig, start: int, rate: float, seed: int) -> int:
 def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
     """Re-run trial ``index`` of ``config`` with its block and return its per-step record."""
     from aspjax.sweep.processes import TrialLayout, trial_sharding
-    from aspjax.sweep.rollout import blockwise
+    from aspjax.sweep.program import blockwise
 
-    built = build_variants([config])  # as the sweep builds it: world and network are per-trial data
-    trial, env = built.trial, built.envs[0]
+    program = build_program([config])  # as the sweep builds it: world and network are per-trial data
+    trial, env = program.trial, program.built[0].env
     ids = trial_identities(config)
     block = config.trials_per_block
     sharding = trial_sharding(1)
@@ -88,19 +92,18 @@ def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
     rows = order[(index // block) * block:(index // block + 1) * block]  # the trial's block, padding included
     keys = jnp.asarray(ids.key_data(config.base_seed)[rows])
     rates = jnp.asarray(ids.rate[rows])
-    starts = built.trial_starts(config, ids)
+    starts = program.trial_starts(config, ids)
     poses = jnp.asarray(starts[rows])
-    params = jax.tree_util.tree_map(jnp.asarray, built.trial_params(ids.variant[rows]))  # passed as data, as in the sweep
-    sonar_input = config.conditioned == "sonar"
+    params = jax.tree_util.tree_map(jnp.asarray, program.trial_params(ids.variant[rows]))  # passed as data, as in the sweep
 
     def run_one(pose, rate, raw_key, p):
         key = jax.random.wrap_key_data(raw_key)
 
         def one_step(c, _):
             c, record = measured_step(trial, c, rate, key, p)
-            metrics, cs = c[1], record.conditioned
-            out = (record.pose, record.touch, cs if sonar_input else jnp.zeros(16, cs.dtype), jnp.zeros((), cs.dtype) if sonar_input else cs[0],
-                   metrics.collisions, metrics.path_length, degree_of_association(record.weights, p.w_init, p.w_target))
+            metrics = c[1]
+            out = (record.pose, record.touch, record.conditioned, metrics.collisions, metrics.path_length,
+                   degree_of_association(record.weights, p.w_init, p.w_target))
             return c, out
 
         carry = (trial.init(pose, p), trial.init_metrics(pose))
@@ -108,4 +111,4 @@ def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
 
     run = numerics.jit(blockwise(jax.vmap(run_one), block, sharding))
     out = jax.tree_util.tree_map(lambda x: np.asarray(x)[index % block], run(poses, rates, keys, params))
-    return TrialReplay(config, index, starts[index].astype(np.float64), *out, arena=env.arena)
+    return TrialReplay(config, index, starts[index].astype(np.float64), *out, env=env)

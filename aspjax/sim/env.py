@@ -23,9 +23,9 @@ import numpy as np
 with contextlib.redirect_stdout(io.StringIO()):
     from mujoco import mjx
 
-from aspjax.config import decode, require, to_plain
+from aspjax.config import InvalidValue, data_field, decode, require, structure_field, to_plain
 from aspjax.sim import drive, geometry, robot, small_linalg
-from aspjax.sim.arenas import WALL_RADIUS, Arena, get_arena, padded_walls, padded_zones
+from aspjax.sim.arenas import ARENAS, WALL_RADIUS, Arena, get_arena, padded_walls, padded_zones
 from aspjax.sim.model import build_model
 
 
@@ -34,18 +34,29 @@ MAX_SUBSTEPS = 64
 
 @dataclasses.dataclass(frozen=True)
 class EnvConfig:
-    """World settings (the sweep config's ``world:`` section); ``make_env(arena, **overrides)``
-    accepts exactly these fields."""
+    """One description of a world (the sweep config's ``world:`` section): its geometry, the
+    robot's timing, noise and drive. ``make_env(world)`` builds it; ``make_env("bay",
+    **fields)`` is a shorthand. Each field that a study may vary says its role
+    (:func:`aspjax.config.field_roles`): per-trial ``data`` (one compiled program serves
+    every value: walls, noise) or program ``structure`` (one program per value)."""
 
+    arena: str = data_field("corridor")  # a layout of aspjax.sim.arenas.ARENAS
+    corridor_width: float | None = data_field(None)  # m, wall face to wall face; null: the layout's default (0.7)
+    dead_end_depth: float | None = data_field(None)  # m, straight length of each dead end; null: the layout's default (0.2)
     control_dt: float = robot.CONTROL_DT  # s per control step
     substeps: int = 1  # physics steps per control step (docs/modelling.md)
-    slip_noise: float = robot.SLIP_NOISE  # +- fraction of each wheel's commanded speed
-    sonar_noise: float = robot.SONAR_NOISE  # lookup-table noise fraction at the range
+    slip_noise: float = data_field(robot.SLIP_NOISE)  # +- fraction of each wheel's commanded speed
+    sonar_noise: float = data_field(robot.SONAR_NOISE)  # lookup-table noise fraction at the range
     max_wheel_speed: float = robot.MAX_WHEEL_SPEED  # rad/s
-    bumper_colliders: bool = False  # True: the bumper spheres collide with the walls, as in Webots (docs/modelling.md)
-    drive: str = "kinematic"  # "kinematic": wheels set the velocity; "dynamic": they push through friction (drive.py)
+    bumper_colliders: bool = structure_field(False)  # True: the bumper spheres collide with the walls, as in Webots (docs/modelling.md)
+    drive: str = structure_field("kinematic")  # "kinematic": wheels set the velocity; "dynamic": they push through friction (drive.py)
 
     def __post_init__(self):
+        require(self.arena in ARENAS, "arena", f"has unknown value {self.arena!r}; valid: {', '.join(sorted(ARENAS))}")
+        try:
+            self.arena_geometry()
+        except ValueError as err:
+            raise InvalidValue("corridor_width" if "width" in str(err) else "dead_end_depth", f"is out of range: {err}") from None
         require(0 < self.control_dt <= 1.0, "control_dt", f"must be in (0, 1] seconds, got {self.control_dt!r}")
         require(1 <= self.substeps <= MAX_SUBSTEPS, "substeps",
                 f"must be in 1..{MAX_SUBSTEPS} (each substep is traced and compiled into the step), got {self.substeps!r}")
@@ -54,6 +65,10 @@ class EnvConfig:
         require(self.drive in drive.DRIVES, "drive", f"must be one of {', '.join(drive.DRIVES)}, got {self.drive!r}")
         require(0 < self.max_wheel_speed <= 100.0, "max_wheel_speed",
                 f"must be in (0, 100] rad/s (the Pioneer 2's is {robot.MAX_WHEEL_SPEED:g}), got {self.max_wheel_speed!r}")
+
+    def arena_geometry(self) -> Arena:
+        """The :class:`aspjax.sim.arenas.Arena` this world's geometry fields describe."""
+        return get_arena(self.arena, self.corridor_width, self.dead_end_depth)
 
 
 #: The mjx.Model fields that change with the arena's walls (every other field is the same
@@ -212,18 +227,20 @@ class Env:
         return touch, sonar
 
 
-def make_env(arena: str = "corridor", config: EnvConfig | None = None, *, corridor_width: float | None = None,
-             dead_end_depth: float | None = None, n_walls: int | None = None, n_zones: int | None = None, **overrides: Any) -> Env:
-    """The Pioneer 2 world in ``arena`` (a layout of :data:`aspjax.sim.arenas.ARENAS`, with
-    its ``corridor_width`` and ``dead_end_depth``; None: the layout's defaults).
+def make_env(world: EnvConfig | str = "corridor", *, n_walls: int | None = None, n_zones: int | None = None, **fields: Any) -> Env:
+    """The Pioneer 2 in the world ``world`` describes: an :class:`EnvConfig`, or the name of
+    an arena of :data:`aspjax.sim.arenas.ARENAS` (the other fields at their defaults).
 
-    ``config`` (default :class:`EnvConfig`) with ``overrides`` replacing its fields; an
-    unknown arena or field, or a value out of range, is a ValueError naming the valid ones.
-    ``n_walls`` / ``n_zones`` pad the walls and dead-end zones to a count shared by the
-    arenas of one compiled program (default: the arena's own).
+    ``fields`` replace the description's fields (e.g. ``corridor_width=0.9``,
+    ``drive="dynamic"``); an unknown arena or field, or a value out of range, is a
+    ValueError naming the valid ones. ``n_walls`` / ``n_zones`` pad the walls and dead-end
+    zones to a count shared by the worlds of one compiled program (default: the arena's own).
     """
-    arena_def = get_arena(arena, corridor_width, dead_end_depth)
-    config = decode(EnvConfig, {**to_plain(config or EnvConfig()), **overrides}, "make_env")
+    base = EnvConfig(arena=world) if isinstance(world, str) and world in ARENAS else world
+    if isinstance(base, str):
+        base = {"arena": base}  # decode names the valid arenas
+    config = decode(EnvConfig, {**(to_plain(base) if isinstance(base, EnvConfig) else base), **fields}, "make_env")
+    arena_def = config.arena_geometry()
     n_walls = len(arena_def.walls) if n_walls is None else n_walls
     n_zones = max(1, len(arena_def.dead_end_zones)) if n_zones is None else n_zones
     walls = dataclasses.replace(arena_def, walls=padded_walls(arena_def, n_walls))

@@ -1,11 +1,21 @@
-"""Batched conditioning experiments: ``run(config) -> Results``; the CLI is ``aspjax-sweep``.
+"""Batched conditioning experiments: ``run(config) -> Results`` (a plain sweep is a study of
+one variant); the CLI is ``aspjax-sweep``.
 
-Modules: ``config`` (the schema), ``rollout`` (the batched run), ``checkpoints``,
-``processes`` (devices, hosts), ``tables``, ``claims``, ``figures``, ``report`` (all outputs).
+What a user builds on: :func:`build` (a config -> its world, network, bound trial and start
+poses), :func:`run`, :class:`Results`, :func:`write_outputs`, the config schema
+(:class:`SweepConfig`, :func:`load_config`). Modules by job: ``config`` (the schema),
+``identity`` (trial identities and keys), ``builder`` (the one builder), ``program`` (the
+blocked chunk program), ``driver`` (the run over programs, waves and chunks, the memory
+plan), ``checkpoints``, ``processes`` (devices, hosts), ``tables``, ``claims``, ``figures``,
+``study`` (claims per variant), ``report`` (the one writer), ``closed_loop`` (one AR-0 trial
+per start, drawn).
 """
 
-from aspjax.sweep.config import ConfigError, SweepConfig, dump_config, from_dict, load_config
+from aspjax.sweep.builder import Built, Program, build, build_program
+from aspjax.sweep.config import ConfigError, SweepConfig, dump_config, from_dict, load_config, variant_configs
+from aspjax.sweep.driver import Results, memory_plan, run
+from aspjax.sweep.identity import trial_identities, trial_key
 from aspjax.sweep.report import write_outputs
-from aspjax.sweep.rollout import Results, run, trial_identities, trial_key
 
-__all__ = ["ConfigError", "Results", "SweepConfig", "dump_config", "from_dict", "load_config", "run", "trial_identities", "trial_key", "write_outputs"]
+__all__ = ["Built", "ConfigError", "Program", "Results", "SweepConfig", "build", "build_program", "dump_config", "from_dict",
+           "load_config", "memory_plan", "run", "trial_identities", "trial_key", "variant_configs", "write_outputs"]

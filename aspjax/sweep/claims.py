@@ -34,8 +34,8 @@ class Claim(NamedTuple):
 
 
 def is_paper_setup(cfg) -> bool:
-    """The paper's Section-4 experiment: sonar conditioning, no blinding, Eq. 8 as published."""
-    return cfg.conditioned == "sonar" and cfg.blind_after is None and cfg.dissociation_rate == 0.0
+    """The paper's Section-4 experiment: its stimulus (the sonars, never blinded), Eq. 8 as published."""
+    return cfg.stimulus.is_paper_setup and cfg.dissociation_rate == 0.0
 
 
 def reduction_verdict(ours: float, paper: float, per_start: list[float]) -> str:

@@ -4,7 +4,8 @@
         [--devices N] [--cpu-devices N] [--coordinator HOST:PORT --num-processes P --process-id I]
         [--compile-cache DIR | --no-compile-cache] [--ignore-memory-estimate]
 
-The first line gives the trial count, env-steps, device layout, waves and a memory
+A plain sweep is a study of one variant: one run, one set of files (aspjax/sweep/report.py).
+The first line gives the trial count, env-steps, programs, device layout, waves and a memory
 estimate; a sweep whose estimate exceeds the available memory is refused before anything is
 written.
 
@@ -73,7 +74,7 @@ class ProgressBar:
         self.dt, self.quiet, self.bar = control_dt, quiet, None
 
     def update(self, p) -> None:
-        """``rollout.run``'s ``on_progress``: first call after compiling, then per chunk."""
+        """``aspjax.sweep.run``'s ``on_progress``: first call after compiling, then per chunk."""
         if self.quiet:
             return
         from tqdm import tqdm
@@ -136,10 +137,14 @@ def main(argv: list[str] | None = None) -> int:
     # loading the config starts no JAX backend, so the CPU device count can still be set
     from aspjax.sweep.config import ConfigError, load_config
 
+    notes = []  # a config in the old form is read with one note, unless it fails anyway (then its error is the one line)
     try:
-        config = load_config(args.config, {"seeds": args.seeds, "duration": args.duration, "block_trials": args.block_trials})
+        config = load_config(args.config, {"seeds": args.seeds, "duration": args.duration, "block_trials": args.block_trials},
+                             on_note=notes.append)
     except ConfigError as err:
         return _error(err)
+    for message in notes if lead else []:
+        print(f"aspjax-sweep: note: {message}", file=sys.stderr)
 
     import jax
 
@@ -166,47 +171,37 @@ def main(argv: list[str] | None = None) -> int:
     resolved = out / "resolved.yaml"
     if resolved.exists():
         try:
-            previous = load_config(resolved).fingerprint()
+            previous = load_config(resolved, on_note=lambda message: None).fingerprint()
         except ConfigError:
             previous = None
         if previous != config.fingerprint() and not args.fresh:
             return _error(f"{out} holds results of a different config; pass --fresh to replace them or choose --out")
-    from aspjax.sweep import checkpoints, rollout
+    from aspjax.sweep import checkpoints, driver
+    from aspjax.sweep.builder import programs_of
+    from aspjax.sweep.config import variant_configs
+    from aspjax.sweep.program import wave_count
+    from aspjax.train.io import ParamsFileError
 
     meta = checkpoints.checkpoint_meta(out / checkpoints.checkpoint_name())
     resume = meta is not None and meta["fingerprint"] == config.fingerprint()
     n_dev, block = sharding.mesh.size, config.trials_per_block
-    from aspjax.train.io import ParamsFileError
-
-    study = None
-    if config.variants is not None:
-        import dataclasses
-
-        from aspjax.sweep.config import variant_configs
-        from aspjax.sweep.study import programs_of
-
-        study = variant_configs(config, args.config)
-        groups = programs_of([c for _, c in study])
-        largest = max(len(g) for g in groups)
-        sizing = dataclasses.replace(config, variants=None, seeds=config.seeds * largest)  # the largest program's trial count
+    variants = variant_configs(config, args.config)
+    groups = programs_of([c for _, c in variants])
     try:
-        needed, available = rollout.memory_estimate(sizing if study else config, n_dev), available_memory()
+        needed, available = driver.memory_plan(config, n_dev), available_memory()
     except ParamsFileError as err:
         return _error(err)
-    if not quiet and study:
-        n_all = config.n_trials * len(study)
-        print(f"aspjax-sweep: robustness study: {len(study)} variants x {config.n_trials} trials ({len(config.pose_numbers)} start poses x "
-              f"{len(config.rates)} rates x {config.seeds} seeds) = {n_all:,} trials, {config.duration:g} s each, {n_all * config.total_steps:.3g} env-steps, "
-              f"in {len(groups)} compiled program(s), {n_dev} device(s) x blocks of {block} trials; memory about {needed / 2**30:.1f} GiB of "
-              f"{available / 2**30:.1f} GiB available; in {out}", file=sys.stderr)
-    elif not quiet:
-        n_waves = rollout.wave_count(config.n_trials, block)
-        padded = processes.padded_trials(config.n_trials, n_dev, block) if n_waves == 1 else None
+    if not quiet:
+        n_all = config.n_trials * len(variants)
+        sizes = [config.n_trials * len(g) for g in groups]
+        n_waves = sum(wave_count(n, block) for n in sizes)
         layout = f"{n_dev} device(s) x blocks of {block} trials"
-        layout += f", {n_waves} waves" if n_waves > 1 else f" ({padded - config.n_trials} of them padding)" if padded > config.n_trials else ""
-        print(f"aspjax-sweep: {config.n_trials:,} trials ({len(config.start_poses)} start poses x {len(config.rates)} rates x {config.seeds} seeds), "
-              f"{config.duration:g} s each, {config.n_trials * config.total_steps:.3g} env-steps, on {layout}; memory about "
-              f"{needed / 2**30:.1f} GiB of {available / 2**30:.1f} GiB available; in {out}{' (resuming)' if resume else ''}", file=sys.stderr)
+        padded = processes.padded_trials(sizes[0], n_dev, block)
+        layout += f", {n_waves} waves" if n_waves > len(groups) else f" ({padded - sizes[0]} of them padding)" if len(groups) == 1 and padded > sizes[0] else ""
+        shape = (f"{len(variants)} variants x " if len(variants) > 1 else "") + f"{len(config.pose_numbers)} start poses x {len(config.rates)} rates x {config.seeds} seeds"
+        print(f"aspjax-sweep: {n_all:,} trials ({shape}), {config.duration:g} s each, {n_all * config.total_steps:.3g} env-steps, "
+              f"in {len(groups)} compiled program(s) on {layout}; memory about {needed / 2**30:.1f} GiB of {available / 2**30:.1f} GiB "
+              f"available; in {out}{' (resuming)' if resume else ''}", file=sys.stderr)
     if needed > available and not args.ignore_memory_estimate:
         return _error(f"this sweep needs about {needed / 2**30:.3g} GiB of memory but {available / 2**30:.3g} GiB are available; "
                       "run fewer trials (--seeds) or pass --ignore-memory-estimate")
@@ -225,7 +220,7 @@ def _run_in(out, config, args, lead, quiet, sharding, lock, t_start) -> int:
     """The part of ``main`` that runs while this process holds the output folder."""
     import jax
 
-    from aspjax.sweep import checkpoints, processes, report, rollout
+    from aspjax.sweep import checkpoints, driver, processes, report
     from aspjax.sweep.config import dump_config
     from aspjax.train.io import ParamsFileError
 
@@ -243,19 +238,15 @@ def _run_in(out, config, args, lead, quiet, sharding, lock, t_start) -> int:
 
     bar = ProgressBar(config.control_dt, quiet)
     note = lambda message: print(f"aspjax-sweep: note: {message}", file=sys.stderr)
+
+    def on_program(k, n, names):
+        bar.close()
+        bar.bar = None
+        if not quiet and n > 1:
+            print(f"aspjax-sweep: program {k + 1} of {n}: {len(names)} variant(s): {', '.join(names)}", file=sys.stderr)
+
     try:
-        if config.variants is not None:
-            from aspjax.sweep import study
-
-            def on_program(k, n, names):
-                bar.close()
-                bar.bar = None
-                if not quiet:
-                    print(f"aspjax-sweep: program {k + 1} of {n}: {len(names)} variant(s): {', '.join(names)}", file=sys.stderr)
-
-            res = study.run_study(config, out, on_progress=bar.update, on_note=note, devices=args.devices, on_program=on_program)
-        else:
-            res = rollout.run(config, out, on_progress=bar.update, devices=args.devices, on_note=note)
+        res = driver.run(config, out, on_progress=bar.update, devices=args.devices, on_note=note, on_program=on_program)
     except (ParamsFileError, ValueError) as err:  # ValueError: e.g. a checkpoint of another process layout
         return _error(err)
     except Exception as err:  # an allocation that failed despite the estimate: the checkpoints so far stay
@@ -271,35 +262,25 @@ def _run_in(out, config, args, lead, quiet, sharding, lock, t_start) -> int:
     finally:
         bar.close()
     if lead:
-        if config.variants is not None:
-            from aspjax.sweep.study import write_study_outputs
-
-            written = [resolved] + write_study_outputs(out, res)
-        else:
-            written = [resolved] + report.write_outputs(out, res)
+        written = [resolved] + report.write_outputs(out, res)
     if jax.process_count() > 1:
         # every process leaves together once the outputs are written, then shuts the
         # distributed runtime down itself rather than at interpreter exit
         processes.sync_processes(sharding)
         jax.distributed.shutdown()
-    failed = sum(int(r.failed.sum()) for r in res.results) if config.variants is not None else int(res.failed.sum())
+    failed = int(res.failed.sum())
     if not lead:
         return 3 if failed else 0
     wall = time.perf_counter() - t_start
-    study, t = config.variants is not None, res.timing
-    n_trials = t["trials"] if study else len(res.ids)
-    if (t["compute_s"] if study else t["steps_this_run"]) == 0:
+    t = res.timing
+    if t["steps_this_run"] == 0:
         print(f"all chunks were already done in {out}: outputs rewritten from its checkpoint(s) (use --fresh to rerun)")
     print(f"wrote {out}/: {' '.join(p.name for p in written)}")
-    if study:
-        print(f"done: {n_trials:,} trials ({len(res.names)} variants) x {config.duration:g} s in {wall:.1f} s wall; {t['programs']} program(s) "
-              f"compiled in {t['compile_s']:.1f} s (trace {t['trace_s']:.1f} s); simulate {t['compute_s']:.1f} s at {t['env_steps_per_s']:,.0f} env-steps/s; "
-              f"peak memory {_peak_memory_gib():.2f} GiB")
-    else:
-        print(f"done: {n_trials} trials x {config.duration:g} s in {wall:.1f} s wall (trace {t['trace_s']:.1f} s, compile {t['compile_s']:.1f} s, "
-              f"simulate {t['compute_s']:.1f} s at {t['env_steps_per_s']:,.0f} env-steps/s), peak memory {_peak_memory_gib():.2f} GiB")
+    programs = f"; {len(res.names)} variants in {t['programs']} program(s)" if res.is_study else ""
+    print(f"done: {len(res.ids)} trials x {config.duration:g} s in {wall:.1f} s wall (trace {t['trace_s']:.1f} s, compile {t['compile_s']:.1f} s, "
+          f"simulate {t['compute_s']:.1f} s at {t['env_steps_per_s']:,.0f} env-steps/s){programs}, peak memory {_peak_memory_gib():.2f} GiB")
     if failed:
-        print(f"aspjax-sweep: {failed} of {n_trials} trials turned non-finite and are marked failed in trials.csv", file=sys.stderr)
+        print(f"aspjax-sweep: {failed} of {len(res.ids)} trials turned non-finite and are marked failed in trials.csv", file=sys.stderr)
         return 3
     return 0
 

@@ -2,9 +2,12 @@
 the one decoder of :mod:`aspjax.config`.
 
 Its sections are the other packages' own config classes: ``train`` is
-:class:`aspjax.train.TrainConfig`, ``world`` is :class:`aspjax.sim.EnvConfig`, ``bell`` is
-:class:`aspjax.trial.BellSchedule`. Every user error is a one-line :class:`ConfigError`
-naming the file and the key; the CLI prints it and exits 2 before anything is written.
+:class:`aspjax.train.TrainConfig`, ``world`` is :class:`aspjax.sim.EnvConfig` (the one
+description of a world: geometry, noise, drive, bumpers), ``bell`` is
+:class:`aspjax.stimulus.BellSchedule`. Which keys a study may vary, and whether as per-trial
+data or as program structure, each field says itself (:func:`aspjax.config.field_roles`).
+Every user error is a one-line :class:`ConfigError` naming the file and the key; the CLI
+prints it and exits 2 before anything is written.
 """
 
 from __future__ import annotations
@@ -14,30 +17,23 @@ import hashlib
 import itertools
 import json
 import pathlib
-from typing import Any, Literal
+import warnings
+from typing import Any, Callable, Literal
 
 import numpy as np
 import yaml
 
-from aspjax.config import ConfigError, InvalidValue, decode, read_yaml, require, to_plain
-from aspjax.plasticity import TABLE_1_SENSITIVITY
-from aspjax.sim.arenas import ARENAS, get_arena
+from aspjax.config import DATA, STRUCTURE, ConfigError, InvalidValue, data_field, decode, field_roles, read_yaml, require, to_plain
 from aspjax.sim.env import EnvConfig
+from aspjax.stimulus import STIMULI, BellSchedule, Stimulus
 from aspjax.train.reflex import TrainConfig
-from aspjax.trial import BellSchedule
 
-#: The bell's sensitivity row (docs/modelling.md): a collision on any bumper, split evenly.
-BELL_UNIFORM_SENSITIVITY = np.full((1, 5), 0.2, np.float32)
-#: Named sensitivity matrices, per kind of conditioned input.
-NAMED_SENSITIVITY = {"sonar": "table1", "bell": "uniform"}
-#: Random start pose i (1-based) has pose number RANDOM_POSE_BASE + i (named poses are 1..k).
+#: Random start pose i (1-based) has pose number RANDOM_POSE_BASE + i (named poses are 1..k);
+#: the number is part of the trial's key, its label (``r1``) is what every file and flag shows.
 RANDOM_POSE_BASE = 100
-#: Keys a ``variants:`` section may vary as data (one compiled program for all their values) ...
-DATA_KEYS = ("arena", "corridor_width", "dead_end_depth", "network", "train.hidden", "train.seed", "train.steps",
-             "train.learning_rate", "train.tolerance", "world.slip_noise", "world.sonar_noise")
-#: ... and those that change the model's structure (one program per value).
-STRUCTURE_KEYS = ("world.bumper_colliders", "world.drive")
 MAX_VARIANTS = 1000
+#: Keys of the config's first form, before the world's geometry moved into ``world:``.
+MOVED_KEYS = {"arena": "world.arena", "corridor_width": "world.corridor_width", "dead_end_depth": "world.dead_end_depth"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -45,9 +41,6 @@ class SweepConfig:
     """One sweep: start poses x association rates x seeds, each trial ``duration`` seconds."""
 
     name: str = "sweep"
-    arena: str = "corridor"  # a layout of aspjax.sim.arenas.ARENAS
-    corridor_width: float | None = None  # m, wall face to wall face; null: the layout's default (0.7)
-    dead_end_depth: float | None = None  # m, straight length of each dead end; null: the layout's default (0.2)
     start_poses: tuple[int, ...] = (1, 2, 3)  # named start poses, 1-based, as in the paper
     random_starts: int = 0  # seeded random start poses in free space, added after the named ones
     rates: tuple[float, ...] = (0.0, 0.001, 0.01, 0.1, 1.0)
@@ -59,9 +52,9 @@ class SweepConfig:
     blind_after: float | None = None  # s: from then on the distance sensors read 0
     dissociation_rate: float = 0.0  # beta of the opt-in CS-without-US term (0 = the paper's Eq. 8)
     clamp: bool = True  # Eq. 9
-    network: str | None = None  # parameter file from aspjax-train; None: train one with `train`
+    network: str | None = data_field(None)  # parameter file from aspjax-train; None: train one with `train`
     train: TrainConfig = TrainConfig()
-    world: EnvConfig = EnvConfig()  # noise, control step, substeps
+    world: EnvConfig = EnvConfig()  # the world: arena and its geometry, noise, control step, drive, bumpers
     base_seed: int = 0  # root of every trial's key
     chunk_seconds: float = 12.0  # simulated seconds between checkpoints
     record_every: int = 5  # control steps between trace samples (pose, collisions, association)
@@ -72,11 +65,7 @@ class SweepConfig:
         set_ = lambda k, v: object.__setattr__(self, k, v)  # normalise (frozen): lists and arrays from Python callers
         set_("start_poses", tuple(int(p) for p in self.start_poses))
         set_("rates", tuple(float(r) for r in self.rates))
-        require(self.arena in ARENAS, "arena", f"has unknown value {self.arena!r}; valid: {', '.join(sorted(ARENAS))}")
-        try:
-            arena = get_arena(self.arena, self.corridor_width, self.dead_end_depth)
-        except ValueError as err:
-            raise InvalidValue("corridor_width" if "width" in str(err) else "dead_end_depth", f"is out of range: {err}") from None
+        arena = self.world.arena_geometry()
         n_poses = len(arena.start_poses)
         require(0 <= self.random_starts <= 1000, "random_starts", f"must be in 0..1000, got {self.random_starts!r}")
         require(len(self.start_poses) + self.random_starts > 0, "start_poses", "must be a non-empty list, or random_starts > 0")
@@ -101,8 +90,8 @@ class SweepConfig:
         require(0.0 <= self.dissociation_rate <= 1.0, "dissociation_rate", f"has value {self.dissociation_rate!r} outside [0, 1]")
         require(self.blind_after is None or 0 <= self.blind_after <= self.duration, "blind_after",
                 f"must be in [0, duration = {self.duration:g}] seconds or null (never), got {self.blind_after!r}")
-        require(self.conditioned in NAMED_SENSITIVITY, "conditioned", f"has unknown value {self.conditioned!r}; valid: sonar, bell")
-        rows, named = (16 if self.conditioned == "sonar" else 1), NAMED_SENSITIVITY[self.conditioned]
+        require(self.conditioned in STIMULI, "conditioned", f"has unknown value {self.conditioned!r}; valid: {', '.join(STIMULI)}")
+        rows, named = STIMULI[self.conditioned].n_inputs, STIMULI[self.conditioned].named_sensitivity
         s = self.sensitivity
         if isinstance(s, str):
             require(s == named, "sensitivity", f"has unknown value {s!r} for {self.conditioned}; use '{named}' or a {rows} x 5 matrix")
@@ -150,11 +139,15 @@ class SweepConfig:
         even = [b for b in divisors if (n // b) % 2 == 0]
         return max(even or divisors or [min(n, 64)])
 
+    @property
+    def stimulus(self) -> Stimulus:
+        """The conditioned stimulus these keys describe (:mod:`aspjax.stimulus`)."""
+        return STIMULI[self.conditioned].configured(blind_after=self.blind_after, bell=self.bell)
+
     def sensitivity_matrix(self) -> np.ndarray:
-        if self.sensitivity == "table1":
-            return np.asarray(TABLE_1_SENSITIVITY, np.float32)
-        if self.sensitivity == "uniform":
-            return BELL_UNIFORM_SENSITIVITY
+        """S (q, 5) of Eq. 5: the stimulus's named matrix, or the one given."""
+        if isinstance(self.sensitivity, str):
+            return self.stimulus.named_matrix()
         return np.asarray(self.sensitivity, np.float32)
 
     def fingerprint(self) -> str:
@@ -183,6 +176,15 @@ def parse_pose_label(text: str) -> int:
         raise argparse.ArgumentTypeError(f"a start pose is a number (1, 2, ...) or r1, r2, ... for random starts, got {text!r}") from None
 
 
+#: Dotted key -> ``data`` or ``structure``: the keys a study may vary, as each field declares
+#: (:func:`aspjax.config.field_roles`); every other key is fixed for a whole run.
+ROLES = field_roles(SweepConfig)
+#: Keys a ``variants:`` section may vary as data (one compiled program for all their values) ...
+DATA_KEYS = tuple(k for k, role in ROLES.items() if role == DATA)
+#: ... and those that change the compiled program (one program per value).
+STRUCTURE_KEYS = tuple(k for k, role in ROLES.items() if role == STRUCTURE)
+
+
 def _set_path(raw: dict, path: str, value) -> None:
     *parents, leaf = path.split(".")
     for key in parents:
@@ -192,10 +194,53 @@ def _set_path(raw: dict, path: str, value) -> None:
     raw[leaf] = value
 
 
+def _note(message: str) -> None:
+    warnings.warn(message, FutureWarning, stacklevel=3)
+
+
+def upgrade(raw: dict, where: str, on_note: Callable[[str], None] | None = None) -> dict:
+    """``raw`` with the keys of the config's first form (:data:`MOVED_KEYS`: the geometry at
+    the top level) moved to their place in ``world:``, in the config and in its variants;
+    ``on_note`` (default: a FutureWarning) is told once, in one line. A key given in both
+    places is a :class:`ConfigError`."""
+    note = on_note or _note
+    raw, moved = dict(raw), []
+    for old, new in MOVED_KEYS.items():
+        if old in raw:
+            world = raw.get("world")
+            world = dict(world) if isinstance(world, dict) else {} if world is None else world
+            if not isinstance(world, dict):
+                break  # decode reports the bad section
+            leaf = new.split(".", 1)[1]
+            if leaf in world:
+                raise ConfigError(f"{where}: key '{old}' is given twice, at the top level (the old form) and as '{new}'; keep '{new}'")
+            world[leaf] = raw.pop(old)
+            raw["world"] = world
+            moved.append(old)
+    spec = raw.get("variants")
+    if isinstance(spec, dict):
+        spec = dict(spec)
+        grid = spec.get("grid")
+        if isinstance(grid, dict) and any(k in MOVED_KEYS for k in grid):
+            moved += [k for k in grid if k in MOVED_KEYS]
+            spec["grid"] = {MOVED_KEYS.get(k, k): v for k, v in grid.items()}
+        named = spec.get("named")
+        if isinstance(named, list) and any(isinstance(v, dict) and set(v) & set(MOVED_KEYS) for v in named):
+            moved += [k for v in named if isinstance(v, dict) for k in v if k in MOVED_KEYS]
+            spec["named"] = [{MOVED_KEYS.get(k, k): x for k, x in v.items()} if isinstance(v, dict) else v for v in named]
+        raw["variants"] = spec
+    if moved:
+        keys = list(dict.fromkeys(moved))
+        note(f"{where}: read in the old form: {', '.join(repr(k) for k in keys)} now live{'s' if len(keys) == 1 else ''} in the world section "
+             f"({', '.join(repr(MOVED_KEYS[k]) for k in keys)}); resolved.yaml is written in the new form")
+    return raw
+
+
 def variant_configs(config: SweepConfig, where: str = "config", base_dir: pathlib.Path | None = None) -> list[tuple[str, SweepConfig]]:
-    """The variants of a robustness study, as (name, config): every combination of the
-    ``variants.grid`` values, then each of ``variants.named``, each on top of ``config``'s
-    other settings and validated like any config. Without ``variants``: ``[(name, config)]``."""
+    """The variants of a run, as (name, config): every combination of the ``variants.grid``
+    values, then each of ``variants.named``, each on top of ``config``'s other settings and
+    validated like any config. Without ``variants`` (a plain sweep): ``[(name, config)]``,
+    a study of one variant."""
     spec = config.variants
     if spec is None:
         return [(config.name, config)]
@@ -206,18 +251,17 @@ def variant_configs(config: SweepConfig, where: str = "config", base_dir: pathli
         raise ConfigError(f"{where}: key 'variants.grid' must map each key to a non-empty list of values")
     if not isinstance(named, list) or not all(isinstance(v, dict) and isinstance(v.get("name"), str) for v in named):
         raise ConfigError(f"{where}: key 'variants.named' must be a list of mappings, each with a 'name'")
-    allowed = DATA_KEYS + STRUCTURE_KEYS
     for key in [*grid, *(k for v in named for k in v if k != "name")]:
-        if key not in allowed:
-            raise ConfigError(f"{where}: key 'variants' cannot vary '{key}'; it may vary: {', '.join(allowed)}")
+        if key not in ROLES:
+            raise ConfigError(f"{where}: key 'variants' cannot vary '{key}'; it may vary: {', '.join(ROLES)}")
     base = to_plain(config)
     base.pop("variants")
     n_grid = int(np.prod([len(v) for v in grid.values()])) if grid else 0
     if n_grid + len(named) > MAX_VARIANTS:
         raise ConfigError(f"{where}: key 'variants' declares {n_grid + len(named):,} variants; at most {MAX_VARIANTS} (each is validated and padded into its program)")
     combos = [dict(zip(grid, values)) for values in itertools.product(*grid.values())] if grid else []
-    short = {"arena": "", "corridor_width": "w=", "dead_end_depth": "d="}
-    label = lambda k, v: f"{short[k]}{v}" if k in short else f"{k.split('.')[-1]}={v}"
+    short = {"arena": "", "corridor_width": "w=", "dead_end_depth": "d="}  # world.* leaves: names like "bay w=0.9 d=0.3"
+    label = lambda k, v: f"{short.get(k.split('.')[-1], k.split('.')[-1] + '=')}{v}"
     choices = [(" ".join(label(k, v) for k, v in combo.items()), combo) for combo in combos]
     choices += [(v["name"], {k: x for k, x in v.items() if k != "name"}) for v in named]
     names = [n for n, _ in choices]
@@ -246,11 +290,11 @@ def structure(config: SweepConfig) -> str:
     return json.dumps(d, sort_keys=True)
 
 
-def from_dict(raw: dict, where: str = "config", base_dir: pathlib.Path | None = None) -> SweepConfig:
-    """A validated :class:`SweepConfig` from a plain mapping; a relative ``network`` path is
-    looked up in the working directory, then in ``base_dir`` (the config's folder). A
-    ``variants`` section is expanded and every variant validated too."""
-    config = decode(SweepConfig, raw, where)
+def from_dict(raw: dict, where: str = "config", base_dir: pathlib.Path | None = None, on_note: Callable[[str], None] | None = None) -> SweepConfig:
+    """A validated :class:`SweepConfig` from a plain mapping (the old form, too: :func:`upgrade`);
+    a relative ``network`` path is looked up in the working directory, then in ``base_dir``
+    (the config's folder). A ``variants`` section is expanded and every variant validated too."""
+    config = decode(SweepConfig, upgrade(raw, where, on_note), where)
     if config.variants is not None:
         variant_configs(config, where, base_dir)
     if config.network is not None:
@@ -263,13 +307,14 @@ def from_dict(raw: dict, where: str = "config", base_dir: pathlib.Path | None = 
     return config
 
 
-def load_config(path: str | pathlib.Path, overrides: dict | None = None) -> SweepConfig:
-    """Read a YAML sweep config; ``overrides`` (e.g. from the CLI) replace top-level keys."""
+def load_config(path: str | pathlib.Path, overrides: dict | None = None, on_note: Callable[[str], None] | None = None) -> SweepConfig:
+    """Read a YAML sweep config; ``overrides`` (e.g. from the CLI) replace top-level keys;
+    ``on_note`` hears of a config in the old form (:func:`upgrade`)."""
     path = pathlib.Path(path)
     raw = read_yaml(path)
     raw.setdefault("name", path.stem)
     raw.update({k: v for k, v in (overrides or {}).items() if v is not None})
-    return from_dict(raw, str(path), base_dir=path.parent)
+    return from_dict(raw, str(path), base_dir=path.parent, on_note=on_note)
 
 
 def dump_config(config: SweepConfig) -> str:

@@ -1,5 +1,8 @@
-"""Writing a sweep's results: the tables (:mod:`~aspjax.sweep.tables`), ``summary.md``
-with the claims (:mod:`~aspjax.sweep.claims`), and the figures (:mod:`~aspjax.sweep.figures`)."""
+"""The one writer of a run's results, a plain sweep's and a study's alike: ``trials.csv``
+(:mod:`~aspjax.sweep.tables`); for a run of one variant its report, ``summary.csv``,
+``summary.md`` with the claims (:mod:`~aspjax.sweep.claims`) and the figures
+(:mod:`~aspjax.sweep.figures`, and the stimulus's own); for a study the claims per variant
+(:mod:`~aspjax.sweep.study`)."""
 
 from __future__ import annotations
 
@@ -7,20 +10,21 @@ import pathlib
 
 import numpy as np
 
-from aspjax.sweep import figures, tables
+from typing import Callable
+
+from aspjax.sweep import figures, study, tables
 from aspjax.sweep.claims import AGREE_POINTS, OTHER_COLLISION_DEFINITIONS, PAPER_REDUCTION, claims, is_paper_setup, reduction_claims
-from aspjax.sim.arenas import get_arena
 from aspjax.sweep.config import pose_label
-from aspjax.sweep.figures import record_times
 from aspjax.sweep.tables import find_row, mean_std, rate_str
 
 
-def write_summary_md(path: pathlib.Path, res, rows) -> None:
-    """summary.md: Fig. 2 as a table, the other metrics, the experiment's own section and,
-    for the paper's set-up, its claims beside ours."""
+def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> None:
+    """summary.md of one variant ``res``: Fig. 2 as a table, the other metrics, the
+    stimulus's own section and, for the paper's set-up, its claims beside ours. ``name``:
+    the run's (default: the variant's config's)."""
     cfg = res.config
-    lines = [f"# Sweep `{cfg.name}`: {len(res.ids)} trials", ""]
-    arena = get_arena(cfg.arena, cfg.corridor_width, cfg.dead_end_depth).label
+    lines = [f"# Sweep `{name or cfg.name}`: {len(res.ids)} trials", ""]
+    arena = cfg.world.arena_geometry().label
     lines.append(f"{arena} arena, start poses {[pose_label(p) for p in cfg.pose_numbers]}, ARs {list(cfg.rates)}, {cfg.seeds} seeds, {cfg.duration:g} s each. "
                  f"Failed trials: {int(res.failed.sum())}. Mean ± std over seeds. Written by `aspjax-sweep`; metric definitions in docs/metrics.md.")
     lines += ["", "## Collisions per run (Fig. 2)", ""]
@@ -41,10 +45,7 @@ def write_summary_md(path: pathlib.Path, res, rows) -> None:
     for rate in cfg.rates:
         r = find_row(rows, rate, "all")
         lines.append(f"| {rate_str(rate)} | " + " | ".join(mean_std(r, m, f) for m, _, f in names) + " |")
-    if cfg.blind_after is not None:
-        lines += dissociation_section(res)
-    if cfg.conditioned == "bell":
-        lines += bell_section(res)
+    lines += cfg.stimulus.report_lines(res)
     if is_paper_setup(cfg):
         lines += ["", "## The paper's claims, point by point", "", "| paper | ours | verdict | likely reasons |", "|---|---|---|---|"]
         others = [c for m in OTHER_COLLISION_DEFINITIONS for c in reduction_claims(cfg, rows, m)]
@@ -58,68 +59,32 @@ def write_summary_md(path: pathlib.Path, res, rows) -> None:
     path.write_text("\n".join(lines) + "\n")
 
 
-def dissociation_section(res) -> list[str]:
-    """Collisions per minute and association before and after the sonars go blind."""
-    cfg = res.config
-    t = record_times(res)
-    half = cfg.blind_after
-    before = t <= half
-    lines = ["", f"## Blinded from {half:g} s: association and collisions before and after", "",
-             "| AR | association at blinding | association at the end | collisions/min before | collisions/min after |", "|---|---|---|---|---|"]
-    for rate in cfg.rates:
-        sel = np.isclose(res.ids.rate, rate) & ~res.failed
-        a = res.traces["association"][sel]
-        c = res.traces["collisions"][sel].astype(np.float64)
-        i_half = np.flatnonzero(before)[-1]
-        per_min_before = c[:, i_half] / (half / 60.0)
-        per_min_after = (c[:, -1] - c[:, i_half]) / ((cfg.duration - half) / 60.0)
-        lines.append(f"| {rate_str(rate)} | {a[:, i_half].mean():.2f} ± {a[:, i_half].std():.2f} | {a[:, -1].mean():.2f} ± {a[:, -1].std():.2f} | "
-                     f"{per_min_before.mean():.1f} ± {per_min_before.std():.1f} | {per_min_after.mean():.1f} ± {per_min_after.std():.1f} |")
-    return lines
-
-
-def bell_section(res) -> list[str]:
-    """Per phase of the authors' experiment 1: mean speed sum with and without the bell."""
-    cfg = res.config
-    t = record_times(res) - cfg.record_every * cfg.control_dt  # the record's own step time
-    phase = np.clip(np.floor(t / cfg.bell.phase_seconds), 0, 4).astype(int)
-    names = ["1 before association", "2 during association", "3 after association", "4 dissociation", "5 after dissociation"]
-    lines = ["", "## Experiment 1 (bell), per phase", "",
-             "Mean sum of the wheel speeds (rad/s) while the bell rings without a collision, and while nothing happens; degree of association at the end of the phase.", "",
-             "| AR | phase | bell, no collision | no bell, no collision | association |", "|---|---|---|---|---|"]
-    for rate in cfg.rates:
-        sel = np.isclose(res.ids.rate, rate) & ~res.failed
-        for k, name in enumerate(names):
-            m = phase == k
-            if not m.any():
-                continue
-            spd, bell, touch = res.traces["speed_sum"][sel][:, m], res.traces["conditioned"][sel][:, m] > 0.5, res.traces["touching"][sel][:, m]
-            with_bell = spd[bell & ~touch]
-            quiet = spd[~bell & ~touch]
-            assoc = res.traces["association"][sel][:, np.flatnonzero(m)[-1]].mean()
-            fmt = lambda v: f"{v.mean():.2f}" if v.size else "-"
-            lines.append(f"| {rate_str(rate)} | {name} | {fmt(with_bell)} | {fmt(quiet)} | {assoc:.2f} |")
-    return lines
-
-
-def write_outputs(out: pathlib.Path, res) -> list[pathlib.Path]:
-    """Every result file of a sweep (tables, summary.md, figures); returns their paths.
-    (``resolved.yaml`` is written by the CLI when the run starts.)"""
-    out.mkdir(parents=True, exist_ok=True)
+def sweep_files(res, name: str) -> dict[str, Callable[[pathlib.Path], None]]:
+    """The report of one variant ``res`` (of the run ``name``): file name -> writer."""
     rows = tables.group_stats(res)
     files = {
-        "trials.csv": lambda p: tables.write_trials_csv(p, res),
         "summary.csv": lambda p: tables.write_summary_csv(p, rows),
-        "summary.md": lambda p: write_summary_md(p, res, rows),
+        "summary.md": lambda p: write_summary_md(p, res, rows, name),
         "fig2.png": lambda p: figures.plot_metric_by_rate(p, res, rows, "collisions", "collisions per run (symlog)", "Count of all detected collisions during a complete run (cf. paper Fig. 2)", log=True),
         "explored_area.png": lambda p: figures.plot_metric_by_rate(p, res, rows, "explored_area_m2", "explored area (m²)", "Floor area swept by the robot's body"),
         "association.png": lambda p: figures.plot_association(p, res),
         "trajectories.png": lambda p: figures.plot_trajectories(p, res),
     }
-    if res.config.conditioned == "bell":
-        files["bell.png"] = lambda p: figures.plot_bell(p, res)
-    if res.config.blind_after is not None:
-        files["dissociation.png"] = lambda p: figures.plot_dissociation(p, res)
+    files.update({file: (lambda p, plot=plot: plot(p, res)) for file, plot in res.config.stimulus.figures().items()})
+    return files
+
+
+def write_outputs(out: pathlib.Path, res) -> list[pathlib.Path]:
+    """Every result file of a run; returns their paths. ``trials.csv`` always (a study's
+    names each trial's variant); a run of one variant adds its report (summary.*, the
+    figures), a study its claims per variant (variants.csv, claims.*). (``resolved.yaml``
+    is written by the CLI when the run starts.)"""
+    out.mkdir(parents=True, exist_ok=True)
+    files = {"trials.csv": lambda p: tables.write_trials_csv(p, res)}
+    if len(res.names) == 1:
+        files.update(sweep_files(res.variant(0), res.config.name))
+    if res.is_study:
+        files.update(study.study_files(res))
     paths = []
     for name, write in files.items():
         write(out / name)

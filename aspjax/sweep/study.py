@@ -1,103 +1,47 @@
-"""A robustness study: the paper's sweep over variants of the details the paper leaves
-open (arena layout, width, depth, network size, bumpers, noise), with each of the paper's
-claims judged in every variant.
-
-Variants that share their structure (:func:`aspjax.sweep.config.structure`) run as ONE
-batched rollout (:func:`aspjax.sweep.rollout.run` with ``variants``): their differences are
-per-trial data. Each structure is one program, run in ``out/programs/<k>/`` with its own
-checkpoint, so a stopped study resumes where it stopped.
+"""A study's report: each of the paper's claims judged in every variant of the details the
+paper leaves open (arena layout, width, depth, network size, bumpers, noise, drive), as
+variants.csv, claims.csv, claims.md, claims.png and, where the study varies the geometry
+alone, baseline.csv (docs/modelling.md). A study runs like any sweep
+(:func:`aspjax.sweep.run`: one program per structure); this module only judges and writes.
 """
 
 from __future__ import annotations
 
 import csv
 import dataclasses
-import pathlib
-import time
-from typing import Callable
 
 import numpy as np
 
-from aspjax.sim.arenas import get_arena
-from aspjax.sweep import rollout, tables
+from aspjax.sweep import tables
 from aspjax.sweep.claims import HOLDS, OTHER_COLLISION_DEFINITIONS, VERDICTS, claims, reduction_claims
-from aspjax.sweep.config import DATA_KEYS, STRUCTURE_KEYS, SweepConfig, pose_label, structure, variant_configs
+from aspjax.sweep.config import SweepConfig, pose_label
 
 #: Colours of the verdicts in claims.png (green holds, amber in between, red fails).
 VERDICT_COLOURS = {"agrees": "#2e7d32", "agrees pooled, not per start": "#81c784", "same direction, different size": "#ffb300",
                    "partly": "#ffe082", "disagrees": "#c62828", "n/a": "#bdbdbd"}
 
 
-@dataclasses.dataclass
-class StudyResults:
-    config: SweepConfig
-    names: list[str]  # variant names, in order
-    configs: list[SweepConfig]  # each variant's config
-    results: list  # per program: rollout.Results (its ids.variant indexes ``programs[k]``)
-    programs: list[list[int]]  # per program: the indices of its variants
-    timing: dict
-
-
-def programs_of(configs: list[SweepConfig]) -> list[list[int]]:
-    """Variant indices grouped by structure, in order of first appearance: one compiled program each."""
-    groups: dict[str, list[int]] = {}
-    for i, c in enumerate(configs):
-        groups.setdefault(structure(c), []).append(i)
-    return list(groups.values())
-
-
-def run_study(config: SweepConfig, out: pathlib.Path, on_progress: Callable | None = None, on_note=lambda m: None,
-              devices: int | None = None, on_program: Callable[[int, int, list[str]], None] = lambda k, n, names: None) -> StudyResults:
-    """Run every variant of ``config`` (its ``variants:`` section), one program per structure."""
-    t0 = time.perf_counter()
-    named = variant_configs(config)
-    names, configs = [n for n, _ in named], [c for _, c in named]
-    programs = programs_of(configs)
-    results, compile_s, trace_s, compute_s, steps = [], 0.0, 0.0, 0.0, 0.0
-    for k, members in enumerate(programs):
-        on_program(k, len(programs), [names[i] for i in members])
-        group = [configs[i] for i in members]
-        res = rollout.run(group[0], out / "programs" / str(k), on_progress=on_progress, devices=devices, on_note=on_note, variants=group)
-        results.append(res)
-        compile_s += res.timing["compile_s"]
-        trace_s += res.timing["trace_s"]
-        compute_s += res.timing["compute_s"]
-        steps += res.timing["steps_this_run"] * len(res.ids)
-    timing = {"programs": len(programs), "compile_s": compile_s, "trace_s": trace_s, "compute_s": compute_s,
-              "env_steps_per_s": steps / compute_s if compute_s else 0.0, "wall_s": time.perf_counter() - t0,
-              "trials": sum(len(r.ids) for r in results)}
-    return StudyResults(config, names, configs, results, programs, timing)
-
-
-def variant_view(study: StudyResults, v: int) -> rollout.Results:
-    """The trials of variant ``v`` as a Results of its own config (what tables and claims read)."""
-    k = next(i for i, members in enumerate(study.programs) if v in members)
-    res = study.results[k]
-    rows = np.flatnonzero(res.ids.variant == study.programs[k].index(v))
-    return rollout.Results(study.configs[v], res.ids.take(rows), {m: x[rows] for m, x in res.metrics.items()}, {},
-                           res.failed[rows], res.failed_step[rows], res.timing, res.network, start_poses=res.start_poses[rows])
-
-
 #: docs/modelling.md, "The paper sweep's arena": the AR-0 criterion and its thresholds.
 BASELINE_REACH = 0.5  # at least this fraction of AR-0 trials spend time in a dead end
 BASELINE_TIE = 0.02  # free-time fractions this close are a tie, broken by the smaller explored area
-GEOMETRY_KEYS = ("arena", "corridor_width", "dead_end_depth")
+GEOMETRY_KEYS = ("arena", "corridor_width", "dead_end_depth")  # of the world section
 
 
-def baseline_table(study: StudyResults) -> list[dict]:
+def baseline_table(res) -> list[dict]:
     """Per geometry-only variant (every setting but the geometry as in the study's base), its
     AR-0 numbers and the criterion of docs/modelling.md; exactly one row has ``chosen``.
     Reads AR-0 trials only: no ASP outcome enters the choice."""
-    base = dataclasses.replace(study.config, variants=None, name="base")
-    strip = lambda c: dataclasses.replace(c, name="base", variants=None, **{k: getattr(base, k) for k in GEOMETRY_KEYS})
+    base = dataclasses.replace(res.config, variants=None, name="base")
+    strip = lambda c: dataclasses.replace(c, name="base", variants=None,
+                                          world=dataclasses.replace(c.world, **{k: getattr(base.world, k) for k in GEOMETRY_KEYS}))
     rows = []
-    for v, (name, cfg) in enumerate(zip(study.names, study.configs)):
+    for v, (name, cfg) in enumerate(zip(res.names, res.configs)):
         if strip(cfg) != base:
             continue
-        view = variant_view(study, v)
+        view = res.variant(v)
         at0 = (view.ids.rate == 0.0) & ~view.failed
-        arena = get_arena(cfg.arena, cfg.corridor_width, cfg.dead_end_depth)
-        rows.append({"variant": name, "arena": cfg.arena, "corridor_width_m": arena.corridor_width, "dead_end_depth_m": arena.dead_end_depth,
+        arena = cfg.world.arena_geometry()
+        rows.append({"variant": name, "arena": cfg.world.arena, "corridor_width_m": arena.corridor_width, "dead_end_depth_m": arena.dead_end_depth,
                      "ar0_trials": int(at0.sum()),
                      "reaches_dead_end": float(np.mean(view.metrics["dead_end_time_s"][at0] > 0)),
                      "free_fraction": float(np.mean(view.metrics["free_time_s"][at0]) / cfg.duration),
@@ -125,60 +69,81 @@ def varied_keys(config: SweepConfig) -> list[str]:
 
 def _value(cfg: SweepConfig, key: str):
     """``cfg``'s value of a dotted key; the geometry keys resolved (null -> the layout's default)."""
-    if key in ("corridor_width", "dead_end_depth"):
-        return getattr(get_arena(cfg.arena, cfg.corridor_width, cfg.dead_end_depth), key)
+    if key in ("world.corridor_width", "world.dead_end_depth"):
+        return getattr(cfg.world.arena_geometry(), key.split(".")[1])
     node = cfg
     for part in key.split("."):
         node = getattr(node, part)
     return node
 
 
-def write_study_outputs(out: pathlib.Path, study: StudyResults) -> list[pathlib.Path]:
-    """variants.csv, claims.csv, claims.md, claims.png and trials.csv of a study."""
-    keys = varied_keys(study.config)
-    views = [variant_view(study, v) for v in range(len(study.names))]
+def study_files(res) -> dict:
+    """A study's report files (file name -> writer): variants.csv, claims.csv, claims.md
+    (with the AR-0 baseline criterion where the study varies the geometry alone),
+    baseline.csv then, and claims.png."""
+    keys = varied_keys(res.config)
+    views = [res.variant(v) for v in range(len(res.names))]
     stats = [tables.group_stats(view) for view in views]
     verdicts = [claims(view.config, rows) + [c for m in OTHER_COLLISION_DEFINITIONS for c in reduction_claims(view.config, rows, m)]
                 for view, rows in zip(views, stats)]
+    claim_keys = list(dict.fromkeys(c.key for vc in verdicts for c in vc))
+    table = {(name, c.key): c for name, vc in zip(res.names, verdicts) for c in vc}
+    baseline = baseline_table(res)
+    files = {"variants.csv": lambda p: _write_variants_csv(p, res, keys, stats),
+             "claims.csv": lambda p: _write_claims_csv(p, res.names, verdicts),
+             "claims.md": lambda p: p.write_text("\n".join(_claims_lines(res, keys, verdicts, claim_keys, table, baseline)) + "\n")}
+    if baseline:
+        files["baseline.csv"] = lambda p: _write_baseline_csv(p, baseline)
+    files["claims.png"] = lambda p: _plot_claims(p, res.names, claim_keys, table)
+    return files
 
-    def describe(cfg):
-        return {"arena": cfg.arena, **{k: _value(cfg, k) for k in keys if k != "arena"}}
 
-    paths = []
-    path = out / "variants.csv"
+def _describe(cfg: SweepConfig, keys: list[str]) -> dict:
+    return {"world.arena": cfg.world.arena, **{k: _value(cfg, k) for k in keys if k != "world.arena"}}
+
+
+def _write_variants_csv(path, res, keys, stats) -> None:
     metrics = tables.SUMMARY_METRICS
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
-        head = list(describe(study.configs[0]))
+        head = list(_describe(res.configs[0], keys))
         w.writerow(["variant", *head, "rate", "start_pose", "n", *(f"{m}_{s}" for m in metrics for s in ("mean", "std"))])
-        for name, cfg, rows in zip(study.names, study.configs, stats):
-            d = describe(cfg)
+        for name, cfg, rows in zip(res.names, res.configs, stats):
+            d = _describe(cfg, keys)
             for r in rows:
                 start = pose_label(r["start_pose"]) if r["start_pose"] != "all" else "all"
                 w.writerow([name, *(d[h] for h in head), tables.rate_str(r["rate"]), start, r["n"],
                             *(f"{r[f'{m}_{s}']:.6g}" for m in metrics for s in ("mean", "std"))])
-    paths.append(path)
 
-    claim_keys = list(dict.fromkeys(c.key for vc in verdicts for c in vc))
-    paper_text = {c.key: c.paper for vc in verdicts for c in vc}
-    path = out / "claims.csv"
+
+def _write_claims_csv(path, names, verdicts) -> None:
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["variant", "claim", "verdict", "ours", "paper"])
-        for name, vc in zip(study.names, verdicts):
+        for name, vc in zip(names, verdicts):
             for c in vc:
                 w.writerow([name, c.key, c.verdict, c.ours, c.paper])
-    paths.append(path)
 
-    table = {(name, c.key): c for name, vc in zip(study.names, verdicts) for c in vc}
-    lines = [f"# Robustness study `{study.config.name}`: which of the paper's claims survive the details it leaves open", "",
-             f"{len(study.names)} variants x {study.config.n_trials} trials ({len(study.config.pose_numbers)} starts x {len(study.config.rates)} ARs "
-             f"x {study.config.seeds} seeds, {study.config.duration:g} s each) = {study.timing['trials']:,} trials in {study.timing['programs']} compiled "
+
+def _write_baseline_csv(path, baseline) -> None:
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(baseline[0]))
+        w.writeheader()
+        for r in baseline:
+            w.writerow({k: f"{v:.4g}" if isinstance(v, float) else v for k, v in r.items()})
+
+
+def _claims_lines(res, keys, verdicts, claim_keys, table, baseline) -> list[str]:
+    cfg, names = res.config, res.names
+    paper_text = {c.key: c.paper for vc in verdicts for c in vc}
+    lines = [f"# Robustness study `{cfg.name}`: which of the paper's claims survive the details it leaves open", "",
+             f"{len(names)} variants x {cfg.n_trials} trials ({len(cfg.pose_numbers)} starts x {len(cfg.rates)} ARs "
+             f"x {cfg.seeds} seeds, {cfg.duration:g} s each) = {len(res.ids):,} trials in {res.timing['programs']} compiled "
              f"program(s). A claim *holds* in a variant when its verdict is {' or '.join(repr(h) for h in HOLDS)}; verdicts and thresholds as in "
              "summary.md (aspjax/sweep/claims.py). Written by `aspjax-sweep`; per-variant numbers in variants.csv and claims.csv.", "",
              "| claim | holds in | same direction, other size, or partly | disagrees |", "|---|---|---|---|"]
     for key in claim_keys:
-        got = [table[(n, key)].verdict for n in study.names if (n, key) in table]
+        got = [table[(n, key)].verdict for n in names if (n, key) in table]
         holds = sum(v in HOLDS for v in got)
         fails = sum(v == "disagrees" for v in got)
         lines.append(f"| {paper_text[key]} | **{holds} of {len(got)}** | {len(got) - holds - fails} | {fails} |")
@@ -186,29 +151,17 @@ def write_study_outputs(out: pathlib.Path, study: StudyResults) -> list[pathlib.
         lines += ["", f"## {paper_text[key]}", ""]
         for k in keys:
             by_value: dict = {}
-            for n, cfg in zip(study.names, study.configs):
+            for n, c in zip(names, res.configs):
                 if (n, key) in table:
-                    by_value.setdefault(str(_value(cfg, k)), []).append(table[(n, key)].verdict in HOLDS)
+                    by_value.setdefault(str(_value(c, k)), []).append(table[(n, key)].verdict in HOLDS)
             if len(by_value) > 1:
                 lines.append(f"- by `{k}`: " + ", ".join(f"{v}: {sum(h)}/{len(h)}" for v, h in by_value.items()))
-        failing = [n for n in study.names if (n, key) in table and table[(n, key)].verdict not in HOLDS]
+        failing = [n for n in names if (n, key) in table and table[(n, key)].verdict not in HOLDS]
         if failing:
             lines.append(f"- does not hold in: {', '.join(failing)}")
             first = table[(failing[0], key)]
             lines.append(f"- e.g. `{failing[0]}`: {first.ours}. Likely reason: {first.reason}")
-    path = out / "claims.md"
-    path.write_text("\n".join(lines) + "\n")
-    paths.append(path)
-
-    baseline = baseline_table(study)
     if baseline:
-        path = out / "baseline.csv"
-        with open(path, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(baseline[0]))
-            w.writeheader()
-            for r in baseline:
-                w.writerow({k: f"{v:.4g}" if isinstance(v, float) else v for k, v in r.items()})
-        paths.append(path)
         chosen = [r for r in baseline if r["chosen"]]
         lines += ["", "## The paper sweep's arena, by the AR-0 baseline alone", "",
                   f"Criterion (docs/modelling.md): at AR 0 at least {BASELINE_REACH:.0%} of trials reach a dead end; then the most time moving "
@@ -219,23 +172,7 @@ def write_study_outputs(out: pathlib.Path, study: StudyResults) -> list[pathlib.
             lines.append(f"| {r['variant']}{mark} | {r['reaches_dead_end']:.2f} | {r['free_fraction']:.2f} | {r['contact_fraction']:.2f} | {r['explored_area_m2']:.2f} |")
         if not chosen:
             lines.append("\nNo geometry meets criterion 1.")
-        (out / "claims.md").write_text("\n".join(lines) + "\n")
-
-    path = out / "claims.png"
-    _plot_claims(path, study.names, claim_keys, table)
-    paths.append(path)
-
-    path = out / "trials.csv"
-    with open(path, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["variant", "start_pose", "rate", "seed", *tables.METRIC_COLUMNS, "failed"])
-        for name, view in zip(study.names, views):
-            for i in range(len(view.ids)):
-                row = [name, pose_label(int(view.ids.pose_number[i])), tables.rate_str(view.ids.rate[i]), int(view.ids.seed[i])]
-                row += [tables.metric_cell(m, view.metrics[m][i]) for m in tables.METRIC_COLUMNS]
-                w.writerow(row + [int(view.failed[i])])
-    paths.append(path)
-    return paths
+    return lines
 
 
 def _plot_claims(path, names, claim_keys, table) -> None:
@@ -261,4 +198,4 @@ def _plot_claims(path, names, claim_keys, table) -> None:
     plt.close(fig)
 
 
-__all__ = ["DATA_KEYS", "STRUCTURE_KEYS", "VERDICTS", "StudyResults", "programs_of", "run_study", "variant_view", "write_study_outputs"]
+__all__ = ["VERDICTS", "baseline_table", "study_files", "varied_keys"]

@@ -1,5 +1,6 @@
-"""A sweep's numbers as tables: ``trials.csv`` (one row per trial), the group statistics
-per (rate, start pose) and per rate, and ``summary.csv``."""
+"""A run's numbers as tables: ``trials.csv`` (one row per trial, every variant's: the one
+format of a sweep and a study), the group statistics per (rate, start pose) and per rate,
+and ``summary.csv``."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import pathlib
 import numpy as np
 
 from aspjax.metrics import METRIC_COLUMNS
+from aspjax.sweep.config import pose_label
 
 #: Metrics summarised per group (the *_at_s times are undefined for most trials).
 SUMMARY_METRICS = [m for m in METRIC_COLUMNS if not m.endswith("_at_s")]
@@ -25,13 +27,21 @@ def metric_cell(metric: str, value) -> int | str:
     return int(value) if metric in INTEGER_COLUMNS else ("" if np.isnan(value) else f"{float(value):.6g}")
 
 
+def trials_header(study: bool) -> list[str]:
+    """trials.csv's columns: a study's start with ``variant``; nothing else differs."""
+    return (["variant"] if study else []) + ["trial", "start_pose", "rate", "seed", *METRIC_COLUMNS, "failed", "failed_step"]
+
+
 def write_trials_csv(path: pathlib.Path, res) -> None:
-    """One row per trial: identity, every metric of :data:`METRIC_COLUMNS`, failure."""
+    """One row per trial, streamed: its variant (a study's), its index in the run, its start
+    label (``1`` named, ``r1`` random), rate and seed, every metric of
+    :data:`METRIC_COLUMNS`, and its failure."""
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["trial", "start_pose", "rate", "seed", *METRIC_COLUMNS, "failed", "failed_step"])
+        w.writerow(trials_header(res.is_study))
         for i in range(len(res.ids)):
-            row = [i, int(res.ids.pose_number[i]), rate_str(res.ids.rate[i]), int(res.ids.seed[i])]
+            row = [res.names[res.ids.variant[i]]] if res.is_study else []
+            row += [i, pose_label(int(res.ids.pose_number[i])), rate_str(res.ids.rate[i]), int(res.ids.seed[i])]
             row += [metric_cell(m, res.metrics[m][i]) for m in METRIC_COLUMNS]
             row += [int(res.failed[i]), int(res.failed_step[i])]
             w.writerow(row)

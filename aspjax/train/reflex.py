@@ -10,7 +10,7 @@ import jax.numpy as jnp
 import numpy as np
 import optax
 
-from aspjax.config import require
+from aspjax.config import data_field, require
 from aspjax.sim.robot import reflex_wheel_speeds
 from aspjax.train.network import N_TOUCH, Params, apply, extend_inputs, init_params
 
@@ -18,13 +18,14 @@ from aspjax.train.network import N_TOUCH, Params, apply, extend_inputs, init_par
 @dataclasses.dataclass(frozen=True)
 class TrainConfig:
     """Training settings (the sweep config's ``train:`` section; ``aspjax-train`` reads them
-    from YAML or flags)."""
+    from YAML or flags). Every field is per-trial data in a study: networks of any size are
+    padded to a common width (:func:`aspjax.trial.padded_hidden`)."""
 
-    hidden: int = 10  # tanh units; MATLAB feedforwardnet's default (FACTS)
-    seed: int = 0
-    steps: int = 4000  # full-batch Adam steps
-    learning_rate: float = 0.01
-    tolerance: float = 0.05  # rad/s, every pattern must be within this of its target
+    hidden: int = data_field(10)  # tanh units; MATLAB feedforwardnet's default (FACTS)
+    seed: int = data_field(0)
+    steps: int = data_field(4000)  # full-batch Adam steps
+    learning_rate: float = data_field(0.01)
+    tolerance: float = data_field(0.05)  # rad/s, every pattern must be within this of its target
 
     def __post_init__(self):
         require(1 <= self.hidden <= 1024, "hidden", f"must be in 1..1024 (every trial carries hidden x 16 conditioned weights), got {self.hidden!r}")

@@ -1,17 +1,19 @@
 """Closed-loop check of the trained reflex: one 5-minute trial per start pose at
 association rate 0 (no ASP) in each arena, trajectory drawn with collision points.
 
-    python -m aspjax.draw.closed_loop [--params reflex.npz] [--out docs] [--seed 0] [--config configs/paper.yaml]
+    python -m aspjax.sweep.closed_loop [--params reflex.npz] [--out docs] [--seed 0] [--config configs/paper.yaml]
 
-Without --params a network is trained on the fly with the default TrainConfig.
+Without --params each config's network is trained on the fly (the arenas' defaults: TrainConfig()).
 Writes closed_loop_<arena>.png for each arena at its defaults (its named start poses, or
 three seeded random ones where it has none), and closed_loop_<config name>.png for the
-arena and starts of ``--config``.
+arena and starts of ``--config``. Every world and trial is built by
+:func:`aspjax.sweep.build`, as a sweep builds them.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import pathlib
 import sys
 
@@ -24,14 +26,11 @@ import numpy as np
 
 from aspjax.draw.world import draw_robot, setup_axes
 from aspjax.metrics import collision_onsets, explored_area
-from aspjax.plasticity import TABLE_1_SENSITIVITY
-from aspjax.sim import ARENAS, make_env, robot
-from aspjax.sim.arenas import random_start_poses
-from aspjax.sweep.config import load_config, pose_label
-from aspjax.sweep.rollout import make_config_env, start_pose_table
+from aspjax.sim import ARENAS, EnvConfig, robot
+from aspjax.sweep.builder import build
+from aspjax.sweep.config import SweepConfig, load_config, pose_label
 from aspjax.train.io import ParamsFileError, load_params
-from aspjax.train.reflex import TrainConfig, train_touch_network
-from aspjax.trial import run_single
+from aspjax.trial import rollout_trial
 
 
 def draw_trace(ax, arena, records, m, title: str, control_dt: float) -> None:
@@ -65,7 +64,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--config", default="configs/paper.yaml", help="also draw this sweep config's arena and starts")
     args = parser.parse_args(argv)
     try:
-        net = load_params(args.params)[0] if args.params else train_touch_network(TrainConfig())
+        if args.params:
+            load_params(args.params)  # a bad file is one line before anything runs
     except ParamsFileError as err:
         print(f"closed_loop: error: {err}", file=sys.stderr)
         return 2
@@ -74,20 +74,21 @@ def main(argv: list[str] | None = None) -> int:
     steps = int(round(args.seconds / robot.CONTROL_DT))
     jobs = []
     for arena in ARENAS:
-        env = make_env(arena)
-        named = [(str(i + 1), p) for i, p in enumerate(env.start_poses)]
-        jobs.append((arena, env, named or [(f"r{i + 1}", p) for i, p in enumerate(random_start_poses(env.arena, 3, 0))]))
+        named = len(EnvConfig(arena=arena).arena_geometry().start_poses)
+        starts = {"start_poses": tuple(range(1, named + 1))} if named else {"start_poses": (), "random_starts": 3}
+        jobs.append((arena, SweepConfig(world=EnvConfig(arena=arena), **starts)))
     if args.config:
         config = load_config(args.config)
-        env = make_config_env(config)
-        table = start_pose_table(config, env)
-        jobs.append((config.name, env, [(pose_label(p), table[p]) for p in config.pose_numbers]))
-    for name, env, starts in jobs:
+        jobs.append((config.name, config))
+    for name, config in jobs:
+        built = build(config if args.params is None else dataclasses.replace(config, network=args.params))
+        env, trial = built.env, built.trial
+        starts = [(pose_label(p), pose) for p, pose in zip(config.pose_numbers, built.start_poses)]
         n = len(starts)
         fig, axes = plt.subplots(1, n, figsize=(5.2 * n, 5.6), squeeze=False)
         for i, (label, pose) in enumerate(starts):
             key = jax.random.fold_in(jax.random.key(args.seed), i)
-            _, metrics, records = run_single(env, net, TABLE_1_SENSITIVITY, pose, 0.0, key, steps)
+            _, metrics, records = rollout_trial(trial, pose, 0.0, key, steps)
             draw_trace(axes[0, i], env.arena, records, metrics, f"{env.arena.label}, start {label}, AR 0, {args.seconds:.0f} s", env.config.control_dt)
         axes[0, 0].legend(loc="upper right", fontsize=7)
         fig.tight_layout()

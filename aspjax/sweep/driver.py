@@ -1,0 +1,420 @@
+"""The one run path: :func:`run` runs every variant of a config (a plain sweep is a study of
+one variant), one compiled program per structure (:func:`aspjax.sweep.builder.programs_of`),
+each program wave by wave and chunk by chunk with a checkpoint after each chunk
+(:func:`run_program`), and returns one :class:`Results`. :func:`memory_plan` sizes the run
+from the programs and waves it will run.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import os
+import pathlib
+import time
+from collections.abc import Mapping
+from typing import Callable, NamedTuple
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from aspjax.metrics import trial_columns
+from aspjax.sweep import checkpoints
+from aspjax.sweep.builder import Program, build_program, programs_of
+from aspjax.sweep.config import SweepConfig, variant_configs
+from aspjax.sweep.identity import Identities, trial_identities
+from aspjax.sweep.processes import TrialLayout, padded_trials, trial_sharding
+from aspjax.sweep.program import WAVE_TRIALS, chunk_plan, compiled_programs, trace_sample, wave_blocks
+from aspjax.trial import TrialParams, blank_record
+
+
+class _RowTraces(Mapping):
+    """Traces of some rows of other traces, read on access (a variant's, a merged run's)."""
+
+    def __init__(self, parts: list[tuple[Mapping, np.ndarray]]):
+        self.parts = parts  # (traces, rows of them), concatenated in order
+        self.names = list(parts[0][0]) if parts else []
+
+    def __getitem__(self, name):
+        arrays = [traces[name][rows] for traces, rows in self.parts]
+        return arrays[0] if len(arrays) == 1 else np.concatenate(arrays)
+
+    def __iter__(self):
+        return iter(self.names)
+
+    def __len__(self):
+        return len(self.names)
+
+
+@dataclasses.dataclass
+class Results:
+    """What a run produced, every variant's trials in one order (variant, start pose, rate,
+    seed). Arrays are per trial (n,) unless noted."""
+
+    config: SweepConfig  # the run's config (with its ``variants:`` section for a study)
+    names: list[str]  # variant names, in order (the config's name for a plain sweep)
+    configs: list[SweepConfig]  # each variant's config
+    ids: Identities  # ``ids.variant`` indexes ``names``
+    metrics: dict[str, np.ndarray]  # trials.csv column -> (n,)
+    traces: Mapping[str, np.ndarray]  # trace_sample name -> (n, records, ...), read on access
+    failed: np.ndarray  # (n,) bool
+    failed_step: np.ndarray  # (n,) int, -1 if not failed
+    timing: dict[str, float]
+    networks: list  # each variant's network
+    start_poses: np.ndarray  # (n, 3) each trial's start pose
+
+    @property
+    def is_study(self) -> bool:
+        """A run of a config with a ``variants:`` section (its trials.csv names the variant)."""
+        return self.config.variants is not None
+
+    @property
+    def network(self):
+        return self.networks[0]
+
+    def variant(self, v: int) -> "Results":
+        """The trials of variant ``v`` as the Results of its own config (what the tables,
+        claims and figures of one variant read); itself for a run of one variant."""
+        if len(self.names) == 1:
+            return self
+        rows = np.flatnonzero(self.ids.variant == v)
+        ids = self.ids.take(rows)
+        ids = dataclasses.replace(ids, variant=np.zeros_like(ids.variant))
+        return Results(self.configs[v], [self.names[v]], [self.configs[v]], ids, {m: x[rows] for m, x in self.metrics.items()},
+                       _RowTraces([(self.traces, rows)]), self.failed[rows], self.failed_step[rows], self.timing, [self.networks[v]],
+                       self.start_poses[rows])
+
+    def select(self, rate=None, pose=None) -> np.ndarray:
+        """Mask of the finished (not failed) trials of ``rate`` and/or start ``pose`` (a pose number)."""
+        sel = ~self.failed
+        if rate is not None:
+            sel = sel & np.isclose(self.ids.rate, rate)
+        if pose is not None:
+            sel = sel & (self.ids.pose_number == pose)
+        return sel
+
+    def record_times(self) -> np.ndarray:
+        """Simulated time (s) at the end of each trace record."""
+        cfg = self.config
+        return (np.arange(len(chunk_plan_records(cfg))) + 1) * cfg.record_every * cfg.control_dt
+
+
+def chunk_plan_records(config: SweepConfig) -> range:
+    """The trace records of one trial (one per ``record_every`` control steps)."""
+    return range(sum(r for r, _ in chunk_plan(config)))
+
+
+def differing_results(a: Results, b: Results) -> list[str]:
+    """The traces and metrics in which two runs' results are not bit-identical (NaN equal)."""
+    bad = [f"trace {k}" for k in a.traces if not np.array_equal(a.traces[k], b.traces[k])]
+    return bad + [k for k in a.metrics if not np.array_equal(a.metrics[k], b.metrics[k], equal_nan=True)]
+
+
+class Progress(NamedTuple):
+    """Reported after compiling and after every chunk (``run``'s ``on_progress``)."""
+
+    steps_done: int  # control steps of every trial done, resumed ones included
+    total_steps: int
+    steps_this_run: int
+    compute_s: float  # wall seconds spent simulating in this run
+    n_trials: int
+
+
+class TraceStore:
+    """The traces of every trial, ``(n_trials, records, ...)`` per name, filled wave by
+    wave: ``.npy`` files under ``folder``, written with plain file writes and read back
+    memory-mapped (``arrays``), so a sweep's traces never need to fit in memory; or host
+    arrays when ``folder`` is None."""
+
+    def __init__(self, folder: pathlib.Path | None, n_trials: int, records: int):
+        self.folder, self.n, self.records, self.arrays = folder, n_trials, records, {}
+
+    def write(self, start: int, traces: dict[str, np.ndarray]) -> None:
+        """Rows ``start ..`` of every trace (a finished wave's, all its records)."""
+        for name, values in traces.items():
+            shape, dtype = (self.n, self.records) + values.shape[2:], values.dtype
+            if self.folder is None:
+                self.arrays.setdefault(name, np.zeros(shape, dtype))[start:start + len(values)] = values
+                continue
+            path = self.folder / f"{name}.npy"
+            if name not in self.arrays:
+                self.folder.mkdir(parents=True, exist_ok=True)
+                old = np.load(path, mmap_mode="r") if path.exists() else None
+                if old is None or old.shape != shape or old.dtype != dtype:
+                    del old
+                    np.lib.format.open_memmap(path, mode="w+", dtype=dtype, shape=shape).flush()  # header + sparse file
+                self.arrays[name] = np.load(path, mmap_mode="r")
+            row = int(np.prod(shape[1:])) * dtype.itemsize
+            with open(path, "r+b") as f:  # not through the mapping: written pages never count as this process's memory
+                f.seek(self.arrays[name].offset + start * row)
+                f.write(np.ascontiguousarray(values).tobytes())
+
+
+def program_fingerprint(configs: list[SweepConfig]) -> str:
+    """What a program's checkpoint must match: its one config's fingerprint, or a hash of
+    its variants' (a checkpoint of other variants is never resumed)."""
+    if len(configs) == 1:
+        return configs[0].fingerprint()
+    return hashlib.sha256(" ".join(c.fingerprint() for c in configs).encode()).hexdigest()
+
+
+def program_folder(out_dir, k: int, n_programs: int) -> pathlib.Path | None:
+    """Where program ``k`` of ``n_programs`` keeps its checkpoint and traces: the output
+    folder itself for a run of one program, else ``programs/<k>/`` in it."""
+    if out_dir is None:
+        return None
+    return pathlib.Path(out_dir) if n_programs == 1 else pathlib.Path(out_dir) / "programs" / str(k)
+
+
+_BUILT: dict = {}
+
+
+def planned_programs(config: SweepConfig) -> tuple[list[str], list[SweepConfig], list[Program]]:
+    """The run's variant names, configs and built programs, in the run's order. Built once
+    per process for the same variants (the memory plan and the run share them)."""
+    named = variant_configs(config)
+    names, configs = [n for n, _ in named], [c for _, c in named]
+    programs = []
+    for members in programs_of(configs):
+        group = [configs[i] for i in members]
+        key = (program_fingerprint(group), tuple(members), tuple(c.network for c in group))
+        if key not in _BUILT:
+            if len(_BUILT) >= 4:
+                _BUILT.pop(next(iter(_BUILT)))
+            _BUILT[key] = build_program(group, tuple(members))
+        programs.append(_BUILT[key])
+    return names, configs, programs
+
+
+def memory_plan(config: SweepConfig, n_devices: int, wave_trials: int = WAVE_TRIALS) -> int:
+    """Bytes a run of ``config`` is expected to need at its peak, from the programs and waves
+    it will run: for each program, the shapes of one trial's state and trace sample
+    (``jax.eval_shape`` and :func:`aspjax.trial.blank_record`: no step is traced or run) and
+    its trial counts give a fixed base for JAX and the compiled program, the wave's state
+    (on the devices and its checkpoint copy) and traces (as gathered, concatenated and
+    saved); the largest program counts, plus every trial's trials.csv row and the rows of
+    one rate that a figure reads back. Calibrated in benchmarks/sweep_memory.py."""
+    _, configs, programs = planned_programs(config)
+    nbytes = lambda tree: sum(x.size * x.dtype.itemsize for x in jax.tree_util.tree_leaves(tree))
+    base, waves, read_back = 1 << 30, [], []
+    for program in programs:
+        first = configs[program.members[0]]
+        trial = program.trial
+        params = jax.tree_util.tree_map(lambda x: x[0], program.params)
+        carry = jax.eval_shape(lambda p: (trial.init(p, params), trial.init_metrics(p)), jnp.zeros(3, jnp.float32))
+        sample = jax.eval_shape(lambda c: trace_sample(params, blank_record(c[0]), c[1]), carry)
+        n, block = first.n_trials * len(program.members), first.trials_per_block
+        wave = wave_blocks(n, block, wave_trials) * block
+        wave_padded = padded_trials(min(n, wave), n_devices, block)
+        trace_row = len(chunk_plan_records(first)) * nbytes(sample)
+        waves.append(wave_padded * (3 * nbytes(carry) + nbytes(params) + 3 * trace_row))
+        read_back.append(-(-first.n_trials // len(first.rates)) * trace_row)
+    n_all = config.n_trials * len(configs)
+    return int(base + max(waves) + n_all * 400 + max(read_back))
+
+
+def run(
+    config: SweepConfig,
+    out_dir: str | os.PathLike | None = None,
+    on_progress: Callable[[Progress], None] | None = None,
+    stop_after_chunks: int | None = None,
+    devices: int | None = None,
+    on_note: Callable[[str], None] = lambda message: None,
+    wave_trials: int = WAVE_TRIALS,
+    on_program: Callable[[int, int, list[str]], None] = lambda k, n, names: None,
+) -> Results:
+    """Run every trial of every variant of ``config`` (a plain sweep: one variant) and
+    return them as one :class:`Results`, variant-major.
+
+    Variants that share their structure run as ONE batched rollout (:func:`run_program`),
+    their differences per-trial data; each program checkpoints in
+    :func:`program_folder` of ``out_dir`` and resumes from there. ``on_program(k, n,
+    names)`` is told before program ``k`` of ``n`` starts. ``stop_after_chunks`` stops
+    after that many chunks in all (for tests of resuming); the Results then hold the trials
+    finished. Results do not depend on the device or process count, the wave size, the
+    chunking or resumes (:mod:`aspjax.sweep.program`)."""
+    t_start = time.perf_counter()
+    names, configs, programs = planned_programs(config)
+    parts, totals = [], {"trace_s": 0.0, "compile_s": 0.0, "compute_s": 0.0, "steps": 0.0, "steps_done": 0.0}
+    budget = stop_after_chunks
+    layout_timing = {}
+    for k, program in enumerate(programs):
+        on_program(k, len(programs), [names[i] for i in program.members])
+        group = [configs[i] for i in program.members]
+        part, timing = run_program(program, group, program_folder(out_dir, k, len(programs)), on_progress=on_progress,
+                                   stop_after_chunks=budget, devices=devices, on_note=on_note, wave_trials=wave_trials)
+        parts.append(part)
+        for key in ("trace_s", "compile_s", "compute_s"):
+            totals[key] += timing[key]
+        totals["steps"] += timing["steps_this_run"]
+        totals["steps_done"] += timing["steps_done"]
+        layout_timing = {k2: timing[k2] for k2 in ("devices", "block_trials")}
+        layout_timing["waves"] = layout_timing.get("waves", 0) + timing["waves"]
+        if budget is not None:
+            budget -= timing["chunks_run"]
+            if budget <= 0 and k + 1 < len(programs):
+                break
+    # variant-major order over the programs (a program holds any variants of the run)
+    ids = [p["ids"] for p in parts]
+    order = np.argsort(np.concatenate([i.variant for i in ids]), kind="stable")
+    cat = lambda xs: np.concatenate(xs)[order]
+    all_ids = Identities(*(cat([getattr(i, f) for i in ids]) for f in ("pose_number", "rate", "seed", "variant")))
+    offsets = np.cumsum([0] + [len(i) for i in ids])
+    trace_parts = []
+    for p, lo in zip(parts, offsets):  # where each program's rows land in the merged order
+        mine = (order >= lo) & (order < lo + len(p["ids"]))
+        if mine.any():
+            trace_parts.append((np.flatnonzero(mine), p["traces"], order[mine] - lo))
+    traces = parts[0]["traces"] if len(parts) == 1 else _RowTraces(_in_row_order(trace_parts))
+    n = len(all_ids)
+    timing = {**layout_timing, "programs": len(programs), "trace_s": totals["trace_s"], "compile_s": totals["compile_s"],
+              "compute_s": totals["compute_s"], "wall_s": time.perf_counter() - t_start, "trials": n,
+              "steps_this_run": totals["steps"] / max(n, 1), "steps_done": totals["steps_done"] / max(n, 1),
+              "env_steps_per_s": totals["steps"] / totals["compute_s"] if totals["compute_s"] else 0.0}
+    failed_step = cat([p["failed_step"] for p in parts])
+    metrics = {m: cat([p["metrics"][m] for p in parts]) for m in parts[0]["metrics"]}
+    networks = [b.network for program in programs for b in program.built]
+    by_variant = dict(zip([i for program in programs for i in program.members], networks))
+    return Results(config, names, configs, all_ids, metrics, traces, failed_step >= 0, failed_step, timing,
+                   [by_variant[i] for i in sorted(by_variant)], cat([p["start_poses"] for p in parts]))
+
+
+def _in_row_order(trace_parts) -> list[tuple[Mapping, np.ndarray]]:
+    """(positions, traces, rows) per program -> (traces, rows) runs in the merged row order."""
+    pieces = []
+    for positions, traces, rows in trace_parts:
+        cuts = np.flatnonzero(np.diff(positions) != 1) + 1  # consecutive runs of merged positions
+        for pos, rws in zip(np.split(positions, cuts), np.split(rows, cuts)):
+            pieces.append((pos[0], traces, rws))
+    return [(traces, rows) for _, traces, rows in sorted(pieces, key=lambda p: p[0])]
+
+
+def run_program(
+    program: Program,
+    configs: list[SweepConfig],
+    out_dir: pathlib.Path | None = None,
+    on_progress: Callable[[Progress], None] | None = None,
+    stop_after_chunks: int | None = None,
+    devices: int | None = None,
+    on_note: Callable[[str], None] = lambda message: None,
+    wave_trials: int = WAVE_TRIALS,
+) -> tuple[dict, dict]:
+    """Run the trials of one compiled program (its variants ``configs``, which share their
+    poses, rates and seeds), wave by wave, as one batched rollout.
+
+    The trial axis is sharded over ``devices`` local devices per process (all when None;
+    see :func:`aspjax.sweep.processes.trial_sharding`), each device running its share in
+    blocks of ``trials_per_block`` trials (:func:`aspjax.sweep.program.blockwise`), so the
+    results are the same whatever the device or process count; padding trials are dropped.
+    Programs of more than ``wave_trials`` trials run in waves of whole blocks
+    (:func:`aspjax.sweep.program.wave_blocks`): a wave's per-trial rows are kept and its
+    traces written out (to ``out_dir/traces/*.npy``) before the next starts, so memory does
+    not grow with the number of trials beyond those rows. With ``out_dir`` a checkpoint is
+    written there after each chunk and an existing one of the same fingerprint is resumed
+    (one process: whatever the device count; several: with the same layout; an unreadable
+    one is moved aside and ``on_note`` told). ``on_progress`` is called after compiling and
+    after each chunk. Returns the finished trials' columns and the timing."""
+    t_start = time.perf_counter()
+    config = configs[0]
+    trial = program.trial
+    ids = trial_identities(config, program.members)
+    n = len(ids)
+    fingerprint = program_fingerprint(configs)
+    sharding = trial_sharding(devices)
+    key_data = ids.key_data(config.base_seed)
+    start_poses = program.trial_starts(config, ids)
+    init, chunk = compiled_programs(trial, config, sharding, fingerprint, [b.network for b in program.built])
+    params_of = lambda lo, hi: program.trial_params(ids.variant[lo:hi])
+    ckpt = None
+    if out_dir is not None:
+        pathlib.Path(out_dir).mkdir(parents=True, exist_ok=True)
+        ckpt = pathlib.Path(out_dir) / checkpoints.checkpoint_name()
+    done_chunks, resume_from = checkpoints.resume_point(ckpt, fingerprint, sharding, on_note)
+    meta = checkpoints.checkpoint_meta(resume_from) if resume_from is not None else None
+    per_wave = meta["wave_blocks"] if meta else wave_blocks(n, config.trials_per_block, wave_trials)
+    wave_size = per_wave * config.trials_per_block
+    n_waves = -(-n // wave_size)  # wave_count, but with the checkpoint's wave size on a resume
+    plan, every = chunk_plan(config), config.record_every
+    steps_of = [r * every + t for r, t in plan]
+    lead = jax.process_index() == 0
+    store = TraceStore(None if out_dir is None else pathlib.Path(out_dir) / "traces", n, sum(r for r, _ in plan)) if lead else None
+    rows = {}  # trials.csv column -> (n,) host array, filled as waves finish
+
+    def wave_inputs(w: int):
+        lo, hi = w * wave_size, min(n, (w + 1) * wave_size)
+        layout = TrialLayout(sharding, hi - lo, config.trials_per_block)
+        params = jax.tree_util.tree_map(layout.put, params_of(lo, hi))
+        carry = init(layout.put(start_poses[lo:hi]), params)
+        return lo, hi, layout, carry, layout.put(ids.rate[lo:hi]), layout.put(key_data[lo:hi]), params
+
+    wave = 0 if not done_chunks else (done_chunks - 1) // len(plan)
+    lo, hi, layout, carry, rates, keys, params = wave_inputs(wave)
+    traces = {}  # name -> (wave trials, records so far, ...)
+    if resume_from is not None:
+        _, saved, traces, rows = checkpoints.load_checkpoint(resume_from, layout.checkpoint_rows, layout.local_rows(carry))
+        carry = layout.from_local_rows(saved)
+
+    # trace and compile each distinct chunk shape ahead of time, so both are reported apart
+    # (a warm persistent compilation cache skips the compiling, never the tracing); a run
+    # whose every chunk is in the checkpoint only rewrites its outputs and compiles nothing
+    shapes = sorted(set(plan)) if done_chunks < n_waves * len(plan) else []
+    t0 = time.perf_counter()
+    lowered = {shape: chunk.lower(carry, rates, keys, params, records=shape[0], tail=shape[1]) for shape in shapes}
+    t1 = time.perf_counter()
+    compiled = {shape: low.compile() for shape, low in lowered.items()}
+    trace_s, compile_s = t1 - t0, time.perf_counter() - t1
+
+    n_chunks = len(plan)
+    g = done_chunks  # chunks done over all waves; the checkpoint holds the wave of the last one
+    steps_done = sum(min(wave_size, n - (c // n_chunks) * wave_size) * steps_of[c % n_chunks] for c in range(g))  # trial-steps
+    compute_s, steps_this_run, chunks_run = 0.0, 0, 0
+    report = on_progress or (lambda progress: None)
+    report(Progress(steps_done / n, config.total_steps, 0, 0.0, n))
+    finished = wave * wave_size  # trials whose rows are in ``rows``
+    while True:
+        if g - wave * n_chunks == n_chunks:  # the wave is complete: keep its rows, write its traces
+            _finish_wave(params_of(lo, hi), config, layout.gather(carry), traces, lo, rows, store, n)
+            finished, wave = hi, wave + 1
+            if wave == n_waves:
+                break
+            lo, hi, layout, carry, rates, keys, params = wave_inputs(wave)
+            traces = {}
+            continue
+        if stop_after_chunks is not None and chunks_run >= stop_after_chunks:
+            break
+        t0 = time.perf_counter()
+        carry, chunk_traces = compiled[plan[g % n_chunks]](carry, rates, keys, params)
+        new = layout.gather(chunk_traces)
+        compute_s += time.perf_counter() - t0
+        traces = {k: np.concatenate([traces[k], v], axis=1) if k in traces else v for k, v in new.items()}
+        steps_this_run += (hi - lo) * steps_of[g % n_chunks]
+        steps_done += (hi - lo) * steps_of[g % n_chunks]
+        g, chunks_run = g + 1, chunks_run + 1
+        if ckpt is not None:
+            checkpoints.save_checkpoint(ckpt, g, fingerprint, layout.checkpoint_rows, layout.local_rows(carry), traces,
+                                        rows, wave_blocks=per_wave, keep_previous=not layout.single)
+        report(Progress(steps_done / n, config.total_steps, steps_this_run / n, compute_s, n))
+
+    failed_step = rows["failed_step"][:finished] if rows else np.zeros(0, np.int64)
+    metrics = {k: v[:finished] for k, v in rows.items() if k != "failed_step"}
+    kept = {k: v[:finished] for k, v in (store.arrays if store is not None else {}).items()}
+    timing = {"devices": layout.n_devices, "block_trials": layout.block, "padded_trials": layout.n_padded * n_waves, "waves": n_waves,
+              "wave_trials": wave_size, "trace_s": trace_s, "compile_s": compile_s, "compute_s": compute_s,
+              "wall_s": time.perf_counter() - t_start, "steps_this_run": steps_this_run, "steps_done": steps_done,
+              "chunks_run": chunks_run, "env_steps_per_s": steps_this_run / compute_s if compute_s else 0.0}
+    part = {"ids": ids.take(slice(0, finished)), "metrics": metrics, "traces": kept, "failed_step": failed_step,
+            "start_poses": start_poses[:finished]}
+    return part, timing
+
+
+def _finish_wave(params: TrialParams, config: SweepConfig, final, traces, lo: int, rows: dict, store: TraceStore | None, n: int) -> None:
+    """Add a finished wave's trials.csv rows (from its final ``(state, metrics)`` and its
+    trials' params on the host) to ``rows`` at ``lo``, and write its traces to ``store``."""
+    state, metrics = final
+    columns = trial_columns(metrics, state.w, params.w_init, params.w_target, params.hidden, config.control_dt, config.duration)
+    columns["failed_step"] = np.asarray(metrics.failed_step).astype(np.int64)
+    for name, values in columns.items():
+        rows.setdefault(name, np.zeros(n, values.dtype))[lo:lo + len(values)] = values
+    if store is not None:
+        store.write(lo, traces)

@@ -1,0 +1,151 @@
+"""The blocked chunk program: every trial of a program as ONE batched rollout,
+``jit(shard_map(lax.map(vmap(scan(step + accumulate)))))``.
+
+The trial axis is sharded over the devices (:mod:`aspjax.sweep.processes`), each device's
+share runs in fixed-size blocks (:func:`blockwise`), and a trial's time is cut into chunks
+(:func:`chunk_plan`) between which the driver checkpoints. The blocks make each trial's
+arithmetic independent of the device layout, so results do not depend on the number of
+devices or processes, the chunking or resumes.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+from typing import Callable
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from aspjax import numerics
+from aspjax.metrics import Metrics, degree_of_association
+from aspjax.sweep.config import SweepConfig
+from aspjax.trial import StepRecord, Trial, TrialParams, measured_step
+
+
+def chunk_plan(config: SweepConfig) -> list[tuple[int, int]]:
+    """Chunks as (records, tail steps): each chunk runs records * record_every + tail steps.
+
+    Prefers a chunk length that divides the trial evenly (one compile); otherwise the last
+    chunk is shorter (a second compile).
+    """
+    total, every = config.total_steps, config.record_every
+    target = max(every, int(round(config.chunk_seconds / config.control_dt / every)) * every)
+    candidates = [c for c in range(every, total + 1, every) if total % c == 0 and 0.5 * target <= c <= 1.5 * target]
+    chunk = min(candidates, key=lambda c: abs(c - target)) if candidates else min(target, total)
+    plan, done = [], 0
+    while done < total:
+        n = min(chunk, total - done)
+        plan.append((n // every, n % every))
+        done += n
+    return plan
+
+
+def trace_sample(params: TrialParams, record: StepRecord, metrics: Metrics) -> dict[str, jax.Array]:
+    """What a sweep keeps of every ``record_every``-th step (``Results.traces``), by name."""
+    return {
+        "xy": record.pose[:2],  # axle position
+        "collisions": metrics.collisions,  # so far
+        "association": degree_of_association(record.weights, params.w_init, params.w_target),
+        "speed_sum": record.speeds[0] + record.speeds[1],  # left + right commanded (rad/s)
+        "conditioned": record.conditioned.mean(),  # the bell, or mean sonar / 1024
+        "touching": jnp.any(record.touch > 0),
+    }
+
+
+def blockwise(fn: Callable, block: int, sharding: jax.sharding.NamedSharding) -> Callable:
+    """``fn`` (a batched function of ``block`` trials) over a trial axis sharded on ``sharding``'s
+    mesh: each device runs its share as ``lax.map`` over blocks of ``block`` trials.
+
+    Every device therefore executes the same compiled block, whatever the number of devices
+    or processes, and a trial sits at the same place in its block: its arithmetic, rounding
+    included, does not depend on the layout. (XLA's CPU backend rounds some vectorised
+    operations differently for another batch size.) Each device's share must be a multiple
+    of ``block``; every argument and result has the trial axis first.
+    """
+    spec = jax.sharding.PartitionSpec(sharding.spec[0])
+
+    def local(*args):
+        n = jax.tree_util.tree_leaves(args)[0].shape[0]
+        split = lambda x: x.reshape((n // block, block) + x.shape[1:])
+        out = jax.lax.map(lambda blk: fn(*blk), jax.tree_util.tree_map(split, args))
+        return jax.tree_util.tree_map(lambda x: x.reshape((n,) + x.shape[2:]), out)
+
+    # check_vma off: MJX's solver has lax.cond branches the varying-axis check rejects
+    return jax.shard_map(local, mesh=sharding.mesh, in_specs=spec, out_specs=spec, check_vma=False)
+
+
+def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding) -> Callable:
+    """``chunk(carry, rates, raw_keys, params, records, tail) -> (carry, traces)``: every
+    trial runs ``records * record_every + tail`` steps with its own :class:`TrialParams`;
+    ``carry`` is (TrialState, Metrics) per trial.
+
+    The time loops run over the block's vmapped step (scan of vmap), not over one trial's
+    step under vmap: the same program after batching, but vmap of a scan batches the
+    scan's body again at every nesting level, and tracing the chunk took ~2 s longer
+    (docs/metrics.md, Speed)."""
+    # every leaf (zero-size ones too) keeps the trial axis sharded, so chunk i's output
+    # is exactly the input chunk i + 1 was compiled for
+    @functools.partial(numerics.jit, static_argnames=("records", "tail"), out_shardings=sharding)
+    def chunk(carry, rates, raw_keys, params, records: int, tail: int):
+        def run_block(c, r, k, p):
+            keys = jax.vmap(jax.random.wrap_key_data)(k)
+            step_block = jax.vmap(lambda c, r, k, p: measured_step(trial, c, r, k, p))
+            advance = lambda c, _: (step_block(c, r, keys, p)[0], None)
+
+            def sample(c, _):
+                # only the last step's record is kept: the others are never stacked (a scan's
+                # stacked outputs are not pruned; for long record_every they cost GiBs)
+                if record_every > 1:
+                    c = jax.lax.scan(advance, c, None, length=record_every - 1)[0]
+                c, last = step_block(c, r, keys, p)
+                return c, jax.vmap(trace_sample)(p, last, c[1])
+
+            c, traces = jax.lax.scan(sample, c, None, length=records)
+            if tail:
+                c = jax.lax.scan(advance, c, None, length=tail)[0]
+            return c, jax.tree_util.tree_map(lambda x: jnp.moveaxis(x, 0, 1), traces)  # (block, records, ...)
+
+        return blockwise(run_block, block, sharding)(carry, rates, raw_keys, params)
+
+    return chunk
+
+
+#: Trials simulated together before their results are written out and the next wave
+#: starts: memory is bounded by the wave, not the sweep (docs/metrics.md).
+WAVE_TRIALS = 2048
+
+
+def wave_blocks(n_trials: int, block: int, wave_trials: int = WAVE_TRIALS) -> int:
+    """Blocks per wave: the largest divisor of the sweep's block count that holds at most
+    ``wave_trials`` trials (at least one block). A divisor, so every wave has the same
+    padded shape and one compiled chunk serves them all; the waves are consecutive runs
+    of blocks, the same whatever the device layout."""
+    n_blocks = -(-n_trials // block)
+    return max(b for b in range(1, n_blocks + 1) if n_blocks % b == 0 and (b == 1 or b * block <= wave_trials))
+
+
+def wave_count(n_trials: int, block: int, wave_trials: int = WAVE_TRIALS) -> int:
+    """How many waves of :func:`wave_blocks` blocks the sweep runs in."""
+    return -(-n_trials // (wave_blocks(n_trials, block, wave_trials) * block))
+
+
+_PROGRAMS: dict = {}
+MAX_KEPT_PROGRAMS = 8
+
+
+def compiled_programs(trial: Trial, config: SweepConfig, sharding, fingerprint: str, networks: list) -> tuple[Callable, Callable]:
+    """The jitted ``init`` and chunk functions of a run, kept per process (the last
+    ``MAX_KEPT_PROGRAMS`` built) for runs of the same configs and network weights: jit's own
+    caches then skip re-tracing them, as when a stopped run is resumed in the same process."""
+    weights = hashlib.sha256(b"".join(np.asarray(x).tobytes() for x in jax.tree_util.tree_leaves(networks))).hexdigest()
+    block = config.trials_per_block
+    key = (fingerprint, weights, config.record_every, block, sharding)
+    if key not in _PROGRAMS:
+        if len(_PROGRAMS) >= MAX_KEPT_PROGRAMS:
+            _PROGRAMS.pop(next(iter(_PROGRAMS)))
+        init = numerics.jit(blockwise(jax.vmap(lambda pose, p: (trial.init(pose, p), trial.init_metrics(pose))), block, sharding),
+                            out_shardings=sharding)
+        _PROGRAMS[key] = init, make_chunk_fn(trial, config.record_every, block, sharding)
+    return _PROGRAMS[key]
