@@ -79,6 +79,12 @@ class TopView:
         plt.close(self.fig)
 
 
+def scene_model(replay):
+    """The MuJoCo model a 3-D frame of ``replay`` draws: the MJCF of the world its trial ran
+    in (its own walls, as the sweep built them)."""
+    return replay.env.mj_model
+
+
 class MujocoView:
     """Frames from MuJoCo's own renderer on the MJCF of the world the trial ran in (its own
     walls: the sweep's env, built by :func:`aspjax.sweep.build`), a camera above and behind
@@ -87,7 +93,7 @@ class MujocoView:
     def __init__(self, replay, size_px: int = 480):
         import mujoco
 
-        self.model = replay.env.mj_model
+        self.model = scene_model(replay)
         self.data = mujoco.MjData(self.model)
         self.renderer = mujoco.Renderer(self.model, size_px, size_px)
         self.camera = mujoco.MjvCamera()

@@ -5,15 +5,17 @@ What a user builds on: :func:`build` (a config -> its world, network, bound tria
 poses), :func:`run`, :class:`Results`, :func:`write_outputs`, the config schema
 (:class:`SweepConfig`, :func:`load_config`). Modules by job: ``config`` (the schema),
 ``identity`` (trial identities and keys), ``builder`` (the one builder), ``program`` (the
-blocked chunk program), ``driver`` (the run over programs, waves and chunks, the memory
-plan), ``checkpoints``, ``processes`` (devices, hosts), ``tables``, ``claims``, ``figures``,
+blocked chunk program), ``plan`` (programs, their folders, the memory plan), ``driver``
+(the run over programs, waves and chunks), ``results``, ``checkpoints``, ``processes`` (devices, hosts), ``tables``, ``claims``, ``figures``,
 ``study`` (claims per variant), ``report`` (the one writer), ``closed_loop`` (one AR-0 trial
 per start, drawn).
 """
 
 from aspjax.sweep.builder import Built, Program, build, build_program
 from aspjax.sweep.config import ConfigError, SweepConfig, dump_config, from_dict, load_config, variant_configs
-from aspjax.sweep.driver import Results, memory_plan, run
+from aspjax.sweep.driver import run
+from aspjax.sweep.plan import memory_plan
+from aspjax.sweep.results import Results
 from aspjax.sweep.identity import trial_identities, trial_key
 from aspjax.sweep.report import write_outputs
 

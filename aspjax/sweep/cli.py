@@ -179,6 +179,7 @@ def main(argv: list[str] | None = None) -> int:
     from aspjax.sweep import checkpoints, driver
     from aspjax.sweep.builder import programs_of
     from aspjax.sweep.config import variant_configs
+    from aspjax.sweep.plan import memory_plan
     from aspjax.sweep.program import wave_count
     from aspjax.train.io import ParamsFileError
 
@@ -188,7 +189,7 @@ def main(argv: list[str] | None = None) -> int:
     variants = variant_configs(config, args.config)
     groups = programs_of([c for _, c in variants])
     try:
-        needed, available = driver.memory_plan(config, n_dev), available_memory()
+        needed, available = memory_plan(config, n_dev), available_memory()
     except ParamsFileError as err:
         return _error(err)
     if not quiet:

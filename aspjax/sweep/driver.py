@@ -1,14 +1,12 @@
 """The one run path: :func:`run` runs every variant of a config (a plain sweep is a study of
 one variant), one compiled program per structure (:func:`aspjax.sweep.builder.programs_of`),
 each program wave by wave and chunk by chunk with a checkpoint after each chunk
-(:func:`run_program`), and returns one :class:`Results`. :func:`memory_plan` sizes the run
-from the programs and waves it will run.
+(:func:`run_program`), and returns one :class:`aspjax.sweep.results.Results`. The plan of
+programs and the memory they need: :mod:`aspjax.sweep.plan`.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import hashlib
 import os
 import pathlib
 import time
@@ -16,99 +14,18 @@ from collections.abc import Mapping
 from typing import Callable, NamedTuple
 
 import jax
-import jax.numpy as jnp
 import numpy as np
 
 from aspjax.metrics import trial_columns
 from aspjax.sweep import checkpoints
-from aspjax.sweep.builder import Program, build_program, programs_of
-from aspjax.sweep.config import SweepConfig, variant_configs
+from aspjax.sweep.builder import Program
+from aspjax.sweep.config import SweepConfig
 from aspjax.sweep.identity import Identities, trial_identities
-from aspjax.sweep.processes import TrialLayout, padded_trials, trial_sharding
-from aspjax.sweep.program import WAVE_TRIALS, chunk_plan, compiled_programs, trace_sample, wave_blocks
-from aspjax.trial import TrialParams, blank_record
-
-
-class _RowTraces(Mapping):
-    """Traces of some rows of other traces, read on access (a variant's, a merged run's)."""
-
-    def __init__(self, parts: list[tuple[Mapping, np.ndarray]]):
-        self.parts = parts  # (traces, rows of them), concatenated in order
-        self.names = list(parts[0][0]) if parts else []
-
-    def __getitem__(self, name):
-        arrays = [traces[name][rows] for traces, rows in self.parts]
-        return arrays[0] if len(arrays) == 1 else np.concatenate(arrays)
-
-    def __iter__(self):
-        return iter(self.names)
-
-    def __len__(self):
-        return len(self.names)
-
-
-@dataclasses.dataclass
-class Results:
-    """What a run produced, every variant's trials in one order (variant, start pose, rate,
-    seed). Arrays are per trial (n,) unless noted."""
-
-    config: SweepConfig  # the run's config (with its ``variants:`` section for a study)
-    names: list[str]  # variant names, in order (the config's name for a plain sweep)
-    configs: list[SweepConfig]  # each variant's config
-    ids: Identities  # ``ids.variant`` indexes ``names``
-    metrics: dict[str, np.ndarray]  # trials.csv column -> (n,)
-    traces: Mapping[str, np.ndarray]  # trace_sample name -> (n, records, ...), read on access
-    failed: np.ndarray  # (n,) bool
-    failed_step: np.ndarray  # (n,) int, -1 if not failed
-    timing: dict[str, float]
-    networks: list  # each variant's network
-    start_poses: np.ndarray  # (n, 3) each trial's start pose
-
-    @property
-    def is_study(self) -> bool:
-        """A run of a config with a ``variants:`` section (its trials.csv names the variant)."""
-        return self.config.variants is not None
-
-    @property
-    def network(self):
-        return self.networks[0]
-
-    def variant(self, v: int) -> "Results":
-        """The trials of variant ``v`` as the Results of its own config (what the tables,
-        claims and figures of one variant read); itself for a run of one variant."""
-        if len(self.names) == 1:
-            return self
-        rows = np.flatnonzero(self.ids.variant == v)
-        ids = self.ids.take(rows)
-        ids = dataclasses.replace(ids, variant=np.zeros_like(ids.variant))
-        return Results(self.configs[v], [self.names[v]], [self.configs[v]], ids, {m: x[rows] for m, x in self.metrics.items()},
-                       _RowTraces([(self.traces, rows)]), self.failed[rows], self.failed_step[rows], self.timing, [self.networks[v]],
-                       self.start_poses[rows])
-
-    def select(self, rate=None, pose=None) -> np.ndarray:
-        """Mask of the finished (not failed) trials of ``rate`` and/or start ``pose`` (a pose number)."""
-        sel = ~self.failed
-        if rate is not None:
-            sel = sel & np.isclose(self.ids.rate, rate)
-        if pose is not None:
-            sel = sel & (self.ids.pose_number == pose)
-        return sel
-
-    def record_times(self) -> np.ndarray:
-        """Simulated time (s) at the end of each trace record."""
-        cfg = self.config
-        return (np.arange(len(chunk_plan_records(cfg))) + 1) * cfg.record_every * cfg.control_dt
-
-
-def chunk_plan_records(config: SweepConfig) -> range:
-    """The trace records of one trial (one per ``record_every`` control steps)."""
-    return range(sum(r for r, _ in chunk_plan(config)))
-
-
-def differing_results(a: Results, b: Results) -> list[str]:
-    """The traces and metrics in which two runs' results are not bit-identical (NaN equal)."""
-    bad = [f"trace {k}" for k in a.traces if not np.array_equal(a.traces[k], b.traces[k])]
-    return bad + [k for k in a.metrics if not np.array_equal(a.metrics[k], b.metrics[k], equal_nan=True)]
+from aspjax.sweep.plan import memory_plan, planned_programs, program_fingerprint, program_folder  # noqa: F401 (memory_plan: the API)
+from aspjax.sweep.processes import TrialLayout, trial_sharding
+from aspjax.sweep.program import WAVE_TRIALS, chunk_plan, compiled_programs, wave_blocks
+from aspjax.sweep.results import Results, TraceStore, _RowTraces, differing_results  # noqa: F401 (differing_results: the API)
+from aspjax.trial import TrialParams
 
 
 class Progress(NamedTuple):
@@ -119,99 +36,6 @@ class Progress(NamedTuple):
     steps_this_run: int
     compute_s: float  # wall seconds spent simulating in this run
     n_trials: int
-
-
-class TraceStore:
-    """The traces of every trial, ``(n_trials, records, ...)`` per name, filled wave by
-    wave: ``.npy`` files under ``folder``, written with plain file writes and read back
-    memory-mapped (``arrays``), so a sweep's traces never need to fit in memory; or host
-    arrays when ``folder`` is None."""
-
-    def __init__(self, folder: pathlib.Path | None, n_trials: int, records: int):
-        self.folder, self.n, self.records, self.arrays = folder, n_trials, records, {}
-
-    def write(self, start: int, traces: dict[str, np.ndarray]) -> None:
-        """Rows ``start ..`` of every trace (a finished wave's, all its records)."""
-        for name, values in traces.items():
-            shape, dtype = (self.n, self.records) + values.shape[2:], values.dtype
-            if self.folder is None:
-                self.arrays.setdefault(name, np.zeros(shape, dtype))[start:start + len(values)] = values
-                continue
-            path = self.folder / f"{name}.npy"
-            if name not in self.arrays:
-                self.folder.mkdir(parents=True, exist_ok=True)
-                old = np.load(path, mmap_mode="r") if path.exists() else None
-                if old is None or old.shape != shape or old.dtype != dtype:
-                    del old
-                    np.lib.format.open_memmap(path, mode="w+", dtype=dtype, shape=shape).flush()  # header + sparse file
-                self.arrays[name] = np.load(path, mmap_mode="r")
-            row = int(np.prod(shape[1:])) * dtype.itemsize
-            with open(path, "r+b") as f:  # not through the mapping: written pages never count as this process's memory
-                f.seek(self.arrays[name].offset + start * row)
-                f.write(np.ascontiguousarray(values).tobytes())
-
-
-def program_fingerprint(configs: list[SweepConfig]) -> str:
-    """What a program's checkpoint must match: its one config's fingerprint, or a hash of
-    its variants' (a checkpoint of other variants is never resumed)."""
-    if len(configs) == 1:
-        return configs[0].fingerprint()
-    return hashlib.sha256(" ".join(c.fingerprint() for c in configs).encode()).hexdigest()
-
-
-def program_folder(out_dir, k: int, n_programs: int) -> pathlib.Path | None:
-    """Where program ``k`` of ``n_programs`` keeps its checkpoint and traces: the output
-    folder itself for a run of one program, else ``programs/<k>/`` in it."""
-    if out_dir is None:
-        return None
-    return pathlib.Path(out_dir) if n_programs == 1 else pathlib.Path(out_dir) / "programs" / str(k)
-
-
-_BUILT: dict = {}
-
-
-def planned_programs(config: SweepConfig) -> tuple[list[str], list[SweepConfig], list[Program]]:
-    """The run's variant names, configs and built programs, in the run's order. Built once
-    per process for the same variants (the memory plan and the run share them)."""
-    named = variant_configs(config)
-    names, configs = [n for n, _ in named], [c for _, c in named]
-    programs = []
-    for members in programs_of(configs):
-        group = [configs[i] for i in members]
-        key = (program_fingerprint(group), tuple(members), tuple(c.network for c in group))
-        if key not in _BUILT:
-            if len(_BUILT) >= 4:
-                _BUILT.pop(next(iter(_BUILT)))
-            _BUILT[key] = build_program(group, tuple(members))
-        programs.append(_BUILT[key])
-    return names, configs, programs
-
-
-def memory_plan(config: SweepConfig, n_devices: int, wave_trials: int = WAVE_TRIALS) -> int:
-    """Bytes a run of ``config`` is expected to need at its peak, from the programs and waves
-    it will run: for each program, the shapes of one trial's state and trace sample
-    (``jax.eval_shape`` and :func:`aspjax.trial.blank_record`: no step is traced or run) and
-    its trial counts give a fixed base for JAX and the compiled program, the wave's state
-    (on the devices and its checkpoint copy) and traces (as gathered, concatenated and
-    saved); the largest program counts, plus every trial's trials.csv row and the rows of
-    one rate that a figure reads back. Calibrated in benchmarks/sweep_memory.py."""
-    _, configs, programs = planned_programs(config)
-    nbytes = lambda tree: sum(x.size * x.dtype.itemsize for x in jax.tree_util.tree_leaves(tree))
-    base, waves, read_back = 1 << 30, [], []
-    for program in programs:
-        first = configs[program.members[0]]
-        trial = program.trial
-        params = jax.tree_util.tree_map(lambda x: x[0], program.params)
-        carry = jax.eval_shape(lambda p: (trial.init(p, params), trial.init_metrics(p)), jnp.zeros(3, jnp.float32))
-        sample = jax.eval_shape(lambda c: trace_sample(params, blank_record(c[0]), c[1]), carry)
-        n, block = first.n_trials * len(program.members), first.trials_per_block
-        wave = wave_blocks(n, block, wave_trials) * block
-        wave_padded = padded_trials(min(n, wave), n_devices, block)
-        trace_row = len(chunk_plan_records(first)) * nbytes(sample)
-        waves.append(wave_padded * (3 * nbytes(carry) + nbytes(params) + 3 * trace_row))
-        read_back.append(-(-first.n_trials // len(first.rates)) * trace_row)
-    n_all = config.n_trials * len(configs)
-    return int(base + max(waves) + n_all * 400 + max(read_back))
 
 
 def run(

@@ -89,9 +89,11 @@ def mean_std(row: dict | None, metric: str, fmt: str = "{:.1f}") -> str:
 
 
 def write_summary_csv(path: pathlib.Path, rows: list[dict]) -> None:
+    """summary.csv: the group rows, starts labelled as in trials.csv (``all`` for the pooled rows)."""
     keys = list(rows[0].keys())
+    label = lambda pose: pose if pose == "all" else pose_label(pose)
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         for r in rows:
-            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+            w.writerow({k: label(v) if k == "start_pose" else (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})

@@ -1,0 +1,127 @@
+"""What a run produced: :class:`Results` (every variant's trials in one order, with a view
+per variant), and :class:`TraceStore`, where a run's per-step traces live (``.npy`` files,
+read back memory-mapped)."""
+
+from __future__ import annotations
+
+import dataclasses
+import pathlib
+from collections.abc import Mapping
+
+import numpy as np
+
+from aspjax.sweep.config import SweepConfig
+from aspjax.sweep.identity import Identities
+from aspjax.sweep.program import chunk_plan
+
+
+class _RowTraces(Mapping):
+    """Traces of some rows of other traces, read on access (a variant's, a merged run's)."""
+
+    def __init__(self, parts: list[tuple[Mapping, np.ndarray]]):
+        self.parts = parts  # (traces, rows of them), concatenated in order
+        self.names = list(parts[0][0]) if parts else []
+
+    def __getitem__(self, name):
+        arrays = [traces[name][rows] for traces, rows in self.parts]
+        return arrays[0] if len(arrays) == 1 else np.concatenate(arrays)
+
+    def __iter__(self):
+        return iter(self.names)
+
+    def __len__(self):
+        return len(self.names)
+
+
+@dataclasses.dataclass
+class Results:
+    """What a run produced, every variant's trials in one order (variant, start pose, rate,
+    seed). Arrays are per trial (n,) unless noted."""
+
+    config: SweepConfig  # the run's config (with its ``variants:`` section for a study)
+    names: list[str]  # variant names, in order (the config's name for a plain sweep)
+    configs: list[SweepConfig]  # each variant's config
+    ids: Identities  # ``ids.variant`` indexes ``names``
+    metrics: dict[str, np.ndarray]  # trials.csv column -> (n,)
+    traces: Mapping[str, np.ndarray]  # trace_sample name -> (n, records, ...), read on access
+    failed: np.ndarray  # (n,) bool
+    failed_step: np.ndarray  # (n,) int, -1 if not failed
+    timing: dict[str, float]
+    networks: list  # each variant's network
+    start_poses: np.ndarray  # (n, 3) each trial's start pose
+
+    @property
+    def is_study(self) -> bool:
+        """A run of a config with a ``variants:`` section (its trials.csv names the variant)."""
+        return self.config.variants is not None
+
+    @property
+    def network(self):
+        return self.networks[0]
+
+    def variant(self, v: int) -> "Results":
+        """The trials of variant ``v`` as the Results of its own config (what the tables,
+        claims and figures of one variant read); itself for a run of one variant."""
+        if len(self.names) == 1:
+            return self
+        rows = np.flatnonzero(self.ids.variant == v)
+        ids = self.ids.take(rows)
+        ids = dataclasses.replace(ids, variant=np.zeros_like(ids.variant))
+        return Results(self.configs[v], [self.names[v]], [self.configs[v]], ids, {m: x[rows] for m, x in self.metrics.items()},
+                       _RowTraces([(self.traces, rows)]), self.failed[rows], self.failed_step[rows], self.timing, [self.networks[v]],
+                       self.start_poses[rows])
+
+    def select(self, rate=None, pose=None) -> np.ndarray:
+        """Mask of the finished (not failed) trials of ``rate`` and/or start ``pose`` (a pose number)."""
+        sel = ~self.failed
+        if rate is not None:
+            sel = sel & np.isclose(self.ids.rate, rate)
+        if pose is not None:
+            sel = sel & (self.ids.pose_number == pose)
+        return sel
+
+    def record_times(self) -> np.ndarray:
+        """Simulated time (s) at the end of each trace record."""
+        cfg = self.config
+        return (np.arange(len(chunk_plan_records(cfg))) + 1) * cfg.record_every * cfg.control_dt
+
+
+def chunk_plan_records(config: SweepConfig) -> range:
+    """The trace records of one trial (one per ``record_every`` control steps)."""
+    return range(sum(r for r, _ in chunk_plan(config)))
+
+
+def differing_results(a: Results, b: Results) -> list[str]:
+    """The traces and metrics in which two runs' results are not bit-identical (NaN equal)."""
+    bad = [f"trace {k}" for k in a.traces if not np.array_equal(a.traces[k], b.traces[k])]
+    return bad + [k for k in a.metrics if not np.array_equal(a.metrics[k], b.metrics[k], equal_nan=True)]
+
+
+class TraceStore:
+    """The traces of every trial, ``(n_trials, records, ...)`` per name, filled wave by
+    wave: ``.npy`` files under ``folder``, written with plain file writes and read back
+    memory-mapped (``arrays``), so a sweep's traces never need to fit in memory; or host
+    arrays when ``folder`` is None."""
+
+    def __init__(self, folder: pathlib.Path | None, n_trials: int, records: int):
+        self.folder, self.n, self.records, self.arrays = folder, n_trials, records, {}
+
+    def write(self, start: int, traces: dict[str, np.ndarray]) -> None:
+        """Rows ``start ..`` of every trace (a finished wave's, all its records)."""
+        for name, values in traces.items():
+            shape, dtype = (self.n, self.records) + values.shape[2:], values.dtype
+            if self.folder is None:
+                self.arrays.setdefault(name, np.zeros(shape, dtype))[start:start + len(values)] = values
+                continue
+            path = self.folder / f"{name}.npy"
+            if name not in self.arrays:
+                self.folder.mkdir(parents=True, exist_ok=True)
+                old = np.load(path, mmap_mode="r") if path.exists() else None
+                if old is None or old.shape != shape or old.dtype != dtype:
+                    del old
+                    np.lib.format.open_memmap(path, mode="w+", dtype=dtype, shape=shape).flush()  # header + sparse file
+                self.arrays[name] = np.load(path, mmap_mode="r")
+            row = int(np.prod(shape[1:])) * dtype.itemsize
+            with open(path, "r+b") as f:  # not through the mapping: written pages never count as this process's memory
+                f.seek(self.arrays[name].offset + start * row)
+                f.write(np.ascontiguousarray(values).tobytes())

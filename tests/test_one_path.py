@@ -1,0 +1,227 @@
+"""One path: a plain sweep is a study of one variant (one run, one set of files), one
+description of a world (its fields say which are per-trial data), one builder (the replay's
+worlds are the sweep's), and the package's layers import downward only."""
+
+import ast
+import dataclasses
+import pathlib
+import re
+
+import jax
+import numpy as np
+import pytest
+import yaml
+
+from aspjax.config import DATA, STRUCTURE, field_roles
+from aspjax.sim import EnvConfig
+from aspjax.sweep import build, build_program, dump_config, from_dict, load_config
+from aspjax.sweep.builder import programs_of
+from aspjax.sweep.cli import main as sweep_main
+from aspjax.sweep.config import DATA_KEYS, STRUCTURE_KEYS, SweepConfig, structure
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+#: A short sweep of the bay arena at the paper's geometry, from one random start.
+BAY = dict(world={"arena": "bay", "corridor_width": 0.9, "dead_end_depth": 0.3}, start_poses=[], random_starts=1, rates=[0.0, 1.0],
+           seeds=1, duration=0.64, chunk_seconds=0.64, record_every=5)
+
+
+def _wall_geoms(model) -> dict[str, np.ndarray]:
+    import mujoco
+
+    walls = [i for i in range(model.ngeom) if (mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, i) or "").startswith("wall")]
+    assert walls, "the model names its walls wall*"
+    return {field: getattr(model, field)[walls] for field in ("geom_pos", "geom_quat", "geom_size")}
+
+
+def test_replay_of_another_geometry_draws_the_sweeps_own_walls(tmp_path):
+    from aspjax.replay.frames import TopView, scene_model
+    from aspjax.replay.simulate import find_trial, load_sweep, replay_trial
+
+    (tmp_path / "resolved.yaml").write_text(dump_config(from_dict(dict(BAY, name="bay"))))
+    config = load_sweep(tmp_path)
+    replay = replay_trial(config, find_trial(config, 101, 1.0, 0))
+    swept = build(config).env
+    got, want = _wall_geoms(scene_model(replay)), _wall_geoms(swept.mj_model)
+    for field in want:  # the 3-D view's walls are the sweep's
+        np.testing.assert_array_equal(got[field], want[field], err_msg=field)
+    default = _wall_geoms(build(SweepConfig()).env.mj_model)
+    assert any(got[f].shape != default[f].shape or not np.array_equal(got[f], default[f]) for f in got)  # and not the default corridor's
+    np.testing.assert_array_equal(replay.arena.walls, swept.arena.walls)  # the top view's too
+    view = TopView(replay, 64)
+    try:
+        assert view.frame(0).shape == (64, 64, 3)
+    finally:
+        view.close()
+
+
+def test_the_3d_frames_of_two_geometries_differ(tmp_path):
+    """What a user saw: two sweeps that differ only in width and depth drew identical walls."""
+    import os
+    import subprocess
+    import sys
+
+    script = f"""
+import numpy as np
+from aspjax.replay.frames import MujocoView
+from aspjax.replay.simulate import TrialReplay
+from aspjax.sweep import build, from_dict
+frames = []
+for width, depth in ((0.55, 0.1), (0.9, 0.3)):
+    raw = {BAY!r}
+    raw["world"] = dict(raw["world"], corridor_width=width, dead_end_depth=depth)
+    built = build(from_dict(raw))
+    pose = built.start_poses[:1].astype(np.float64)
+    replay = TrialReplay(built.config, 0, pose[0], pose, np.zeros((1, 5)), np.zeros((1, 16)), np.zeros(1), np.zeros(1), np.zeros(1), built.env)
+    view = MujocoView(replay, 96)
+    frames.append(view.frame(0))
+    view.close()
+print("differ", int((frames[0] != frames[1]).any(axis=-1).sum()))
+"""
+    res = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600,
+                         env=dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl")))
+    if res.returncode != 0 and ("OpenGL" in res.stderr or "EGL" in res.stderr or "GLFW" in res.stderr):
+        pytest.skip(f"no OpenGL backend for MuJoCo's renderer: {res.stderr.strip().splitlines()[-1]}")
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert int(res.stdout.split()[-1]) > 100  # pixels that differ between the two arenas' frames
+
+
+def test_a_plain_sweep_and_a_one_variant_study_write_the_same_files(tmp_path, smoke, read_csv):
+    raw = yaml.safe_load(smoke.read_text())
+    study = dict(raw, variants={"named": [{"name": "smoke"}]})
+    (tmp_path / "smoke.yaml").write_text(yaml.safe_dump(study))  # the same name: summary.md's title names the run
+    plain, one = tmp_path / "plain", tmp_path / "one"
+    assert sweep_main([str(smoke), "--out", str(plain), "--quiet"]) == 0
+    assert sweep_main([str(tmp_path / "smoke.yaml"), "--out", str(one), "--quiet"]) == 0
+    files = {p.name for p in plain.iterdir() if p.is_file() and not p.name.startswith((".", "checkpoint"))}
+    study_files = {p.name for p in one.iterdir() if p.is_file() and not p.name.startswith((".", "checkpoint"))}
+    assert files <= study_files and study_files - files == {"variants.csv", "claims.csv", "claims.md", "claims.png", "baseline.csv"}
+    for name in sorted(files - {"trials.csv", "resolved.yaml"}):
+        assert (plain / name).read_bytes() == (one / name).read_bytes(), name
+    rows, study_rows = read_csv(plain / "trials.csv"), read_csv(one / "trials.csv")
+    assert list(study_rows[0]) == ["variant", *rows[0]]  # the study adds the variant column, nothing else differs
+    assert [{k: v for k, v in r.items() if k != "variant"} for r in study_rows] == rows and {r["variant"] for r in study_rows} == {"smoke"}
+    assert {r["start_pose"] for r in rows} == {"1", "2", "3"} and "failed_step" in rows[0]
+
+
+def test_random_starts_are_labelled_r1_everywhere(tmp_path, read_csv):
+    config = from_dict(dict(BAY, name="bay", random_starts=2))
+    path = tmp_path / "bay.yaml"
+    path.write_text(dump_config(config))
+    assert sweep_main([str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    rows = read_csv(tmp_path / "out" / "trials.csv")
+    assert {r["start_pose"] for r in rows} == {"r1", "r2"} and [r["trial"] for r in rows] == [str(i) for i in range(len(rows))]
+    assert {r["start_pose"] for r in read_csv(tmp_path / "out" / "summary.csv")} == {"r1", "r2", "all"}
+    assert "start r1" in (tmp_path / "out" / "summary.md").read_text()
+
+
+def test_the_world_description_says_which_fields_are_data_and_which_structure():
+    roles = field_roles(EnvConfig, "world.")
+    assert {k for k, r in roles.items() if r == DATA} == {"world.arena", "world.corridor_width", "world.dead_end_depth", "world.slip_noise",
+                                                         "world.sonar_noise"}
+    assert {k for k, r in roles.items() if r == STRUCTURE} == {"world.bumper_colliders", "world.drive"}
+    assert "world.control_dt" not in roles and "seeds" not in DATA_KEYS + STRUCTURE_KEYS  # fixed for a whole run
+    assert set(roles) <= set(DATA_KEYS + STRUCTURE_KEYS) and {"network", "train.hidden"} <= set(DATA_KEYS)
+    base = from_dict(dict(BAY))
+    other = {"world.arena": "corridor", "world.corridor_width": 0.55, "world.dead_end_depth": 0.1, "world.slip_noise": 0.2,
+             "world.sonar_noise": 0.0, "world.bumper_colliders": True, "world.drive": "dynamic"}
+    for key, value in other.items():
+        changed = dataclasses.replace(base, world=dataclasses.replace(base.world, **{key.split(".")[1]: value}))
+        if roles[key] == DATA:  # one program, the difference is per-trial data (TrialParams.world)
+            assert structure(changed) == structure(base) and programs_of([base, changed]) == [[0, 1]], key
+            world = build_program([base, changed]).params.world
+            assert any(not np.array_equal(leaf[0], leaf[1]) for leaf in jax.tree_util.tree_leaves(world)), key
+        else:  # one program per value
+            assert structure(changed) != structure(base) and programs_of([base, changed]) == [[0], [1]], key
+
+
+def test_a_config_in_the_old_form_is_read_with_one_note(tmp_path, capsys, smoke):
+    raw = yaml.safe_load(smoke.read_text())
+    world = raw.pop("world")
+    old = dict(raw, arena=world.pop("arena"), corridor_width=None, world=world)  # null: the layout's default, its named starts
+    (tmp_path / "old.yaml").write_text(yaml.safe_dump(old))
+    notes = []
+    config = load_config(tmp_path / "old.yaml", on_note=notes.append)
+    assert len(notes) == 1 and "'world.arena'" in notes[0] and "'world.corridor_width'" in notes[0]
+    assert config.world.arena == "corridor" and config.world.corridor_width is None
+    new = dict(raw, world=dict(world, arena="corridor"))
+    (tmp_path / "new.yaml").write_text(yaml.safe_dump(new))
+    assert load_config(tmp_path / "new.yaml", {"name": "old"}) == config  # the same config, the same fingerprint
+    with pytest.warns(FutureWarning, match="old form"):
+        load_config(tmp_path / "old.yaml")
+    # the CLI says it in one line and writes resolved.yaml in the new form
+    assert sweep_main([str(tmp_path / "old.yaml"), "--out", str(tmp_path / "out"), "--seeds", "1", "--duration", "0.32", "--quiet"]) == 0
+    err = [line for line in capsys.readouterr().err.splitlines() if "note" in line]
+    assert len(err) == 1 and "old form" in err[0]
+    resolved = yaml.safe_load((tmp_path / "out" / "resolved.yaml").read_text())
+    assert "arena" not in resolved and resolved["world"]["arena"] == "corridor"
+
+
+# -- the house -------------------------------------------------------------------------
+
+def _layers() -> list[list[str]]:
+    """docs/layout.md's first sentence: the layers, lowest first."""
+    text = (ROOT / "docs" / "layout.md").read_text()
+    line = re.search(r"Lower layers never import higher ones: (.*?)\.\n", text, re.S).group(1).replace("\n", " ")
+    return [re.findall(r"`(\w+)`", part) for part in line.split("->")]
+
+
+def _module_of(path: pathlib.Path) -> str:
+    parts = path.relative_to(ROOT / "aspjax").with_suffix("").parts
+    return parts[0]
+
+
+def _imports(path: pathlib.Path) -> set[str]:
+    """Every aspjax module ``path`` imports, at any depth of its code (lazy imports too)."""
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            found |= {a.name for a in node.names if a.name.startswith("aspjax.")}
+        elif isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("aspjax") and node.level == 0:
+            found.add(node.module)
+            if node.module == "aspjax":  # submodules only (not aspjax.__version__)
+                found |= {f"aspjax.{a.name}" for a in node.names if (ROOT / "aspjax" / a.name).exists() or (ROOT / "aspjax" / f"{a.name}.py").exists()}
+    return {name.split(".")[1] for name in found if name.count(".") >= 1}
+
+
+def test_no_import_runs_back_up_the_layers_of_docs_layout():
+    layers = _layers()
+    rank = {name: i for i, layer in enumerate(layers) for name in layer}
+    modules = sorted((ROOT / "aspjax").rglob("*.py"))
+    assert {_module_of(p) for p in modules} - {"__init__"} <= set(rank), "every top-level module of aspjax is in a layer of docs/layout.md"
+    bad = []
+    for path in modules:
+        me = _module_of(path)
+        if me == "__init__":
+            continue
+        for other in _imports(path):
+            if rank[other] > rank[me]:
+                bad.append(f"{path.relative_to(ROOT)} ({me}) imports {other}")
+    assert not bad, bad
+
+
+def test_only_the_builder_calls_make_env_outside_the_simulator():
+    callers = []
+    for path in sorted([*(ROOT / "aspjax").rglob("*.py"), *(ROOT / "benchmarks").glob("*.py"), *(ROOT / "examples").glob("*.py")]):
+        if (ROOT / "aspjax" / "sim") in path.parents:
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Call) and getattr(node.func, "id", getattr(node.func, "attr", None)) == "make_env":
+                callers.append(str(path.relative_to(ROOT)))
+    assert callers == ["aspjax/sweep/builder.py"], callers
+
+
+def test_no_module_is_over_350_lines():
+    long = {str(p.relative_to(ROOT)): n for p in (ROOT / "aspjax").rglob("*.py") if (n := len(p.read_text().splitlines())) > 350}
+    assert not long, long
+
+
+def test_no_kind_of_stimulus_is_compared_as_a_string_outside_it():
+    hits = []
+    for path in (ROOT / "aspjax").rglob("*.py"):
+        if path.name == "stimulus.py":
+            continue
+        for i, line in enumerate(path.read_text().splitlines(), 1):
+            if re.search(r"""(==|!=|\bin\b)\s*\(?["'](sonar|bell)["']|["'](sonar|bell)["']\s*(==|!=)""", line):
+                hits.append(f"{path.relative_to(ROOT)}:{i}: {line.strip()}")
+    assert not hits, hits
