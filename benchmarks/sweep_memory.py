@@ -2,10 +2,12 @@
 3,000 seeds (450, 4,500 and 45,000 trials), each a real ``aspjax-sweep`` process, side by
 side with the estimate the CLI prints in its first line.
 
-    python benchmarks/sweep_memory.py [--duration 60] [--seeds 30 300 3000] [--config configs/paper.yaml]
+    python benchmarks/sweep_memory.py [--duration 60] [--seeds 30 300 3000] [--config configs/paper.yaml] [--warm]
 
 Memory is the process's peak resident set (``done:`` line); the compilation cache is off,
-so every run includes compiling (the largest transient). Sweeps beyond 2,048 trials run
+so every run includes compiling (the largest transient). ``--warm`` runs each sweep once
+unmeasured with the default compilation cache first and then measures it warm, as a user's
+second run is (no compiling: the peak is the run's own). Sweeps beyond 512 trials run
 in waves (aspjax/sweep/driver.py), so the peak should stay flat beyond the per-trial rows.
 """
 
@@ -23,13 +25,17 @@ def main() -> None:
     parser.add_argument("--config", default="configs/paper.yaml")
     parser.add_argument("--duration", type=float, default=60.0)
     parser.add_argument("--seeds", type=int, nargs="+", default=[30, 300, 3000])
+    parser.add_argument("--warm", action="store_true", help="measure with a warm compilation cache (one unmeasured run first)")
     args = parser.parse_args()
-    print(f"{args.config} at {args.duration:g} s per trial, one process each, no compilation cache")
+    cache = [] if args.warm else ["--no-compile-cache"]
+    print(f"{args.config} at {args.duration:g} s per trial, one process each, {'warm' if args.warm else 'no'} compilation cache")
     print(f"{'trials':>8} {'waves':>6} {'estimate GiB':>13} {'peak GiB':>9} {'wall s':>7}  done line")
     for seeds in args.seeds:
         with tempfile.TemporaryDirectory() as out:
             cmd = [sys.executable, "-m", "aspjax.sweep.cli", args.config, "--seeds", str(seeds), "--duration", str(args.duration),
-                   "--out", out, "--no-compile-cache"]
+                   "--out", out, "--fresh", *cache]
+            if args.warm:
+                subprocess.run(cmd, capture_output=True, text=True)
             res = subprocess.run(cmd, capture_output=True, text=True)
         if res.returncode != 0:
             print(f"{seeds} seeds: exit {res.returncode}: {res.stderr.strip().splitlines()[-1]}")

@@ -225,3 +225,24 @@ def test_no_kind_of_stimulus_is_compared_as_a_string_outside_it():
             if re.search(r"""(==|!=|\bin\b)\s*\(?["'](sonar|bell)["']|["'](sonar|bell)["']\s*(==|!=)""", line):
                 hits.append(f"{path.relative_to(ROOT)}:{i}: {line.strip()}")
     assert not hits, hits
+
+
+def test_compare_reads_the_old_formats_and_names_what_differs(tmp_path, capsys):
+    from aspjax.sweep.compare import main as compare_main
+
+    old, new = tmp_path / "old", tmp_path / "new"
+    old.mkdir()
+    new.mkdir()
+    (old / "trials.csv").write_text("variant,start_pose,rate,seed,collisions,failed\nv,101,0,0,3,0\nv,102,0,0,4,0\n")
+    (new / "trials.csv").write_text("variant,trial,start_pose,rate,seed,collisions,failed,failed_step\nv,0,r1,0,0,3,0,-1\nv,1,r2,0,0,4,0,-1\n")
+    (old / "variants.csv").write_text("variant,arena,rate,start_pose,n\nv,bay,0,101,30\n")
+    (new / "variants.csv").write_text("variant,world.arena,rate,start_pose,n\nv,bay,0,r1,30\n")
+    (old / "summary.md").write_text("same\n")
+    (new / "summary.md").write_text("same\n")
+    assert compare_main([str(old), str(new)]) == 0
+    out = capsys.readouterr().out
+    assert "only in new: trial, failed_step" in out and "collisions: identical" in out and "world.arena: identical" in out
+    (new / "trials.csv").write_text("variant,trial,start_pose,rate,seed,collisions,failed,failed_step\nv,0,r1,0,0,3,0,-1\nv,1,r2,0,0,5,0,-1\n")
+    assert compare_main([str(old), str(new)]) == 1
+    assert "collisions: differs in 1 of 2 rows" in capsys.readouterr().out
+    assert compare_main([str(old), str(tmp_path / "none")]) == 2

@@ -73,8 +73,9 @@ def run(
             totals[key] += timing[key]
         totals["steps"] += timing["steps_this_run"]
         totals["steps_done"] += timing["steps_done"]
-        layout_timing = {k2: timing[k2] for k2 in ("devices", "block_trials")}
-        layout_timing["waves"] = layout_timing.get("waves", 0) + timing["waves"]
+        layout_timing.update(devices=timing["devices"], block_trials=timing["block_trials"],
+                             waves=layout_timing.get("waves", 0) + timing["waves"],
+                             padded_trials=layout_timing.get("padded_trials", 0) + timing["padded_trials"])
         if budget is not None:
             budget -= timing["chunks_run"]
             if budget <= 0 and k + 1 < len(programs):
@@ -91,10 +92,10 @@ def run(
         if mine.any():
             trace_parts.append((np.flatnonzero(mine), p["traces"], order[mine] - lo))
     traces = parts[0]["traces"] if len(parts) == 1 else _RowTraces(_in_row_order(trace_parts))
-    n = len(all_ids)
+    planned = config.n_trials * len(configs)  # per-trial step counts are over every trial of the run, finished or not
     timing = {**layout_timing, "programs": len(programs), "trace_s": totals["trace_s"], "compile_s": totals["compile_s"],
-              "compute_s": totals["compute_s"], "wall_s": time.perf_counter() - t_start, "trials": n,
-              "steps_this_run": totals["steps"] / max(n, 1), "steps_done": totals["steps_done"] / max(n, 1),
+              "compute_s": totals["compute_s"], "wall_s": time.perf_counter() - t_start, "trials": len(all_ids),
+              "steps_this_run": totals["steps"] / planned, "steps_done": totals["steps_done"] / planned,
               "env_steps_per_s": totals["steps"] / totals["compute_s"] if totals["compute_s"] else 0.0}
     failed_step = cat([p["failed_step"] for p in parts])
     metrics = {m: cat([p["metrics"][m] for p in parts]) for m in parts[0]["metrics"]}

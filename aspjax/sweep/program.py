@@ -113,8 +113,9 @@ def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding) -> Call
 
 
 #: Trials simulated together before their results are written out and the next wave
-#: starts: memory is bounded by the wave, not the sweep (docs/metrics.md).
-WAVE_TRIALS = 2048
+#: starts: memory is bounded by the wave, not the sweep (docs/metrics.md). About the
+#: paper sweep's 450, so that a sweep of any size peaks where the paper's does.
+WAVE_TRIALS = 512
 
 
 def wave_blocks(n_trials: int, block: int, wave_trials: int = WAVE_TRIALS) -> int:
