@@ -75,7 +75,8 @@ def run(
         totals["steps_done"] += timing["steps_done"]
         layout_timing.update(devices=timing["devices"], block_trials=timing["block_trials"],
                              waves=layout_timing.get("waves", 0) + timing["waves"],
-                             padded_trials=layout_timing.get("padded_trials", 0) + timing["padded_trials"])
+                             padded_trials=layout_timing.get("padded_trials", 0) + timing["padded_trials"],
+                             wave_trials=max(layout_timing.get("wave_trials", 0), timing["wave_trials"]))
         if budget is not None:
             budget -= timing["chunks_run"]
             if budget <= 0 and k + 1 < len(programs):

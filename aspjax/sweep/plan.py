@@ -35,23 +35,13 @@ def program_folder(out_dir, k: int, n_programs: int) -> pathlib.Path | None:
     return pathlib.Path(out_dir) if n_programs == 1 else pathlib.Path(out_dir) / "programs" / str(k)
 
 
-_BUILT: dict = {}
-
-
 def planned_programs(config: SweepConfig) -> tuple[list[str], list[SweepConfig], list[Program]]:
-    """The run's variant names, configs and built programs, in the run's order. Built once
-    per process for the same variants (the memory plan and the run share them)."""
+    """The run's variant names, configs and built programs (:func:`build_program`), in the
+    run's order. Built anew on every call: a program holds the worlds and networks as they
+    are now (a network file rewritten between two runs of one process is read again)."""
     named = variant_configs(config)
     names, configs = [n for n, _ in named], [c for _, c in named]
-    programs = []
-    for members in programs_of(configs):
-        group = [configs[i] for i in members]
-        key = (program_fingerprint(group), tuple(members), tuple(c.network for c in group))
-        if key not in _BUILT:
-            if len(_BUILT) >= 4:
-                _BUILT.pop(next(iter(_BUILT)))
-            _BUILT[key] = build_program(group, tuple(members))
-        programs.append(_BUILT[key])
+    programs = [build_program([configs[i] for i in members], tuple(members)) for members in programs_of(configs)]
     return names, configs, programs
 
 
