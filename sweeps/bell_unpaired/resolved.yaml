@@ -1,7 +1,4 @@
 name: bell_unpaired
-arena: openbox
-corridor_width: null
-dead_end_depth: null
 start_poses:
 - 1
 random_starts: 0
@@ -28,6 +25,9 @@ train:
   learning_rate: 0.01
   tolerance: 0.05
 world:
+  arena: openbox
+  corridor_width: null
+  dead_end_depth: null
   control_dt: 0.032
   substeps: 1
   slip_noise: 0.1

@@ -1,7 +1,4 @@
 name: paper_dynamic
-arena: bay
-corridor_width: 0.9
-dead_end_depth: 0.3
 start_poses: []
 random_starts: 3
 rates:
@@ -29,6 +26,9 @@ train:
   learning_rate: 0.01
   tolerance: 0.05
 world:
+  arena: bay
+  corridor_width: 0.9
+  dead_end_depth: 0.3
   control_dt: 0.032
   substeps: 1
   slip_noise: 0.1

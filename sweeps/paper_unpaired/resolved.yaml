@@ -1,7 +1,4 @@
 name: paper_unpaired
-arena: corridor
-corridor_width: null
-dead_end_depth: null
 start_poses:
 - 1
 - 2
@@ -32,6 +29,9 @@ train:
   learning_rate: 0.01
   tolerance: 0.05
 world:
+  arena: corridor
+  corridor_width: null
+  dead_end_depth: null
   control_dt: 0.032
   substeps: 1
   slip_noise: 0.1
