@@ -136,6 +136,8 @@ def test_a_small_study_writes_every_output_and_a_rerun_rewrites_them(tmp_path, c
     assert sweep_main(argv) == 0  # every chunk done: the outputs are rewritten, nothing compiled
     assert "already done" in capsys.readouterr().out
     assert (out / "variants.csv").read_bytes() == before
+    assert sweep_main(argv + ["--fresh"]) == 0  # --fresh runs every program again
+    assert "already done" not in capsys.readouterr().out and (out / "variants.csv").read_bytes() == before
 
 
 @pytest.mark.slow  # its 4 programs compile for minutes; the small study above runs by default

@@ -230,9 +230,11 @@ def _run_in(out, config, args, lead, quiet, sharding, lock, t_start) -> int:
               "which stopped without releasing it", file=sys.stderr)
     resolved = out / "resolved.yaml"
     ckpt = out / checkpoints.checkpoint_name()
-    if args.fresh:
-        for path in (ckpt, checkpoints.previous_checkpoint(ckpt)):
-            path.unlink(missing_ok=True)
+    if args.fresh:  # every program's checkpoint: the folder's own (one program) and programs/<k>/'s (several)
+        for folder in [out, *sorted((out / "programs").glob("*"))]:
+            mine = folder / ckpt.name
+            for path in (mine, checkpoints.previous_checkpoint(mine)):
+                path.unlink(missing_ok=True)
     out.mkdir(parents=True, exist_ok=True)
     if lead:
         resolved.write_text(dump_config(config))

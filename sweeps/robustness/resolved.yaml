@@ -1,7 +1,4 @@
 name: robustness
-arena: corridor
-corridor_width: null
-dead_end_depth: null
 start_poses: []
 random_starts: 3
 rates:
@@ -29,6 +26,9 @@ train:
   learning_rate: 0.01
   tolerance: 0.05
 world:
+  arena: corridor
+  corridor_width: null
+  dead_end_depth: null
   control_dt: 0.032
   substeps: 1
   slip_noise: 0.1
@@ -42,15 +42,15 @@ record_every: 375
 block_trials: null
 variants:
   grid:
-    arena:
+    world.arena:
     - corridor
     - horseshoe
     - bay
-    corridor_width:
+    world.corridor_width:
     - 0.55
     - 0.7
     - 0.9
-    dead_end_depth:
+    world.dead_end_depth:
     - 0.1
     - 0.3
     world.drive:
