@@ -22,7 +22,7 @@ from aspjax.metrics import Metrics, accumulate, distance, init_metrics
 from aspjax.numerics import jit, matvec
 from aspjax.plasticity import asp_update, clamp_net, target_weights
 from aspjax.sim.env import Env, State, World
-from aspjax.stimulus import BellSchedule, Sonar, Stimulus  # noqa: F401 (BellSchedule: the config section)
+from aspjax.stimulus import Sonar, Stimulus
 from aspjax.train.network import N_TOUCH, Params, pad_hidden, readout, trained_bounds
 
 

@@ -19,7 +19,8 @@ jax.config.update("jax_num_cpu_devices", 2)  # before JAX starts: this script's 
 
 import numpy as np  # noqa: E402
 
-from aspjax.sweep import driver, load_config, run  # noqa: E402
+from aspjax.sweep import load_config, run  # noqa: E402
+from aspjax.sweep.results import differing_results  # noqa: E402
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -52,7 +53,7 @@ def main() -> None:
     print(f"median simulate: 1 device as one block {plain:.1f} s; 2 devices are {plain / two:.2f}x its speed, "
           f"1 device in blocks {plain / one:.2f}x")
     one_res, two_res = list(results.values())[:2]
-    print(f"per-trial metrics and traces bit-identical on 1 and 2 devices: {not driver.differing_results(one_res, two_res)}")
+    print(f"per-trial metrics and traces bit-identical on 1 and 2 devices: {not differing_results(one_res, two_res)}")
 
 
 if __name__ == "__main__":

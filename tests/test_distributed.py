@@ -56,11 +56,12 @@ def test_one_and_two_devices_give_identical_trials(tmp_path, write_config):
 LAYOUTS = """
 import dataclasses, jax
 jax.config.update("jax_num_cpu_devices", 2)
-from aspjax.sweep import driver, load_config, run
+from aspjax.sweep import load_config, run
+from aspjax.sweep.results import differing_results
 cfg = dataclasses.replace(load_config("configs/paper.yaml"), duration=12.0)
 one, two = (run(cfg, devices=d) for d in (1, 2))
 assert (one.timing["devices"], two.timing["devices"]) == (1, 2)
-print("differing:", driver.differing_results(one, two))
+print("differing:", differing_results(one, two))
 """
 
 

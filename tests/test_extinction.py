@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 import yaml
 
-from aspjax.sweep import driver, load_config, run
+from aspjax.stimulus import BellSchedule
+from aspjax.sweep import load_config, run
 from aspjax.sweep.cli import main as sweep_main
 from aspjax.sweep.config import from_dict
-from aspjax.stimulus import BellSchedule
 
 
 def test_bell_schedule_follows_the_authors_phases():

@@ -11,10 +11,11 @@ import numpy as np
 import pytest
 import yaml
 
-from aspjax.sweep import checkpoints, driver, load_config, run
+from aspjax.sweep import checkpoints, load_config, run
 from aspjax.sweep.claims import OTHER_COLLISION_DEFINITIONS, VERDICTS, claims, reduction_claims
 from aspjax.sweep.cli import main as sweep_main
 from aspjax.sweep.config import from_dict
+from aspjax.sweep.results import differing_results
 
 TRIAL_COLUMNS = ["trial", "start_pose", "rate", "seed", "collisions", "contact_time_s", "explored_area_m2", "path_length_m", "dead_end_time_s",
                  "dead_end_turning_time_s", "confined", "confined_at_s", "mean_conditioned_weight", "degree_of_association", "trapped", "trapped_at_s",
@@ -105,7 +106,7 @@ def test_resume_after_stop_equals_uninterrupted(tmp_path, smoke):
     assert resumed.timing["steps_this_run"] == config.total_steps - part.timing["steps_done"]
     for name in full.metrics:
         np.testing.assert_array_equal(full.metrics[name], resumed.metrics[name], err_msg=name)
-    assert driver.differing_results(full, resumed) == []
+    assert differing_results(full, resumed) == []
 
 
 def test_waves_give_the_same_results_and_resume_across_wave_boundaries(tmp_path, smoke):
@@ -116,14 +117,14 @@ def test_waves_give_the_same_results_and_resume_across_wave_boundaries(tmp_path,
     assert whole.timing["waves"] == 1
     waves = run(config, tmp_path / "two", wave_trials=30)
     assert waves.timing["waves"] == 2 and waves.timing["wave_trials"] == 30
-    assert driver.differing_results(whole, waves) == []
+    assert differing_results(whole, waves) == []
     assert (tmp_path / "two" / "traces" / "xy.npy").exists()
     first = run(config, tmp_path / "stopped", wave_trials=30, stop_after_chunks=1)
     assert len(first.ids) == 0  # no wave finished yet
     second = run(config, tmp_path / "stopped", wave_trials=30, stop_after_chunks=2)
     assert len(second.ids) == 30  # the first wave finished, the second started
     rest = run(config, tmp_path / "stopped", wave_trials=3000)  # the checkpoint's waves win
-    assert rest.timing["waves"] == 2 and driver.differing_results(whole, rest) == []
+    assert rest.timing["waves"] == 2 and differing_results(whole, rest) == []
     for name in whole.metrics:
         np.testing.assert_array_equal(whole.metrics[name], rest.metrics[name], err_msg=name)
 

@@ -176,7 +176,7 @@ def main(argv: list[str] | None = None) -> int:
             previous = None
         if previous != config.fingerprint() and not args.fresh:
             return _error(f"{out} holds results of a different config; pass --fresh to replace them or choose --out")
-    from aspjax.sweep import checkpoints, driver
+    from aspjax.sweep import checkpoints
     from aspjax.sweep.builder import programs_of
     from aspjax.sweep.config import variant_configs
     from aspjax.sweep.plan import memory_plan

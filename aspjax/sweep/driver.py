@@ -21,10 +21,10 @@ from aspjax.sweep import checkpoints
 from aspjax.sweep.builder import Program
 from aspjax.sweep.config import SweepConfig
 from aspjax.sweep.identity import Identities, trial_identities
-from aspjax.sweep.plan import memory_plan, planned_programs, program_fingerprint, program_folder  # noqa: F401 (memory_plan: the API)
+from aspjax.sweep.plan import planned_programs, program_fingerprint, program_folder
 from aspjax.sweep.processes import TrialLayout, trial_sharding
 from aspjax.sweep.program import WAVE_TRIALS, chunk_plan, compiled_programs, wave_blocks
-from aspjax.sweep.results import Results, TraceStore, _RowTraces, differing_results  # noqa: F401 (differing_results: the API)
+from aspjax.sweep.results import Results, TraceStore, _RowTraces
 from aspjax.trial import TrialParams
 
 

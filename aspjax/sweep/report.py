@@ -7,9 +7,6 @@
 from __future__ import annotations
 
 import pathlib
-
-import numpy as np
-
 from typing import Callable
 
 from aspjax.sweep import figures, study, tables
