@@ -70,6 +70,11 @@ class Metrics:
     rest_steps: jax.Array  # int32: steps at rest (not moving, not turning, not touching)
 
 
+def rate_str(rate) -> str:
+    """An association rate as printed everywhere (tables, figures, reports): ``0.001``, ``1``."""
+    return f"{float(rate):g}"
+
+
 def body_centre(pose: jax.Array) -> jax.Array:
     """World position of the body circle's centre (0.0447 m behind the axle)."""
     return geometry.to_world(pose, jnp.asarray([[robot.BODY_OFFSET_X, 0.0]], pose.dtype))[0]

@@ -18,6 +18,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from aspjax.config import require
+from aspjax.metrics import rate_str
 from aspjax.plasticity import TABLE_1_SENSITIVITY
 from aspjax.sim import robot
 from aspjax.train.network import N_SONAR, N_TOUCH, Params
@@ -56,10 +57,6 @@ class BellSchedule:
         periodic = jnp.mod(seconds, self.period) < self.pressed
         choices = jnp.stack([periodic, touching, periodic | touching, jnp.bool_(False), periodic & ~touching])
         return choices[self.phase(seconds)].astype(jnp.float32)
-
-
-def _rate(rate) -> str:
-    return f"{float(rate):g}"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -121,7 +118,7 @@ class Sonar:
             c = res.traces["collisions"][sel].astype(np.float64)
             per_min_before = c[:, i_half] / (half / 60.0)
             per_min_after = (c[:, -1] - c[:, i_half]) / ((cfg.duration - half) / 60.0)
-            lines.append(f"| {_rate(rate)} | {a[:, i_half].mean():.2f} ± {a[:, i_half].std():.2f} | {a[:, -1].mean():.2f} ± {a[:, -1].std():.2f} | "
+            lines.append(f"| {rate_str(rate)} | {a[:, i_half].mean():.2f} ± {a[:, i_half].std():.2f} | {a[:, -1].mean():.2f} ± {a[:, -1].std():.2f} | "
                          f"{per_min_before.mean():.1f} ± {per_min_before.std():.1f} | {per_min_after.mean():.1f} ± {per_min_after.std():.1f} |")
         return lines
 
@@ -142,7 +139,7 @@ class Sonar:
         fig, (ax_a, ax_c) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
         for rate in cfg.rates:
             sel = res.select(rate=rate)
-            line = ax_a.plot(t, res.traces["association"][sel].mean(0), label=f"AR {_rate(rate)}")[0]
+            line = ax_a.plot(t, res.traces["association"][sel].mean(0), label=f"AR {rate_str(rate)}")[0]
             c = res.traces["collisions"][sel].astype(np.float64).mean(0)
             edges = np.arange(0, len(t) + 1, per)
             cum = np.concatenate([[0.0], c])[np.minimum(edges, len(t))]
@@ -221,7 +218,7 @@ class Bell:
                 quiet = spd[~bell & ~touch]
                 assoc = res.traces["association"][sel][:, np.flatnonzero(m)[-1]].mean()
                 fmt = lambda v: f"{v.mean():.2f}" if v.size else "-"
-                lines.append(f"| {_rate(rate)} | {name} | {fmt(with_bell)} | {fmt(quiet)} | {assoc:.2f} |")
+                lines.append(f"| {rate_str(rate)} | {name} | {fmt(with_bell)} | {fmt(quiet)} | {assoc:.2f} |")
         return lines
 
     def figures(self) -> dict[str, Callable]:
@@ -250,7 +247,7 @@ class Bell:
             ax.step(t, res.traces["speed_sum"][idx], where="post", color="tab:blue", lw=0.8, label="left + right wheel speed")
             ax.set_ylim(-6, 8)
             ax.set_ylabel("rad/s")
-            ax.set_title(f"AR {_rate(rate)}, seed {seed}", fontsize=9, loc="left")
+            ax.set_title(f"AR {rate_str(rate)}, seed {seed}", fontsize=9, loc="left")
             axw.plot(t, res.traces["association"][idx], color="tab:purple")
             axw.set_ylabel("assoc.")
             axw.set_ylim(-0.05, 1.05)

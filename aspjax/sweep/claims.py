@@ -13,8 +13,9 @@ from typing import NamedTuple
 
 import numpy as np
 
+from aspjax.metrics import rate_str
 from aspjax.sweep.config import pose_label
-from aspjax.sweep.tables import find_row, mean_std, rate_str
+from aspjax.sweep.tables import find_row, mean_std
 
 #: The paper's reported reductions in collisions against AR 0 (Section 4.2).
 PAPER_REDUCTION = {0.01: 70.0, 1.0: 96.0}

@@ -177,29 +177,27 @@ def main(argv: list[str] | None = None) -> int:
         if previous != config.fingerprint() and not args.fresh:
             return _error(f"{out} holds results of a different config; pass --fresh to replace them or choose --out")
     from aspjax.sweep import checkpoints
-    from aspjax.sweep.builder import programs_of
-    from aspjax.sweep.config import variant_configs
-    from aspjax.sweep.plan import memory_plan
+    from aspjax.sweep.plan import memory_plan, planned_programs
     from aspjax.sweep.program import wave_count
     from aspjax.train.io import ParamsFileError
 
     meta = checkpoints.checkpoint_meta(out / checkpoints.checkpoint_name())
     resume = meta is not None and meta["fingerprint"] == config.fingerprint()
     n_dev, block = sharding.mesh.size, config.trials_per_block
-    variants = variant_configs(config, args.config)
-    groups = programs_of([c for _, c in variants])
-    try:
-        needed, available = memory_plan(config, n_dev), available_memory()
+    try:  # the variants and their programs, built once for the memory plan and the run
+        planned = planned_programs(config)
+        needed, available = memory_plan(config, n_dev, planned=planned), available_memory()
     except ParamsFileError as err:
         return _error(err)
+    names, groups = planned[0], [program.members for program in planned[2]]
     if not quiet:
-        n_all = config.n_trials * len(variants)
+        n_all = config.n_trials * len(names)
         sizes = [config.n_trials * len(g) for g in groups]
         n_waves = sum(wave_count(n, block) for n in sizes)
         layout = f"{n_dev} device(s) x blocks of {block} trials"
         padded = processes.padded_trials(sizes[0], n_dev, block)
         layout += f", {n_waves} waves" if n_waves > len(groups) else f" ({padded - sizes[0]} of them padding)" if len(groups) == 1 and padded > sizes[0] else ""
-        shape = (f"{len(variants)} variants x " if len(variants) > 1 else "") + f"{len(config.pose_numbers)} start poses x {len(config.rates)} rates x {config.seeds} seeds"
+        shape = (f"{len(names)} variants x " if len(names) > 1 else "") + f"{len(config.pose_numbers)} start poses x {len(config.rates)} rates x {config.seeds} seeds"
         print(f"aspjax-sweep: {n_all:,} trials ({shape}), {config.duration:g} s each, {n_all * config.total_steps:.3g} env-steps, "
               f"in {len(groups)} compiled program(s) on {layout}; memory about {needed / 2**30:.1f} GiB of {available / 2**30:.1f} GiB "
               f"available; in {out}{' (resuming)' if resume else ''}", file=sys.stderr)
@@ -212,12 +210,12 @@ def main(argv: list[str] | None = None) -> int:
     except FolderBusy as err:
         return _error(err)
     try:
-        return _run_in(out, config, args, lead, quiet, sharding, lock, t_start)
+        return _run_in(out, config, planned, args, lead, quiet, sharding, lock, t_start)
     finally:
         lock.release()
 
 
-def _run_in(out, config, args, lead, quiet, sharding, lock, t_start) -> int:
+def _run_in(out, config, planned, args, lead, quiet, sharding, lock, t_start) -> int:
     """The part of ``main`` that runs while this process holds the output folder."""
     import jax
 
@@ -249,7 +247,7 @@ def _run_in(out, config, args, lead, quiet, sharding, lock, t_start) -> int:
             print(f"aspjax-sweep: program {k + 1} of {n}: {len(names)} variant(s): {', '.join(names)}", file=sys.stderr)
 
     try:
-        res = driver.run(config, out, on_progress=bar.update, devices=args.devices, on_note=note, on_program=on_program)
+        res = driver.run(config, out, on_progress=bar.update, devices=args.devices, on_note=note, on_program=on_program, planned=planned)
     except (ParamsFileError, ValueError) as err:  # ValueError: e.g. a checkpoint of another process layout
         return _error(err)
     except Exception as err:  # an allocation that failed despite the estimate: the checkpoints so far stay

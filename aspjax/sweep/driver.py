@@ -10,7 +10,6 @@ from __future__ import annotations
 import os
 import pathlib
 import time
-from collections.abc import Mapping
 from typing import Callable, NamedTuple
 
 import jax
@@ -23,7 +22,7 @@ from aspjax.sweep.config import SweepConfig
 from aspjax.sweep.identity import Identities, trial_identities
 from aspjax.sweep.plan import planned_programs, program_fingerprint, program_folder
 from aspjax.sweep.processes import TrialLayout, trial_sharding
-from aspjax.sweep.program import WAVE_TRIALS, chunk_plan, compiled_programs, wave_blocks
+from aspjax.sweep.program import WAVE_TRIALS, chunk_plan, compiled_programs, trace_records, wave_blocks
 from aspjax.sweep.results import Results, TraceStore, _RowTraces
 from aspjax.trial import TrialParams
 
@@ -47,6 +46,7 @@ def run(
     on_note: Callable[[str], None] = lambda message: None,
     wave_trials: int = WAVE_TRIALS,
     on_program: Callable[[int, int, list[str]], None] = lambda k, n, names: None,
+    planned: tuple | None = None,
 ) -> Results:
     """Run every trial of every variant of ``config`` (a plain sweep: one variant) and
     return them as one :class:`Results`, variant-major.
@@ -56,10 +56,12 @@ def run(
     :func:`program_folder` of ``out_dir`` and resumes from there. ``on_program(k, n,
     names)`` is told before program ``k`` of ``n`` starts. ``stop_after_chunks`` stops
     after that many chunks in all (for tests of resuming); the Results then hold the trials
-    finished. Results do not depend on the device or process count, the wave size, the
-    chunking or resumes (:mod:`aspjax.sweep.program`)."""
+    finished. ``planned``: :func:`aspjax.sweep.plan.planned_programs` of ``config``, when
+    the caller built it already (the CLI, for its memory plan). Results do not depend on
+    the device or process count, the wave size, the chunking or resumes
+    (:mod:`aspjax.sweep.program`)."""
     t_start = time.perf_counter()
-    names, configs, programs = planned_programs(config)
+    names, configs, programs = planned or planned_programs(config)
     parts, totals = [], {"trace_s": 0.0, "compile_s": 0.0, "compute_s": 0.0, "steps": 0.0, "steps_done": 0.0}
     budget = stop_after_chunks
     layout_timing = {}
@@ -87,12 +89,11 @@ def run(
     cat = lambda xs: np.concatenate(xs)[order]
     all_ids = Identities(*(cat([getattr(i, f) for i in ids]) for f in ("pose_number", "rate", "seed", "variant")))
     offsets = np.cumsum([0] + [len(i) for i in ids])
-    trace_parts = []
-    for p, lo in zip(parts, offsets):  # where each program's rows land in the merged order
-        mine = (order >= lo) & (order < lo + len(p["ids"]))
-        if mine.any():
-            trace_parts.append((np.flatnonzero(mine), p["traces"], order[mine] - lo))
-    traces = parts[0]["traces"] if len(parts) == 1 else _RowTraces(_in_row_order(trace_parts))
+    if len(parts) == 1:
+        traces = parts[0]["traces"]
+    else:  # each program's rows, at their places in the merged order
+        mine = [(order >= lo) & (order < lo + len(p["ids"])) for p, lo in zip(parts, offsets)]
+        traces = _RowTraces(len(order), [(p["traces"], np.flatnonzero(m), order[m] - lo) for p, lo, m in zip(parts, offsets, mine) if m.any()])
     planned = config.n_trials * len(configs)  # per-trial step counts are over every trial of the run, finished or not
     timing = {**layout_timing, "programs": len(programs), "trace_s": totals["trace_s"], "compile_s": totals["compile_s"],
               "compute_s": totals["compute_s"], "wall_s": time.perf_counter() - t_start, "trials": len(all_ids),
@@ -104,16 +105,6 @@ def run(
     by_variant = dict(zip([i for program in programs for i in program.members], networks))
     return Results(config, names, configs, all_ids, metrics, traces, failed_step >= 0, failed_step, timing,
                    [by_variant[i] for i in sorted(by_variant)], cat([p["start_poses"] for p in parts]))
-
-
-def _in_row_order(trace_parts) -> list[tuple[Mapping, np.ndarray]]:
-    """(positions, traces, rows) per program -> (traces, rows) runs in the merged row order."""
-    pieces = []
-    for positions, traces, rows in trace_parts:
-        cuts = np.flatnonzero(np.diff(positions) != 1) + 1  # consecutive runs of merged positions
-        for pos, rws in zip(np.split(positions, cuts), np.split(rows, cuts)):
-            pieces.append((pos[0], traces, rws))
-    return [(traces, rows) for _, traces, rows in sorted(pieces, key=lambda p: p[0])]
 
 
 def run_program(
@@ -164,7 +155,7 @@ def run_program(
     plan, every = chunk_plan(config), config.record_every
     steps_of = [r * every + t for r, t in plan]
     lead = jax.process_index() == 0
-    store = TraceStore(None if out_dir is None else pathlib.Path(out_dir) / "traces", n, sum(r for r, _ in plan)) if lead else None
+    store = TraceStore(None if out_dir is None else pathlib.Path(out_dir) / "traces", n, trace_records(config)) if lead else None
     rows = {}  # trials.csv column -> (n,) host array, filled as waves finish
 
     def wave_inputs(w: int):

@@ -12,8 +12,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from aspjax.draw import setup_axes
+from aspjax.metrics import rate_str
 from aspjax.sweep.config import pose_label
-from aspjax.sweep.tables import find_row, rate_str
+from aspjax.sweep.tables import find_row
 
 
 def _rate_axis(ax, rates):

@@ -14,8 +14,7 @@ import jax.numpy as jnp
 from aspjax.sweep.builder import Program, build_program, programs_of
 from aspjax.sweep.config import SweepConfig, variant_configs
 from aspjax.sweep.processes import padded_trials
-from aspjax.sweep.program import WAVE_TRIALS, trace_sample, wave_blocks
-from aspjax.sweep.results import chunk_plan_records
+from aspjax.sweep.program import WAVE_TRIALS, trace_records, trace_sample, wave_blocks
 from aspjax.trial import blank_record
 
 
@@ -45,15 +44,16 @@ def planned_programs(config: SweepConfig) -> tuple[list[str], list[SweepConfig],
     return names, configs, programs
 
 
-def memory_plan(config: SweepConfig, n_devices: int, wave_trials: int = WAVE_TRIALS) -> int:
+def memory_plan(config: SweepConfig, n_devices: int, wave_trials: int = WAVE_TRIALS, planned: tuple | None = None) -> int:
     """Bytes a run of ``config`` is expected to need at its peak, from the programs and waves
     it will run: for each program, the shapes of one trial's state and trace sample
     (``jax.eval_shape`` and :func:`aspjax.trial.blank_record`: no step is traced or run) and
     its trial counts give a fixed base for JAX and the compiled program, the wave's state
     (on the devices and its checkpoint copy) and traces (as gathered, concatenated and
     saved); the largest program counts, plus every trial's trials.csv row and the rows of
-    one rate that a figure reads back. Calibrated in benchmarks/sweep_memory.py."""
-    _, configs, programs = planned_programs(config)
+    one rate that a figure reads back. ``planned``: :func:`planned_programs` of ``config``,
+    when built already. Calibrated in benchmarks/sweep_memory.py."""
+    _, configs, programs = planned or planned_programs(config)
     nbytes = lambda tree: sum(x.size * x.dtype.itemsize for x in jax.tree_util.tree_leaves(tree))
     base, waves, read_back = 1 << 30, [], []
     for program in programs:
@@ -65,7 +65,7 @@ def memory_plan(config: SweepConfig, n_devices: int, wave_trials: int = WAVE_TRI
         n, block = first.n_trials * len(program.members), first.trials_per_block
         wave = wave_blocks(n, block, wave_trials) * block
         wave_padded = padded_trials(min(n, wave), n_devices, block)
-        trace_row = len(chunk_plan_records(first)) * nbytes(sample)
+        trace_row = trace_records(first) * nbytes(sample)
         waves.append(wave_padded * (3 * nbytes(carry) + nbytes(params) + 3 * trace_row))
         read_back.append(-(-first.n_trials // len(first.rates)) * trace_row)
     n_all = config.n_trials * len(configs)

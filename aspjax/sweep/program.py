@@ -42,6 +42,11 @@ def chunk_plan(config: SweepConfig) -> list[tuple[int, int]]:
     return plan
 
 
+def trace_records(config: SweepConfig) -> int:
+    """Trace records of one trial: one per ``record_every`` control steps (:func:`chunk_plan`)."""
+    return sum(records for records, _ in chunk_plan(config))
+
+
 def trace_sample(params: TrialParams, record: StepRecord, metrics: Metrics) -> dict[str, jax.Array]:
     """What a sweep keeps of every ``record_every``-th step (``Results.traces``), by name."""
     return {

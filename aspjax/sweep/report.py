@@ -9,10 +9,11 @@ from __future__ import annotations
 import pathlib
 from typing import Callable
 
+from aspjax.metrics import rate_str
 from aspjax.sweep import figures, study, tables
 from aspjax.sweep.claims import AGREE_POINTS, OTHER_COLLISION_DEFINITIONS, PAPER_REDUCTION, claims, is_paper_setup, reduction_claims
 from aspjax.sweep.config import pose_label
-from aspjax.sweep.tables import find_row, mean_std, rate_str
+from aspjax.sweep.tables import find_row, mean_std
 
 
 def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> None:

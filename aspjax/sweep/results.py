@@ -12,19 +12,26 @@ import numpy as np
 
 from aspjax.sweep.config import SweepConfig
 from aspjax.sweep.identity import Identities
-from aspjax.sweep.program import chunk_plan
+from aspjax.sweep.program import trace_records
 
 
 class _RowTraces(Mapping):
-    """Traces of some rows of other traces, read on access (a variant's, a merged run's)."""
+    """Traces gathered from rows of other traces, read on access: a variant's rows of its
+    run's, or a run's rows from its programs' files."""
 
-    def __init__(self, parts: list[tuple[Mapping, np.ndarray]]):
-        self.parts = parts  # (traces, rows of them), concatenated in order
+    def __init__(self, n: int, parts: list[tuple[Mapping, np.ndarray, np.ndarray]]):
+        self.n, self.parts = n, parts  # (traces, positions here, their rows there)
         self.names = list(parts[0][0]) if parts else []
 
     def __getitem__(self, name):
-        arrays = [traces[name][rows] for traces, rows in self.parts]
-        return arrays[0] if len(arrays) == 1 else np.concatenate(arrays)
+        if len(self.parts) == 1 and np.array_equal(self.parts[0][1], np.arange(self.n)):
+            traces, _, rows = self.parts[0]
+            return traces[name][rows]
+        first = self.parts[0][0][name]
+        out = np.empty((self.n,) + first.shape[1:], first.dtype)
+        for traces, positions, rows in self.parts:
+            out[positions] = traces[name][rows]
+        return out
 
     def __iter__(self):
         return iter(self.names)
@@ -55,10 +62,6 @@ class Results:
         """A run of a config with a ``variants:`` section (its trials.csv names the variant)."""
         return self.config.variants is not None
 
-    @property
-    def network(self):
-        return self.networks[0]
-
     def variant(self, v: int) -> "Results":
         """The trials of variant ``v`` as the Results of its own config (what the tables,
         claims and figures of one variant read); itself for a run of one variant."""
@@ -68,7 +71,7 @@ class Results:
         ids = self.ids.take(rows)
         ids = dataclasses.replace(ids, variant=np.zeros_like(ids.variant))
         return Results(self.configs[v], [self.names[v]], [self.configs[v]], ids, {m: x[rows] for m, x in self.metrics.items()},
-                       _RowTraces([(self.traces, rows)]), self.failed[rows], self.failed_step[rows], self.timing, [self.networks[v]],
+                       _RowTraces(len(rows), [(self.traces, np.arange(len(rows)), rows)]), self.failed[rows], self.failed_step[rows], self.timing, [self.networks[v]],
                        self.start_poses[rows])
 
     def select(self, rate=None, pose=None) -> np.ndarray:
@@ -83,12 +86,7 @@ class Results:
     def record_times(self) -> np.ndarray:
         """Simulated time (s) at the end of each trace record."""
         cfg = self.config
-        return (np.arange(len(chunk_plan_records(cfg))) + 1) * cfg.record_every * cfg.control_dt
-
-
-def chunk_plan_records(config: SweepConfig) -> range:
-    """The trace records of one trial (one per ``record_every`` control steps)."""
-    return range(sum(r for r, _ in chunk_plan(config)))
+        return (np.arange(trace_records(cfg)) + 1) * cfg.record_every * cfg.control_dt
 
 
 def differing_results(a: Results, b: Results) -> list[str]:

@@ -12,6 +12,7 @@ import dataclasses
 
 import numpy as np
 
+from aspjax.metrics import rate_str
 from aspjax.sweep import tables
 from aspjax.sweep.claims import HOLDS, OTHER_COLLISION_DEFINITIONS, VERDICTS, claims, reduction_claims
 from aspjax.sweep.config import SweepConfig, pose_label
@@ -112,7 +113,7 @@ def _write_variants_csv(path, res, keys, stats) -> None:
             d = _describe(cfg, keys)
             for r in rows:
                 start = pose_label(r["start_pose"]) if r["start_pose"] != "all" else "all"
-                w.writerow([name, *(d[h] for h in head), tables.rate_str(r["rate"]), start, r["n"],
+                w.writerow([name, *(d[h] for h in head), rate_str(r["rate"]), start, r["n"],
                             *(f"{r[f'{m}_{s}']:.6g}" for m in metrics for s in ("mean", "std"))])
 
 

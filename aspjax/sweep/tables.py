@@ -9,17 +9,12 @@ import pathlib
 
 import numpy as np
 
-from aspjax.metrics import METRIC_COLUMNS
+from aspjax.metrics import METRIC_COLUMNS, rate_str
 from aspjax.sweep.config import pose_label
 
 #: Metrics summarised per group (the *_at_s times are undefined for most trials).
 SUMMARY_METRICS = [m for m in METRIC_COLUMNS if not m.endswith("_at_s")]
 INTEGER_COLUMNS = ("collisions", "confined", "trapped", "collisions_refractory")
-
-
-def rate_str(rate) -> str:
-    """An association rate as printed everywhere: ``0.001``, ``1``."""
-    return f"{float(rate):g}"
 
 
 def metric_cell(metric: str, value) -> int | str:
