@@ -14,7 +14,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aspjax.numerics import ordered_sum
+from aspjax.numerics import jit_small, ordered_sum
 from aspjax.sim import geometry, robot
 from aspjax.sim.arenas import HALF_SIZE
 
@@ -208,7 +208,7 @@ def trial_columns(m: Metrics, w: np.ndarray, w_init, w_target, hidden, control_d
     their final accumulators ``m``, conditioned weights ``w`` (n, H, q), w' and w'' (n, H, q)
     and own hidden units ``hidden`` (n,) (rows past them are padding)."""
     dt = control_dt
-    association = jax.jit(jax.vmap(degree_of_association))(w, w_init, w_target)
+    association = jit_small(jax.vmap(degree_of_association))(w, w_init, w_target)
     w = np.asarray(w).astype(np.float64)
     own = np.arange(w.shape[1])[None, :] < np.asarray(hidden)[:, None]  # (n, H)
     mean_weight = (w * own[:, :, None]).sum(axis=(1, 2)) / (np.asarray(hidden) * w.shape[2])

@@ -219,6 +219,7 @@ def _run_in(out, config, planned, args, lead, quiet, sharding, lock, t_start) ->
     """The part of ``main`` that runs while this process holds the output folder."""
     import jax
 
+    from aspjax import numerics
     from aspjax.sweep import checkpoints, driver, processes, report
     from aspjax.sweep.config import dump_config
     from aspjax.train.io import ParamsFileError
@@ -235,7 +236,7 @@ def _run_in(out, config, planned, args, lead, quiet, sharding, lock, t_start) ->
                 path.unlink(missing_ok=True)
     out.mkdir(parents=True, exist_ok=True)
     if lead:
-        resolved.write_text(dump_config(config))
+        resolved.write_text(f"# {numerics.provenance()}\n" + dump_config(config))
 
     bar = ProgressBar(config.control_dt, quiet)
     note = lambda message: print(f"aspjax-sweep: note: {message}", file=sys.stderr)

@@ -11,6 +11,7 @@ import numpy as np
 import optax
 
 from aspjax.config import data_field, require
+from aspjax.numerics import jit_small
 from aspjax.sim.robot import reflex_wheel_speeds
 from aspjax.train.network import N_TOUCH, Params, apply, extend_inputs, init_params
 
@@ -43,7 +44,8 @@ def reflex_dataset() -> tuple[np.ndarray, np.ndarray]:
 
 def train_touch_network(config: TrainConfig = TrainConfig()) -> Params:
     """Backprop (Adam, MSE, full batch) on the 32 touch patterns with the 5 touch inputs
-    only, then extended with 16 zero-weight distance inputs (w' = 0). Deterministic."""
+    only, then extended with 16 zero-weight distance inputs (w' = 0). Deterministic, and the
+    same bits on AVX-512 and AVX2 processors (:func:`aspjax.numerics.jit_small`)."""
     x, y = (jnp.asarray(a, jnp.float32) for a in reflex_dataset())
     params = init_params(jax.random.key(config.seed), config.hidden, N_TOUCH)
     schedule = optax.cosine_decay_schedule(config.learning_rate, config.steps, alpha=0.01)
@@ -58,7 +60,8 @@ def train_touch_network(config: TrainConfig = TrainConfig()) -> Params:
         updates, state = opt.update(grads, state, p)
         return (optax.apply_updates(p, updates), state), None
 
-    (params, _), _ = jax.jit(lambda p: jax.lax.scan(step, (p, opt.init(p)), None, length=config.steps))(params)
+    train = jit_small(lambda p: jax.lax.scan(step, (p, opt.init(p)), None, length=config.steps))
+    (params, _), _ = train(params)
     return extend_inputs(params)
 
 
