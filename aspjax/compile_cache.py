@@ -8,14 +8,31 @@ and a program compiled for another instruction set could be loaded (and round di
 or fail). So every cache lives in a subfolder named after this machine's processor (model
 and instruction-set flags): a cache folder copied or shared across machines holds one
 subfolder per kind of processor, and none is ever read on another.
+
+The cache skips compiling, never tracing: so :func:`compile_traced` also keeps each traced
+program, exported with JAX's own serialization (``jax.export``), in ``traced/`` of the same
+folder. A warm run then neither traces nor compiles what it ran before. An exported
+program is looked up by a key of everything its trace depends on (:func:`trace_key`): the
+package's source, the versions of Python, jax, jaxlib, MuJoCo, MJX and NumPy, the jax
+settings that change tracing, the caller's description of the program (for a sweep: the
+structure of every variant and a digest of the constants it closes over), the arguments'
+shapes, dtypes and shardings, the static arguments, the device count and the compile
+options. Anything else that changed is a new key, so a stale trace is never used
+(tests/test_traced.py checks a run from the stored trace bit for bit against a fresh one).
 """
 
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import pathlib
+import pickle
 import platform
+import sys
+from typing import Any, Callable
+
+_ENABLED: dict = {}  # "folder": the cache folder enable() switched on
 
 
 def default_cache_dir() -> pathlib.Path:
@@ -50,7 +67,177 @@ def enable(cache_dir: str | os.PathLike | None = None) -> pathlib.Path:
     folder.mkdir(parents=True, exist_ok=True)
     jax.config.update("jax_compilation_cache_dir", str(folder))
     jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.5)  # skip the many tiny programs
+    _ENABLED["folder"] = folder
     return folder
+
+
+def traced_folder() -> pathlib.Path | None:
+    """Where :func:`compile_traced` keeps exported traces: ``traced/`` in the folder of
+    :func:`enable` (None while no cache is on: every program is traced)."""
+    folder = _ENABLED.get("folder")
+    return None if folder is None else folder / "traced"
+
+
+_SOURCE: dict = {}
+
+
+def source_digest() -> str:
+    """sha256 of every ``.py`` file of the installed ``aspjax`` package (paths and bytes)."""
+    if "digest" not in _SOURCE:
+        package = pathlib.Path(__file__).resolve().parent
+        h = hashlib.sha256()
+        for path in sorted(package.rglob("*.py")):
+            h.update(str(path.relative_to(package)).encode() + b"\0" + path.read_bytes() + b"\0")
+        _SOURCE["digest"] = h.hexdigest()
+    return _SOURCE["digest"]
+
+
+def _versions() -> dict:
+    from importlib import metadata
+
+    out = {"python": sys.version}
+    for dist in ("jax", "jaxlib", "mujoco", "mujoco-mjx", "numpy"):
+        try:
+            out[dist] = metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            out[dist] = None
+    return out
+
+
+#: jax settings that change what a function traces to.
+TRACE_SETTINGS = ("jax_enable_x64", "jax_default_matmul_precision", "jax_default_prng_impl", "jax_threefry_partitionable",
+                  "jax_numpy_dtype_promotion", "jax_numpy_rank_promotion", "jax_enable_checks", "jax_debug_nans")
+
+
+def trace_key(name: str, description: Any, args: tuple, static: dict, compiler_options: dict | None) -> str:
+    """The key of a traced program (module docstring): a sha256 over its name, the caller's
+    ``description`` (JSON), the arguments' tree, shapes, dtypes and shardings, the static
+    arguments, the compile options, the source, the versions, the jax settings and devices."""
+    import jax
+
+    leaves, tree = jax.tree_util.tree_flatten(args)
+    parts = {
+        "name": name, "description": description, "tree": _tree_text(tree),
+        "leaves": [(tuple(x.shape), str(x.dtype), repr(getattr(x, "sharding", None))) for x in leaves],
+        "static": sorted((k, repr(v)) for k, v in static.items()), "compiler_options": sorted((compiler_options or {}).items()),
+        "source": source_digest(), "versions": _versions(), "settings": [repr(getattr(jax.config, k)) for k in TRACE_SETTINGS],
+        "devices": [jax.device_count(), jax.local_device_count(), jax.process_count(), jax.default_backend()],
+    }
+    return hashlib.sha256(json.dumps(parts, sort_keys=True, default=_stable).encode()).hexdigest()
+
+
+def stored_result(name: str, description: Any, compute: Callable[[], Any]):
+    """``compute()`` (a pytree of arrays that is a pure function of ``description``, the
+    package's source, the versions and ``XLA_FLAGS``: :func:`trace_key`), stored in ``results/`` of the
+    cache folder and read back, bit for bit, by later runs; computed every time while no
+    cache is on. For the touch reflex, whose 4,000 training steps cost every run ~1 s."""
+    import jax
+    import numpy as np
+
+    folder = _ENABLED.get("folder")
+    if folder is None:
+        return compute()
+    # XLA_FLAGS too: unlike a trace, a result depends on how it was compiled (e.g. the instruction set)
+    key = trace_key(name, {"description": description, "XLA_FLAGS": os.environ.get("XLA_FLAGS", "")}, (), {}, None)
+    path = folder / "results" / f"{name}-{key[:40]}.npz"
+    try:
+        with np.load(path, allow_pickle=False) as stored:
+            tree = pickle.loads(stored["tree"].tobytes())
+            return jax.tree_util.tree_unflatten(tree, [jax.numpy.asarray(stored[f"leaf{i}"]) for i in range(tree.num_leaves)])
+    except (OSError, KeyError, ValueError, pickle.UnpicklingError, EOFError):
+        pass  # not stored yet, or unreadable: computed and stored again
+    result = compute()
+    leaves, tree = jax.tree_util.tree_flatten(result)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(f".tmp{os.getpid()}.npz")
+    np.savez(tmp, tree=np.frombuffer(pickle.dumps(tree), np.uint8), **{f"leaf{i}": np.asarray(x) for i, x in enumerate(leaves)})
+    os.replace(tmp, path)
+    return result
+
+
+def _stable(value) -> str:
+    """A text of ``value`` that is the same in every process: arrays (also those MJX keeps
+    as static pytree data) by their bytes, never an object's address."""
+    import numpy as np
+
+    array = getattr(value, "array", value)  # MJX wraps its static NumPy arrays
+    if isinstance(array, np.ndarray):
+        return f"array{array.shape}{array.dtype}:{hashlib.sha256(np.ascontiguousarray(array).tobytes()).hexdigest()}"
+    if isinstance(value, (tuple, list)):
+        return "(" + ",".join(_stable(v) for v in value) + ")"
+    if isinstance(value, dict):
+        return "{" + ",".join(f"{_stable(k)}:{_stable(v)}" for k, v in sorted(value.items(), key=lambda kv: repr(kv[0]))) + "}"
+    if isinstance(value, type):
+        return f"{value.__module__}.{value.__qualname__}"
+    text = repr(value)
+    if " at 0x" in text:
+        raise TypeError(f"no stable key for {type(value).__qualname__} in a traced program's arguments")
+    return text
+
+
+def _tree_text(tree) -> str:
+    """:func:`_stable` of a pytree's structure: node types and their static data, recursively."""
+    if tree.num_nodes == 1 and tree.num_leaves == 1:
+        return "*"
+    node_type, data = tree.node_data()
+    return f"{_stable(node_type)}[{_stable(data)}](" + ",".join(_tree_text(c) for c in tree.children()) + ")"
+
+
+def compile_traced(fn: Callable, args: tuple, static: dict | None = None, *, name: str, description: Any,
+                   out_shardings=None, compiler_options: dict | None = None) -> tuple[Callable, float, float]:
+    """``fn`` (jitted) compiled for ``args`` and the ``static`` keyword arguments, as
+    ``fn.lower(*args, **static).compile()`` does, but traced at most once per key
+    (:func:`trace_key`): with a cache on (:func:`enable`), the trace is exported to
+    :func:`traced_folder` and later runs compile the stored one (JAX's compilation cache
+    then skips compiling too). Without a cache the program is traced and exported all the
+    same, not stored: what XLA compiles is the exported program either way, so results do
+    not depend on whether a cache is on. ``out_shardings`` and ``compiler_options``: those
+    of ``fn``, for compiling the exported program. Returns ``(call, trace_s, compile_s)``:
+    ``call(*args)`` runs the compiled program (same pytrees in and out), and the seconds
+    spent tracing (about 0 when the stored trace was used) and compiling."""
+    import time
+
+    import jax
+    from jax import export
+
+    static = static or {}
+    folder = traced_folder()
+    t0 = time.perf_counter()
+    leaves, in_tree = jax.tree_util.tree_flatten(args)
+    path = None if folder is None else folder / f"{name}-{trace_key(name, description, args, static, compiler_options)[:40]}.jaxexport"
+    exported, out_tree = None, None
+    if path is not None:
+        try:
+            blob = path.read_bytes()
+            size = int.from_bytes(blob[:8], "little")
+            out_tree, exported = pickle.loads(blob[8:8 + size]), export.deserialize(bytearray(blob[8 + size:]))
+        except FileNotFoundError:
+            pass
+        except Exception:  # unreadable (truncated, another format): traced again and replaced
+            exported = None
+    if exported is None:
+        box, raw = {}, getattr(fn, "__wrapped__", fn)  # the Python function: jit's options apply when compiling
+
+        def flat(*xs):
+            out = raw(*jax.tree_util.tree_unflatten(in_tree, xs), **static)
+            flat_out, box["tree"] = jax.tree_util.tree_flatten(out)
+            return flat_out
+
+        exported = export.export(jax.jit(flat))(*leaves)
+        out_tree = box["tree"]
+        if path is not None:
+            tree_bytes = pickle.dumps(out_tree)
+            folder.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_suffix(f".tmp{os.getpid()}")
+            tmp.write_bytes(len(tree_bytes).to_bytes(8, "little") + tree_bytes + bytes(exported.serialize()))
+            os.replace(tmp, path)  # atomic: a reader sees the old file or the whole new one
+    n_out = out_tree.num_leaves
+    shardings = out_shardings if out_shardings is None or not isinstance(out_shardings, jax.sharding.Sharding) else [out_shardings] * n_out
+    lowered = jax.jit(exported.call, out_shardings=shardings, compiler_options=compiler_options).lower(*leaves)
+    t1 = time.perf_counter()
+    compiled = lowered.compile()
+    call = lambda *xs: jax.tree_util.tree_unflatten(out_tree, compiled(*jax.tree_util.tree_leaves(xs)))
+    return call, t1 - t0, time.perf_counter() - t1
 
 
 def add_arguments(parser) -> None:

@@ -13,13 +13,14 @@ same numbers.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from typing import Callable, NamedTuple
 
 import jax
 import jax.numpy as jnp
 
 from aspjax.metrics import Metrics, accumulate, distance, init_metrics
-from aspjax.numerics import jit, matvec
+from aspjax.numerics import jit, jit_small, matvec
 from aspjax.plasticity import asp_update, clamp_net, target_weights
 from aspjax.sim.env import Env, State, World
 from aspjax.stimulus import Sonar, Stimulus
@@ -69,15 +70,23 @@ def trial_params(env: Env, net: Params, sensitivity, stimulus: Stimulus = Sonar(
     units to ``padded_hidden(hidden)`` (default: its own size); w' is the ``stimulus``'s
     (:mod:`aspjax.stimulus`) and w'' follows Eq. 5 from the sensitivity S (q, 5)."""
     own = net.w1.shape[0]
-    net = pad_hidden(net, padded_hidden(own if hidden is None else hidden))
-    w_us = net.w1[:, :N_TOUCH]
-    w_init = stimulus.initial_weights(net)
     sensitivity = jnp.asarray(sensitivity, jnp.float32)
-    if sensitivity.shape != (w_init.shape[1], N_TOUCH):
-        raise ValueError(f"sensitivity must be ({w_init.shape[1]}, {N_TOUCH}) for {stimulus.kind}, got {sensitivity.shape}")
-    lo, hi = trained_bounds(net)  # Eq. 9, from the weights as trained
-    return TrialParams(world=env.world, net=net, w_init=w_init, w_target=target_weights(w_us, sensitivity), lo=lo, hi=hi,
-                       hidden=jnp.int32(own))
+    q = jax.eval_shape(stimulus.initial_weights, net).shape[1]
+    if sensitivity.shape != (q, N_TOUCH):
+        raise ValueError(f"sensitivity must be ({q}, {N_TOUCH}) for {stimulus.kind}, got {sensitivity.shape}")
+    net, w_init, w_target, lo, hi = _network_arrays(net, sensitivity, stimulus, padded_hidden(own if hidden is None else hidden))
+    return TrialParams(world=env.world, net=net, w_init=w_init, w_target=w_target, lo=lo, hi=hi, hidden=jnp.int32(own))
+
+
+@functools.partial(jit_small, static_argnames=("stimulus", "size"))
+def _network_arrays(net: Params, sensitivity: jax.Array, stimulus: Stimulus, size: int):
+    """``net`` padded to ``size`` hidden units, its w', w'' (Eq. 5) and Eq. 9 bounds (from the
+    weights as trained), as one small program: a dozen eager operations cost ~1 s of
+    compiling on every run, and eager reductions would go through XLA's default (processor
+    dependent) library kernels (aspjax.numerics)."""
+    net = pad_hidden(net, size)
+    lo, hi = trained_bounds(net)
+    return net, stimulus.initial_weights(net), target_weights(net.w1[:, :N_TOUCH], sensitivity), lo, hi
 
 
 class StepRecord(NamedTuple):

@@ -26,9 +26,10 @@ from aspjax.train import TrainConfig, reflex
 
 digest = lambda tree: hashlib.sha256(b"".join(np.asarray(x).tobytes() for x in jax.tree_util.tree_leaves(tree))).hexdigest()
 out = {"network": digest(reflex.train_touch_network(TrainConfig()))}
-res = run(load_config(sys.argv[1]))
-out["trials"] = digest([res.metrics[k] for k in sorted(res.metrics)] + [res.failed_step])
-out["traces"] = digest([res.traces[k] for k in sorted(res.traces.keys())])
+if sys.argv[1] != "-":
+    res = run(load_config(sys.argv[1]))
+    out["trials"] = digest([res.metrics[k] for k in sorted(res.metrics)] + [res.failed_step])
+    out["traces"] = digest([res.traces[k] for k in sorted(res.traces.keys())])
 reflex.jit_small = jax.jit  # the training as it was compiled before: LLVM's optimisations on
 out["network_optimised"] = digest(reflex.train_touch_network(TrainConfig()))
 print("RESULT " + json.dumps(out))
@@ -47,10 +48,18 @@ def _result(proc: subprocess.Popen) -> dict:
     return json.loads(next(line for line in stdout.splitlines() if line.startswith("RESULT "))[len("RESULT "):])
 
 
-def test_avx512_and_avx2_give_the_same_bits(smoke):
-    native, avx2 = _run(None, smoke), _run("AVX2", smoke)  # side by side: 2 cores
+def test_the_trained_reflex_has_the_same_bits_for_avx512_and_avx2():
+    """The small programs: the part that differed between the instruction sets."""
+    native, avx2 = _run(None, "-"), _run("AVX2", "-")  # side by side: 2 cores
     a, b = _result(native), _result(avx2)
     assert a["network"] == b["network"]
-    assert a["trials"] == b["trials"] and a["traces"] == b["traces"]
     # the check can fail: with LLVM's optimisations the trained network differs
     assert a["network_optimised"] != b["network_optimised"]
+
+
+@pytest.mark.slow
+def test_a_sweep_has_the_same_bits_for_avx512_and_avx2(smoke):
+    """The whole engine, rollouts included (each instruction set compiles every program)."""
+    a, b = _result(_run(None, smoke)), _result(_run("AVX2", smoke))
+    assert a["network"] == b["network"]
+    assert a["trials"] == b["trials"] and a["traces"] == b["traces"]

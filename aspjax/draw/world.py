@@ -8,21 +8,24 @@ import matplotlib
 matplotlib.use("Agg")
 import numpy as np
 from matplotlib import patches
+from matplotlib.collections import PatchCollection
 
 from aspjax.sim import geometry, robot, sonar_distances
 from aspjax.sim.arenas import HALF_SIZE, Arena
 
 
 def draw_walls(ax, arena: Arena, color="0.35") -> None:
-    """Each capsule wall as a filled stadium."""
+    """Each capsule wall as a filled stadium (one collection: the curved walls are many
+    segments, and a patch each made the trajectory figure take ~1 s)."""
     r = arena.wall_radius
+    shapes = []
     for x0, y0, x1, y1 in arena.walls:
         d = np.array([x1 - x0, y1 - y0])
         n = np.array([-d[1], d[0]]) / np.linalg.norm(d) * r
         quad = [(x0 + n[0], y0 + n[1]), (x1 + n[0], y1 + n[1]), (x1 - n[0], y1 - n[1]), (x0 - n[0], y0 - n[1])]
-        ax.add_patch(patches.Polygon(quad, closed=True, color=color, lw=0))
-        for cx, cy in ((x0, y0), (x1, y1)):
-            ax.add_patch(patches.Circle((cx, cy), r, color=color, lw=0))
+        shapes.append(patches.Polygon(quad, closed=True))
+        shapes += [patches.Circle((cx, cy), r) for cx, cy in ((x0, y0), (x1, y1))]
+    ax.add_collection(PatchCollection(shapes, facecolor=color, edgecolor="none", linewidths=0))
 
 
 def draw_robot(ax, arena: Arena, pose: np.ndarray, label: str | None = None, rays: bool = True) -> None:

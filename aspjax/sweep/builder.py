@@ -13,6 +13,7 @@ from typing import NamedTuple
 import jax
 import numpy as np
 
+from aspjax import compile_cache
 from aspjax.sim import Env, make_env
 from aspjax.sim.arenas import random_start_poses
 from aspjax.sweep.config import RANDOM_POSE_BASE, SweepConfig, structure
@@ -39,7 +40,7 @@ def _trained_network(train) -> Params:
     ``jax.eval_shape`` gets a traced one)."""
     net = _TRAINED.get(train)
     if net is None:
-        net = train_touch_network(train)
+        net = compile_cache.stored_result("touch-network", dataclasses.asdict(train), lambda: train_touch_network(train))
         if not any(isinstance(leaf, jax.core.Tracer) for leaf in jax.tree_util.tree_leaves(net)):
             _TRAINED[train] = net
     return net

@@ -217,10 +217,17 @@ def main(argv: list[str] | None = None) -> int:
 
 def _run_in(out, config, planned, args, lead, quiet, sharding, lock, t_start) -> int:
     """The part of ``main`` that runs while this process holds the output folder."""
+    import importlib
+    import threading
+
     import jax
 
+    # the report's modules (matplotlib: ~0.5 s) are imported while the trials run
+    importer = threading.Thread(target=importlib.import_module, args=("aspjax.sweep.report",), daemon=True)
+    importer.start()
+
     from aspjax import numerics
-    from aspjax.sweep import checkpoints, driver, processes, report
+    from aspjax.sweep import checkpoints, driver, processes
     from aspjax.sweep.config import dump_config
     from aspjax.train.io import ParamsFileError
 
@@ -264,6 +271,9 @@ def _run_in(out, config, planned, args, lead, quiet, sharding, lock, t_start) ->
     finally:
         bar.close()
     if lead:
+        importer.join()
+        from aspjax.sweep import report
+
         written = [resolved] + report.write_outputs(out, res)
     if jax.process_count() > 1:
         # every process leaves together once the outputs are written, then shuts the

@@ -15,6 +15,7 @@ from typing import Callable, NamedTuple
 import jax
 import numpy as np
 
+from aspjax import compile_cache, numerics
 from aspjax.metrics import trial_columns
 from aspjax.sweep import checkpoints
 from aspjax.sweep.builder import Program
@@ -22,7 +23,7 @@ from aspjax.sweep.config import SweepConfig
 from aspjax.sweep.identity import Identities, trial_identities
 from aspjax.sweep.plan import planned_programs, program_fingerprint, program_folder
 from aspjax.sweep.processes import TrialLayout, trial_sharding
-from aspjax.sweep.program import WAVE_TRIALS, chunk_plan, compiled_programs, trace_records, wave_blocks
+from aspjax.sweep.program import WAVE_TRIALS, chunk_plan, compiled_programs, program_description, trace_records, wave_blocks
 from aspjax.sweep.results import Results, TraceStore, _RowTraces
 from aspjax.trial import TrialParams
 
@@ -158,11 +159,21 @@ def run_program(
     store = TraceStore(None if out_dir is None else pathlib.Path(out_dir) / "traces", n, trace_records(config)) if lead else None
     rows = {}  # trials.csv column -> (n,) host array, filled as waves finish
 
+    description = program_description(program, configs)
+    init_programs, init_timing = {}, [0.0, 0.0]  # per wave shape (all waves but a short last one share it)
+
     def wave_inputs(w: int):
         lo, hi = w * wave_size, min(n, (w + 1) * wave_size)
         layout = TrialLayout(sharding, hi - lo, config.trials_per_block)
         params = jax.tree_util.tree_map(layout.put, params_of(lo, hi))
-        carry = init(layout.put(start_poses[lo:hi]), params)
+        poses = layout.put(start_poses[lo:hi])
+        if poses.shape not in init_programs:
+            init_programs[poses.shape], t_trace, t_compile = compile_cache.compile_traced(
+                init, (poses, params), name="init", description=description, out_shardings=sharding,
+                compiler_options=numerics.COMPILER_OPTIONS)
+            init_timing[0] += t_trace
+            init_timing[1] += t_compile
+        carry = init_programs[poses.shape](poses, params)
         return lo, hi, layout, carry, layout.put(ids.rate[lo:hi]), layout.put(key_data[lo:hi]), params
 
     wave = 0 if not done_chunks else (done_chunks - 1) // len(plan)
@@ -175,12 +186,14 @@ def run_program(
     # trace and compile each distinct chunk shape ahead of time, so both are reported apart
     # (a warm persistent compilation cache skips the compiling, never the tracing); a run
     # whose every chunk is in the checkpoint only rewrites its outputs and compiles nothing
+    # (a stored trace skips the tracing too: compile_cache.compile_traced)
     shapes = sorted(set(plan)) if done_chunks < n_waves * len(plan) else []
-    t0 = time.perf_counter()
-    lowered = {shape: chunk.lower(carry, rates, keys, params, records=shape[0], tail=shape[1]) for shape in shapes}
-    t1 = time.perf_counter()
-    compiled = {shape: low.compile() for shape, low in lowered.items()}
-    trace_s, compile_s = t1 - t0, time.perf_counter() - t1
+    compiled, trace_s, compile_s = {}, init_timing[0], init_timing[1]
+    for shape in shapes:
+        compiled[shape], t_trace, t_compile = compile_cache.compile_traced(
+            chunk, (carry, rates, keys, params), {"records": shape[0], "tail": shape[1]}, name="chunk",
+            description=description, out_shardings=sharding, compiler_options=numerics.COMPILER_OPTIONS)
+        trace_s, compile_s = trace_s + t_trace, compile_s + t_compile
 
     n_chunks = len(plan)
     g = done_chunks  # chunks done over all waves; the checkpoint holds the wave of the last one

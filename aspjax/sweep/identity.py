@@ -11,6 +11,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from aspjax.numerics import jit_small
 from aspjax.sweep.config import SweepConfig
 
 
@@ -47,10 +48,13 @@ class Identities:
         """(n, key words) raw data of every trial's :func:`trial_key`. The variant is not part
         of it: the same (start, rate, seed) draws the same noise in every variant (common
         random numbers, so variants are compared trial by trial)."""
-        keys = jax.vmap(functools.partial(trial_key, base_seed))(
-            jnp.asarray(self.pose_number, jnp.uint32), jnp.asarray([rate_code(r) for r in self.rate], jnp.uint32),
-            jnp.asarray(self.seed, jnp.uint32))
-        return np.asarray(jax.random.key_data(keys))
+        return np.asarray(_key_data(base_seed, jnp.asarray(self.pose_number, jnp.uint32),
+                                    jnp.asarray([rate_code(r) for r in self.rate], jnp.uint32), jnp.asarray(self.seed, jnp.uint32)))
+
+
+@functools.partial(jit_small, static_argnums=0)  # one program: eager, the fold-ins cost ~0.5 s a run
+def _key_data(base_seed: int, pose_number, rate_id, seed) -> jax.Array:
+    return jax.random.key_data(jax.vmap(functools.partial(trial_key, base_seed))(pose_number, rate_id, seed))
 
 
 def trial_identities(config: SweepConfig, variants=(0,)) -> Identities:

@@ -20,7 +20,7 @@ import numpy as np
 
 from aspjax import numerics
 from aspjax.metrics import Metrics, degree_of_association
-from aspjax.sweep.config import SweepConfig
+from aspjax.sweep.config import SweepConfig, structure
 from aspjax.trial import StepRecord, Trial, TrialParams, measured_step
 
 
@@ -135,6 +135,18 @@ def wave_blocks(n_trials: int, block: int, wave_trials: int = WAVE_TRIALS) -> in
 def wave_count(n_trials: int, block: int, wave_trials: int = WAVE_TRIALS) -> int:
     """How many waves of :func:`wave_blocks` blocks the sweep runs in."""
     return -(-n_trials // (wave_blocks(n_trials, block, wave_trials) * block))
+
+
+def program_description(program, configs: list[SweepConfig]) -> dict:
+    """What a program's trace depends on besides its arguments' shapes and the code
+    (:func:`aspjax.compile_cache.trace_key`): every variant's structure (all of its config but
+    the per-trial data) and a digest of the arrays the trial closes over (its first
+    variant's MJX model and trial params), so that a stored trace is never used for a
+    program that would trace differently."""
+    leaves = jax.tree_util.tree_leaves((program.built[0].env.mjx_model, program.trial.params))
+    digest = hashlib.sha256(b"".join(np.asarray(x).tobytes() + str(np.asarray(x).dtype).encode() for x in leaves)).hexdigest()
+    return {"structures": [structure(c) for c in configs], "constants": digest, "record_every": configs[0].record_every,
+            "block": configs[0].trials_per_block}
 
 
 _PROGRAMS: dict = {}

@@ -1,0 +1,97 @@
+"""Stored traces (aspjax.compile_cache.compile_traced): a warm run neither traces nor
+compiles what it ran before, gives the bits of a freshly traced run, and a stored trace is
+never used for another program."""
+
+import jax
+import numpy as np
+import pytest
+
+from aspjax import compile_cache
+from aspjax.sweep import load_config, run
+
+
+def _bits(res):
+    return {**{k: np.asarray(v) for k, v in res.metrics.items()}, **{f"trace:{k}": np.asarray(res.traces[k]) for k in res.traces.keys()},
+            "failed_step": res.failed_step}
+
+
+def _assert_same(a, b):
+    assert a.keys() == b.keys()
+    for k in a:
+        assert a[k].dtype == b[k].dtype and a[k].tobytes() == b[k].tobytes(), k
+
+
+@pytest.fixture
+def no_cache(monkeypatch):
+    """Every program traced and compiled afresh by jax.jit, as without a cache."""
+    monkeypatch.setitem(compile_cache._ENABLED, "folder", None)
+
+
+def test_stored_trace_gives_the_bits_of_a_fresh_trace(smoke, monkeypatch):
+    config = load_config(smoke)  # the session's cache: the other tests' runs of smoke.yaml share its traces
+    run(config)  # traces and stores, or reads what an earlier test stored
+    assert {p.name.split("-")[0] for p in compile_cache.traced_folder().iterdir()} >= {"chunk", "init"}
+    warm = run(config)
+    assert warm.timing["trace_s"] < 0.5  # deserialised, not traced (tracing the smoke chunk: ~3 s)
+    monkeypatch.setitem(compile_cache._ENABLED, "folder", None)
+    fresh = run(config)
+    assert fresh.timing["trace_s"] > 1.0
+    _assert_same(_bits(warm), _bits(fresh))
+
+
+def test_an_unreadable_stored_trace_is_traced_again(monkeypatch, tmp_path):
+    monkeypatch.setitem(compile_cache._ENABLED, "folder", tmp_path)
+    fn = jax.jit(lambda x, n: jax.numpy.sin(x) * n, static_argnames="n")
+    x = jax.numpy.linspace(0.0, 1.0, 7)
+    args = dict(name="toy", description="toy")
+    call, _, _ = compile_cache.compile_traced(fn, (x,), {"n": 3}, **args)
+    reference = np.asarray(call(x))
+    (path,) = (tmp_path / "traced").iterdir()
+    size = path.stat().st_size
+    path.write_bytes(path.read_bytes()[:100])  # truncated, as by a killed writer
+    call, trace_s, _ = compile_cache.compile_traced(fn, (x,), {"n": 3}, **args)
+    assert np.asarray(call(x)).tobytes() == reference.tobytes() == np.asarray(fn(x, n=3)).tobytes()
+    assert path.stat().st_size == size  # replaced by a whole one
+    call, _, _ = compile_cache.compile_traced(fn, (x,), {"n": 4}, **args)  # another static argument: another trace
+    assert np.asarray(call(x)).tobytes() == np.asarray(fn(x, n=4)).tobytes() and len(list((tmp_path / "traced").iterdir())) == 2
+
+
+def test_the_key_changes_with_everything_a_trace_depends_on(monkeypatch):
+    x = jax.numpy.zeros((4, 3), jax.numpy.float32)
+    base = dict(name="chunk", description={"structures": ["a"]}, args=(x,), static={"records": 2}, compiler_options={"o": 1})
+    key = lambda **changes: compile_cache.trace_key(**{**base, **changes})
+    reference = key()
+    assert key() == reference  # deterministic
+    changed = [key(name="init"), key(description={"structures": ["b"]}), key(args=(x[:2],)), key(args=(x.astype(jax.numpy.int32),)),
+               key(args=((x,),)), key(static={"records": 3}), key(compiler_options={"o": 2})]
+    monkeypatch.setitem(compile_cache._SOURCE, "digest", "another source")
+    changed.append(key())
+    monkeypatch.undo()
+    with jax.numpy_dtype_promotion("strict"):
+        changed.append(key())
+    assert len(set(changed)) == len(changed) and reference not in changed
+
+
+def test_the_key_reads_arrays_by_value_not_address():
+    class Wrapped:  # as MJX keeps its static NumPy arrays in a pytree's data
+        def __init__(self, array):
+            self.array = array
+
+    a, b = compile_cache._stable(Wrapped(np.arange(3))), compile_cache._stable(Wrapped(np.arange(3)))
+    assert a == b and "0x" not in a
+    assert compile_cache._stable(Wrapped(np.arange(4))) != a
+    with pytest.raises(TypeError, match="no stable key"):
+        compile_cache._stable(object())
+
+
+def test_stored_result_is_read_back_bit_for_bit_and_keyed_by_xla_flags(monkeypatch, tmp_path):
+    monkeypatch.setitem(compile_cache._ENABLED, "folder", tmp_path)
+    calls = []
+    compute = lambda: calls.append(1) or {"w": jax.numpy.asarray(np.random.default_rng(0).normal(size=(3, 2)), jax.numpy.float32)}
+    first = compile_cache.stored_result("thing", {"seed": 0}, compute)
+    second = compile_cache.stored_result("thing", {"seed": 0}, compute)
+    assert len(calls) == 1 and np.asarray(second["w"]).tobytes() == np.asarray(first["w"]).tobytes()
+    compile_cache.stored_result("thing", {"seed": 1}, compute)
+    monkeypatch.setenv("XLA_FLAGS", "--xla_cpu_max_isa=AVX2")
+    compile_cache.stored_result("thing", {"seed": 0}, compute)
+    assert len(calls) == 3
