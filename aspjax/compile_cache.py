@@ -66,7 +66,9 @@ def enable(cache_dir: str | os.PathLike | None = None) -> pathlib.Path:
     folder = pathlib.Path(cache_dir if cache_dir is not None else default_cache_dir()) / processor_key()
     folder.mkdir(parents=True, exist_ok=True)
     jax.config.update("jax_compilation_cache_dir", str(folder))
-    jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.5)  # skip the many tiny programs
+    # every program, the many small ones too: reading one back beats compiling it again
+    # (a warm one-step sweep: 2.3-2.7 s against 3.5 s with a 0.5 s threshold)
+    jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)
     _ENABLED["folder"] = folder
     return folder
 
@@ -241,14 +243,24 @@ def compile_traced(fn: Callable, args: tuple, static: dict | None = None, *, nam
 
 
 def add_arguments(parser) -> None:
-    """The CLIs' flags: ``--compile-cache DIR`` and ``--no-compile-cache``."""
+    """The CLIs' flags of how programs are compiled: ``--compile-cache DIR``,
+    ``--no-compile-cache`` and ``--native-math``."""
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--compile-cache", metavar="DIR", help=f"persistent compilation cache (default: $JAX_COMPILATION_CACHE_DIR, else {default_cache_dir()})")
     group.add_argument("--no-compile-cache", action="store_true", help="compile everything afresh, write no cache")
+    parser.add_argument("--native-math", action="store_true",
+                        help="let XLA compile for this processor's full instruction set instead of AVX2: results then differ between "
+                             "processors (the outputs say 'math: native'; docs/metrics.md, Reproducibility)")
 
 
 def from_arguments(args) -> pathlib.Path | None:
-    """Enable the cache as the CLI flags say; returns its folder (None when off)."""
+    """Set the math mode (:func:`aspjax.numerics.configure_process`) and enable the cache as
+    the CLI flags say; returns the cache folder (None when off). Call before the first
+    computation."""
+    from aspjax import numerics
+
+    if args.native_math and not numerics.configure_process(native=True):
+        print("note: --native-math ignored: JAX was already running", file=sys.stderr)
     if args.no_compile_cache:
         import jax
 

@@ -1,4 +1,4 @@
-"""Reductions with a fixed summation order.
+"""Numerics the engine controls: reductions with a fixed summation order, and how XLA compiles.
 
 XLA's CPU backend vectorises a ``sum`` (and a small ``dot``, which it rewrites into one)
 differently for different batch sizes, so the same trial can round differently alone
@@ -9,15 +9,23 @@ Use these on the small axes of the per-step code.
 
 :data:`COMPILER_OPTIONS` are the XLA options every rollout is compiled with (:func:`jit`),
 :data:`SMALL_PROGRAM_OPTIONS` those of the engine's small programs (:func:`jit_small`:
-training the touch reflex, the association columns of trials.csv). Together they make a
-config give the same bytes on AVX-512 and AVX2 processors (docs/metrics.md,
-Reproducibility): a small program compiled with LLVM's optimizations gets different
-machine code from the same IR on the two instruction sets (XLA always lets LLVM contract
-``a * b + c`` into one FMA, and the vectorised code differs), which changed the trained
-network's last bits; unoptimised, the two agree, and these programs are too small for
-the optimisations to matter. The rollouts are elementwise over the trial batch with
-ordered sums on the small axes (below), and compiled for AVX-512 or for AVX2 they give
-the same trials bit for bit.
+training the touch reflex, trial params and keys, the association columns of trials.csv).
+
+**Portable math** (docs/metrics.md, Reproducibility): the same config gives the same bytes
+on the project's AVX-512 (Intel Skylake-SP) and AVX2 (AMD EPYC) processors. Two things
+differed, measured by compiling for each instruction set on one AVX-512 machine:
+
+- the optimised machine code of the small programs (XLA always lets LLVM contract
+  ``a * b + c`` into one FMA, and vectorises differently per instruction set), which
+  changed the trained network's last bits: they are compiled unoptimised;
+- the dynamic drive's rollout (38 of 450 paper_dynamic rows; the kinematic drive's
+  rollouts agreed): XLA is capped at the AVX2 instruction set for the whole process
+  (:func:`configure_process`, ``--xla_cpu_max_isa=AVX2``, which XLA reads once, when its
+  CPU backend starts; passed per computation it is accepted and ignored).
+
+``ASPJAX_NATIVE_MATH=1`` in the environment (or ``aspjax-sweep --native-math``) leaves
+the instruction set to XLA: a faster or slower program per processor, and outputs that say
+``math: native``.
 """
 
 from __future__ import annotations
@@ -42,8 +50,49 @@ COMPILER_OPTIONS = {"xla_cpu_experimental_ynn_fusion_type": "", "xla_cpu_enable_
 #: faster (1.0-1.3 s against 1.6-3.8 s) and runs its 4,000 steps in well under a second.
 SMALL_PROGRAM_OPTIONS = {**COMPILER_OPTIONS, "xla_backend_optimization_level": 0}
 
-#: What the outputs record as the numerics a run was made with (resolved.yaml, summary.md).
-MATH_MODE = "portable"
+#: The instruction set every processor of the project has (x86-64 with AVX2 and FMA).
+PORTABLE_ISA = "AVX2"
+_ISA_FLAG = "--xla_cpu_max_isa="
+
+
+def configure_process(native: bool | None = None) -> bool:
+    """Cap XLA's CPU instruction set at :data:`PORTABLE_ISA` for this process (append it to
+    ``XLA_FLAGS``, where the last value wins over a user's), or with ``native`` remove that
+    cap again; ``native=None`` reads ``ASPJAX_NATIVE_MATH``. Effective only before JAX
+    starts its CPU backend (the first computation); called when ``aspjax.sim`` is imported
+    and by the CLIs' ``--native-math``. Returns whether it could still act."""
+    import os
+
+    if native is None:
+        native = os.environ.get("ASPJAX_NATIVE_MATH", "") not in ("", "0")
+    if _backend_started():
+        return False
+    flags = os.environ.get("XLA_FLAGS", "").split()
+    if _STATE.get("appended") and flags and flags[-1] == _STATE["appended"]:
+        flags.pop()  # ours, from an earlier call (a user's own flags are kept)
+    _STATE["appended"] = None if native else _ISA_FLAG + PORTABLE_ISA
+    if not native:
+        flags.append(_STATE["appended"])
+    os.environ["XLA_FLAGS"] = " ".join(flags)
+    return True
+
+
+_STATE: dict = {}
+
+
+def _backend_started() -> bool:
+    from jax._src import xla_bridge
+
+    return xla_bridge.backends_are_initialized()
+
+
+def math_mode() -> str:
+    """``portable`` when this process's XLA is capped at :data:`PORTABLE_ISA` (the last
+    ``--xla_cpu_max_isa`` of ``XLA_FLAGS``), else ``native``."""
+    import os
+
+    isa = [f[len(_ISA_FLAG):] for f in os.environ.get("XLA_FLAGS", "").split() if f.startswith(_ISA_FLAG)]
+    return "portable" if isa and isa[-1].upper() == PORTABLE_ISA else "native"
 
 
 def jit(fn, **jit_kwargs):
@@ -78,7 +127,9 @@ def processor() -> str:
 
 def provenance() -> str:
     """One line for the outputs: the processor and the math mode a run was made with."""
-    return f"made on {processor()}, math: {MATH_MODE} (aspjax.numerics)"
+    mode = math_mode()
+    detail = f"XLA capped at {PORTABLE_ISA}" if mode == "portable" else "XLA's own instruction set"
+    return f"made on {processor()}, math: {mode} ({detail}; aspjax.numerics)"
 
 
 def ordered_sum(x: jax.Array, axis: int = -1) -> jax.Array:

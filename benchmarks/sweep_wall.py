@@ -29,10 +29,11 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 PARTS = ("wall", "trace", "compile", "simulate")
 
 
-def timed_run(tree: pathlib.Path, config: str, out: pathlib.Path) -> tuple[str, dict[str, float]]:
-    """Run the sweep CLI of the checkout at ``tree``; its ``done:`` line and the seconds in it."""
+def timed_run(tree: pathlib.Path, config: str, out: pathlib.Path, flags: tuple[str, ...] = ()) -> tuple[str, dict[str, float]]:
+    """Run the sweep CLI of the checkout at ``tree`` (with extra ``flags``); its ``done:``
+    line and the seconds in it."""
     env = {**os.environ, "PYTHONPATH": str(tree)}
-    cmd = [sys.executable, "-m", "aspjax.sweep.cli", config, "--out", str(out), "--fresh", "--quiet"]
+    cmd = [sys.executable, "-m", "aspjax.sweep.cli", config, "--out", str(out), "--fresh", "--quiet", *flags]
     proc = subprocess.run(cmd, cwd=tree, env=env, capture_output=True, text=True)
     done = [line for line in proc.stdout.splitlines() if line.startswith("done:")]
     if proc.returncode != 0 or not done:

@@ -8,7 +8,9 @@ import tempfile
 import pytest
 import yaml
 
-from aspjax import compile_cache
+from aspjax import compile_cache, numerics
+
+numerics.configure_process()  # portable math, as the CLIs run it, before any test starts JAX
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SMOKE = ROOT / "configs" / "smoke.yaml"
