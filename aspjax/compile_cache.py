@@ -41,19 +41,26 @@ def default_cache_dir() -> pathlib.Path:
     return pathlib.Path(base) / "aspjax" / "jax"
 
 
-def processor_key() -> str:
-    """A short name for this kind of processor: architecture + hash of model and flags."""
-    model, flags = platform.processor(), ""
+def processor_model_and_flags() -> tuple[str, list[str]]:
+    """This processor's model name and instruction-set flags (``/proc/cpuinfo``; on other
+    systems ``platform.processor()`` and no flags)."""
+    model, flags = "", []
     try:
         for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():
             key, _, value = line.partition(":")
             if key.strip() in ("model name", "Processor", "CPU part") and not model:
                 model = value.strip()
             elif key.strip() in ("flags", "Features") and not flags:
-                flags = " ".join(sorted(value.split()))
+                flags = sorted(value.split())
     except OSError:
         pass
-    digest = hashlib.sha256(f"{model}|{flags}".encode()).hexdigest()[:12]
+    return model or platform.processor() or platform.machine(), flags
+
+
+def processor_key() -> str:
+    """A short name for this kind of processor: architecture + hash of model and flags."""
+    model, flags = processor_model_and_flags()
+    digest = hashlib.sha256(f"{model}|{' '.join(flags)}".encode()).hexdigest()[:12]
     return f"{platform.machine()}-{digest}"
 
 

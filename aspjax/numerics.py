@@ -108,19 +108,11 @@ def jit_small(fn, **jit_kwargs):
 def processor() -> str:
     """This machine's processor, as the outputs record it: model name and vector
     instruction set, e.g. ``Intel(R) Xeon(R) Processor (AVX-512)``."""
-    import pathlib
     import platform
 
-    model, flags = platform.processor() or platform.machine(), set()
-    try:
-        for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():
-            key, _, value = line.partition(":")
-            if key.strip() == "model name" and model in ("", platform.processor(), platform.machine()):
-                model = value.strip()
-            elif key.strip() == "flags" and not flags:
-                flags = set(value.split())
-    except OSError:
-        pass
+    from aspjax.compile_cache import processor_model_and_flags
+
+    model, flags = processor_model_and_flags()
     isa = "AVX-512" if "avx512f" in flags else "AVX2" if "avx2" in flags else platform.machine()
     return f"{model} ({isa})"
 
