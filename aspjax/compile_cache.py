@@ -194,14 +194,14 @@ def _tree_text(tree) -> str:
 
 def compile_traced(fn: Callable, args: tuple, static: dict | None = None, *, name: str, description: Any,
                    out_shardings=None, compiler_options: dict | None = None) -> tuple[Callable, float, float]:
-    """``fn`` (jitted) compiled for ``args`` and the ``static`` keyword arguments, as
-    ``fn.lower(*args, **static).compile()`` does, but traced at most once per key
+    """``fn`` (a Python function, or a jitted one: its Python function is traced) compiled
+    for ``args`` and the ``static`` keyword arguments, traced at most once per key
     (:func:`trace_key`): with a cache on (:func:`enable`), the trace is exported to
     :func:`traced_folder` and later runs compile the stored one (JAX's compilation cache
     then skips compiling too). Without a cache the program is traced and exported all the
     same, not stored: what XLA compiles is the exported program either way, so results do
-    not depend on whether a cache is on. ``out_shardings`` and ``compiler_options``: those
-    of ``fn``, for compiling the exported program. Returns ``(call, trace_s, compile_s)``:
+    not depend on whether a cache is on. ``out_shardings`` and ``compiler_options``: how
+    the exported program is compiled. Returns ``(call, trace_s, compile_s)``:
     ``call(*args)`` runs the compiled program (same pytrees in and out), and the seconds
     spent tracing (about 0 when the stored trace was used) and compiling."""
     import time
@@ -225,7 +225,7 @@ def compile_traced(fn: Callable, args: tuple, static: dict | None = None, *, nam
         except Exception:  # unreadable (truncated, another format): traced again and replaced
             exported = None
     if exported is None:
-        box, raw = {}, getattr(fn, "__wrapped__", fn)  # the Python function: jit's options apply when compiling
+        box, raw = {}, getattr(fn, "__wrapped__", fn)
 
         def flat(*xs):
             out = raw(*jax.tree_util.tree_unflatten(in_tree, xs), **static)

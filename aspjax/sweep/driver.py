@@ -23,7 +23,7 @@ from aspjax.sweep.config import SweepConfig
 from aspjax.sweep.identity import Identities, trial_identities
 from aspjax.sweep.plan import planned_programs, program_fingerprint, program_folder
 from aspjax.sweep.processes import TrialLayout, trial_sharding
-from aspjax.sweep.program import WAVE_TRIALS, chunk_plan, compiled_programs, program_description, trace_records, wave_blocks
+from aspjax.sweep.program import WAVE_TRIALS, chunk_plan, program_description, program_functions, trace_records, wave_blocks
 from aspjax.sweep.results import Results, TraceStore, _RowTraces
 from aspjax.trial import TrialParams
 
@@ -142,7 +142,7 @@ def run_program(
     sharding = trial_sharding(devices)
     key_data = ids.key_data(config.base_seed)
     start_poses = program.trial_starts(config, ids)
-    init, chunk = compiled_programs(trial, config, sharding, fingerprint, [b.network for b in program.built])
+    init, chunk = program_functions(trial, config, sharding)
     params_of = lambda lo, hi: program.trial_params(ids.variant[lo:hi])
     ckpt = None
     if out_dir is not None:
@@ -184,9 +184,9 @@ def run_program(
         carry = layout.from_local_rows(saved)
 
     # trace and compile each distinct chunk shape ahead of time, so both are reported apart
-    # (a warm persistent compilation cache skips the compiling, never the tracing); a run
-    # whose every chunk is in the checkpoint only rewrites its outputs and compiles nothing
-    # (a stored trace skips the tracing too: compile_cache.compile_traced)
+    # (a stored trace skips the tracing, the compilation cache the compiling:
+    # compile_cache.compile_traced); a run whose every chunk is in the checkpoint only
+    # rewrites its outputs and compiles nothing
     shapes = sorted(set(plan)) if done_chunks < n_waves * len(plan) else []
     compiled, trace_s, compile_s = {}, init_timing[0], init_timing[1]
     for shape in shapes:

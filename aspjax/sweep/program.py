@@ -10,7 +10,6 @@ devices or processes, the chunking or resumes.
 
 from __future__ import annotations
 
-import functools
 import hashlib
 from typing import Callable
 
@@ -18,7 +17,6 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aspjax import numerics
 from aspjax.metrics import Metrics, degree_of_association
 from aspjax.sweep.config import SweepConfig, structure
 from aspjax.trial import StepRecord, Trial, TrialParams, measured_step
@@ -90,9 +88,6 @@ def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding) -> Call
     step under vmap: the same program after batching, but vmap of a scan batches the
     scan's body again at every nesting level, and tracing the chunk took ~2 s longer
     (docs/metrics.md, Speed)."""
-    # every leaf (zero-size ones too) keeps the trial axis sharded, so chunk i's output
-    # is exactly the input chunk i + 1 was compiled for
-    @functools.partial(numerics.jit, static_argnames=("records", "tail"), out_shardings=sharding)
     def chunk(carry, rates, raw_keys, params, records: int, tail: int):
         def run_block(c, r, k, p):
             keys = jax.vmap(jax.random.wrap_key_data)(k)
@@ -149,21 +144,12 @@ def program_description(program, configs: list[SweepConfig]) -> dict:
             "block": configs[0].trials_per_block}
 
 
-_PROGRAMS: dict = {}
-MAX_KEPT_PROGRAMS = 8
-
-
-def compiled_programs(trial: Trial, config: SweepConfig, sharding, fingerprint: str, networks: list) -> tuple[Callable, Callable]:
-    """The jitted ``init`` and chunk functions of a run, kept per process (the last
-    ``MAX_KEPT_PROGRAMS`` built) for runs of the same configs and network weights: jit's own
-    caches then skip re-tracing them, as when a stopped run is resumed in the same process."""
-    weights = hashlib.sha256(b"".join(np.asarray(x).tobytes() for x in jax.tree_util.tree_leaves(networks))).hexdigest()
+def program_functions(trial: Trial, config: SweepConfig, sharding) -> tuple[Callable, Callable]:
+    """The ``init(poses, params) -> carry`` and chunk (:func:`make_chunk_fn`) functions of a
+    run, as plain Python functions: :func:`aspjax.compile_cache.compile_traced` traces (or
+    reads the stored trace of) and compiles them, with every result leaf (zero-size ones
+    too) sharded on the trial axis, so chunk i's output is exactly the input chunk i + 1 was
+    compiled for."""
     block = config.trials_per_block
-    key = (fingerprint, weights, config.record_every, block, sharding)
-    if key not in _PROGRAMS:
-        if len(_PROGRAMS) >= MAX_KEPT_PROGRAMS:
-            _PROGRAMS.pop(next(iter(_PROGRAMS)))
-        init = numerics.jit(blockwise(jax.vmap(lambda pose, p: (trial.init(pose, p), trial.init_metrics(pose))), block, sharding),
-                            out_shardings=sharding)
-        _PROGRAMS[key] = init, make_chunk_fn(trial, config.record_every, block, sharding)
-    return _PROGRAMS[key]
+    init = blockwise(jax.vmap(lambda pose, p: (trial.init(pose, p), trial.init_metrics(pose))), block, sharding)
+    return init, make_chunk_fn(trial, config.record_every, block, sharding)

@@ -55,7 +55,8 @@ def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> 
         lines += ["", f"This sweep adds the CS-without-US dissociation term (beta = {cfg.dissociation_rate:g}, docs/modelling.md), which the paper leaves out; compare with the beta = 0 sweep of the same set-up."]
     if res.failed.any():
         lines += ["", f"**{int(res.failed.sum())} trial(s) failed** (non-finite state); see the `failed` and `failed_step` columns of trials.csv."]
-    lines += ["", f"_{numerics.provenance()[0].upper() + numerics.provenance()[1:]}: compiled so that AVX-512 and AVX2 processors agree (docs/metrics.md, Reproducibility)._"]
+    made = numerics.provenance()
+    lines += ["", f"_{made[0].upper() + made[1:]}: compiled so that AVX-512 and AVX2 processors agree (docs/metrics.md, Reproducibility)._"]
     path.write_text("\n".join(lines) + "\n")
 
 
