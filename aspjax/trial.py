@@ -1,9 +1,10 @@
 """One conditioning trial as pure functions: sense -> network (Eq. 9 clamp) -> wheels ->
 physics -> ASP update (Eq. 8), every control step, returning one :class:`StepRecord`.
 
-``make_trial`` binds the static parts (world, trained network, sensitivity); the
-returned ``init`` and ``step`` take the per-trial values (start pose, association rate,
-key) as arguments, so a sweep is ``jit(vmap(scan(step)))``. What is measured is added up
+``make_trial`` binds the static parts (world, trained network, sensitivity, the kind of
+plasticity rule: :data:`aspjax.plasticity.RULES`); the returned ``init`` and ``step`` take
+the per-trial values (start pose, the rule's rate, key, and :class:`TrialParams`: world,
+network, the rule's parameters) as arguments, so a sweep is ``jit(vmap(scan(step)))``. What is measured is added up
 outside the step, by ``Trial.accumulate`` (:func:`aspjax.metrics.accumulate`) from the
 step's record. Each step's randomness is ``fold_in(trial_key, step)``: a trial's result
 depends only on its own key, never on what shares its batch, and a resumed run draws the
@@ -21,10 +22,10 @@ import jax.numpy as jnp
 
 from aspjax.metrics import Metrics, accumulate, distance, init_metrics
 from aspjax.numerics import jit, jit_small, matvec
-from aspjax.plasticity import asp_update, clamp_net, target_weights
+from aspjax.plasticity import RULES, Synapses, clamp_net, target_weights
 from aspjax.sim.env import Env, State, World
 from aspjax.stimulus import Sonar, Stimulus
-from aspjax.train.network import N_TOUCH, Params, pad_hidden, readout, trained_bounds
+from aspjax.train.network import N_TOUCH, Params, hidden_activity, output, pad_hidden, trained_bounds
 
 
 @jax.tree_util.register_dataclass
@@ -33,8 +34,13 @@ class TrialState:
     """What the closed loop carries from one control step to the next."""
 
     sim: State
-    w: jax.Array  # (H, q) conditioned weights
+    plasticity: object  # the rule's state (aspjax.plasticity.rules); its ``w`` is the (H, q) conditioned weights
     step: jax.Array  # int32 control steps done
+
+    @property
+    def w(self) -> jax.Array:
+        """(H, q) conditioned weights the network reads next step."""
+        return self.plasticity.w
 
 
 @jax.tree_util.register_dataclass
@@ -43,7 +49,8 @@ class TrialParams:
     """Everything a trial's step reads that may differ between the trials of one compiled
     program, as arrays: its world (walls, noise) and its trained network, padded to a common
     hidden size with zero units (they add exact zeros and ASP keeps them at zero), with the
-    network's conditioned weights w' and targets w'' (Eq. 5) and its Eq. 9 bounds."""
+    network's conditioned weights w' and targets w'' (Eq. 5), its Eq. 9 bounds, and the
+    parameters of its plasticity rule (name -> float32 scalar, e.g. ASP's dissociation rate)."""
 
     world: World
     net: Params  # (H_pad, ...) padded
@@ -52,6 +59,7 @@ class TrialParams:
     lo: jax.Array  # (H_pad,) Eq. 9 bounds
     hi: jax.Array
     hidden: jax.Array  # int32: the network's own hidden units (the rest is padding)
+    rule: dict  # name -> float32: the rule's parameters besides its rate (RuleKind.parameters)
 
 
 #: Networks are padded to a multiple of this many hidden units, alone or in a study: XLA
@@ -65,17 +73,20 @@ def padded_hidden(hidden: int) -> int:
     return -(-hidden // HIDDEN_PAD) * HIDDEN_PAD
 
 
-def trial_params(env: Env, net: Params, sensitivity, stimulus: Stimulus = Sonar(), hidden: int | None = None) -> TrialParams:
+def trial_params(env: Env, net: Params, sensitivity, stimulus: Stimulus = Sonar(), hidden: int | None = None,
+                 rule_parameters: dict | None = None) -> TrialParams:
     """The :class:`TrialParams` of ``net`` in ``env``'s world, the network padded with zero
     units to ``padded_hidden(hidden)`` (default: its own size); w' is the ``stimulus``'s
-    (:mod:`aspjax.stimulus`) and w'' follows Eq. 5 from the sensitivity S (q, 5)."""
+    (:mod:`aspjax.stimulus`), w'' follows Eq. 5 from the sensitivity S (q, 5), and
+    ``rule_parameters`` are the rule's (name -> value; default none)."""
     own = net.w1.shape[0]
     sensitivity = jnp.asarray(sensitivity, jnp.float32)
     q = jax.eval_shape(stimulus.initial_weights, net).shape[1]
     if sensitivity.shape != (q, N_TOUCH):
         raise ValueError(f"sensitivity must be ({q}, {N_TOUCH}) for {stimulus.kind}, got {sensitivity.shape}")
     net, w_init, w_target, lo, hi = _network_arrays(net, sensitivity, stimulus, padded_hidden(own if hidden is None else hidden))
-    return TrialParams(world=env.world, net=net, w_init=w_init, w_target=w_target, lo=lo, hi=hi, hidden=jnp.int32(own))
+    rule = {name: jnp.float32(value) for name, value in sorted((rule_parameters or {}).items())}
+    return TrialParams(world=env.world, net=net, w_init=w_init, w_target=w_target, lo=lo, hi=hi, hidden=jnp.int32(own), rule=rule)
 
 
 @functools.partial(jit_small, static_argnames=("stimulus", "size"))
@@ -112,35 +123,49 @@ def blank_record(state: TrialState) -> StepRecord:
 
 
 class Trial(NamedTuple):
-    """``init(pose, params) -> TrialState``; ``step(state, rate, key, params) -> (state,
+    """``init(pose, rate, params) -> TrialState``; ``step(state, rate, key, params) -> (state,
     StepRecord)``; ``init_metrics(pose) -> Metrics``; ``accumulate(metrics, record, params)
     -> Metrics``; ``params``: the :class:`TrialParams` of the env and network it was made with."""
 
-    init: Callable[[jax.Array, TrialParams], TrialState]
+    init: Callable[[jax.Array, jax.Array, TrialParams], TrialState]
     step: Callable[..., tuple[TrialState, StepRecord]]
     init_metrics: Callable[[jax.Array], Metrics]
     accumulate: Callable[[Metrics, StepRecord, TrialParams], Metrics]
     params: TrialParams
 
 
-def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus: Stimulus = Sonar(),
-               dissociation_rate: float = 0.0) -> Trial:
-    """Bind world, trained network and sensitivity matrix S (q, 5) into a :class:`Trial`.
+def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus: Stimulus = Sonar(), rule: str = "asp",
+               rule_parameters: dict | None = None) -> Trial:
+    """Bind world, trained network, sensitivity matrix S (q, 5) and plasticity rule into a
+    :class:`Trial`.
 
     ``stimulus`` is the conditioned stimulus (:mod:`aspjax.stimulus`): :class:`Sonar` (the
     paper's 16 distance sensors, q = 16) or :class:`Bell` (the authors' experiment 1,
-    q = 1); it reads the inputs c every step. ``clamp`` applies Eq. 9;
-    ``dissociation_rate`` is beta of :func:`aspjax.plasticity.asp_update` (Eq. 8).
-    ``step`` takes the association rate alpha (Eq. 2), the trial's key and its
-    :class:`TrialParams` (``Trial.params``, or another world's and network's from
-    :func:`trial_params` with the same structure: one compiled step serves them all).
+    q = 1); it reads the inputs c every step. ``clamp`` applies Eq. 9. ``rule`` names a
+    kind of :data:`aspjax.plasticity.RULES` (default ``asp``: Eq. 8), built every step
+    from the trial's rate and its ``TrialParams.rule`` (``rule_parameters`` for
+    ``Trial.params``; the kind's defaults fill the rest), so its parameters are per-trial
+    data. ``init`` takes the start pose, the rate and the params; ``step`` the state, the
+    rate (alpha for ASP, Eq. 2), the trial's key and its :class:`TrialParams`
+    (``Trial.params``, or another world's and network's from :func:`trial_params` with the
+    same structure: one compiled step serves them all).
     """
-    params = trial_params(env, net, sensitivity, stimulus)
+    kind = RULES[rule]
+    parameters = {name: default for name, (default, _, _) in kind.parameters.items()}
+    unknown = set(rule_parameters or {}) - set(parameters)
+    if unknown:
+        raise ValueError(f"rule {rule!r} has no parameter(s) {sorted(unknown)}; its parameters: {sorted(parameters) or 'none'}")
+    parameters.update(rule_parameters or {})
+    params = trial_params(env, net, sensitivity, stimulus, rule_parameters=parameters)
     sensitivity = jnp.asarray(sensitivity, jnp.float32)
     dt = env.config.control_dt
 
-    def init(pose: jax.Array, p: TrialParams) -> TrialState:
-        return TrialState(sim=env.reset(jnp.asarray(pose, jnp.float32)), w=p.w_init, step=jnp.int32(0))
+    def synapses(p: TrialParams) -> Synapses:
+        return Synapses(w_us=p.net.w1[:, :N_TOUCH], w_init=p.w_init, w_target=p.w_target, sensitivity=sensitivity)
+
+    def init(pose: jax.Array, rate: jax.Array, p: TrialParams) -> TrialState:
+        plasticity = kind.build(rate, **p.rule).init(synapses(p))
+        return TrialState(sim=env.reset(jnp.asarray(pose, jnp.float32)), plasticity=plasticity, step=jnp.int32(0))
 
     def step(state: TrialState, rate: jax.Array, key: jax.Array, p: TrialParams) -> tuple[TrialState, StepRecord]:
         net = p.net
@@ -151,14 +176,15 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus:
         net_in = matvec(w_us, touch) + matvec(state.w, c) + net.b1  # Eq. 1 with the current conditioned weights
         if clamp:
             net_in = clamp_net(net_in, p.lo, p.hi)  # Eq. 9
-        speeds = readout(net, net_in)
+        hidden = hidden_activity(net_in)
+        speeds = output(net, hidden)
         sim = env.step(state.sim, speeds, key_slip, p.world)
-        w = asp_update(state.w, p.w_init, p.w_target, touch, c, sensitivity, rate, dissociation_rate)  # Eq. 8
+        plasticity = kind.build(rate, **p.rule).update(state.plasticity, touch, c, hidden, synapses(p))  # ASP: Eq. 8
         t = state.step + 1
         record = StepRecord(step=t, pose=sim.pose, moved=distance(sim.pose[:2], state.sim.pose[:2]),
                             turned=jnp.abs(sim.pose[2] - state.sim.pose[2]), touch=touch,
-                            speeds=speeds, conditioned=c, weights=w)
-        return TrialState(sim=sim, w=w, step=t), record
+                            speeds=speeds, conditioned=c, weights=plasticity.w)
+        return TrialState(sim=sim, plasticity=plasticity, step=t), record
 
     def meter(metrics: Metrics, record: StepRecord, p: TrialParams) -> Metrics:
         return accumulate(metrics, record, p.world.dead_end_zones, dt)
@@ -182,7 +208,7 @@ def rollout_trial(trial: Trial, pose, rate: float, key: jax.Array, steps: int):
 
     @jit
     def go(pose, rate, key):
-        (state, metrics), records = jax.lax.scan(lambda c, _: measured_step(trial, c, rate, key), (trial.init(pose, trial.params), trial.init_metrics(pose)),
+        (state, metrics), records = jax.lax.scan(lambda c, _: measured_step(trial, c, rate, key), (trial.init(pose, rate, trial.params), trial.init_metrics(pose)),
                                                  None, length=steps)
         return state, metrics, records
 

@@ -85,7 +85,7 @@ def main() -> None:
     rates = jnp.asarray(ids.rate)
     poses = jnp.asarray(built.start_poses[np.searchsorted(np.asarray(config.pose_numbers), ids.pose_number)], jnp.float32)
     params = trial.params  # the network as the rollout runs it: padded to trial.HIDDEN_PAD units
-    carry = jax.vmap(lambda p: (trial.init(p, params), trial.init_metrics(p)))(poses)
+    carry = jax.vmap(lambda p, r: (trial.init(p, r, params), trial.init_metrics(p)))(poses, rates)
 
     @jax.jit
     def warm(carry):

@@ -12,4 +12,4 @@ train: {hidden: 10, seed: 0, steps: 4000}
 world: {arena: openbox, slip_noise: 0.1, sonar_noise: 0.1}
 chunk_seconds: 12.0
 record_every: 1
-dissociation_rate: 0.01
+rule: {kind: asp, dissociation_rate: 0.01}

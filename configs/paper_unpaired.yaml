@@ -5,7 +5,7 @@ start_poses: [1, 2, 3]
 rates: [0.0, 0.001, 0.01, 0.1, 1.0]
 seeds: 30
 duration: 300.0
-dissociation_rate: 0.01
+rule: {kind: asp, dissociation_rate: 0.01}
 sensitivity: table1
 clamp: true
 train: {hidden: 10, seed: 0, steps: 4000}

@@ -24,7 +24,7 @@ NUMERIC_KEYS = {
     "block_trials": (0, -1, 10**6),
     "base_seed": (2**63, -(2**63) - 1),
     "blind_after": (-1.0, 1e9),
-    "dissociation_rate": (-0.1, 1.5),
+    "rule.dissociation_rate": (-0.1, 1.5),
     "train.hidden": (0, -1, 10**6),
     "train.seed": (2**63,),
     "train.steps": (0, 10**8),
@@ -39,7 +39,7 @@ NUMERIC_KEYS = {
     "bell.period": (0, -1.0),
     "bell.pressed": (-1.0, 11.0),
 }
-FLOAT_KEYS = {"duration", "chunk_seconds", "blind_after", "dissociation_rate", "train.learning_rate", "train.tolerance",
+FLOAT_KEYS = {"duration", "chunk_seconds", "blind_after", "rule.dissociation_rate", "train.learning_rate", "train.tolerance",
               "world.control_dt", "world.slip_noise", "world.sonar_noise", "world.max_wheel_speed",
               "bell.phase_seconds", "bell.period", "bell.pressed"}
 LIST_KEYS = {"rates": ([-0.1], [1.5], [INF], [NAN]), "start_poses": ([0], [4], [10**12]),

@@ -2,6 +2,7 @@
 only with rate > 0."""
 
 import jax
+import jax.numpy as jnp
 import numpy as np
 import pytest
 
@@ -69,7 +70,7 @@ def test_blank_record_is_shaped_as_the_steps_record(trained_net, corridor, stimu
     # memory_plan sizes the traces from blank_record instead of tracing a step
     sensitivity = stimulus.named_matrix()
     trial = make_trial(corridor, trained_net, sensitivity, stimulus=stimulus)
-    state = trial.init(corridor.start_poses[0], trial.params)
+    state = trial.init(corridor.start_poses[0], jnp.float32(0.1), trial.params)
     _, record = jax.eval_shape(lambda s: trial.step(s, 0.1, jax.random.key(0), trial.params), state)
     blank = blank_record(state)
     assert jax.tree_util.tree_structure(blank) == jax.tree_util.tree_structure(record)

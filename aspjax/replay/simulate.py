@@ -106,7 +106,7 @@ def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
                    degree_of_association(record.weights, p.w_init, p.w_target))
             return c, out
 
-        carry = (trial.init(pose, p), trial.init_metrics(pose))
+        carry = (trial.init(pose, rate, p), trial.init_metrics(pose))
         return jax.lax.scan(one_step, carry, None, length=config.total_steps)[1]
 
     run = numerics.jit(blockwise(jax.vmap(run_one), block, sharding))

@@ -63,9 +63,9 @@ def start_pose_table(config: SweepConfig, env: Env) -> dict[int, np.ndarray]:
 
 def bind_trial(config: SweepConfig, env: Env, net: Params) -> Trial:
     """``config``'s trial in ``env`` with ``net``: its sensitivity, stimulus, Eq. 9 clamp
-    and dissociation rate (:func:`aspjax.trial.make_trial`)."""
+    and plasticity rule (:func:`aspjax.trial.make_trial`)."""
     return make_trial(env, net, config.sensitivity_matrix(), clamp=config.clamp, stimulus=config.stimulus,
-                      dissociation_rate=config.dissociation_rate)
+                      rule=config.rule.kind, rule_parameters=config.rule.parameters())
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -138,7 +138,7 @@ def build_program(configs: list[SweepConfig], members: tuple[int, ...] | None = 
     n_zones = max(max(1, len(a.dead_end_zones)) for a in arenas)
     built = tuple(build(c, n_walls, n_zones) for c in configs)
     hidden = max(int(b.network.w1.shape[0]) for b in built)
-    params = [trial_params(b.env, b.network, c.sensitivity_matrix(), c.stimulus, hidden) for b, c in zip(built, configs)]
+    params = [trial_params(b.env, b.network, c.sensitivity_matrix(), c.stimulus, hidden, c.rule.parameters()) for b, c in zip(built, configs)]
     stacked = jax.tree_util.tree_map(lambda *x: np.stack([np.asarray(v) for v in x]), *params)
     poses = np.stack([b.start_poses for b in built])
     return Program(tuple(range(len(configs))) if members is None else tuple(members), built[0].trial, stacked, poses, built)

@@ -36,7 +36,7 @@ class Claim(NamedTuple):
 
 def is_paper_setup(cfg) -> bool:
     """The paper's Section-4 experiment: its stimulus (the sonars, never blinded), Eq. 8 as published."""
-    return cfg.stimulus.is_paper_setup and cfg.dissociation_rate == 0.0
+    return cfg.stimulus.is_paper_setup and cfg.rule.is_eq8
 
 
 def reduction_verdict(ours: float, paper: float, per_start: list[float]) -> str:

@@ -23,7 +23,8 @@ from typing import Any, Callable, Literal
 import numpy as np
 import yaml
 
-from aspjax.config import DATA, STRUCTURE, ConfigError, InvalidValue, data_field, decode, field_roles, read_yaml, require, to_plain
+from aspjax.config import DATA, ROLE, STRUCTURE, ConfigError, InvalidValue, data_field, decode, field_roles, read_yaml, require, structure_field, to_plain
+from aspjax.plasticity.rules import RULES, rule_code
 from aspjax.sim.env import EnvConfig
 from aspjax.stimulus import STIMULI, BellSchedule, Stimulus
 from aspjax.train.reflex import TrainConfig
@@ -32,8 +33,42 @@ from aspjax.train.reflex import TrainConfig
 #: the number is part of the trial's key, its label (``r1``) is what every file and flag shows.
 RANDOM_POSE_BASE = 100
 MAX_VARIANTS = 1000
-#: Keys of the config's first form, before the world's geometry moved into ``world:``.
-MOVED_KEYS = {"arena": "world.arena", "corridor_width": "world.corridor_width", "dead_end_depth": "world.dead_end_depth"}
+#: Keys of the config's earlier forms, before the world's geometry moved into ``world:`` and
+#: ASP's dissociation rate into ``rule:``.
+MOVED_KEYS = {"arena": "world.arena", "corridor_width": "world.corridor_width", "dead_end_depth": "world.dead_end_depth",
+              "dissociation_rate": "rule.dissociation_rate"}
+
+
+@dataclasses.dataclass(frozen=True)
+class RuleConfig:
+    """The plasticity rule of every trial (:data:`aspjax.plasticity.RULES`, docs/rules.md):
+    its kind, and its parameters besides the rate (the sweep's ``rates`` are each trial's
+    rate, in the rule's own meaning). A parameter left null takes its kind's default; one
+    the kind does not have is an error."""
+
+    kind: str = structure_field("asp")  # asp, none, oracle, hebbian, rescorla_wagner, or a kind registered from Python
+    dissociation_rate: float | None = data_field(None)  # asp only: beta of the CS-without-US term; null: 0 (Eq. 8 as published)
+
+    def __post_init__(self):
+        require(self.kind in RULES, "kind", f"has unknown value {self.kind!r}; valid: {', '.join(RULES)}")
+        allowed = RULES[self.kind].parameters
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if f.name == "kind" or value is None:
+                continue
+            require(f.name in allowed, f.name, f"is not a parameter of rule {self.kind!r} (its parameters: {', '.join(allowed) or 'none'})")
+            _, low, high = allowed[f.name]
+            require(low <= value <= high, f.name, f"has value {value!r} outside [{low:g}, {high:g}]")
+
+    def parameters(self) -> dict[str, float]:
+        """The kind's parameters with their values: given, else the kind's defaults."""
+        given = lambda name, default: default if getattr(self, name, None) is None else getattr(self, name)
+        return {name: float(given(name, default)) for name, (default, _, _) in RULES[self.kind].parameters.items()}
+
+    @property
+    def is_eq8(self) -> bool:
+        """ASP as the paper publishes it (Eq. 8, no dissociation term)."""
+        return self.kind == "asp" and self.parameters()["dissociation_rate"] == 0.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -43,14 +78,14 @@ class SweepConfig:
     name: str = "sweep"
     start_poses: tuple[int, ...] = (1, 2, 3)  # named start poses, 1-based, as in the paper
     random_starts: int = 0  # seeded random start poses in free space, added after the named ones
-    rates: tuple[float, ...] = (0.0, 0.001, 0.01, 0.1, 1.0)
+    rates: tuple[float, ...] = (0.0, 0.001, 0.01, 0.1, 1.0)  # the rule's per-trial rate: ASP's association rate alpha (Eq. 2)
     seeds: int = 30  # runs per (start pose, rate)
     duration: float = 300.0  # s per trial
     conditioned: Literal["sonar", "bell"] = "sonar"  # "sonar" (16 distance sensors) or "bell" (experiment 1)
     sensitivity: str | tuple[tuple[float, ...], ...] = "table1"  # sonar: "table1" or 16 x 5; bell: "uniform" or 1 x 5 (columns u1..u5)
     bell: BellSchedule = BellSchedule()  # key schedule when conditioned is "bell"
     blind_after: float | None = None  # s: from then on the distance sensors read 0
-    dissociation_rate: float = 0.0  # beta of the opt-in CS-without-US term (0 = the paper's Eq. 8)
+    rule: RuleConfig = RuleConfig()  # the plasticity rule (default: ASP, Eq. 8)
     clamp: bool = True  # Eq. 9
     network: str | None = data_field(None)  # parameter file from aspjax-train; None: train one with `train`
     train: TrainConfig = TrainConfig()
@@ -87,7 +122,6 @@ class SweepConfig:
         require(1 <= self.record_every <= self.total_steps, "record_every",
                 f"must be in 1..{self.total_steps} (the trial's control steps), got {self.record_every!r}")
         require(-2**63 <= self.base_seed < 2**63, "base_seed", f"must be a 64-bit integer (jax.random.key), got {self.base_seed!r}")
-        require(0.0 <= self.dissociation_rate <= 1.0, "dissociation_rate", f"has value {self.dissociation_rate!r} outside [0, 1]")
         require(self.blind_after is None or 0 <= self.blind_after <= self.duration, "blind_after",
                 f"must be in [0, duration = {self.duration:g}] seconds or null (never), got {self.blind_after!r}")
         require(self.conditioned in STIMULI, "conditioned", f"has unknown value {self.conditioned!r}; valid: {', '.join(STIMULI)}")
@@ -158,6 +192,8 @@ class SweepConfig:
         d = to_plain(self)
         d.pop("name")
         d["aspjax_version"] = __version__
+        if rule_code(self.rule.kind):  # a rule of one's own: its code (a built-in's is the version's)
+            d["rule_code"] = rule_code(self.rule.kind)
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()
 
 
@@ -183,6 +219,10 @@ ROLES = field_roles(SweepConfig)
 DATA_KEYS = tuple(k for k, role in ROLES.items() if role == DATA)
 #: ... and those that change the compiled program (one program per value).
 STRUCTURE_KEYS = tuple(k for k, role in ROLES.items() if role == STRUCTURE)
+#: Sections a study may also vary whole (``grid: {rule: [{kind: hebbian}, ...]}``): those
+#: whose every key has a role.
+SECTION_KEYS = tuple(f.name for f in dataclasses.fields(SweepConfig) if dataclasses.is_dataclass(f.default)
+                     and all(ROLE in g.metadata for g in dataclasses.fields(f.default)))
 
 
 def _set_path(raw: dict, path: str, value) -> None:
@@ -199,23 +239,23 @@ def _note(message: str) -> None:
 
 
 def upgrade(raw: dict, where: str, on_note: Callable[[str], None] | None = None) -> dict:
-    """``raw`` with the keys of the config's first form (:data:`MOVED_KEYS`: the geometry at
-    the top level) moved to their place in ``world:``, in the config and in its variants;
-    ``on_note`` (default: a FutureWarning) is told once, in one line. A key given in both
-    places is a :class:`ConfigError`."""
+    """``raw`` with the keys of the config's earlier forms (:data:`MOVED_KEYS`: the geometry
+    and the dissociation rate at the top level) moved to their place in ``world:`` and
+    ``rule:``, in the config and in its variants; ``on_note`` (default: a FutureWarning) is
+    told once, in one line. A key given in both places is a :class:`ConfigError`."""
     note = on_note or _note
     raw, moved = dict(raw), []
     for old, new in MOVED_KEYS.items():
         if old in raw:
-            world = raw.get("world")
-            world = dict(world) if isinstance(world, dict) else {} if world is None else world
-            if not isinstance(world, dict):
-                break  # decode reports the bad section
-            leaf = new.split(".", 1)[1]
-            if leaf in world:
+            name, leaf = new.split(".", 1)
+            section = raw.get(name)
+            section = dict(section) if isinstance(section, dict) else {} if section is None else section
+            if not isinstance(section, dict):
+                continue  # decode reports the bad section
+            if leaf in section:
                 raise ConfigError(f"{where}: key '{old}' is given twice, at the top level (the old form) and as '{new}'; keep '{new}'")
-            world[leaf] = raw.pop(old)
-            raw["world"] = world
+            section[leaf] = raw.pop(old)
+            raw[name] = section
             moved.append(old)
     spec = raw.get("variants")
     if isinstance(spec, dict):
@@ -231,7 +271,7 @@ def upgrade(raw: dict, where: str, on_note: Callable[[str], None] | None = None)
         raw["variants"] = spec
     if moved:
         keys = list(dict.fromkeys(moved))
-        note(f"{where}: read in the old form: {', '.join(repr(k) for k in keys)} now live{'s' if len(keys) == 1 else ''} in the world section "
+        note(f"{where}: read in the old form: {', '.join(repr(k) for k in keys)} now live{'s' if len(keys) == 1 else ''} in a section "
              f"({', '.join(repr(MOVED_KEYS[k]) for k in keys)}); resolved.yaml is written in the new form")
     return raw
 
@@ -252,16 +292,24 @@ def variant_configs(config: SweepConfig, where: str = "config", base_dir: pathli
     if not isinstance(named, list) or not all(isinstance(v, dict) and isinstance(v.get("name"), str) for v in named):
         raise ConfigError(f"{where}: key 'variants.named' must be a list of mappings, each with a 'name'")
     for key in [*grid, *(k for v in named for k in v if k != "name")]:
-        if key not in ROLES:
-            raise ConfigError(f"{where}: key 'variants' cannot vary '{key}'; it may vary: {', '.join(ROLES)}")
+        if key not in ROLES and key not in SECTION_KEYS:
+            raise ConfigError(f"{where}: key 'variants' cannot vary '{key}'; it may vary: {', '.join((*ROLES, *SECTION_KEYS))}")
+    for key in SECTION_KEYS:
+        values = list(grid.get(key, [])) + [v[key] for v in named if key in v]
+        if not all(isinstance(v, dict) for v in values):
+            raise ConfigError(f"{where}: key 'variants' varies the section '{key}': each of its values must be a mapping of its keys, e.g. {{kind: ...}}")
     base = to_plain(config)
     base.pop("variants")
     n_grid = int(np.prod([len(v) for v in grid.values()])) if grid else 0
     if n_grid + len(named) > MAX_VARIANTS:
         raise ConfigError(f"{where}: key 'variants' declares {n_grid + len(named):,} variants; at most {MAX_VARIANTS} (each is validated and padded into its program)")
     combos = [dict(zip(grid, values)) for values in itertools.product(*grid.values())] if grid else []
-    short = {"arena": "", "corridor_width": "w=", "dead_end_depth": "d="}  # world.* leaves: names like "bay w=0.9 d=0.3"
-    label = lambda k, v: f"{short.get(k.split('.')[-1], k.split('.')[-1] + '=')}{v}"
+    # names like "bay w=0.9 d=0.3" (world.* leaves) and "asp beta=0.01" (rule.* leaves, or a whole rule section)
+    short = {"arena": "", "corridor_width": "w=", "dead_end_depth": "d=", "kind": "", "dissociation_rate": "beta="}
+    leaf = lambda k, v: f"{short.get(k.split('.')[-1], k.split('.')[-1] + '=')}{v}"
+    whole = lambda k, v: " ".join([str(v.get("kind", getattr(getattr(config, k), "kind", k)))]
+                                  + [leaf(x, y) for x, y in v.items() if x != "kind" and y is not None])
+    label = lambda k, v: whole(k, v) if k in SECTION_KEYS else leaf(k, v)
     choices = [(" ".join(label(k, v) for k, v in combo.items()), combo) for combo in combos]
     choices += [(v["name"], {k: x for k, x in v.items() if k != "name"}) for v in named]
     names = [n for n, _ in choices]

@@ -166,15 +166,15 @@ def run_program(
         lo, hi = w * wave_size, min(n, (w + 1) * wave_size)
         layout = TrialLayout(sharding, hi - lo, config.trials_per_block)
         params = jax.tree_util.tree_map(layout.put, params_of(lo, hi))
-        poses = layout.put(start_poses[lo:hi])
+        poses, rates = layout.put(start_poses[lo:hi]), layout.put(ids.rate[lo:hi])
         if poses.shape not in init_programs:
             init_programs[poses.shape], t_trace, t_compile = compile_cache.compile_traced(
-                init, (poses, params), name="init", description=description, out_shardings=sharding,
+                init, (poses, rates, params), name="init", description=description, out_shardings=sharding,
                 compiler_options=numerics.COMPILER_OPTIONS)
             init_timing[0] += t_trace
             init_timing[1] += t_compile
-        carry = init_programs[poses.shape](poses, params)
-        return lo, hi, layout, carry, layout.put(ids.rate[lo:hi]), layout.put(key_data[lo:hi]), params
+        carry = init_programs[poses.shape](poses, rates, params)
+        return lo, hi, layout, carry, rates, layout.put(key_data[lo:hi]), params
 
     wave = 0 if not done_chunks else (done_chunks - 1) // len(plan)
     lo, hi, layout, carry, rates, keys, params = wave_inputs(wave)

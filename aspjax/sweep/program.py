@@ -18,6 +18,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from aspjax.metrics import Metrics, degree_of_association
+from aspjax.plasticity.rules import rule_code
 from aspjax.sweep.config import SweepConfig, structure
 from aspjax.trial import StepRecord, Trial, TrialParams, measured_step
 
@@ -136,20 +137,21 @@ def program_description(program, configs: list[SweepConfig]) -> dict:
     """What a program's trace depends on besides its arguments' shapes and the code
     (:func:`aspjax.compile_cache.trace_key`): every variant's structure (all of its config but
     the per-trial data) and a digest of the arrays the trial closes over (its first
-    variant's MJX model and trial params), so that a stored trace is never used for a
-    program that would trace differently."""
+    variant's MJX model and trial params) and the code of a rule of one's own
+    (:func:`aspjax.plasticity.rules.rule_code`), so that a stored trace is never used for
+    a program that would trace differently."""
     leaves = jax.tree_util.tree_leaves((program.built[0].env.mjx_model, program.trial.params))
     digest = hashlib.sha256(b"".join(np.asarray(x).tobytes() + str(np.asarray(x).dtype).encode() for x in leaves)).hexdigest()
     return {"structures": [structure(c) for c in configs], "constants": digest, "record_every": configs[0].record_every,
-            "block": configs[0].trials_per_block}
+            "block": configs[0].trials_per_block, "rule_code": rule_code(configs[0].rule.kind)}
 
 
 def program_functions(trial: Trial, config: SweepConfig, sharding) -> tuple[Callable, Callable]:
-    """The ``init(poses, params) -> carry`` and chunk (:func:`make_chunk_fn`) functions of a
+    """The ``init(poses, rates, params) -> carry`` and chunk (:func:`make_chunk_fn`) functions of a
     run, as plain Python functions: :func:`aspjax.compile_cache.compile_traced` traces (or
     reads the stored trace of) and compiles them, with every result leaf (zero-size ones
     too) sharded on the trial axis, so chunk i's output is exactly the input chunk i + 1 was
     compiled for."""
     block = config.trials_per_block
-    init = blockwise(jax.vmap(lambda pose, p: (trial.init(pose, p), trial.init_metrics(pose))), block, sharding)
+    init = blockwise(jax.vmap(lambda pose, rate, p: (trial.init(pose, rate, p), trial.init_metrics(pose))), block, sharding)
     return init, make_chunk_fn(trial, config.record_every, block, sharding)

@@ -46,9 +46,19 @@ def net_input(params: Params, x: jax.Array) -> jax.Array:
     return matvec(params.w1, x) + params.b1
 
 
+def hidden_activity(net: jax.Array) -> jax.Array:
+    """The hidden layer's activity from its net input: tanh (MATLAB's tansig, FACTS)."""
+    return jnp.tanh(net)
+
+
+def output(params: Params, hidden: jax.Array) -> jax.Array:
+    """The linear outputs (wheel speeds, rad/s) from the hidden activity."""
+    return matvec(params.w2, hidden) + params.b2
+
+
 def readout(params: Params, net: jax.Array) -> jax.Array:
     """Hidden tanh layer and linear outputs from the net input."""
-    return matvec(params.w2, jnp.tanh(net)) + params.b2
+    return output(params, hidden_activity(net))
 
 
 def apply(params: Params, x: jax.Array) -> jax.Array:
