@@ -128,15 +128,12 @@ class Sonar:
 
     def plot_dissociation(self, path, res, window_s: float = 15.0) -> None:
         """Association and collisions per minute over time, the blinding marked."""
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        from aspjax.draw.figure import subplots
 
         cfg = res.config
         t = res.record_times()
         per = max(1, int(round(window_s / (cfg.record_every * cfg.control_dt))))
-        fig, (ax_a, ax_c) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+        fig, (ax_a, ax_c) = subplots(2, 1, figsize=(7, 6), sharex=True)
         for rate in cfg.rates:
             sel = res.select(rate=rate)
             line = ax_a.plot(t, res.traces["association"][sel].mean(0), label=f"AR {rate_str(rate)}")[0]
@@ -159,7 +156,6 @@ class Sonar:
         fig.suptitle("Dissociation: distance sensors read 0 after the blinding (mean over start poses and seeds)", fontsize=10)
         fig.tight_layout()
         fig.savefig(path, dpi=110)
-        plt.close(fig)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -227,16 +223,13 @@ class Bell:
     def plot_bell(self, path, res, seed: int = 0) -> None:
         """Like the authors' figure: sum of wheel speeds, key presses and collisions shaded,
         phases labelled; below, the bell's conditioned weights. One trial per rate."""
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        from aspjax.draw.figure import subplots
 
         cfg = res.config
         seconds = self.schedule.phase_seconds
         t = res.record_times() - cfg.record_every * cfg.control_dt
         n = len(cfg.rates)
-        fig, axes = plt.subplots(2 * n, 1, figsize=(12, 3.2 * n), sharex=True, gridspec_kw={"height_ratios": [2, 1] * n})
+        fig, axes = subplots(2 * n, 1, figsize=(12, 3.2 * n), sharex=True, gridspec_kw={"height_ratios": [2, 1] * n})
         for k, rate in enumerate(cfg.rates):
             idx = np.flatnonzero(np.isclose(res.ids.rate, rate) & (res.ids.seed == seed))[0]
             ax, axw = axes[2 * k], axes[2 * k + 1]
@@ -262,7 +255,6 @@ class Bell:
         fig.suptitle("Experiment 1 (bell), as in the authors' figure; lower panels: degree of association of the bell's weights", fontsize=10)
         fig.tight_layout()
         fig.savefig(path, dpi=100)
-        plt.close(fig)
 
 
 #: Either kind (what :func:`aspjax.trial.make_trial` takes).

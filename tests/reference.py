@@ -49,3 +49,34 @@ def ref_net_bounds(w1, b, x_min, x_max):
             lo[i] += min(a, z)
             hi[i] += max(a, z)
     return lo, hi
+
+
+def ref_oja(w, h, c, eta):
+    """Oja's rule, element by element: dw_ij = eta h_i (c_j - h_i w_ij)."""
+    H, q = w.shape
+    new = np.array(w, dtype=np.float64)
+    for i in range(H):
+        for j in range(q):
+            new[i, j] = w[i, j] + eta * h[i] * (c[j] - h[i] * w[i, j])
+    return new
+
+
+def ref_rescorla_wagner(w, w_us, u, c, eta):
+    """The delta rule, loop by loop: each hidden unit's US drive y_i = sum_k w_ik u_k, its
+    prediction from the CS sum_l w_il c_l, dw_ij = eta c_j (y_i - prediction) / max(1, sum c^2)."""
+    H, q = w.shape
+    p = len(u)
+    power = max(1.0, sum(c[l] * c[l] for l in range(q)))
+    new = np.array(w, dtype=np.float64)
+    for i in range(H):
+        drive = sum(w_us[i, k] * u[k] for k in range(p))
+        prediction = sum(w[i, l] * c[l] for l in range(q))
+        for j in range(q):
+            new[i, j] = w[i, j] + eta * c[j] * (drive - prediction) / power
+    return new
+
+
+def ref_oracle(w1, w2, degree):
+    """The fixed association: w' + degree (w'' - w'), element by element."""
+    H, q = w1.shape
+    return np.array([[w1[i, j] + degree * (w2[i, j] - w1[i, j]) for j in range(q)] for i in range(H)])

@@ -92,6 +92,27 @@ def test_every_numeric_key_has_a_range(tmp_path, capsys, write_config, case):
     assert not out.exists()
 
 
+@pytest.mark.parametrize("rule, words", [
+    ({"kind": "magic"}, "key 'rule.kind' has unknown value 'magic'; valid: asp, none, oracle, hebbian, rescorla_wagner"),
+    ({"kind": "hebbian", "dissociation_rate": 0.1}, "key 'rule.dissociation_rate' is not a parameter of rule 'hebbian'"),
+    ({"kind": "asp", "rate": 0.1}, "unknown key 'rule.rate'"),
+    ("asp", "key 'rule' must be a mapping"),
+], ids=["unknown kind", "parameter of another kind", "unknown parameter", "not a mapping"])
+def test_a_bad_rule_is_one_line_exit_2(tmp_path, capsys, write_config, rule, words):
+    out = tmp_path / "out"
+    _one_line_exit_2(_exit_code(sweep_main, [str(write_config(rule=rule)), "--out", str(out)]), capsys, words)
+    assert not out.exists()
+
+
+def test_the_old_top_level_dissociation_rate_is_read_into_the_rule(write_config):
+    from aspjax.sweep.config import load_config
+
+    notes = []
+    config = load_config(write_config(dissociation_rate=0.25), on_note=notes.append)
+    assert config.rule.kind == "asp" and config.rule.parameters() == {"dissociation_rate": 0.25}
+    assert len(notes) == 1 and "'rule.dissociation_rate'" in notes[0]
+
+
 SWEEP_FLAGS = [
     ("--seeds", "0"), ("--seeds", "1e8"), ("--seeds", str(2**31)), ("--seeds", "many"),
     ("--duration", "inf"), ("--duration", "nan"), ("--duration", "-1"), ("--duration", "1e12"),

@@ -83,6 +83,10 @@ def test_variants_must_share_starts_rates_and_seeds():
     ({"grid": {"world.arena": ["bay"]}, "named": [{"name": "x", "world.nosuch": 1}]}, "cannot vary 'world.nosuch'"),
     ({"grid": {"world.control_dt": [0.016]}}, "cannot vary 'world.control_dt'"),
     ({"grid": {"train.seed": list(range(40)), "train.steps": list(range(1, 41))}}, "1,600 variants; at most 1000"),
+    ({"grid": {"rule": ["hebbian"]}}, "section 'rule'"),
+    ({"grid": {"rule": [{"kind": "magic"}]}}, "'rule.kind' has unknown value 'magic'"),
+    ({"grid": {"rule.kind": ["asp", "hebbian"], "rule.dissociation_rate": [0.5]}}, "is not a parameter of rule 'hebbian'"),
+    ({"grid": {"world": [{"arena": "bay"}]}}, "cannot vary 'world'"),
 ])
 def test_bad_variants_are_one_line_errors(tmp_path, capsys, variants, words):
     import yaml

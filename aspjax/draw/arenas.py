@@ -13,11 +13,7 @@ from __future__ import annotations
 import argparse
 import pathlib
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-
+from aspjax.draw.figure import subplots
 from aspjax.draw.world import draw_robot, setup_axes
 from aspjax.sim.arenas import ARENAS, LAYOUTS, get_arena, random_start_poses
 
@@ -48,15 +44,14 @@ def main(argv: list[str] | None = None) -> None:
     out.mkdir(parents=True, exist_ok=True)
     for name in ARENAS:
         arena = get_arena(name)
-        fig, ax = plt.subplots(figsize=(6, 6))
+        fig, ax = subplots(figsize=(6, 6))
         draw_arena(ax, arena)
         ax.set_title(TITLES[name] + (f"\n(width {arena.corridor_width:g} m, dead-end depth {arena.dead_end_depth:g} m)" if arena.corridor_width else ""), fontsize=9)
         fig.tight_layout()
         fig.savefig(out / f"arena_{name}.png", dpi=110)
-        plt.close(fig)
         print(f"wrote {out / f'arena_{name}.png'}")
     cols = [(w, d) for w in FAMILY_WIDTHS for d in FAMILY_DEPTHS]
-    fig, axes = plt.subplots(len(LAYOUTS), len(cols), figsize=(2.6 * len(cols), 2.7 * len(LAYOUTS)))
+    fig, axes = subplots(len(LAYOUTS), len(cols), figsize=(2.6 * len(cols), 2.7 * len(LAYOUTS)))
     for row, name in zip(axes, LAYOUTS):
         for ax, (w, d) in zip(row, cols):
             draw_arena(ax, get_arena(name, w, d), rays=False)
@@ -67,7 +62,6 @@ def main(argv: list[str] | None = None) -> None:
     fig.suptitle("The arena family: layouts x corridor width w x dead-end depth d (m); r1-r3: seeded random starts", fontsize=10)
     fig.tight_layout()
     fig.savefig(out / "arena_family.png", dpi=90)
-    plt.close(fig)
     print(f"wrote {out / 'arena_family.png'}")
 
 

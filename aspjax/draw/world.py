@@ -3,9 +3,6 @@
 
 from __future__ import annotations
 
-import matplotlib
-
-matplotlib.use("Agg")
 import numpy as np
 from matplotlib import patches
 from matplotlib.collections import PatchCollection

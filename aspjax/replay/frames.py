@@ -4,15 +4,13 @@ updated and blitted over a static background) and the 3-D view (MuJoCo's rendere
 from __future__ import annotations
 
 import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import patches
 from matplotlib.collections import LineCollection
 from PIL import Image, ImageDraw
 
 from aspjax.draw import setup_axes
+from aspjax.draw.figure import figure
 from aspjax.sim import geometry, robot, sonar_distances
 
 
@@ -24,7 +22,7 @@ class TopView:
     def __init__(self, replay, size_px: int = 480):
         self.r = replay
         dpi = 96
-        self.fig = plt.figure(figsize=(size_px / dpi, size_px / dpi), dpi=dpi)
+        self.fig = figure(figsize=(size_px / dpi, size_px / dpi), dpi=dpi)
         ax = self.fig.add_axes([0.0, 0.0, 1.0, 0.92])
         setup_axes(ax, replay.arena)
         ax.set_axis_off()
@@ -33,7 +31,7 @@ class TopView:
         self.heading = ax.plot([], [], color="tab:red", lw=2.0)[0]
         self.bumpers = [ax.add_patch(patches.Circle((0, 0), robot.BUMPER_RADIUS, lw=0)) for _ in robot.BUMPER_XY]
         self.rays = ax.add_collection(LineCollection([], lw=1.0))
-        self.cmap = plt.get_cmap("plasma")
+        self.cmap = matplotlib.colormaps["plasma"]
         self.dynamic = [self.trail, self.body, self.heading, *self.bumpers, self.rays]
         for artist in self.dynamic:
             artist.set_animated(True)
@@ -76,7 +74,7 @@ class TopView:
         return np.asarray(image)
 
     def close(self) -> None:
-        plt.close(self.fig)
+        self.fig.clear()  # no pyplot registry to leave
 
 
 def scene_model(replay):

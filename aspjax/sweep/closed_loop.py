@@ -18,12 +18,9 @@ import pathlib
 import sys
 
 import jax
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
+from aspjax.draw.figure import subplots
 from aspjax.draw.world import draw_robot, setup_axes
 from aspjax.metrics import collision_onsets, explored_area
 from aspjax.sim import ARENAS, EnvConfig, robot
@@ -85,7 +82,7 @@ def main(argv: list[str] | None = None) -> int:
         env, trial = built.env, built.trial
         starts = [(pose_label(p), pose) for p, pose in zip(config.pose_numbers, built.start_poses)]
         n = len(starts)
-        fig, axes = plt.subplots(1, n, figsize=(5.2 * n, 5.6), squeeze=False)
+        fig, axes = subplots(1, n, figsize=(5.2 * n, 5.6), squeeze=False)
         for i, (label, pose) in enumerate(starts):
             key = jax.random.fold_in(jax.random.key(args.seed), i)
             _, metrics, records = rollout_trial(trial, pose, 0.0, key, steps)
@@ -94,7 +91,6 @@ def main(argv: list[str] | None = None) -> int:
         fig.tight_layout()
         path = out / f"closed_loop_{name}.png"
         fig.savefig(path, dpi=100)
-        plt.close(fig)
         print(f"wrote {path}")
     return 0
 

@@ -66,6 +66,12 @@ class RuleConfig:
         return {name: float(given(name, default)) for name, (default, _, _) in RULES[self.kind].parameters.items()}
 
     @property
+    def label(self) -> str:
+        """``asp``, ``asp beta=0.01``, ``hebbian``: how files and figures name the rule."""
+        beta = "" if self.dissociation_rate is None else f" beta={self.dissociation_rate:g}"
+        return self.kind + beta
+
+    @property
     def is_eq8(self) -> bool:
         """ASP as the paper publishes it (Eq. 8, no dissociation term)."""
         return self.kind == "asp" and self.parameters()["dissociation_rate"] == 0.0

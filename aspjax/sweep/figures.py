@@ -5,13 +5,10 @@ draws: one rate's, or one trial's."""
 
 from __future__ import annotations
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
 from aspjax.draw import setup_axes
+from aspjax.draw.figure import subplots
 from aspjax.metrics import rate_str
 from aspjax.sweep.config import pose_label
 from aspjax.sweep.tables import find_row
@@ -25,7 +22,7 @@ def _rate_axis(ax, rates):
 
 def plot_metric_by_rate(path, res, rows, metric, ylabel, title, log=False):
     cfg = res.config
-    fig, ax = plt.subplots(figsize=(6, 4.2))
+    fig, ax = subplots(figsize=(6, 4.2))
     xs = np.arange(len(cfg.rates))
     for j, p in enumerate(cfg.pose_numbers):
         means = [find_row(rows, r, p)[f"{metric}_mean"] for r in cfg.rates]
@@ -41,13 +38,12 @@ def plot_metric_by_rate(path, res, rows, metric, ylabel, title, log=False):
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 def plot_association(path, res):
     cfg = res.config
     t = res.record_times()
-    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    fig, ax = subplots(figsize=(6.5, 4.2))
     for rate in cfg.rates:
         a = res.traces["association"][res.select(rate=rate)]
         mean, std = a.mean(0), a.std(0)
@@ -61,7 +57,6 @@ def plot_association(path, res):
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 def plot_trajectories(path, res, pose_number=None, seed=0):
@@ -69,7 +64,7 @@ def plot_trajectories(path, res, pose_number=None, seed=0):
     arena = cfg.world.arena_geometry()
     pose_number = pose_number or cfg.pose_numbers[0]
     n = len(cfg.rates)
-    fig, axes = plt.subplots(1, n, figsize=(3.6 * n, 3.9), squeeze=False)
+    fig, axes = subplots(1, n, figsize=(3.6 * n, 3.9), squeeze=False)
     for ax, rate in zip(axes[0], cfg.rates):
         idx = np.flatnonzero(np.isclose(res.ids.rate, rate) & (res.ids.pose_number == pose_number) & (res.ids.seed == seed))[0]
         setup_axes(ax, arena)
@@ -84,4 +79,3 @@ def plot_trajectories(path, res, pose_number=None, seed=0):
     fig.suptitle(f"One trial per rate (start {pose_label(pose_number)}, seed {seed}); x = collision", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
-    plt.close(fig)

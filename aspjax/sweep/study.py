@@ -69,9 +69,12 @@ def varied_keys(config: SweepConfig) -> list[str]:
 
 
 def _value(cfg: SweepConfig, key: str):
-    """``cfg``'s value of a dotted key; the geometry keys resolved (null -> the layout's default)."""
+    """``cfg``'s value of a dotted key; the geometry keys resolved (null -> the layout's
+    default), a whole rule section by its label."""
     if key in ("world.corridor_width", "world.dead_end_depth"):
         return getattr(cfg.world.arena_geometry(), key.split(".")[1])
+    if key == "rule":
+        return cfg.rule.label
     node = cfg
     for part in key.split("."):
         node = getattr(node, part)
@@ -89,14 +92,74 @@ def study_files(res) -> dict:
                 for view, rows in zip(views, stats)]
     claim_keys = list(dict.fromkeys(c.key for vc in verdicts for c in vc))
     table = {(name, c.key): c for name, vc in zip(res.names, verdicts) for c in vc}
-    baseline = baseline_table(res)
+    baseline = [] if varies_rule(keys) else baseline_table(res)  # the arena criterion is the robustness study's, with ASP
     files = {"variants.csv": lambda p: _write_variants_csv(p, res, keys, stats),
              "claims.csv": lambda p: _write_claims_csv(p, res.names, verdicts),
-             "claims.md": lambda p: p.write_text("\n".join(_claims_lines(res, keys, verdicts, claim_keys, table, baseline)) + "\n")}
+             "claims.md": lambda p: p.write_text("\n".join(_claims_lines(res, keys, verdicts, claim_keys, table, baseline, stats)) + "\n")}
     if baseline:
         files["baseline.csv"] = lambda p: _write_baseline_csv(p, baseline)
     files["claims.png"] = lambda p: _plot_claims(p, res.names, claim_keys, table)
+    if varies_rule(keys):
+        files["rules.png"] = lambda p: _plot_rules(p, res, keys, stats)
     return files
+
+
+def varies_rule(keys: list[str]) -> bool:
+    """Whether a study with varied ``keys`` compares plasticity rules."""
+    return any(k == "rule" or k.startswith("rule.") for k in keys)
+
+
+def _rule_and_setting(cfg: SweepConfig, keys: list[str]) -> tuple[str, str]:
+    """A variant's rule label and the rest of what the study varies in it (its geometry, ...)."""
+    rest = " ".join(str(_value(cfg, k)) for k in keys if not (k == "rule" or k.startswith("rule.")))
+    return cfg.rule.label, rest or "all"
+
+
+#: The metrics of rules.png, with their axis labels.
+RULE_FIGURE_METRICS = (("collisions", "collisions per run"), ("contact_time_s", "time in contact (s)"), ("explored_area_m2", "explored area (m²)"))
+
+
+def _plot_rules(path, res, keys, stats) -> None:
+    """rules.png: collisions, contact time and explored area (rows) against the rule's rate,
+    one line per rule, one column per setting (e.g. geometry); pooled over starts, mean and
+    its standard error over the trials."""
+    import matplotlib
+
+    from aspjax.draw.figure import subplots
+
+    labels = [_rule_and_setting(c, keys) for c in res.configs]
+    rules = list(dict.fromkeys(r for r, _ in labels))
+    settings = list(dict.fromkeys(s for _, s in labels))
+    rates = list(res.config.rates)
+    x = np.arange(len(rates))
+    fig, axes = subplots(len(RULE_FIGURE_METRICS), len(settings), figsize=(4.2 * len(settings) + 1.6, 3.0 * len(RULE_FIGURE_METRICS)),
+                             squeeze=False, sharex=True)
+    colours = matplotlib.colormaps["tab10"]
+    for (rule, setting), rows in zip(labels, stats):
+        col, colour = settings.index(setting), colours(rules.index(rule) % 10)
+        for row, (metric, words) in enumerate(RULE_FIGURE_METRICS):
+            pooled = [tables.find_row(rows, r, "all") for r in rates]
+            mean = np.array([p[f"{metric}_mean"] for p in pooled])
+            sem = np.array([p[f"{metric}_std"] / np.sqrt(max(p["n"], 1)) for p in pooled])
+            ax = axes[row, col]
+            ax.errorbar(x + 0.06 * (rules.index(rule) - len(rules) / 2), mean, yerr=sem, color=colour, marker="o", ms=3.5, lw=1.2,
+                        capsize=2, label=rule)
+            ax.set_ylabel(words if col == 0 else "")
+            if metric == "collisions":
+                ax.set_yscale("symlog", linthresh=10)
+            if row == 0:
+                ax.set_title(setting, fontsize=10)
+    for ax in axes[-1]:
+        ax.set_xticks(x)
+        ax.set_xticklabels([rate_str(r) for r in rates])
+        ax.set_xlabel("the rule's rate (ASP: AR)")
+    for ax in axes.flat:
+        ax.grid(alpha=0.3)
+    axes[0, -1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    fig.suptitle(f"Plasticity rules on the paper's set-up, {res.config.seeds} seeds x {len(res.config.pose_numbers)} starts per point "
+                 "(mean ± s.e.m.)", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
 
 
 def _describe(cfg: SweepConfig, keys: list[str]) -> dict:
@@ -134,10 +197,12 @@ def _write_baseline_csv(path, baseline) -> None:
             w.writerow({k: f"{v:.4g}" if isinstance(v, float) else v for k, v in r.items()})
 
 
-def _claims_lines(res, keys, verdicts, claim_keys, table, baseline) -> list[str]:
+def _claims_lines(res, keys, verdicts, claim_keys, table, baseline, stats) -> list[str]:
     cfg, names = res.config, res.names
     paper_text = {c.key: c.paper for vc in verdicts for c in vc}
-    lines = [f"# Robustness study `{cfg.name}`: which of the paper's claims survive the details it leaves open", "",
+    title = (f"# Rule study `{cfg.name}`: the paper's claims under each plasticity rule (docs/rules.md)" if varies_rule(keys) else
+             f"# Robustness study `{cfg.name}`: which of the paper's claims survive the details it leaves open")
+    lines = [title, "",
              f"{len(names)} variants x {cfg.n_trials} trials ({len(cfg.pose_numbers)} starts x {len(cfg.rates)} ARs "
              f"x {cfg.seeds} seeds, {cfg.duration:g} s each) = {len(res.ids):,} trials in {res.timing['programs']} compiled "
              f"program(s). A claim *holds* in a variant when its verdict is {' or '.join(repr(h) for h in HOLDS)}; verdicts and thresholds as in "
@@ -148,6 +213,8 @@ def _claims_lines(res, keys, verdicts, claim_keys, table, baseline) -> list[str]
         holds = sum(v in HOLDS for v in got)
         fails = sum(v == "disagrees" for v in got)
         lines.append(f"| {paper_text[key]} | **{holds} of {len(got)}** | {len(got) - holds - fails} | {fails} |")
+    if varies_rule(keys):
+        lines += _rule_lines(res, keys, claim_keys, table, stats)
     for key in claim_keys:
         lines += ["", f"## {paper_text[key]}", ""]
         for k in keys:
@@ -176,17 +243,40 @@ def _claims_lines(res, keys, verdicts, claim_keys, table, baseline) -> list[str]
     return lines
 
 
-def _plot_claims(path, names, claim_keys, table) -> None:
-    import matplotlib
+def _rule_lines(res, keys, claim_keys, table, stats) -> list[str]:
+    """claims.md's per-rule table: for each rule, in each setting, collisions at every rate
+    against its AR 0, and how many of the claims hold."""
+    labels = [_rule_and_setting(c, keys) for c in res.configs]
+    settings = list(dict.fromkeys(s for _, s in labels))
+    rates = [r for r in res.config.rates if r > 0]
+    lines = ["", "## Per rule and setting", "",
+             f"Collisions per run pooled over starts, change against the same variant's rate 0 (every rule's rate 0 is the network "
+             f"as trained), and the claims that hold (of {len(claim_keys)}).", "",
+             "| rule | " + " | ".join(settings) + " |", "|---|" + "---|" * len(settings)]
+    cells: dict = {}
+    for v, ((rule, setting), rows) in enumerate(zip(labels, stats)):
+        base = tables.find_row(rows, 0.0, "all")
+        changes = []
+        for r in rates:
+            row = tables.find_row(rows, r, "all")
+            if row is not None and base is not None and base["collisions_mean"]:
+                changes.append(f"{rate_str(r)}: {100 * (row['collisions_mean'] - base['collisions_mean']) / base['collisions_mean']:+.0f}%")
+        held = sum(table[(res.names[v], k)].verdict in HOLDS for k in claim_keys if (res.names[v], k) in table)
+        cells[(rule, setting)] = f"{'; '.join(changes)} ({held} hold)"
+    for rule in dict.fromkeys(r for r, _ in labels):
+        lines.append(f"| {rule} | " + " | ".join(cells.get((rule, s), "") for s in settings) + " |")
+    return lines
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+
+def _plot_claims(path, names, claim_keys, table) -> None:
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
 
+    from aspjax.draw.figure import subplots
+
     order = list(VERDICT_COLOURS)
     grid = np.array([[order.index(table[(n, k)].verdict if (n, k) in table else "n/a") for n in names] for k in claim_keys])
-    fig, ax = plt.subplots(figsize=(max(8, 0.38 * len(names) + 3), 0.5 * len(claim_keys) + 2.8))
+    fig, ax = subplots(figsize=(max(8, 0.38 * len(names) + 3), 0.5 * len(claim_keys) + 2.8))
     ax.imshow(grid, cmap=ListedColormap(list(VERDICT_COLOURS.values())), vmin=-0.5, vmax=len(order) - 0.5, aspect="auto")
     ax.set_xticks(range(len(names)))
     ax.set_xticklabels(names, rotation=70, ha="right", fontsize=7)
@@ -196,7 +286,6 @@ def _plot_claims(path, names, claim_keys, table) -> None:
     ax.legend(handles=[Patch(color=c, label=v) for v, c in VERDICT_COLOURS.items()], fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
-__all__ = ["VERDICTS", "baseline_table", "study_files", "varied_keys"]
+__all__ = ["VERDICTS", "baseline_table", "study_files", "varied_keys", "varies_rule"]
