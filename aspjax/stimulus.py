@@ -128,7 +128,7 @@ class Sonar:
 
     def plot_dissociation(self, path, res, window_s: float = 15.0) -> None:
         """Association and collisions per minute over time, the blinding marked."""
-        from aspjax.draw.figure import subplots
+        from aspjax.figure import subplots
 
         cfg = res.config
         t = res.record_times()
@@ -223,7 +223,7 @@ class Bell:
     def plot_bell(self, path, res, seed: int = 0) -> None:
         """Like the authors' figure: sum of wheel speeds, key presses and collisions shaded,
         phases labelled; below, the bell's conditioned weights. One trial per rate."""
-        from aspjax.draw.figure import subplots
+        from aspjax.figure import subplots
 
         cfg = res.config
         seconds = self.schedule.phase_seconds

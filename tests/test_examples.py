@@ -1,12 +1,10 @@
 """The examples run as a user runs them: a rule of one's own through aspjax.sweep.run, and
 the tutorial notebook executed cell by cell (nbclient), so neither can rot."""
 
-import os
 import runpy
 import sys
 
 import numpy as np
-import pytest
 
 from conftest import ROOT
 
@@ -36,13 +34,45 @@ def test_a_rule_of_ones_own_runs_through_the_engine(capsys, tmp_path, monkeypatc
     assert "learning rate of ICO learning" in (tmp_path / "summary.md").read_text()
 
 
-def test_the_tutorial_notebook_runs(tmp_path):
-    nbformat = pytest.importorskip("nbformat")
+#: The tutorial's small study: the smoke config's short shape, ASP with and without its
+#: dissociation term and Oja's rule. The engine test runs it first, so the notebook finds
+#: every program it runs in the compilation cache.
+RULE_GRID = {"grid": {"rule": [{"kind": "asp"}, {"kind": "asp", "dissociation_rate": 0.5}, {"kind": "hebbian"}]}}
+SHORT = {"seeds": 1, "duration": 0.64, "chunk_seconds": 0.32}
+
+
+def test_rules_run_through_the_one_engine_and_the_tutorial_runs(tmp_path, read_csv, smoke, monkeypatch):
+    """A study over rules: ASP with and without dissociation in one program (its parameter is
+    per-trial data), Oja's rule in another; every rule's rate 0 is the trained network, bit
+    for bit the same trials; at a positive rate the rules differ. Then
+    examples/tutorial.ipynb, which runs the same study, executed cell by cell."""
+    from aspjax.sweep import load_config, run, write_outputs
+    from aspjax.sweep.builder import programs_of
+    from aspjax.sweep.config import variant_configs
+
+    config = load_config(smoke, {**SHORT, "variants": RULE_GRID})
+    names = [n for n, _ in variant_configs(config)]
+    assert names == ["asp", "asp beta=0.5", "hebbian"]
+    assert programs_of([c for _, c in variant_configs(config)]) == [[0, 1], [2]]
+    res = run(config)
+    at = lambda v, rate: (res.ids.variant == v) & (res.ids.rate == rate)
+    for metric, values in res.metrics.items():
+        for v in (1, 2):
+            np.testing.assert_array_equal(values[at(v, 0.0)], values[at(0, 0.0)], err_msg=f"{metric} of {names[v]} at rate 0")
+    weight = res.metrics["mean_conditioned_weight"]
+    assert np.all(weight[at(0, 0.0)] == 0.0) and np.all(weight[at(2, 1.0)] != 0.0)  # Oja's rule moves w off w' = 0
+    assert not np.array_equal(res.metrics["path_length_m"][at(2, 1.0)], res.metrics["path_length_m"][at(0, 1.0)])
+    write_outputs(tmp_path, res)
+    assert (tmp_path / "rules.png").stat().st_size > 10_000
+    claims_md = (tmp_path / "claims.md").read_text()
+    assert "## Per rule and setting" in claims_md and "| hebbian |" in claims_md
+    assert {r["variant"] for r in read_csv(tmp_path / "claims.csv")} == set(names)
+
+    import nbformat
     from nbclient import NotebookClient
 
     notebook = nbformat.read(ROOT / "examples" / "tutorial.ipynb", as_version=4)
-    env = {"JAX_PLATFORMS": "cpu"}  # the kernel inherits the test's compilation cache folder
-    os.environ.update(env)
+    monkeypatch.setenv("JAX_PLATFORMS", "cpu")  # the kernel inherits it and the test's compilation cache folder
     NotebookClient(notebook, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(ROOT / "examples")}}).execute()
     outputs = [o for cell in notebook.cells if cell.cell_type == "code" for o in cell.get("outputs", [])]
     assert not [o for o in outputs if o.get("output_type") == "error"]

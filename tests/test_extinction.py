@@ -47,9 +47,9 @@ def test_bell_and_dissociation_configs_load(root):
     np.testing.assert_allclose(bell.sensitivity_matrix().sum(), 1.0)
     dis = load_config(root / "configs" / "dissociation.yaml")
     assert dis.blind_after == dis.duration / 2 and dis.conditioned == "sonar"
-    assert load_config(root / "configs" / "paper_unpaired.yaml").dissociation_rate > 0
-    assert load_config(root / "configs" / "paper.yaml").dissociation_rate == 0.0
-    assert load_config(root / "configs" / "paper_corridor.yaml").dissociation_rate == 0.0
+    assert load_config(root / "configs" / "paper_unpaired.yaml").rule.parameters()["dissociation_rate"] > 0
+    assert load_config(root / "configs" / "paper.yaml").rule.is_eq8
+    assert load_config(root / "configs" / "paper_corridor.yaml").rule.is_eq8
 
 
 def test_blinding_dissociates_in_closed_loop(smoke):
@@ -71,7 +71,7 @@ def test_blinding_dissociates_in_closed_loop(smoke):
         ({"conditioned": "smell"}, "smell"),
         ({"conditioned": "bell", "sensitivity": "table1"}, "table1"),
         ({"conditioned": "bell", "sensitivity": [[0.2] * 5] * 2}, "1 x 5"),
-        ({"dissociation_rate": 1.5}, "1.5"),
+        ({"rule": {"kind": "asp", "dissociation_rate": 1.5}}, "1.5"),
         ({"blind_after": -3}, "-3"),
     ],
 )

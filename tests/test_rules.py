@@ -169,37 +169,3 @@ def test_importing_plasticity_loads_neither_mujoco_nor_matplotlib():
             "print(heavy); sys.exit(1 if heavy else 0)")
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stdout + res.stderr
-
-
-# --- through the engine -------------------------------------------------------------
-
-#: The smoke config's short shape (as the tutorial notebook runs it, so the two share their compiled programs).
-RULE_GRID = {"grid": {"rule": [{"kind": "asp"}, {"kind": "asp", "dissociation_rate": 0.5}, {"kind": "hebbian"}]}}
-SHORT = {"seeds": 1, "duration": 0.64, "chunk_seconds": 0.32}
-
-
-def test_rules_run_through_the_one_engine_and_share_their_rate_0(tmp_path, read_csv, smoke):
-    """A study over rules: ASP with and without dissociation in one program (its parameter is
-    per-trial data), Oja's rule in another; every rule's rate 0 is the trained network, bit
-    for bit the same trials; at a positive rate the rules differ."""
-    from aspjax.sweep import load_config, run, write_outputs
-    from aspjax.sweep.builder import programs_of
-    from aspjax.sweep.config import variant_configs
-
-    config = load_config(smoke, {**SHORT, "variants": RULE_GRID})
-    names = [n for n, _ in variant_configs(config)]
-    assert names == ["asp", "asp beta=0.5", "hebbian"]
-    assert programs_of([c for _, c in variant_configs(config)]) == [[0, 1], [2]]
-    res = run(config)
-    at = lambda v, rate: (res.ids.variant == v) & (res.ids.rate == rate)
-    for metric, values in res.metrics.items():
-        for v in (1, 2):
-            np.testing.assert_array_equal(values[at(v, 0.0)], values[at(0, 0.0)], err_msg=f"{metric} of {names[v]} at rate 0")
-    weight = res.metrics["mean_conditioned_weight"]
-    assert np.all(weight[at(0, 0.0)] == 0.0) and np.all(weight[at(2, 1.0)] != 0.0)  # Oja's rule moves w off w' = 0
-    assert not np.array_equal(res.metrics["path_length_m"][at(2, 1.0)], res.metrics["path_length_m"][at(0, 1.0)])
-    write_outputs(tmp_path, res)
-    assert (tmp_path / "rules.png").stat().st_size > 10_000
-    claims_md = (tmp_path / "claims.md").read_text()
-    assert "## Per rule and setting" in claims_md and "| hebbian |" in claims_md
-    assert {r["variant"] for r in read_csv(tmp_path / "claims.csv")} == set(names)

@@ -13,8 +13,8 @@ from __future__ import annotations
 import argparse
 import pathlib
 
-from aspjax.draw.figure import subplots
 from aspjax.draw.world import draw_robot, setup_axes
+from aspjax.figure import subplots
 from aspjax.sim.arenas import ARENAS, LAYOUTS, get_arena, random_start_poses
 
 FAMILY_WIDTHS = (0.55, 0.7, 0.9)

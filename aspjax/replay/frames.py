@@ -10,7 +10,7 @@ from matplotlib.collections import LineCollection
 from PIL import Image, ImageDraw
 
 from aspjax.draw import setup_axes
-from aspjax.draw.figure import figure
+from aspjax.figure import figure
 from aspjax.sim import geometry, robot, sonar_distances
 
 

@@ -20,8 +20,8 @@ import sys
 import jax
 import numpy as np
 
-from aspjax.draw.figure import subplots
 from aspjax.draw.world import draw_robot, setup_axes
+from aspjax.figure import subplots
 from aspjax.metrics import collision_onsets, explored_area
 from aspjax.sim import ARENAS, EnvConfig, robot
 from aspjax.sweep.builder import build

@@ -4,7 +4,7 @@ the one decoder of :mod:`aspjax.config`.
 Its sections are the other packages' own config classes: ``train`` is
 :class:`aspjax.train.TrainConfig`, ``world`` is :class:`aspjax.sim.EnvConfig` (the one
 description of a world: geometry, noise, drive, bumpers), ``bell`` is
-:class:`aspjax.stimulus.BellSchedule`. Which keys a study may vary, and whether as per-trial
+:class:`aspjax.stimulus.BellSchedule`, ``rule`` is :class:`aspjax.plasticity.config.RuleConfig`. Which keys a study may vary, and whether as per-trial
 data or as program structure, each field says itself (:func:`aspjax.config.field_roles`).
 Every user error is a one-line :class:`ConfigError` naming the file and the key; the CLI
 prints it and exits 2 before anything is written.
@@ -23,8 +23,9 @@ from typing import Any, Callable, Literal
 import numpy as np
 import yaml
 
-from aspjax.config import DATA, ROLE, STRUCTURE, ConfigError, InvalidValue, data_field, decode, field_roles, read_yaml, require, structure_field, to_plain
-from aspjax.plasticity.rules import RULES, rule_code
+from aspjax.config import DATA, ROLE, STRUCTURE, ConfigError, InvalidValue, data_field, decode, field_roles, read_yaml, require, to_plain
+from aspjax.plasticity.config import RuleConfig
+from aspjax.plasticity.rules import rule_code
 from aspjax.sim.env import EnvConfig
 from aspjax.stimulus import STIMULI, BellSchedule, Stimulus
 from aspjax.train.reflex import TrainConfig
@@ -37,44 +38,6 @@ MAX_VARIANTS = 1000
 #: ASP's dissociation rate into ``rule:``.
 MOVED_KEYS = {"arena": "world.arena", "corridor_width": "world.corridor_width", "dead_end_depth": "world.dead_end_depth",
               "dissociation_rate": "rule.dissociation_rate"}
-
-
-@dataclasses.dataclass(frozen=True)
-class RuleConfig:
-    """The plasticity rule of every trial (:data:`aspjax.plasticity.RULES`, docs/rules.md):
-    its kind, and its parameters besides the rate (the sweep's ``rates`` are each trial's
-    rate, in the rule's own meaning). A parameter left null takes its kind's default; one
-    the kind does not have is an error."""
-
-    kind: str = structure_field("asp")  # asp, none, oracle, hebbian, rescorla_wagner, or a kind registered from Python
-    dissociation_rate: float | None = data_field(None)  # asp only: beta of the CS-without-US term; null: 0 (Eq. 8 as published)
-
-    def __post_init__(self):
-        require(self.kind in RULES, "kind", f"has unknown value {self.kind!r}; valid: {', '.join(RULES)}")
-        allowed = RULES[self.kind].parameters
-        for f in dataclasses.fields(self):
-            value = getattr(self, f.name)
-            if f.name == "kind" or value is None:
-                continue
-            require(f.name in allowed, f.name, f"is not a parameter of rule {self.kind!r} (its parameters: {', '.join(allowed) or 'none'})")
-            _, low, high = allowed[f.name]
-            require(low <= value <= high, f.name, f"has value {value!r} outside [{low:g}, {high:g}]")
-
-    def parameters(self) -> dict[str, float]:
-        """The kind's parameters with their values: given, else the kind's defaults."""
-        given = lambda name, default: default if getattr(self, name, None) is None else getattr(self, name)
-        return {name: float(given(name, default)) for name, (default, _, _) in RULES[self.kind].parameters.items()}
-
-    @property
-    def label(self) -> str:
-        """``asp``, ``asp beta=0.01``, ``hebbian``: how files and figures name the rule."""
-        beta = "" if self.dissociation_rate is None else f" beta={self.dissociation_rate:g}"
-        return self.kind + beta
-
-    @property
-    def is_eq8(self) -> bool:
-        """ASP as the paper publishes it (Eq. 8, no dissociation term)."""
-        return self.kind == "asp" and self.parameters()["dissociation_rate"] == 0.0
 
 
 @dataclasses.dataclass(frozen=True)

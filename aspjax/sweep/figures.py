@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from aspjax.draw import setup_axes
-from aspjax.draw.figure import subplots
+from aspjax.figure import subplots
 from aspjax.metrics import rate_str
 from aspjax.sweep.config import pose_label
 from aspjax.sweep.tables import find_row

@@ -115,17 +115,19 @@ def _rule_and_setting(cfg: SweepConfig, keys: list[str]) -> tuple[str, str]:
     return cfg.rule.label, rest or "all"
 
 
-#: The metrics of rules.png, with their axis labels.
-RULE_FIGURE_METRICS = (("collisions", "collisions per run"), ("contact_time_s", "time in contact (s)"), ("explored_area_m2", "explored area (m²)"))
+#: The metrics of rules.png and of claims.md's per-rule tables, with their labels (path length
+#: beside the issue's three: a rule can avoid contact by not moving).
+RULE_FIGURE_METRICS = (("collisions", "collisions per run"), ("contact_time_s", "time in contact (s)"), ("explored_area_m2", "explored area (m²)"),
+                       ("path_length_m", "path length (m)"))
 
 
 def _plot_rules(path, res, keys, stats) -> None:
-    """rules.png: collisions, contact time and explored area (rows) against the rule's rate,
+    """rules.png: collisions, contact time, explored area and path length (rows) against the rule's rate,
     one line per rule, one column per setting (e.g. geometry); pooled over starts, mean and
     its standard error over the trials."""
     import matplotlib
 
-    from aspjax.draw.figure import subplots
+    from aspjax.figure import subplots
 
     labels = [_rule_and_setting(c, keys) for c in res.configs]
     rules = list(dict.fromkeys(r for r, _ in labels))
@@ -244,27 +246,34 @@ def _claims_lines(res, keys, verdicts, claim_keys, table, baseline, stats) -> li
 
 
 def _rule_lines(res, keys, claim_keys, table, stats) -> list[str]:
-    """claims.md's per-rule table: for each rule, in each setting, collisions at every rate
-    against its AR 0, and how many of the claims hold."""
+    """claims.md's per-rule tables: for each rule in each setting, the change of every
+    metric of rules.png at each positive rate against the same variant's rate 0, then how
+    many of the claims hold."""
     labels = [_rule_and_setting(c, keys) for c in res.configs]
     settings = list(dict.fromkeys(s for _, s in labels))
+    rules = list(dict.fromkeys(r for r, _ in labels))
     rates = [r for r in res.config.rates if r > 0]
+    head = ["| rule | " + " | ".join(settings) + " |", "|---|" + "---|" * len(settings)]
     lines = ["", "## Per rule and setting", "",
-             f"Collisions per run pooled over starts, change against the same variant's rate 0 (every rule's rate 0 is the network "
-             f"as trained), and the claims that hold (of {len(claim_keys)}).", "",
-             "| rule | " + " | ".join(settings) + " |", "|---|" + "---|" * len(settings)]
-    cells: dict = {}
-    for v, ((rule, setting), rows) in enumerate(zip(labels, stats)):
-        base = tables.find_row(rows, 0.0, "all")
-        changes = []
-        for r in rates:
-            row = tables.find_row(rows, r, "all")
-            if row is not None and base is not None and base["collisions_mean"]:
-                changes.append(f"{rate_str(r)}: {100 * (row['collisions_mean'] - base['collisions_mean']) / base['collisions_mean']:+.0f}%")
-        held = sum(table[(res.names[v], k)].verdict in HOLDS for k in claim_keys if (res.names[v], k) in table)
-        cells[(rule, setting)] = f"{'; '.join(changes)} ({held} hold)"
-    for rule in dict.fromkeys(r for r, _ in labels):
-        lines.append(f"| {rule} | " + " | ".join(cells.get((rule, s), "") for s in settings) + " |")
+             f"Pooled over starts; the change at each of the rule's rates ({', '.join(rate_str(r) for r in rates)}) against the "
+             "same variant's rate 0, where every rule is the network as trained (the same trials, bit for bit). The `none` rule's "
+             "changes are chance alone: other trial keys, the same network."]
+    for metric, words in RULE_FIGURE_METRICS:
+        cells = {}
+        for (rule, setting), rows in zip(labels, stats):
+            base = tables.find_row(rows, 0.0, "all")
+            changes = []
+            for r in rates:
+                row = tables.find_row(rows, r, "all")
+                ok = row is not None and base is not None and base[f"{metric}_mean"]
+                changes.append(f"{100 * (row[f'{metric}_mean'] - base[f'{metric}_mean']) / base[f'{metric}_mean']:+.0f}%" if ok else "n/a")
+            cells[(rule, setting)] = " / ".join(changes) + (f" (rate 0: {base[f'{metric}_mean']:.3g})" if base is not None else "")
+        lines += ["", f"**{words}**", "", *head]
+        lines += [f"| {rule} | " + " | ".join(cells.get((rule, s), "") for s in settings) + " |" for rule in rules]
+    held = {(rule, setting): sum(table[(n, k)].verdict in HOLDS for k in claim_keys if (n, k) in table)
+            for n, (rule, setting) in zip(res.names, labels)}
+    lines += ["", f"**claims that hold (of {len(claim_keys)})**", "", *head]
+    lines += [f"| {rule} | " + " | ".join(str(held.get((rule, s), "")) for s in settings) + " |" for rule in rules]
     return lines
 
 
@@ -272,7 +281,7 @@ def _plot_claims(path, names, claim_keys, table) -> None:
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
 
-    from aspjax.draw.figure import subplots
+    from aspjax.figure import subplots
 
     order = list(VERDICT_COLOURS)
     grid = np.array([[order.index(table[(n, k)].verdict if (n, k) in table else "n/a") for n in names] for k in claim_keys])
