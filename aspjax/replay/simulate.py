@@ -50,7 +50,7 @@ def load_sweep(folder: str | pathlib.Path) -> SweepConfig:
         raise ConfigError(f"{folder}: no resolved.yaml here (not an aspjax-sweep output folder)")
     config = load_config(path, on_note=lambda message: None)  # an old-form resolved.yaml replays as it ran
     if config.variants is not None:
-        raise ConfigError(f"{folder} holds a robustness study; replay runs the trials of one sweep (run a variant as its own config)")
+        raise ConfigError(f"{folder} holds a study (a variants: section); replay runs the trials of one sweep (run a variant as its own config)")
     return config
 
 
