@@ -1,14 +1,14 @@
 """One conditioning trial as pure functions: sense -> network (Eq. 9 clamp) -> wheels ->
-physics -> ASP update (Eq. 8), every control step, returning one :class:`StepRecord`.
+physics -> plasticity rule (ASP: Eq. 8), every control step, returning one :class:`StepRecord`.
 
 ``make_trial`` binds the static parts (world, trained network, sensitivity, the kind of
 plasticity rule: :data:`aspjax.plasticity.RULES`); the returned ``init`` and ``step`` take
 the per-trial values (start pose, the rule's rate, key, and :class:`TrialParams`: world,
-network, the rule's parameters) as arguments, so a sweep is ``jit(vmap(scan(step)))``. What is measured is added up
-outside the step, by ``Trial.accumulate`` (:func:`aspjax.metrics.accumulate`) from the
-step's record. Each step's randomness is ``fold_in(trial_key, step)``: a trial's result
-depends only on its own key, never on what shares its batch, and a resumed run draws the
-same numbers.
+network, the rule's parameters) as arguments, so a sweep is ``jit(vmap(scan(step)))``.
+What is measured is added up outside the step, by ``Trial.accumulate``
+(:func:`aspjax.metrics.accumulate`) from the step's record. Each step's randomness is
+``fold_in(trial_key, step)``: a trial's result depends only on its own key, never on what
+shares its batch, and a resumed run draws the same numbers.
 """
 
 from __future__ import annotations
@@ -150,6 +150,8 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus:
     (``Trial.params``, or another world's and network's from :func:`trial_params` with the
     same structure: one compiled step serves them all).
     """
+    if rule not in RULES:
+        raise ValueError(f"unknown plasticity rule {rule!r}; known: {', '.join(RULES)} (aspjax.plasticity.register_rule adds one)")
     kind = RULES[rule]
     parameters = {name: default for name, (default, _, _) in kind.parameters.items()}
     unknown = set(rule_parameters or {}) - set(parameters)
