@@ -188,10 +188,10 @@ ROLES = field_roles(SweepConfig)
 DATA_KEYS = tuple(k for k, role in ROLES.items() if role == DATA)
 #: ... and those that change the compiled program (one program per value).
 STRUCTURE_KEYS = tuple(k for k, role in ROLES.items() if role == STRUCTURE)
-#: Sections a study may also vary whole (``grid: {rule: [{kind: hebbian}, ...]}``): those
-#: whose every key has a role.
-SECTION_KEYS = tuple(f.name for f in dataclasses.fields(SweepConfig) if dataclasses.is_dataclass(f.default)
-                     and all(ROLE in g.metadata for g in dataclasses.fields(f.default)))
+#: Sections a study may also vary whole (``grid: {rule: [{kind: hebbian}, ...]}``): the rule,
+#: whose kind and parameters go together (a parameter belongs to one kind).
+SECTION_KEYS = ("rule",)
+assert all(ROLE in f.metadata for f in dataclasses.fields(RuleConfig)), "every key of a section varied whole has a role"
 
 
 def _set_path(raw: dict, path: str, value) -> None:

@@ -17,7 +17,9 @@ bell:
   period: 10.0
   pressed: 3.0
 blind_after: null
-dissociation_rate: 0.0
+rule:
+  kind: asp
+  dissociation_rate: null
 clamp: true
 network: null
 train:
