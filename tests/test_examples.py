@@ -34,11 +34,11 @@ def test_a_rule_of_ones_own_runs_through_the_engine(capsys, tmp_path, monkeypatc
     assert "learning rate of ICO learning" in (tmp_path / "summary.md").read_text()
 
 
-#: The tutorial's small study: the smoke config's short shape, ASP with and without its
+#: The tutorial's small study: the smoke config with one seed, ASP with and without its
 #: dissociation term and Oja's rule. The engine test runs it first, so the notebook finds
 #: every program it runs in the compilation cache.
 RULE_GRID = {"grid": {"rule": [{"kind": "asp"}, {"kind": "asp", "dissociation_rate": 0.5}, {"kind": "hebbian"}]}}
-SHORT = {"seeds": 1, "duration": 0.64, "chunk_seconds": 0.32}
+ONE_SEED = {"seeds": 1}
 
 
 def test_rules_run_through_the_one_engine_and_the_tutorial_runs(tmp_path, read_csv, smoke, monkeypatch):
@@ -50,7 +50,7 @@ def test_rules_run_through_the_one_engine_and_the_tutorial_runs(tmp_path, read_c
     from aspjax.sweep.builder import programs_of
     from aspjax.sweep.config import variant_configs
 
-    config = load_config(smoke, {**SHORT, "variants": RULE_GRID})
+    config = load_config(smoke, {**ONE_SEED, "variants": RULE_GRID})
     names = [n for n, _ in variant_configs(config)]
     assert names == ["asp", "asp beta=0.5", "hebbian"]
     assert programs_of([c for _, c in variant_configs(config)]) == [[0, 1], [2]]
@@ -61,6 +61,7 @@ def test_rules_run_through_the_one_engine_and_the_tutorial_runs(tmp_path, read_c
             np.testing.assert_array_equal(values[at(v, 0.0)], values[at(0, 0.0)], err_msg=f"{metric} of {names[v]} at rate 0")
     weight = res.metrics["mean_conditioned_weight"]
     assert np.all(weight[at(0, 0.0)] == 0.0) and np.all(weight[at(2, 1.0)] != 0.0)  # Oja's rule moves w off w' = 0
+    assert weight[at(0, 1.0)].mean() > weight[at(1, 1.0)].mean() > 0  # ASP associates, the dissociation term slows it
     assert not np.array_equal(res.metrics["path_length_m"][at(2, 1.0)], res.metrics["path_length_m"][at(0, 1.0)])
     write_outputs(tmp_path, res)
     assert (tmp_path / "rules.png").stat().st_size > 10_000
