@@ -23,6 +23,7 @@ import jax.numpy as jnp
 from aspjax.metrics import Metrics, accumulate, distance, init_metrics
 from aspjax.numerics import jit, jit_small, matvec
 from aspjax.plasticity import RULES, Synapses, clamp_net, target_weights
+from aspjax.plasticity.rules import resolve_parameters
 from aspjax.sim.env import Env, State, World
 from aspjax.stimulus import Sonar, Stimulus
 from aspjax.train.network import N_TOUCH, Params, hidden_activity, output, pad_hidden, trained_bounds
@@ -150,14 +151,8 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus:
     (``Trial.params``, or another world's and network's from :func:`trial_params` with the
     same structure: one compiled step serves them all).
     """
-    if rule not in RULES:
-        raise ValueError(f"unknown plasticity rule {rule!r}; known: {', '.join(RULES)} (aspjax.plasticity.register_rule adds one)")
+    parameters = resolve_parameters(rule, rule_parameters)
     kind = RULES[rule]
-    parameters = {name: default for name, (default, _, _) in kind.parameters.items()}
-    unknown = set(rule_parameters or {}) - set(parameters)
-    if unknown:
-        raise ValueError(f"rule {rule!r} has no parameter(s) {sorted(unknown)}; its parameters: {sorted(parameters) or 'none'}")
-    parameters.update(rule_parameters or {})
     params = trial_params(env, net, sensitivity, stimulus, rule_parameters=parameters)
     sensitivity = jnp.asarray(sensitivity, jnp.float32)
     dt = env.config.control_dt

@@ -7,7 +7,7 @@ from __future__ import annotations
 import dataclasses
 
 from aspjax.config import data_field, require, structure_field
-from aspjax.plasticity.rules import RULES
+from aspjax.plasticity.rules import RULES, resolve_parameters
 
 
 @dataclasses.dataclass(frozen=True)
@@ -33,8 +33,8 @@ class RuleConfig:
 
     def parameters(self) -> dict[str, float]:
         """The kind's parameters with their values: given, else the kind's defaults."""
-        given = lambda name, default: default if getattr(self, name, None) is None else getattr(self, name)
-        return {name: float(given(name, default)) for name, (default, _, _) in RULES[self.kind].parameters.items()}
+        given = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "kind" and getattr(self, f.name) is not None}
+        return resolve_parameters(self.kind, given)
 
     @property
     def label(self) -> str:

@@ -158,6 +158,19 @@ RULES: dict[str, RuleKind] = {
 BUILT_IN_RULES = tuple(RULES)
 
 
+def resolve_parameters(kind: str, given: dict | None = None) -> dict[str, float]:
+    """Rule ``kind``'s parameters besides its rate: ``given`` over the kind's defaults
+    (:attr:`RuleKind.parameters`). ValueError for an unknown kind or a parameter the kind
+    does not have."""
+    if kind not in RULES:
+        raise ValueError(f"unknown plasticity rule {kind!r}; known: {', '.join(RULES)} (register_rule adds one)")
+    defaults = {name: default for name, (default, _, _) in RULES[kind].parameters.items()}
+    unknown = set(given or {}) - set(defaults)
+    if unknown:
+        raise ValueError(f"rule {kind!r} has no parameter(s) {sorted(unknown)}; its parameters: {sorted(defaults) or 'none'}")
+    return {name: float(value) for name, value in {**defaults, **(given or {})}.items()}
+
+
 def register_rule(kind: str, build: Callable[..., PlasticityRule], rate_means: str = "the rule's rate") -> None:
     """Make ``build(rate) -> PlasticityRule`` available to configs as ``rule: {kind: <kind>}``
     (other hyperparameters: bind them with ``functools.partial`` before registering).

@@ -11,8 +11,8 @@ from typing import Callable
 
 from aspjax import numerics
 from aspjax.metrics import rate_str
-from aspjax.sweep import figures, study, tables
 from aspjax.plasticity import RULES
+from aspjax.sweep import figures, study, tables
 from aspjax.sweep.claims import AGREE_POINTS, OTHER_COLLISION_DEFINITIONS, PAPER_REDUCTION, claims, is_paper_setup, reduction_claims
 from aspjax.sweep.config import pose_label
 from aspjax.sweep.tables import find_row, mean_std
@@ -52,8 +52,8 @@ def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> 
         for _, claim, ours, verdict, reason in claims(cfg, rows) + others:
             lines.append(f"| {claim} | {ours} | **{verdict}** | {reason} |")
         lines += ["", f"'agrees' for a reduction means within {AGREE_POINTS:.0f} percentage points of the paper's. The set-up follows the paper and shared/FACTS.md; nothing was tuned toward the paper's numbers (docs/modelling.md)."]
-    elif cfg.rule.kind == "asp" and cfg.rule.parameters()["dissociation_rate"] > 0:
-        lines += ["", f"This sweep adds the CS-without-US dissociation term (beta = {cfg.rule.parameters()['dissociation_rate']:g}, docs/modelling.md), which the paper leaves out; compare with the beta = 0 sweep of the same set-up."]
+    elif cfg.rule.kind == "asp" and (beta := cfg.rule.parameters()["dissociation_rate"]) > 0:
+        lines += ["", f"This sweep adds the CS-without-US dissociation term (beta = {beta:g}, docs/modelling.md), which the paper leaves out; compare with the beta = 0 sweep of the same set-up."]
     elif cfg.rule.kind != "asp":
         lines += ["", f"This sweep runs the plasticity rule `{cfg.rule.kind}` instead of ASP (docs/rules.md); its rates are the rule's {RULES[cfg.rule.kind].rate_means}."]
     if res.failed.any():

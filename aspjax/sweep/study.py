@@ -104,14 +104,18 @@ def study_files(res) -> dict:
     return files
 
 
+def _is_rule_key(key: str) -> bool:
+    return key == "rule" or key.startswith("rule.")
+
+
 def varies_rule(keys: list[str]) -> bool:
     """Whether a study with varied ``keys`` compares plasticity rules."""
-    return any(k == "rule" or k.startswith("rule.") for k in keys)
+    return any(map(_is_rule_key, keys))
 
 
 def _rule_and_setting(cfg: SweepConfig, keys: list[str]) -> tuple[str, str]:
     """A variant's rule label and the rest of what the study varies in it (its geometry, ...)."""
-    rest = " ".join(str(_value(cfg, k)) for k in keys if not (k == "rule" or k.startswith("rule.")))
+    rest = " ".join(str(_value(cfg, k)) for k in keys if not _is_rule_key(k))
     return cfg.rule.label, rest or "all"
 
 
