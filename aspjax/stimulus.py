@@ -24,7 +24,11 @@ from aspjax.sim import robot
 from aspjax.train.network import N_SONAR, N_TOUCH, Params
 
 #: The bell's sensitivity row (docs/modelling.md): a collision on any bumper, split evenly.
+#: Every CS of the sonar's ``uniform`` matrix has this row: sensitive to every US, with
+#: Table 1's row sum (1), so that w'' (Eq. 5) is the mean of the bumpers' weights.
 BELL_UNIFORM_SENSITIVITY = np.full((1, N_TOUCH), 0.2, np.float32)
+#: ``fold_in`` data of the distractors' key stream: never a control step (steps < 2**31).
+DISTRACTOR_STREAM = 0xFFFFFFFF
 BELL_PHASES = ("1 before association", "2 during association", "3 after association", "4 dissociation", "5 after dissociation")
 
 
@@ -60,47 +64,100 @@ class BellSchedule:
 
 
 @dataclasses.dataclass(frozen=True)
+class Distractors:
+    """Conditioned inputs unrelated to collisions (the ``distractors:`` section; issue 28's
+    superstitions): ``count`` binary inputs appended to the sonars' 16, each on (1) during
+    bursts of ``burst`` seconds, a burst on with probability ``probability``, drawn from the
+    trial's key alone, independently of the robot and of each other. The network starts
+    with zero weights to them (w' = 0), so they change nothing until a rule associates them.
+    Nothing about them predicts a collision: a rule that associates them learns a
+    superstition (the paper's Section 3)."""
+
+    count: int = 0
+    burst: float = 2.0
+    probability: float = 0.25
+
+    def __post_init__(self):
+        require(0 <= self.count <= 64, "count", f"must be in 0..64, got {self.count!r}")
+        require(self.burst > 0, "burst", f"must be > 0 seconds, got {self.burst!r}")
+        require(0.0 <= self.probability <= 1.0, "probability", f"must be in [0, 1], got {self.probability!r}")
+
+    def read(self, step: jax.Array, control_dt: float, key: jax.Array) -> jax.Array:
+        """(count,) 1.0 while distractor j's burst is on at control step ``step``."""
+        burst_steps = max(1, int(round(self.burst / control_dt)))
+        key = jax.random.fold_in(jax.random.fold_in(key, DISTRACTOR_STREAM), step // burst_steps)
+        return jax.random.bernoulli(key, self.probability, (self.count,)).astype(jnp.float32)
+
+
+@dataclasses.dataclass(frozen=True)
 class Sonar:
     """The paper's CS: the 16 distance sensors, raw / 1024 (q = 16), conditioned from the
     network's own zero distance weights. From ``blind_after`` seconds on they read 0 (the
-    sensor-loss experiment, docs/extinction.md)."""
+    sensor-loss experiment, docs/extinction.md). ``distractors`` appends inputs unrelated
+    to collisions (q = 16 + their count), with zero rows in Table 1."""
 
     blind_after: float | None = None
+    distractors: Distractors = Distractors()
 
     kind: ClassVar[str] = "sonar"
-    n_inputs: ClassVar[int] = N_SONAR
-    named_sensitivity: ClassVar[str] = "table1"  # the paper's Table 1
+    named_sensitivities: ClassVar[tuple[str, ...]] = ("table1", "uniform")  # the paper's Table 1; every CS to every US
 
     @classmethod
-    def configured(cls, blind_after: float | None = None, bell: BellSchedule | None = None) -> "Sonar":
+    def configured(cls, blind_after: float | None = None, bell: BellSchedule | None = None,
+                   distractors: Distractors | None = None) -> "Sonar":
         """The stimulus a sweep config's keys describe (``bell`` is not the sonar's)."""
-        return cls(blind_after)
+        return cls(blind_after, distractors or Distractors())
 
-    def named_matrix(self) -> np.ndarray:
-        return np.asarray(TABLE_1_SENSITIVITY, np.float32)
+    @property
+    def n_inputs(self) -> int:
+        """q: the 16 sonars and the distractors."""
+        return N_SONAR + self.distractors.count
+
+    def named_matrix(self, name: str = "table1") -> np.ndarray:
+        """S (q, 5): Table 1 (the distractors' rows zero), or ``uniform`` (every row
+        :data:`BELL_UNIFORM_SENSITIVITY`)."""
+        if name == "uniform":
+            return np.repeat(BELL_UNIFORM_SENSITIVITY, self.n_inputs, axis=0)
+        return np.concatenate([np.asarray(TABLE_1_SENSITIVITY, np.float32), np.zeros((self.distractors.count, N_TOUCH), np.float32)])
 
     @property
     def is_paper_setup(self) -> bool:
-        """The paper's own CS: the sonars, never blinded."""
-        return self.blind_after is None
+        """The paper's own CS: the sonars, never blinded, nothing else."""
+        return self.blind_after is None and self.distractors.count == 0
 
     def initial_weights(self, net: Params) -> jax.Array:
-        """w' (H, 16): the trained network's distance weights (zero after touch training)."""
-        return net.w1[:, N_TOUCH:]
+        """w' (H, q): the trained network's distance weights (zero after touch training), and
+        zeros for the distractors."""
+        w = net.w1[:, N_TOUCH:]
+        if self.distractors.count:
+            w = jnp.concatenate([w, jnp.zeros((w.shape[0], self.distractors.count), w.dtype)], axis=1)
+        return w
 
-    def read(self, step: jax.Array, control_dt: float, touch: jax.Array, sonar: jax.Array) -> jax.Array:
-        """The inputs c (16,) at control step ``step``: the sonar readings / 1024, 0 once blind."""
+    def read(self, step: jax.Array, control_dt: float, touch: jax.Array, sonar: jax.Array, key: jax.Array) -> jax.Array:
+        """The inputs c (q,) at control step ``step``: the sonar readings / 1024, 0 once
+        blind, then the distractors (drawn from the trial's ``key``)."""
         c = sonar / robot.SONAR_MAX_RESPONSE
         if self.blind_after is not None:
             c = jnp.where(step >= int(round(self.blind_after / control_dt)), 0.0, c)
+        if self.distractors.count:
+            c = jnp.concatenate([c, self.distractors.read(step, control_dt, key)])
         return c
+
+    def trace_sample(self, conditioned: jax.Array, weights: jax.Array) -> dict[str, jax.Array]:
+        """What a sweep keeps of the distractors every ``record_every``-th step: whether any
+        is on, and the norm of their conditioned weights (none without distractors)."""
+        if not self.distractors.count:
+            return {}
+        w = weights[:, N_SONAR:]
+        return {"distractor": conditioned[N_SONAR:].max(), "distractor_weight": jnp.sqrt(jnp.sum(w * w))}
 
     def ray_levels(self, c: np.ndarray) -> np.ndarray:
         """(16,) what each drawn sonar ray shows, in [0, 1]."""
-        return np.asarray(c)
+        return np.asarray(c)[:N_SONAR]
 
     def caption(self, c: np.ndarray) -> str:
-        return ""
+        on = np.flatnonzero(np.asarray(c)[N_SONAR:] > 0.5)
+        return "".join(f"  D{j + 1}" for j in on)
 
     def report_lines(self, res) -> list[str]:
         """summary.md's section of this stimulus: collisions and association before and
@@ -167,23 +224,28 @@ class Bell:
 
     kind: ClassVar[str] = "bell"
     n_inputs: ClassVar[int] = 1
-    named_sensitivity: ClassVar[str] = "uniform"  # BELL_UNIFORM_SENSITIVITY
+    named_sensitivities: ClassVar[tuple[str, ...]] = ("uniform",)  # BELL_UNIFORM_SENSITIVITY
     is_paper_setup: ClassVar[bool] = False  # the paper's Section 4 conditions the sonars
 
     @classmethod
-    def configured(cls, blind_after: float | None = None, bell: BellSchedule | None = None) -> "Bell":
-        """The stimulus a sweep config's keys describe (``blind_after`` is the sonars')."""
+    def configured(cls, blind_after: float | None = None, bell: BellSchedule | None = None,
+                   distractors: Distractors | None = None) -> "Bell":
+        """The stimulus a sweep config's keys describe (``blind_after`` and ``distractors``
+        are the sonars')."""
         return cls(bell or BellSchedule())
 
-    def named_matrix(self) -> np.ndarray:
+    def named_matrix(self, name: str = "uniform") -> np.ndarray:
         return BELL_UNIFORM_SENSITIVITY
 
     def initial_weights(self, net: Params) -> jax.Array:
         return jnp.zeros((net.w1.shape[0], 1), net.w1.dtype)
 
-    def read(self, step: jax.Array, control_dt: float, touch: jax.Array, sonar: jax.Array) -> jax.Array:
+    def read(self, step: jax.Array, control_dt: float, touch: jax.Array, sonar: jax.Array, key: jax.Array) -> jax.Array:
         """c (1,): 1 while the key is pressed."""
         return self.schedule.bell(step * control_dt, jnp.any(touch > 0))[None]
+
+    def trace_sample(self, conditioned: jax.Array, weights: jax.Array) -> dict[str, jax.Array]:
+        return {}
 
     def ray_levels(self, c: np.ndarray) -> np.ndarray:
         return np.zeros(N_SONAR, np.float32)  # the sonars are not this trial's CS
@@ -262,4 +324,4 @@ Stimulus = Sonar | Bell
 #: A config's ``conditioned`` value -> its stimulus class.
 STIMULI = {cls.kind: cls for cls in (Sonar, Bell)}
 
-__all__ = ["BELL_UNIFORM_SENSITIVITY", "STIMULI", "Bell", "BellSchedule", "Sonar", "Stimulus"]
+__all__ = ["BELL_UNIFORM_SENSITIVITY", "STIMULI", "Bell", "BellSchedule", "Distractors", "Sonar", "Stimulus"]

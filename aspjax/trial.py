@@ -50,13 +50,16 @@ class TrialParams:
     """Everything a trial's step reads that may differ between the trials of one compiled
     program, as arrays: its world (walls, noise) and its trained network, padded to a common
     hidden size with zero units (they add exact zeros and ASP keeps them at zero), with the
-    network's conditioned weights w' and targets w'' (Eq. 5), its Eq. 9 bounds, and the
-    parameters of its plasticity rule (name -> float32 scalar, e.g. ASP's dissociation rate)."""
+    network's conditioned weights w' and targets w'' (Eq. 5) with the sensitivity matrix S
+    they come from, its Eq. 9 bounds, and the parameters of its plasticity rule (name ->
+    float32 scalar, e.g. ASP's dissociation rate). S is data: one compiled program runs a
+    population of matrices (aspjax-tune)."""
 
     world: World
     net: Params  # (H_pad, ...) padded
     w_init: jax.Array  # (H_pad, q) w'
     w_target: jax.Array  # (H_pad, q) w'' (Eq. 5)
+    sensitivity: jax.Array  # (q, 5) S of Eq. 5
     lo: jax.Array  # (H_pad,) Eq. 9 bounds
     hi: jax.Array
     hidden: jax.Array  # int32: the network's own hidden units (the rest is padding)
@@ -87,7 +90,8 @@ def trial_params(env: Env, net: Params, sensitivity, stimulus: Stimulus = Sonar(
         raise ValueError(f"sensitivity must be ({q}, {N_TOUCH}) for {stimulus.kind}, got {sensitivity.shape}")
     net, w_init, w_target, lo, hi = _network_arrays(net, sensitivity, stimulus, padded_hidden(own if hidden is None else hidden))
     rule = {name: jnp.float32(value) for name, value in sorted((rule_parameters or {}).items())}
-    return TrialParams(world=env.world, net=net, w_init=w_init, w_target=w_target, lo=lo, hi=hi, hidden=jnp.int32(own), rule=rule)
+    return TrialParams(world=env.world, net=net, w_init=w_init, w_target=w_target, sensitivity=sensitivity, lo=lo, hi=hi,
+                       hidden=jnp.int32(own), rule=rule)
 
 
 @functools.partial(jit_small, static_argnames=("stimulus", "size"))
@@ -126,19 +130,22 @@ def blank_record(state: TrialState) -> StepRecord:
 class Trial(NamedTuple):
     """``init(pose, rate, params) -> TrialState``; ``step(state, rate, key, params) -> (state,
     StepRecord)``; ``init_metrics(pose) -> Metrics``; ``accumulate(metrics, record, params)
-    -> Metrics``; ``params``: the :class:`TrialParams` of the env and network it was made with."""
+    -> Metrics``; ``params``: the :class:`TrialParams` of the env and network it was made with;
+    ``stimulus``: its conditioned stimulus."""
 
     init: Callable[[jax.Array, jax.Array, TrialParams], TrialState]
     step: Callable[..., tuple[TrialState, StepRecord]]
     init_metrics: Callable[[jax.Array], Metrics]
     accumulate: Callable[[Metrics, StepRecord, TrialParams], Metrics]
     params: TrialParams
+    stimulus: Stimulus
 
 
 def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus: Stimulus = Sonar(), rule: str = "asp",
                rule_parameters: dict | None = None) -> Trial:
-    """Bind world, trained network, sensitivity matrix S (q, 5) and plasticity rule into a
-    :class:`Trial`.
+    """Bind world, trained network and plasticity rule into a :class:`Trial`, with the
+    sensitivity matrix S (q, 5) of its own ``params`` (per-trial data: another
+    :class:`TrialParams` may carry another S).
 
     ``stimulus`` is the conditioned stimulus (:mod:`aspjax.stimulus`): :class:`Sonar` (the
     paper's 16 distance sensors, q = 16) or :class:`Bell` (the authors' experiment 1,
@@ -154,11 +161,10 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus:
     parameters = resolve_parameters(rule, rule_parameters)
     kind = RULES[rule]
     params = trial_params(env, net, sensitivity, stimulus, rule_parameters=parameters)
-    sensitivity = jnp.asarray(sensitivity, jnp.float32)
     dt = env.config.control_dt
 
     def synapses(p: TrialParams) -> Synapses:
-        return Synapses(w_us=p.net.w1[:, :N_TOUCH], w_init=p.w_init, w_target=p.w_target, sensitivity=sensitivity)
+        return Synapses(w_us=p.net.w1[:, :N_TOUCH], w_init=p.w_init, w_target=p.w_target, sensitivity=p.sensitivity)
 
     def init(pose: jax.Array, rate: jax.Array, p: TrialParams) -> TrialState:
         plasticity = kind.build(rate, **p.rule).init(synapses(p))
@@ -169,7 +175,7 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus:
         w_us = net.w1[:, :N_TOUCH]
         key_sonar, key_slip = jax.random.split(jax.random.fold_in(key, state.step))
         touch, sonar = env.sense(state.sim, key_sonar, p.world)
-        c = stimulus.read(state.step, dt, touch, sonar)
+        c = stimulus.read(state.step, dt, touch, sonar, key)
         net_in = matvec(w_us, touch) + matvec(state.w, c) + net.b1  # Eq. 1 with the current conditioned weights
         if clamp:
             net_in = clamp_net(net_in, p.lo, p.hi)  # Eq. 9
@@ -186,7 +192,7 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus:
     def meter(metrics: Metrics, record: StepRecord, p: TrialParams) -> Metrics:
         return accumulate(metrics, record, p.world.dead_end_zones, dt)
 
-    return Trial(init=init, step=step, init_metrics=init_metrics, accumulate=meter, params=params)
+    return Trial(init=init, step=step, init_metrics=init_metrics, accumulate=meter, params=params, stimulus=stimulus)
 
 
 def measured_step(trial: Trial, carry: tuple[TrialState, Metrics], rate: jax.Array, key: jax.Array, params: TrialParams | None = None):

@@ -27,7 +27,7 @@ from aspjax.config import DATA, ROLE, STRUCTURE, ConfigError, InvalidValue, data
 from aspjax.plasticity.config import RuleConfig
 from aspjax.plasticity.rules import rule_code
 from aspjax.sim.env import EnvConfig
-from aspjax.stimulus import STIMULI, BellSchedule, Stimulus
+from aspjax.stimulus import STIMULI, BellSchedule, Distractors, Stimulus
 from aspjax.train.reflex import TrainConfig
 
 #: Random start pose i (1-based) has pose number RANDOM_POSE_BASE + i (named poses are 1..k);
@@ -51,9 +51,10 @@ class SweepConfig:
     seeds: int = 30  # runs per (start pose, rate)
     duration: float = 300.0  # s per trial
     conditioned: Literal["sonar", "bell"] = "sonar"  # "sonar" (16 distance sensors) or "bell" (experiment 1)
-    sensitivity: str | tuple[tuple[float, ...], ...] = "table1"  # sonar: "table1" or 16 x 5; bell: "uniform" or 1 x 5 (columns u1..u5)
+    sensitivity: str | tuple[tuple[float, ...], ...] = data_field("table1")  # sonar: "table1", "uniform" or q x 5; bell: "uniform" or 1 x 5 (columns u1..u5)
     bell: BellSchedule = BellSchedule()  # key schedule when conditioned is "bell"
     blind_after: float | None = None  # s: from then on the distance sensors read 0
+    distractors: Distractors = Distractors()  # sonar: conditioned inputs unrelated to collisions, after the 16 sonars
     rule: RuleConfig = RuleConfig()  # the plasticity rule (default: ASP, Eq. 8)
     clamp: bool = True  # Eq. 9
     network: str | None = data_field(None)  # parameter file from aspjax-train; None: train one with `train`
@@ -94,10 +95,12 @@ class SweepConfig:
         require(self.blind_after is None or 0 <= self.blind_after <= self.duration, "blind_after",
                 f"must be in [0, duration = {self.duration:g}] seconds or null (never), got {self.blind_after!r}")
         require(self.conditioned in STIMULI, "conditioned", f"has unknown value {self.conditioned!r}; valid: {', '.join(STIMULI)}")
-        rows, named = STIMULI[self.conditioned].n_inputs, STIMULI[self.conditioned].named_sensitivity
+        require(self.conditioned == "sonar" or self.distractors.count == 0, "distractors",
+                f"are inputs added to the sonars; conditioned is {self.conditioned!r} (use count: 0)")
+        rows, named = self.stimulus.n_inputs, self.stimulus.named_sensitivities
         s = self.sensitivity
         if isinstance(s, str):
-            require(s == named, "sensitivity", f"has unknown value {s!r} for {self.conditioned}; use '{named}' or a {rows} x 5 matrix")
+            require(s in named, "sensitivity", f"has unknown value {s!r} for {self.conditioned}; use {' or '.join(repr(n) for n in named)} or a {rows} x 5 matrix")
         else:
             try:
                 m = np.asarray(s, dtype=np.float64)
@@ -145,12 +148,12 @@ class SweepConfig:
     @property
     def stimulus(self) -> Stimulus:
         """The conditioned stimulus these keys describe (:mod:`aspjax.stimulus`)."""
-        return STIMULI[self.conditioned].configured(blind_after=self.blind_after, bell=self.bell)
+        return STIMULI[self.conditioned].configured(blind_after=self.blind_after, bell=self.bell, distractors=self.distractors)
 
     def sensitivity_matrix(self) -> np.ndarray:
         """S (q, 5) of Eq. 5: the stimulus's named matrix, or the one given."""
         if isinstance(self.sensitivity, str):
-            return self.stimulus.named_matrix()
+            return self.stimulus.named_matrix(self.sensitivity)
         return np.asarray(self.sensitivity, np.float32)
 
     def fingerprint(self) -> str:

@@ -20,6 +20,7 @@ import numpy as np
 from aspjax.metrics import Metrics, degree_of_association
 from aspjax.plasticity.rules import rule_code
 from aspjax.sweep.config import SweepConfig, structure
+from aspjax.stimulus import Sonar, Stimulus
 from aspjax.trial import StepRecord, Trial, TrialParams, measured_step
 
 
@@ -46,9 +47,10 @@ def trace_records(config: SweepConfig) -> int:
     return sum(records for records, _ in chunk_plan(config))
 
 
-def trace_sample(params: TrialParams, record: StepRecord, metrics: Metrics) -> dict[str, jax.Array]:
-    """What a sweep keeps of every ``record_every``-th step (``Results.traces``), by name."""
-    return {
+def trace_sample(params: TrialParams, record: StepRecord, metrics: Metrics, stimulus: Stimulus = Sonar()) -> dict[str, jax.Array]:
+    """What a sweep keeps of every ``record_every``-th step (``Results.traces``), by name;
+    the ``stimulus`` adds its own (the distractors': ``Sonar.trace_sample``)."""
+    return {**stimulus.trace_sample(record.conditioned, record.weights), 
         "xy": record.pose[:2],  # axle position
         "collisions": metrics.collisions,  # so far
         "association": degree_of_association(record.weights, params.w_init, params.w_target),
@@ -101,7 +103,7 @@ def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding) -> Call
                 if record_every > 1:
                     c = jax.lax.scan(advance, c, None, length=record_every - 1)[0]
                 c, last = step_block(c, r, keys, p)
-                return c, jax.vmap(trace_sample)(p, last, c[1])
+                return c, jax.vmap(lambda p, r, m: trace_sample(p, r, m, trial.stimulus))(p, last, c[1])
 
             c, traces = jax.lax.scan(sample, c, None, length=records)
             if tail:
