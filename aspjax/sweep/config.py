@@ -138,12 +138,7 @@ class SweepConfig:
         (docs/metrics.md). ``block_trials`` when given; otherwise the largest divisor of the
         trial count in [16, 64] that makes an even number of blocks (1 or 2 devices then
         need no padding), else the largest divisor in [16, 64], else min(trials, 64)."""
-        if self.block_trials is not None:
-            return self.block_trials
-        n = self.n_trials
-        divisors = [b for b in range(16, 65) if n % b == 0]
-        even = [b for b in divisors if (n // b) % 2 == 0]
-        return max(even or divisors or [min(n, 64)])
+        return self.block_trials if self.block_trials is not None else default_block(self.n_trials)
 
     @property
     def stimulus(self) -> Stimulus:
@@ -167,6 +162,13 @@ class SweepConfig:
         if rule_code(self.rule.kind):  # a rule of one's own: its code (a built-in's is the version's)
             d["rule_code"] = rule_code(self.rule.kind)
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()
+
+
+def default_block(n_trials: int) -> int:
+    """Trials per block for a batch of ``n_trials`` (:attr:`SweepConfig.trials_per_block`)."""
+    divisors = [b for b in range(16, 65) if n_trials % b == 0]
+    even = [b for b in divisors if (n_trials // b) % 2 == 0]
+    return max(even or divisors or [min(n_trials, 64)])
 
 
 def pose_label(pose_number: int) -> str:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import hashlib
 
 import numpy as np
 
@@ -75,6 +76,9 @@ def _value(cfg: SweepConfig, key: str):
         return getattr(cfg.world.arena_geometry(), key.split(".")[1])
     if key == "rule":
         return cfg.rule.label
+    if key == "sensitivity" and not isinstance(cfg.sensitivity, str):  # a matrix by its shape and digest (the values: resolved.yaml)
+        digest = hashlib.sha256(np.asarray(cfg.sensitivity_matrix()).tobytes()).hexdigest()[:8]
+        return f"{len(cfg.sensitivity)}x5 matrix {digest}"
     node = cfg
     for part in key.split("."):
         node = getattr(node, part)
@@ -92,7 +96,8 @@ def study_files(res) -> dict:
                 for view, rows in zip(views, stats)]
     claim_keys = list(dict.fromkeys(c.key for vc in verdicts for c in vc))
     table = {(name, c.key): c for name, vc in zip(res.names, verdicts) for c in vc}
-    baseline = [] if varies_rule(keys) else baseline_table(res)  # the arena criterion is the robustness study's, with ASP
+    # the arena criterion is the robustness study's, with ASP and Table 1
+    baseline = [] if varies_rule(keys) or "sensitivity" in keys else baseline_table(res)
     files = {"variants.csv": lambda p: _write_variants_csv(p, res, keys, stats),
              "claims.csv": lambda p: _write_claims_csv(p, res.names, verdicts),
              "claims.md": lambda p: p.write_text("\n".join(_claims_lines(res, keys, verdicts, claim_keys, table, baseline, stats)) + "\n")}
@@ -207,6 +212,7 @@ def _claims_lines(res, keys, verdicts, claim_keys, table, baseline, stats) -> li
     cfg, names = res.config, res.names
     paper_text = {c.key: c.paper for vc in verdicts for c in vc}
     title = (f"# Rule study `{cfg.name}`: the paper's claims under each plasticity rule (docs/rules.md)" if varies_rule(keys) else
+             f"# Sensitivity study `{cfg.name}`: the paper's claims under each sensitivity matrix (docs/tune.md)" if "sensitivity" in keys else
              f"# Robustness study `{cfg.name}`: which of the paper's claims survive the details it leaves open")
     lines = [title, "",
              f"{len(names)} variants x {cfg.n_trials} trials ({len(cfg.pose_numbers)} starts x {len(cfg.rates)} ARs "

@@ -21,7 +21,7 @@ from aspjax.sim.arenas import LAYOUTS
 from aspjax.sweep.config import SweepConfig, from_dict
 
 #: The strategies of evosax the tune offers (``search.strategy``) -> their evosax class name.
-STRATEGIES = {"sep_cma_es": "Sep_CMA_ES", "cma_es": "CMA_ES", "snes": "SNES", "open_es": "Open_ES"}
+STRATEGIES = {"sep_cma_es": "Sep_CMA_ES", "cma_es": "CMA_ES", "snes": "SNES"}
 #: Sweep keys the tune sets itself, per trial or per variant.
 TUNE_OWNS = ("sensitivity", "variants", "name")
 #: Built-in rules that never read the sensitivity matrix: tuning it would change nothing.
@@ -85,7 +85,7 @@ class Search:
     the clip of its gene to [0, 1]; with ``search_rate`` one more gene, log10 of the
     association rate, clipped to [-3, 0]."""
 
-    strategy: Literal["sep_cma_es", "cma_es", "snes", "open_es"] = "sep_cma_es"
+    strategy: Literal["sep_cma_es", "cma_es", "snes"] = "sep_cma_es"
     population: int = 32
     generations: int = 40
     sigma: float = 0.2  # initial step size, in units of a sensitivity entry
@@ -141,11 +141,14 @@ class TuneConfig:
         return self.sweep().stimulus.n_inputs * 5 + int(self.search.search_rate)
 
     def fingerprint(self) -> str:
-        """Hash of everything that changes the search's results (not the name)."""
+        """Hash of everything that changes the search's results: not the name, nor the number
+        of generations (generation g is the same in a search of any length, so a search
+        extends by resuming it with more)."""
         from aspjax import __version__
 
         d = to_plain(self)
         d.pop("name")
+        d["search"].pop("generations")
         d["experiment_fingerprint"] = self.sweep().fingerprint()
         d["aspjax_version"] = __version__
         return hashlib.sha256(json.dumps(d, sort_keys=True, default=str).encode()).hexdigest()
@@ -162,17 +165,21 @@ def validate(config: TuneConfig, where: str) -> TuneConfig:
     for key in ("arena", "corridor_width", "dead_end_depth"):
         if isinstance(world, dict) and key in world:
             raise ConfigError(f"{where}: key 'experiment.world.{key}' is set by the geometries (training.geometries, heldout.geometries); remove it")
+    if raw.get("conditioned", "sonar") != "sonar":
+        raise ConfigError(f"{where}: key 'experiment.conditioned' must be 'sonar' (the tune searches the sonars' sensitivity), got {raw['conditioned']!r}")
+    message = lambda err: str(err).split(": ", 1)[-1]
     try:
         base = config.sweep()
-        labels = {}
-        for section in ("training", "heldout"):
-            for g in getattr(config, section).geometries:
+    except ConfigError as err:
+        raise ConfigError(f"{where}: " + message(err).replace("key '", "key 'experiment.", 1)) from None
+    labels = {}
+    for section in ("training", "heldout"):
+        for i, g in enumerate(getattr(config, section).geometries):
+            try:
                 labels.setdefault(g.resolved(base), []).append(section)
                 config.sweep(**g.world())
-    except ConfigError as err:
-        raise ConfigError(f"{where}: {str(err).split(': ', 1)[-1]}") from None
-    if base.conditioned != "sonar":
-        raise ConfigError(f"{where}: key 'experiment.conditioned' must be 'sonar' (the tune searches the sonars' sensitivity), got {base.conditioned!r}")
+            except (ConfigError, ValueError) as err:
+                raise ConfigError(f"{where}: key '{section}.geometries' item {i + 1}: {message(err)}") from None
     if base.rule.kind in RULES_WITHOUT_S:
         raise ConfigError(f"{where}: key 'experiment.rule.kind' is {base.rule.kind!r}, which never reads the sensitivity matrix; tune 'asp' or 'oracle'")
     both = [f"{a} w={w:g} d={d:g}" for (a, w, d), sections in labels.items() if len(set(sections)) > 1]

@@ -1,0 +1,105 @@
+"""aspjax-tune: the search of the sensitivity matrix (evosax), its checkpoint and bitwise
+resume, the held-out study and its tables, the superstition measures, and bad input."""
+
+import csv
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from aspjax.tune.cli import main as tune_main
+from aspjax.tune.config import load_tune_config
+from conftest import ROOT
+
+SMOKE = ROOT / "configs" / "tune_smoke.yaml"
+
+
+def _rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def _write(tmp_path, change):
+    raw = yaml.safe_load(SMOKE.read_text())
+    change(raw)
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    return path
+
+
+BAD = {
+    "population": (lambda r: r["search"].update(population=2), "search.population"),
+    "generations": (lambda r: r["search"].update(generations=0), "search.generations"),
+    "sigma": (lambda r: r["search"].update(sigma=math.inf), "search.sigma"),
+    "strategy": (lambda r: r["search"].update(strategy="de"), "search.strategy"),
+    "no geometries": (lambda r: r["training"].update(geometries=[]), "training.geometries"),
+    "unknown layout": (lambda r: r["training"].update(geometries=[{"arena": "maze"}]), "training.geometries.arena"),
+    "overlap": (lambda r: r["heldout"].update(geometries=r["training"]["geometries"]), "heldout.geometries"),
+    "rate 0": (lambda r: r["training"].update(rate=0.0), "training.rate"),
+    "unknown key": (lambda r: r.update(populaton=3), "populaton"),
+    "experiment sensitivity": (lambda r: r["experiment"].update(sensitivity="uniform"), "experiment.sensitivity"),
+    "experiment arena": (lambda r: r["experiment"]["world"].update(arena="bay"), "experiment.world.arena"),
+    "bell": (lambda r: r["experiment"].update(conditioned="bell", distractors={"count": 0}), "experiment.conditioned"),
+    "rule without S": (lambda r: r["experiment"].update(rule={"kind": "hebbian"}), "experiment.rule.kind"),
+    "experiment seeds": (lambda r: r["experiment"].update(seeds=0), "experiment.seeds"),
+    "geometry range": (lambda r: r["training"].update(geometries=[{"arena": "bay", "corridor_width": 5.0}]), "training.geometries"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_tune_config_is_one_line_exit_2_nothing_written(case, tmp_path, capsys):
+    change, key = BAD[case]
+    out = tmp_path / "out"
+    assert tune_main([str(_write(tmp_path, change)), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and err.startswith("aspjax-tune: error:") and f"'{key}'" in err, err
+    assert not out.exists()
+
+
+def test_search_resumes_bitwise_and_extends(tmp_path, capsys):
+    """Two generations in one go, and one then another (a resume, and an extended search)
+    write the same learned.csv and fitness.csv, byte for byte."""
+    whole, parts = tmp_path / "whole", tmp_path / "parts"
+    assert tune_main([str(SMOKE), "--generations", "2", "--out", str(whole), "--skip-heldout", "--quiet"]) == 0
+    assert tune_main([str(SMOKE), "--generations", "1", "--out", str(parts), "--skip-heldout", "--quiet"]) == 0
+    assert len(_rows(parts / "fitness.csv")) == 1
+    assert tune_main([str(SMOKE), "--generations", "2", "--out", str(parts), "--skip-heldout", "--quiet"]) == 0
+    for name in ("learned.csv", "fitness.csv"):
+        assert (whole / name).read_bytes() == (parts / name).read_bytes(), name
+    assert (parts / "checkpoint.npz").exists()
+    # a folder holding more generations than asked for is refused, not silently reported
+    assert tune_main([str(SMOKE), "--generations", "1", "--out", str(parts), "--skip-heldout", "--quiet"]) == 2
+    assert "generations" in capsys.readouterr().err
+
+
+def test_tune_end_to_end(tmp_path):
+    """The smoke tune: a learned matrix in [0, 1], the evolution's history, and the held-out
+    study with rows learned, table1, uniform, ar0; rate-0 trials identical under every
+    matrix (no matrix acts at AR 0); Table 1's zero rows never associate the distractors,
+    the uniform matrix does."""
+    out = tmp_path / "tune"
+    assert tune_main([str(SMOKE), "--out", str(out), "--quiet"]) == 0
+    for name in ("resolved.yaml", "learned.csv", "fitness.csv", "fitness.png", "matrices.png", "heldout.csv", "heldout.md",
+                 "heldout/trials.csv", "heldout/claims.md", "heldout/config.yaml"):
+        assert (out / name).exists(), name
+    learned = np.array([[float(v) for k, v in r.items() if k != "input"] for r in _rows(out / "learned.csv")])
+    assert learned.shape == (18, 5) and learned.min() >= 0 and learned.max() <= 1
+    history = _rows(out / "fitness.csv")
+    assert [int(r["generation"]) for r in history] == [0, 1, 2]
+    assert all(float(r["best"]) <= float(r["mean"]) <= float(r["worst"]) for r in history)
+    rows = _rows(out / "heldout.csv")
+    assert {r["matrix"] for r in rows} == {"learned", "table1", "uniform", "ar0"}
+    pooled = {r["matrix"]: r for r in rows if r["geometry"] == "all"}
+    assert float(pooled["table1"]["distractor_weight"]) == 0.0 and float(pooled["ar0"]["distractor_weight"]) == 0.0
+    assert float(pooled["uniform"]["distractor_weight"]) > 0.0
+    assert pooled["ar0"]["claims_held"] == "" and "/" in pooled["learned"]["claims_held"]
+    trials = _rows(out / "heldout" / "trials.csv")
+    metrics = ("collisions", "contact_time_s", "path_length_m", "explored_area_m2")
+    at_zero = {}
+    for t in trials:
+        if float(t["rate"]) == 0.0:
+            at_zero.setdefault((t["variant"].split(" ", 1)[1], t["start_pose"], t["seed"]), set()).add(tuple(t[m] for m in metrics))
+    assert at_zero and all(len(v) == 1 for v in at_zero.values())
+    # the held-out study is an ordinary sweep config: aspjax-sweep reruns it
+    assert load_tune_config(out / "resolved.yaml").fingerprint() == load_tune_config(SMOKE).fingerprint()
