@@ -100,6 +100,7 @@ class Sonar:
     distractors: Distractors = Distractors()
 
     kind: ClassVar[str] = "sonar"
+    takes_distractors: ClassVar[bool] = True
     named_sensitivities: ClassVar[tuple[str, ...]] = ("table1", "uniform")  # the paper's Table 1; every CS to every US
 
     @classmethod
@@ -223,6 +224,7 @@ class Bell:
     schedule: BellSchedule = BellSchedule()
 
     kind: ClassVar[str] = "bell"
+    takes_distractors: ClassVar[bool] = False
     n_inputs: ClassVar[int] = 1
     named_sensitivities: ClassVar[tuple[str, ...]] = ("uniform",)  # BELL_UNIFORM_SENSITIVITY
     is_paper_setup: ClassVar[bool] = False  # the paper's Section 4 conditions the sonars

@@ -259,6 +259,8 @@ def test_resolved_config_round_trips(root, tmp_path):
     from aspjax.sweep import dump_config
 
     for path in sorted((root / "configs").glob("*.yaml")):
+        if path.name.startswith("tune_"):  # aspjax-tune's (tests/test_tune.py)
+            continue
         config = load_config(path)
         (tmp_path / "r.yaml").write_text(dump_config(config))
         again = load_config(tmp_path / "r.yaml", {"name": config.name})

@@ -8,7 +8,7 @@ import pytest
 
 from aspjax.metrics import GRID_CELL, GRID_N, collision_onsets, degree_of_association, explored_area
 from aspjax.plasticity import TABLE_1_SENSITIVITY
-from aspjax.stimulus import Bell, Sonar
+from aspjax.stimulus import Bell, Distractors, Sonar
 from aspjax.trial import blank_record, make_trial, run_single
 
 STEPS = 1500  # 48 s
@@ -65,7 +65,7 @@ def test_trapped_in_the_corner_is_detected(trained_net, corridor):
     assert int(m.collisions) >= 3 and int(m.trapped_step) == int(m.confined_step)
 
 
-@pytest.mark.parametrize("stimulus", [Sonar(), Bell()])
+@pytest.mark.parametrize("stimulus", [Sonar(), Bell(), Sonar(distractors=Distractors(count=2))])
 def test_blank_record_is_shaped_as_the_steps_record(trained_net, corridor, stimulus):
     # memory_plan sizes the traces from blank_record instead of tracing a step
     sensitivity = stimulus.named_matrix()
@@ -77,3 +77,23 @@ def test_blank_record_is_shaped_as_the_steps_record(trained_net, corridor, stimu
     for name, got, want in zip(record._fields, blank, record):
         assert (got.shape, got.dtype) == (want.shape, want.dtype), name
         assert not np.any(np.asarray(got)), name
+
+
+def test_distractors_with_zero_rows_change_nothing_and_fire_as_configured(trained_net, corridor):
+    """Table 1 with zero rows for two distractors: the same trial, pose for pose, as without
+    them (their w' and w'' are 0, so ASP never moves them); the distractors fire in whole
+    bursts with about the configured probability, from the trial's key alone."""
+    key, steps = jax.random.key(5), 400
+    plain = run_single(corridor, trained_net, TABLE_1_SENSITIVITY, corridor.start_poses[0], 1.0, key, steps)
+    with_d = Sonar(distractors=Distractors(count=2, burst=0.64, probability=0.25))
+    s, m, r = run_single(corridor, trained_net, with_d.named_matrix("table1"), corridor.start_poses[0], 1.0, key, steps, stimulus=with_d)
+    np.testing.assert_array_equal(np.asarray(r.pose), np.asarray(plain[2].pose))
+    assert int(m.collisions) == int(plain[1].collisions) and int(m.collisions) > 0
+    d = np.asarray(r.conditioned)[:, 16:]
+    assert np.all(np.asarray(s.w)[:, 16:] == 0)
+    bursts = d.reshape(-1, 20, 2)  # 0.64 s = 20 control steps: constant within a burst
+    assert np.all(bursts == bursts[:, :1])
+    assert 0.1 < d.mean() < 0.4
+    # another trial key draws other bursts
+    _, _, r2 = run_single(corridor, trained_net, with_d.named_matrix("table1"), corridor.start_poses[0], 1.0, jax.random.key(6), steps, stimulus=with_d)
+    assert not np.array_equal(np.asarray(r2.conditioned)[:, 16:], d)

@@ -3,6 +3,8 @@ resume, the held-out study and its tables, the superstition measures, and bad in
 
 import csv
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -101,5 +103,26 @@ def test_tune_end_to_end(tmp_path):
         if float(t["rate"]) == 0.0:
             at_zero.setdefault((t["variant"].split(" ", 1)[1], t["start_pose"], t["seed"]), set()).add(tuple(t[m] for m in metrics))
     assert at_zero and all(len(v) == 1 for v in at_zero.values())
+    # the three matrices and the geometry are per-trial data: one compiled program
+    assert "in 1 compiled program(s)" in (out / "heldout" / "claims.md").read_text()
     # the held-out study is an ordinary sweep config: aspjax-sweep reruns it
     assert load_tune_config(out / "resolved.yaml").fingerprint() == load_tune_config(SMOKE).fingerprint()
+
+
+def test_tune_configs_round_trip_through_resolved_yaml(tmp_path):
+    from aspjax.config import to_plain
+
+    for path in sorted((ROOT / "configs").glob("tune_*.yaml")):
+        tune = load_tune_config(path)
+        (tmp_path / "r.yaml").write_text(yaml.safe_dump(to_plain(tune)))
+        again = load_tune_config(tmp_path / "r.yaml")
+        assert again == tune and again.fingerprint() == tune.fingerprint(), path.name
+        assert tune.n_genes == tune.sweep().stimulus.n_inputs * 5 + tune.search.search_rate
+
+
+def test_importing_the_tune_config_does_not_load_evosax():
+    # evosax (and flax) load with the search only: a config is read and checked without them
+    code = ("import sys, aspjax.tune, aspjax.tune.cli; heavy = [m for m in ('evosax', 'flax') if m in sys.modules];"
+            "print(heavy); sys.exit(1 if heavy else 0)")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stdout + res.stderr

@@ -95,7 +95,7 @@ class SweepConfig:
         require(self.blind_after is None or 0 <= self.blind_after <= self.duration, "blind_after",
                 f"must be in [0, duration = {self.duration:g}] seconds or null (never), got {self.blind_after!r}")
         require(self.conditioned in STIMULI, "conditioned", f"has unknown value {self.conditioned!r}; valid: {', '.join(STIMULI)}")
-        require(self.conditioned == "sonar" or self.distractors.count == 0, "distractors",
+        require(STIMULI[self.conditioned].takes_distractors or self.distractors.count == 0, "distractors",
                 f"are inputs added to the sonars; conditioned is {self.conditioned!r} (use count: 0)")
         rows, named = self.stimulus.n_inputs, self.stimulus.named_sensitivities
         s = self.sensitivity

@@ -18,6 +18,7 @@ from typing import Any, Literal
 
 from aspjax.config import ConfigError, decode, read_yaml, require, to_plain
 from aspjax.sim.arenas import LAYOUTS
+from aspjax.stimulus import STIMULI
 from aspjax.sweep.config import SweepConfig, from_dict
 
 #: The strategies of evosax the tune offers (``search.strategy``) -> their evosax class name.
@@ -165,8 +166,10 @@ def validate(config: TuneConfig, where: str) -> TuneConfig:
     for key in ("arena", "corridor_width", "dead_end_depth"):
         if isinstance(world, dict) and key in world:
             raise ConfigError(f"{where}: key 'experiment.world.{key}' is set by the geometries (training.geometries, heldout.geometries); remove it")
-    if raw.get("conditioned", "sonar") != "sonar":
-        raise ConfigError(f"{where}: key 'experiment.conditioned' must be 'sonar' (the tune searches the sonars' sensitivity), got {raw['conditioned']!r}")
+    conditioned = raw.get("conditioned", SweepConfig.conditioned)
+    if conditioned not in STIMULI or "table1" not in STIMULI[conditioned].named_sensitivities:
+        raise ConfigError(f"{where}: key 'experiment.conditioned' must be a stimulus with Table 1 (the sonars): the tune tests the "
+                          f"learned matrix against it; got {conditioned!r}")
     message = lambda err: str(err).split(": ", 1)[-1]
     try:
         base = config.sweep()

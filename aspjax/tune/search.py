@@ -9,7 +9,7 @@ its robot drove in them (lower is better). Per metre, so that a matrix cannot sc
 stopping the robot (the oracle rule does, docs/rules.md).
 
 Deterministic from the experiment's ``base_seed``: generation g's ask and tell keys are
-``fold_in(key(base_seed), g)``; its training trials' keys come from their identities
+the two halves of ``fold_in(key(base_seed), g + 1)``; its training trials' keys come from their identities
 (start, rate, seed ``TRAINING_SEED_BASE + g * seeds + s``), the same for every candidate.
 A checkpoint after every generation holds the strategy's state and the history; a resumed
 search is bitwise the one that never stopped.
