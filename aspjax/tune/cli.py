@@ -121,8 +121,9 @@ def _run_in(out: pathlib.Path, tune, args, t_start: float) -> int:
         _say(args.quiet, f"generation {row['generation'] + 1}/{s.generations}: best {row['best']:.3f}, mean {row['mean']:.3f}, "
                          f"step size {row['step_size']:.3f} | {row['seconds']:.1f} s, {row['env_steps_per_s']:,.0f} env-steps/s")
 
+    evaluator = search.Evaluator(tune, args.devices)
     try:
-        result = search.run_search(tune, out, on_generation=on_generation, devices=args.devices)
+        result = search.run_search(tune, out, on_generation=on_generation, evaluator=evaluator)
     except ValueError as err:  # a checkpoint of a longer search
         return _error(err)
     learned, learned_rate = search.learned_matrix(tune, result.mean)
@@ -136,7 +137,6 @@ def _run_in(out: pathlib.Path, tune, args, t_start: float) -> int:
     named = {"learned": np.asarray(result.mean), "table1": np.concatenate([base.stimulus.named_matrix("table1").ravel(), rate_gene]),
              "uniform": np.concatenate([base.stimulus.named_matrix("uniform").ravel(), rate_gene])}
     genes = np.stack([named[k] for k in heldout.MATRICES] * -(-s.population // 3))[: s.population].astype(np.float32)
-    evaluator = search.Evaluator(tune, args.devices)
     checks = [evaluator.evaluate(genes, s.generations + k).fitness[:3] for k in range(CHECK_GENERATIONS)]
     per_candidate = evaluator.per_candidate * CHECK_GENERATIONS
     training = [{"matrix": m, "fitness": float(np.mean([c[i] for c in checks])), "trials": per_candidate} for i, m in enumerate(heldout.MATRICES)]

@@ -174,11 +174,12 @@ class Search(NamedTuple):
 
 
 def run_search(tune: TuneConfig, out: pathlib.Path | None, on_generation: Callable[[dict], None] = lambda row: None,
-               stop_after: int | None = None, devices: int | None = None) -> Search:
+               stop_after: int | None = None, devices: int | None = None, evaluator: Evaluator | None = None) -> Search:
     """Run (or resume, from ``out``'s checkpoint of the same config) the search, one
     checkpoint per generation; ``on_generation`` hears each generation's row (with its
     ``seconds`` and ``env_steps_per_s``); ``stop_after`` stops after that many generations
-    in this call (for tests of resuming)."""
+    in this call (for tests of resuming); ``evaluator``: one built already (built when
+    first needed otherwise)."""
     es, params, mean = strategy(tune)
     root = jax.random.key(tune.sweep().base_seed)
     state = es.init(jax.random.fold_in(root, 0x7E5E), mean, params)
@@ -193,7 +194,6 @@ def run_search(tune: TuneConfig, out: pathlib.Path | None, on_generation: Callab
             if len(history["generation"]) > tune.search.generations:
                 raise ValueError(f"{ckpt} holds {len(history['generation'])} generations, more than the {tune.search.generations} asked for; "
                                  "ask for at least as many, or start afresh")
-    evaluator = None
     seconds, rates, run_here = [], [], 0
     while len(history["generation"]) < tune.search.generations and (stop_after is None or run_here < stop_after):
         g = len(history["generation"])
