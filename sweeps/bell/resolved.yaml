@@ -16,6 +16,10 @@ bell:
   period: 10.0
   pressed: 3.0
 blind_after: null
+distractors:
+  count: 0
+  burst: 2.0
+  probability: 0.25
 rule:
   kind: asp
   dissociation_rate: null
