@@ -1,0 +1,151 @@
+# the held-out study of aspjax-tune (aspjax-sweep reruns it)
+start_poses: []
+random_starts: 3
+rates:
+- 0.0
+- 0.001
+- 0.01
+- 0.1
+- 1.0
+seeds: 30
+duration: 300.0
+clamp: true
+train:
+  hidden: 10
+  seed: 0
+  steps: 4000
+world:
+  slip_noise: 0.1
+  sonar_noise: 0.1
+distractors:
+  count: 2
+  burst: 2.0
+  probability: 0.25
+rule:
+  kind: asp
+base_seed: 0
+record_every: 25
+chunk_seconds: 60.0
+name: heldout
+variants:
+  named:
+  - name: learned bay w=0.9 d=0.3
+    sensitivity: &id001
+    - - 0.0
+      - 0.0
+      - 0.0
+      - 0.0
+      - 1.0
+    - - 0.0
+      - 0.0
+      - 0.0
+      - 0.0
+      - 1.0
+    - - 1.0
+      - 1.0
+      - 0.0
+      - 1.0
+      - 1.0
+    - - 1.0
+      - 1.0
+      - 0.0
+      - 0.0
+      - 0.0
+    - - 0.774706
+      - 1.0
+      - 0.530437
+      - 0.298544
+      - 0.0
+    - - 1.0
+      - 0.0
+      - 0.0
+      - 0.894604
+      - 1.0
+    - - 1.0
+      - 1.0
+      - 1.0
+      - 1.0
+      - 0.0
+    - - 1.0
+      - 0.771023
+      - 0.0
+      - 1.0
+      - 0.082521
+    - - 0.0
+      - 1.0
+      - 0.0
+      - 1.0
+      - 0.0
+    - - 0.0
+      - 0.362693
+      - 0.0
+      - 0.0
+      - 0.0
+    - - 0.0
+      - 1.0
+      - 0.458887
+      - 1.0
+      - 1.0
+    - - 1.0
+      - 0.0
+      - 1.0
+      - 0.0
+      - 0.0
+    - - 0.0
+      - 1.0
+      - 1.0
+      - 1.0
+      - 1.0
+    - - 0.0
+      - 0.174338
+      - 1.0
+      - 1.0
+      - 1.0
+    - - 0.0
+      - 0.0
+      - 1.0
+      - 1.0
+      - 1.0
+    - - 0.0
+      - 0.0
+      - 0.614899
+      - 0.829878
+      - 1.0
+    - - 0.0
+      - 1.0
+      - 1.0
+      - 0.0
+      - 0.0
+    - - 0.0
+      - 0.0
+      - 1.0
+      - 0.793026
+      - 0.0
+    world.arena: bay
+    world.corridor_width: 0.9
+    world.dead_end_depth: 0.3
+  - name: learned bay w=0.55 d=0.1
+    sensitivity: *id001
+    world.arena: bay
+    world.corridor_width: 0.55
+    world.dead_end_depth: 0.1
+  - name: table1 bay w=0.9 d=0.3
+    sensitivity: table1
+    world.arena: bay
+    world.corridor_width: 0.9
+    world.dead_end_depth: 0.3
+  - name: table1 bay w=0.55 d=0.1
+    sensitivity: table1
+    world.arena: bay
+    world.corridor_width: 0.55
+    world.dead_end_depth: 0.1
+  - name: uniform bay w=0.9 d=0.3
+    sensitivity: uniform
+    world.arena: bay
+    world.corridor_width: 0.9
+    world.dead_end_depth: 0.3
+  - name: uniform bay w=0.55 d=0.1
+    sensitivity: uniform
+    world.arena: bay
+    world.corridor_width: 0.55
+    world.dead_end_depth: 0.1
