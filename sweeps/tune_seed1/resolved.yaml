@@ -1,0 +1,63 @@
+# made on Intel(R) Xeon(R) Processor (AVX-512), math: portable (XLA capped at AVX2; aspjax.numerics)
+name: tune_seed1
+experiment:
+  start_poses: []
+  random_starts: 3
+  rates:
+  - 0.0
+  - 0.001
+  - 0.01
+  - 0.1
+  - 1.0
+  seeds: 30
+  duration: 300.0
+  clamp: true
+  train:
+    hidden: 10
+    seed: 0
+    steps: 4000
+  world:
+    slip_noise: 0.1
+    sonar_noise: 0.1
+  distractors:
+    count: 2
+    burst: 2.0
+    probability: 0.25
+  rule:
+    kind: asp
+  base_seed: 1
+  record_every: 25
+  chunk_seconds: 60.0
+training:
+  geometries:
+  - arena: corridor
+    corridor_width: 0.55
+    dead_end_depth: 0.3
+  - arena: corridor
+    corridor_width: 0.9
+    dead_end_depth: 0.1
+  - arena: horseshoe
+    corridor_width: 0.55
+    dead_end_depth: 0.3
+  - arena: horseshoe
+    corridor_width: 0.9
+    dead_end_depth: 0.1
+  seeds: 1
+  duration: 60.0
+  rate: 0.1
+  contact_weight: 1.0
+search:
+  strategy: sep_cma_es
+  population: 32
+  generations: 40
+  sigma: 0.2
+  initial: 0.5
+  search_rate: false
+heldout:
+  geometries:
+  - arena: bay
+    corridor_width: 0.9
+    dead_end_depth: 0.3
+  - arena: bay
+    corridor_width: 0.55
+    dead_end_depth: 0.1
