@@ -15,9 +15,10 @@ the machine is shared and noisy, so read the ratio.
 from __future__ import annotations
 
 import argparse
-import os
 import statistics
 import time
+
+from aspjax.sweep.cli import usable_cores
 
 
 def main() -> None:
@@ -25,7 +26,7 @@ def main() -> None:
     parser.add_argument("--config", default="configs/tune_sensitivity.yaml")
     parser.add_argument("--sweep", default="configs/paper.yaml")
     parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--cpu-devices", type=int, default=len(os.sched_getaffinity(0)))
+    parser.add_argument("--cpu-devices", type=int, default=usable_cores())
     args = parser.parse_args()
 
     import jax

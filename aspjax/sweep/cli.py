@@ -92,10 +92,15 @@ class ProgressBar:
             self.bar.close()
 
 
+def usable_cores() -> int:
+    """The cores this process may run on."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
 def default_cpu_devices(config) -> int:
     """One CPU device per usable core, but no more than there are blocks of trials. The
     results do not depend on it (docs/metrics.md); only the speed does."""
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    cores = usable_cores()
     blocks = -(-config.n_trials // config.trials_per_block)
     return max(1, min(cores, blocks))
 

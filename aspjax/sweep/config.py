@@ -199,12 +199,14 @@ SECTION_KEYS = ("rule",)
 assert all(ROLE in f.metadata for f in dataclasses.fields(RuleConfig)), "every key of a section varied whole has a role"
 
 
-def _set_path(raw: dict, path: str, value) -> None:
+def set_path(raw: dict, path: str, value, where: str = "variants") -> None:
+    """Set the dotted key ``path`` (``world.arena``) of the plain mapping ``raw`` to ``value``,
+    making the sections on the way; :class:`ConfigError` (naming ``where``) if one is not a mapping."""
     *parents, leaf = path.split(".")
     for key in parents:
         raw = raw.setdefault(key, {})
         if not isinstance(raw, dict):
-            raise ConfigError(f"variants: key '{path}': '{key}' is not a section")
+            raise ConfigError(f"{where}: key '{path}': '{key}' is not a section")
     raw[leaf] = value
 
 
@@ -293,7 +295,7 @@ def variant_configs(config: SweepConfig, where: str = "config", base_dir: pathli
     for name, overrides in choices:
         raw = json.loads(json.dumps(base))  # a deep copy
         for key, value in overrides.items():
-            _set_path(raw, key, value)
+            set_path(raw, key, value)
         raw["name"] = name
         out.append((name, from_dict(raw, f"{where} (variant {name})", base_dir)))
     return out

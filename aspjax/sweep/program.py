@@ -20,7 +20,7 @@ import numpy as np
 from aspjax.metrics import Metrics, degree_of_association
 from aspjax.plasticity.rules import rule_code
 from aspjax.sweep.config import SweepConfig, structure
-from aspjax.stimulus import Sonar, Stimulus
+from aspjax.stimulus import Stimulus
 from aspjax.trial import StepRecord, Trial, TrialParams, measured_step
 
 
@@ -47,10 +47,10 @@ def trace_records(config: SweepConfig) -> int:
     return sum(records for records, _ in chunk_plan(config))
 
 
-def trace_sample(params: TrialParams, record: StepRecord, metrics: Metrics, stimulus: Stimulus = Sonar()) -> dict[str, jax.Array]:
+def trace_sample(params: TrialParams, record: StepRecord, metrics: Metrics, stimulus: Stimulus) -> dict[str, jax.Array]:
     """What a sweep keeps of every ``record_every``-th step (``Results.traces``), by name;
     the ``stimulus`` adds its own (the distractors': ``Sonar.trace_sample``)."""
-    return {**stimulus.trace_sample(record.conditioned, record.weights), 
+    return {**stimulus.trace_sample(record.conditioned, record.weights),
         "xy": record.pose[:2],  # axle position
         "collisions": metrics.collisions,  # so far
         "association": degree_of_association(record.weights, params.w_init, params.w_target),

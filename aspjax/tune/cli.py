@@ -16,7 +16,6 @@ in use); 130 interrupted (rerun to resume).
 from __future__ import annotations
 
 import csv
-import os
 import pathlib
 import sys
 import time
@@ -63,9 +62,10 @@ def main(argv: list[str] | None = None) -> int:
         return _error(f"--cpu-devices must be in 1..256, got {args.cpu_devices}")
     import jax
 
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    from aspjax.sweep.cli import usable_cores
+
     try:
-        jax.config.update("jax_num_cpu_devices", args.cpu_devices or cores)
+        jax.config.update("jax_num_cpu_devices", args.cpu_devices or usable_cores())
     except RuntimeError:
         pass  # JAX already runs in this process (main() from Python): keep its devices
     compile_cache.from_arguments(args)
@@ -113,15 +113,14 @@ def _run_in(out: pathlib.Path, tune, args, t_start: float) -> int:
     out.mkdir(parents=True, exist_ok=True)
     (out / "resolved.yaml").write_text(f"# {numerics.provenance()}\n" + yaml.safe_dump(to_plain(tune), sort_keys=False))
     s = tune.search
-    n_trials = s.population * len(tune.training.geometries) * len(tune.sweep().pose_numbers) * tune.training.seeds
+    evaluator = search.Evaluator(tune, args.devices)
     _say(args.quiet, f"aspjax-tune: {s.strategy} over {tune.n_genes} genes, population {s.population}, {s.generations} generations; "
-                     f"each generation {n_trials} trials x {tune.training.duration:g} s in one batched rollout; in {out}")
+                     f"each generation {s.population * evaluator.per_candidate} trials x {tune.training.duration:g} s in one batched rollout; in {out}")
 
     def on_generation(row):
         _say(args.quiet, f"generation {row['generation'] + 1}/{s.generations}: best {row['best']:.3f}, mean {row['mean']:.3f}, "
                          f"step size {row['step_size']:.3f} | {row['seconds']:.1f} s, {row['env_steps_per_s']:,.0f} env-steps/s")
 
-    evaluator = search.Evaluator(tune, args.devices)
     try:
         result = search.run_search(tune, out, on_generation=on_generation, evaluator=evaluator)
     except ValueError as err:  # a checkpoint of a longer search

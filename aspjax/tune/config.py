@@ -19,7 +19,7 @@ from typing import Any, Literal
 from aspjax.config import ConfigError, decode, read_yaml, require, to_plain
 from aspjax.sim.arenas import LAYOUTS
 from aspjax.stimulus import STIMULI
-from aspjax.sweep.config import SweepConfig, from_dict
+from aspjax.sweep.config import SweepConfig, from_dict, set_path
 
 #: The strategies of evosax the tune offers (``search.strategy``) -> their evosax class name.
 STRATEGIES = {"sep_cma_es": "Sep_CMA_ES", "cma_es": "CMA_ES", "snes": "SNES"}
@@ -130,11 +130,7 @@ class TuneConfig:
         raw = json.loads(json.dumps(self.experiment or {}))
         raw.setdefault("name", self.name)
         for key, value in overrides.items():
-            *parents, leaf = key.split(".")
-            node = raw
-            for p in parents:
-                node = node.setdefault(p, {})
-            node[leaf] = value
+            set_path(raw, key, value, f"{self.name} experiment")
         return from_dict(raw, f"{self.name} experiment")
 
     @property
@@ -201,13 +197,6 @@ def load_tune_config(path: str | pathlib.Path, overrides: dict | None = None) ->
     raw = read_yaml(path)
     raw.setdefault("name", path.stem)
     for key, value in (overrides or {}).items():
-        if value is None:
-            continue
-        *parents, leaf = key.split(".")
-        node = raw
-        for p in parents:
-            node = node.setdefault(p, {})
-            if not isinstance(node, dict):
-                raise ConfigError(f"{path}: key '{p}' must be a mapping")
-        node[leaf] = value
+        if value is not None:
+            set_path(raw, key, value, str(path))
     return validate(decode(TuneConfig, raw, str(path)), str(path))

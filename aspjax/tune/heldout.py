@@ -18,6 +18,7 @@ from aspjax.metrics import rate_str
 from aspjax.sweep.claims import HOLDS
 from aspjax.train.network import N_SONAR, N_TOUCH
 from aspjax.tune.config import TuneConfig
+from aspjax.tune.search import fitness_of
 
 MATRICES = ("learned", "table1", "uniform")
 ROWS = MATRICES + ("ar0",)
@@ -94,8 +95,8 @@ def heldout_rows(tune: TuneConfig, res, claims_csv: pathlib.Path, rate: float) -
             for m in METRICS:
                 x = np.asarray(metrics[m], np.float64)[rows]
                 row[f"{m}_mean"], row[f"{m}_std"] = float(x.mean()), float(x.std(ddof=1)) if len(x) > 1 else 0.0
-            cost = metrics["collisions"][rows] + tune.training.contact_weight * metrics["contact_time_s"][rows]
-            row["fitness"] = float(cost.sum() / max(metrics["path_length_m"][rows].sum(), 1e-3))
+            row["fitness"] = float(fitness_of({m: metrics[m][rows] for m in METRICS}, np.zeros(len(rows), np.int64), 1,
+                                              tune.training.contact_weight)[0])
             k = [held[res.names[v]] for v in variants] if name != "ar0" else []
             row["claims_held"] = f"{sum(a for a, _ in k)}/{sum(b for _, b in k)}" if k else ""
             row.update(superstition(res, rows))

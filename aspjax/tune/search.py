@@ -160,13 +160,12 @@ def strategy(tune: TuneConfig):
     return es, params, jnp.asarray(mean)
 
 
-class Search(NamedTuple):
+class SearchResult(NamedTuple):
     """A finished (or stopped) search: the history (:data:`HISTORY` -> (G,) arrays), the
-    strategy's final mean and state, and the last generation's evaluation."""
+    strategy's final mean, and the timing of the generations run in this call."""
 
     history: dict
     mean: np.ndarray  # (n_genes,) the strategy's mean after the last generation
-    generations_run: int  # in this process (0: all were in the checkpoint)
     seconds: list  # per generation run here: rollout wall seconds
     env_steps_per_s: list
     trace_s: float
@@ -174,7 +173,7 @@ class Search(NamedTuple):
 
 
 def run_search(tune: TuneConfig, out: pathlib.Path | None, on_generation: Callable[[dict], None] = lambda row: None,
-               stop_after: int | None = None, devices: int | None = None, evaluator: Evaluator | None = None) -> Search:
+               stop_after: int | None = None, devices: int | None = None, evaluator: Evaluator | None = None) -> SearchResult:
     """Run (or resume, from ``out``'s checkpoint of the same config) the search, one
     checkpoint per generation; ``on_generation`` hears each generation's row (with its
     ``seconds`` and ``env_steps_per_s``); ``stop_after`` stops after that many generations
@@ -217,7 +216,7 @@ def run_search(tune: TuneConfig, out: pathlib.Path | None, on_generation: Callab
         on_generation({**row, "seconds": result.seconds, "env_steps_per_s": rates[-1]})
     hist = {k: np.asarray(v, np.int64 if k == "generation" else np.float64) for k, v in history.items()}
     trace_s, compile_s = (evaluator.trace_s, evaluator.compile_s) if evaluator is not None and evaluator.compiled else (0.0, 0.0)
-    return Search(hist, np.asarray(state.mean), run_here, seconds, rates, trace_s, compile_s)
+    return SearchResult(hist, np.asarray(state.mean), seconds, rates, trace_s, compile_s)
 
 
 def _save(path: pathlib.Path, tune: TuneConfig, state, history: dict) -> None:
