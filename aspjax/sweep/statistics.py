@@ -1,0 +1,232 @@
+"""Intervals over the independent units, and the verdict rule that reads them
+(docs/metrics.md, "Verdicts and their intervals").
+
+A trial is (variant, start pose, rate, seed). The seeds of one start vary only the sensor
+and slip noise and are nearly repeats, so the independent units are the start poses (in a
+study pooled over arenas, the (arena, start) pairs). Two kinds of interval:
+
+- **over seeds**, within one start: :func:`seed_intervals`, ``scipy.stats.bootstrap``
+  (BCa) on the seeds of that start;
+- **over units**, pooled: :func:`cluster_bootstrap`, the two-stage (hierarchical)
+  bootstrap of Saravanan, Berman & Sober (2020) and Davison & Hinkley (1997, ch. 3.8):
+  resample the units with replacement, then the seeds within each chosen unit, compute
+  the statistic on the pooled resample. A contrast between rates (the "arms") resamples
+  every arm's trials inside the same chosen units, so the pairing by start is kept.
+  Percentile intervals.
+
+Robust aggregates: the median and the interquartile mean (IQM, rliable's, Agarwal et al.
+2021: the mean of the middle 50 %, ``scipy.stats.trim_mean(x, 0.25)``).
+
+Every generator is seeded from the config's ``base_seed`` and the names of what it
+estimates (:func:`stream`), so an interval does not depend on which others are computed.
+"""
+
+from __future__ import annotations
+
+import warnings
+import zlib
+from typing import Callable, Sequence
+
+import numpy as np
+import scipy.stats
+
+CONFIDENCE = 0.95  # every interval's level
+RESAMPLES = 10_000  # bootstrap resamples of an interval that is printed
+PLACEBO_RESAMPLES = 2_000  # of each placebo split's interval (it is judged, not printed)
+
+#: The verdicts of a claim, from its effect's interval (:func:`verdict`).
+AGREES, OTHER_SIZE, NO_EFFECT, OPPOSITE, INCONCLUSIVE = "agrees", "other size, same direction", "no effect", "opposite", "inconclusive"
+VERDICTS = (AGREES, OTHER_SIZE, NO_EFFECT, OPPOSITE, INCONCLUSIVE)
+#: The verdicts that are false alarms when nothing changed (the placebo's).
+FALSE_ALARMS = (AGREES, OPPOSITE)
+#: |effect| below this (in the effect's unit: % or percentage points) is "no effect".
+NO_EFFECT_MARGIN = 15.0
+
+
+def stream(base_seed: int, *names) -> np.random.Generator:
+    """A generator for one estimate, from the config's seed and the estimate's names."""
+    return np.random.default_rng([int(base_seed), *(zlib.crc32(str(n).encode()) for n in names)])
+
+
+def iqm(x, axis=-1):
+    """Interquartile mean: the mean of the middle 50 % (rliable's IQM)."""
+    return scipy.stats.trim_mean(x, 0.25, axis=axis)
+
+
+def _sorted_rows_stat(rows: np.ndarray, kind: str) -> np.ndarray:
+    """``kind`` ("mean", "median", "iqm") of each row of (B, m), NaN meaning absent."""
+    if kind == "mean":
+        return np.nanmean(rows, axis=1) if np.isnan(rows).any() else rows.mean(axis=1)
+    valid = ~np.isnan(rows)
+    if valid.all():
+        return np.median(rows, axis=1) if kind == "median" else iqm(rows, axis=1)
+    if kind == "median":
+        return np.nanmedian(rows, axis=1)
+    s = np.sort(rows, axis=1)  # NaN last
+    count = valid.sum(axis=1)
+    cut = (0.25 * count).astype(np.int64)  # scipy.stats.trim_mean's cut
+    cs = np.concatenate([np.zeros((len(s), 1)), np.cumsum(np.nan_to_num(s), axis=1)], axis=1)
+    r = np.arange(len(s))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return (cs[r, count - cut] - cs[r, cut]) / (count - 2 * cut)
+
+
+def aggregate(values: np.ndarray, kind: str = "mean") -> float:
+    """``kind`` of one pooled sample (NaN if empty)."""
+    values = np.asarray(values, np.float64)
+    return float(_sorted_rows_stat(values[None, :], kind)[0]) if values.size else float("nan")
+
+
+def seed_intervals(rows: Sequence[np.ndarray], rng: np.random.Generator | int, statistic: str = "mean") -> np.ndarray:
+    """(G, 2) 95 % BCa intervals of ``statistic`` ("mean", "median", "iqm") of each sample
+    in ``rows`` (the seeds of one start each), by ``scipy.stats.bootstrap``. Samples of
+    equal size go to scipy as one batch (it draws the same resample indices for every row,
+    so each row's interval is scipy's for that row alone with the same ``rng``). A constant
+    sample gets its value twice (BCa is undefined there); fewer than 2 values, NaN."""
+    fn = {"mean": np.mean, "median": np.median, "iqm": iqm}[statistic]
+    out = np.full((len(rows), 2), np.nan)
+    by_size: dict[int, list[int]] = {}
+    for g, r in enumerate(rows):
+        by_size.setdefault(len(r), []).append(g)
+    seed = rng if isinstance(rng, (int, np.integer)) else int(rng.integers(2**63))
+    for n, members in by_size.items():
+        if n < 2:
+            continue
+        data = np.asarray([rows[g] for g in members], np.float64)
+        constant = np.all(data == data[:, :1], axis=1)
+        lo = hi = data[:, 0].copy()
+        vary = ~constant & np.all(np.isfinite(data), axis=1)
+        if vary.any():
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # degenerate BCa rows warn; they fall back below
+                ci = scipy.stats.bootstrap((data[vary],), lambda x, axis: fn(x, axis=axis), vectorized=True, axis=-1, n_resamples=RESAMPLES,
+                                           confidence_level=CONFIDENCE, method="BCa", rng=np.random.default_rng(seed),
+                                           batch=max(1, 2_000_000 // max(1, vary.sum() * n))).confidence_interval
+            lo, hi = lo.copy(), hi.copy()
+            lo[vary], hi[vary] = ci.low, ci.high
+        lo = np.where(np.all(np.isfinite(data), axis=1), lo, np.nan)
+        hi = np.where(np.all(np.isfinite(data), axis=1), hi, np.nan)
+        out[members, 0], out[members, 1] = lo, hi
+    return out
+
+
+def seed_contrast_interval(effect: Callable[..., np.ndarray], samples: Sequence[np.ndarray], rng: np.random.Generator | int) -> tuple[float, float]:
+    """95 % BCa interval of a contrast between independent samples of one start (e.g. a
+    reduction: rate x's seeds against rate 0's), ``effect(*means) -> value``, by
+    ``scipy.stats.bootstrap`` with each sample resampled on its own. Where BCa is
+    undefined (constant samples) the point value twice."""
+    samples = [np.asarray(s, np.float64) for s in samples]
+    point = float(effect(*(s.mean() for s in samples)))
+    if any(len(s) < 2 for s in samples):
+        return (np.nan, np.nan)
+    seed = rng if isinstance(rng, (int, np.integer)) else int(rng.integers(2**63))
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore")
+        ci = scipy.stats.bootstrap(samples, lambda *xs, axis: effect(*(x.mean(axis=axis) for x in xs)), vectorized=True, axis=-1,
+                                   n_resamples=RESAMPLES, confidence_level=CONFIDENCE, method="BCa",
+                                   rng=np.random.default_rng(seed)).confidence_interval
+    lo, hi = float(ci.low), float(ci.high)
+    return (lo, hi) if np.isfinite(lo) and np.isfinite(hi) else (point, point) if np.isfinite(point) else (np.nan, np.nan)
+
+
+def resample_arms(arms: Sequence[Sequence[np.ndarray]], rng: np.random.Generator, n_resamples: int = RESAMPLES,
+                  statistic: str = "mean", resample_units: bool = True, per_unit: bool = False) -> np.ndarray:
+    """Two-stage bootstrap replicates of each arm's ``statistic``.
+
+    ``arms[a][u]``: the values of arm ``a`` (e.g. a rate) in unit ``u`` (e.g. a start), the
+    units aligned across arms. Each replicate draws the units with replacement (all of them,
+    in order, with ``resample_units=False``: a stratified bootstrap over seeds alone), then,
+    for every arm, the seeds of each chosen unit with replacement. Returns (B, arms) of the
+    statistic over the pooled resample, or with ``per_unit`` (B, arms, units) per chosen unit."""
+    k = len(arms[0])
+    units = rng.integers(0, k, (n_resamples, k)) if resample_units else np.broadcast_to(np.arange(k), (n_resamples, k))
+    out = []
+    for arm in arms:
+        sizes = np.array([len(u) for u in arm])
+        n_max = max(1, int(sizes.max()))
+        padded = np.full((k, n_max), np.nan)
+        for u, values in enumerate(arm):
+            padded[u, :len(values)] = values
+        chosen = sizes[units]  # (B, k)
+        pick = (rng.random((n_resamples, k, n_max)) * chosen[..., None]).astype(np.int64)
+        values = padded[units[..., None], pick]
+        if (sizes != n_max).any():
+            values[np.arange(n_max) >= chosen[..., None]] = np.nan
+        if per_unit:
+            out.append(_sorted_rows_stat(values.reshape(-1, n_max), statistic).reshape(n_resamples, k))
+        else:
+            out.append(_sorted_rows_stat(values.reshape(n_resamples, -1), statistic))
+    return np.stack(out, axis=1)
+
+
+def percentile_interval(replicates: np.ndarray) -> tuple[float, float]:
+    """The central 95 % of bootstrap replicates (NaN replicates ignored)."""
+    r = np.asarray(replicates, np.float64)
+    r = r[np.isfinite(r)]
+    if not r.size:
+        return (np.nan, np.nan)
+    lo, hi = np.percentile(r, [50 * (1 - CONFIDENCE), 100 - 50 * (1 - CONFIDENCE)])
+    return float(lo), float(hi)
+
+
+def cluster_bootstrap(arms: Sequence[Sequence[np.ndarray]], effect: Callable[[np.ndarray], np.ndarray], rng: np.random.Generator,
+                      statistic: str = "mean", n_resamples: int = RESAMPLES) -> tuple[float, float, float]:
+    """(point, low, high): ``effect`` of the arms' pooled ``statistic`` and its 95 %
+    two-stage percentile interval over the units (:func:`resample_arms`). ``effect`` maps
+    (B, arms) to (B,)."""
+    pooled = np.array([[aggregate(np.concatenate([np.asarray(v, np.float64) for v in arm]) if arm else np.array([]), statistic) for arm in arms]])
+    with np.errstate(all="ignore"):
+        point = float(effect(pooled)[0])
+        lo, hi = percentile_interval(effect(resample_arms(arms, rng, n_resamples, statistic)))
+    return point, lo, hi
+
+
+def verdict(low: float, high: float, band: tuple[float, float] | None, margin: float = NO_EFFECT_MARGIN) -> str:
+    """A claim's verdict from its effect's 95 % interval [low, high] (positive: the
+    paper's direction) and the paper's value as a band (None: a direction alone):
+
+    - opposite: the interval lies below 0;
+    - agrees: it lies above 0 and inside the band (any positive interval without a band);
+    - other size, same direction: above 0 and clear of the band;
+    - no effect: it holds 0 and lies within +-``margin``;
+    - inconclusive: anything else (too wide to tell).
+    """
+    if not (np.isfinite(low) and np.isfinite(high)):
+        return INCONCLUSIVE
+    if high < 0:
+        return OPPOSITE
+    if low > 0:
+        if band is None or band[0] <= low and high <= band[1]:
+            return AGREES
+        return OTHER_SIZE if high < band[0] or low > band[1] else INCONCLUSIVE
+    return NO_EFFECT if -margin <= low and high <= margin else INCONCLUSIVE
+
+
+def bound_verdict(low: float, high: float, bound: float) -> str:
+    """The verdict of a claim that a quantity is small (at most ``bound``): agrees when its
+    whole interval is, opposite when none of it is, else inconclusive."""
+    if not (np.isfinite(low) and np.isfinite(high)):
+        return INCONCLUSIVE
+    return AGREES if high <= bound else OPPOSITE if low > bound else INCONCLUSIVE
+
+
+def placebo_arms(units: Sequence[np.ndarray], n_arms: int, rng: np.random.Generator | None) -> list[list[np.ndarray]]:
+    """Rate-0 trials dealt into ``n_arms`` placebo arms, unit by unit: each unit's trials
+    (in seed order) go to the arms in turn, by seed parity for two arms; with ``rng`` after
+    a random permutation within the unit. Nothing differs between the arms but chance."""
+    out = [[] for _ in range(n_arms)]
+    for values in units:
+        values = np.asarray(values)
+        order = rng.permutation(len(values)) if rng is not None else np.arange(len(values))
+        for a in range(n_arms):
+            out[a].append(values[order][a::n_arms])
+    return out
+
+
+def format_interval(point: float, low: float, high: float, fmt: str = "{:.0f}", unit: str = "") -> str:
+    """``point [low, high]`` (with a unit after each number), ``n/a`` when undefined."""
+    if not np.isfinite(point):
+        return "n/a"
+    if not (np.isfinite(low) and np.isfinite(high)):
+        return f"{fmt.format(point)}{unit} [n/a]"
+    return f"{fmt.format(point)}{unit} [{fmt.format(low)}, {fmt.format(high)}]"
