@@ -1,49 +1,67 @@
-"""The paper's claims (Section 4.2) beside ours: each verdict computed from the group rows
-of :func:`aspjax.sweep.tables.group_stats`, with the likely reasons in words.
-
-The thresholds are fixed here, before looking at any outcome: a reduction "agrees" within
-``AGREE_POINTS`` percentage points of the paper's; the explored area "agrees" at 1.6x-2.5x
-("about doubled"); the per-start lines are "close" when their spread is at most
-max(5 collisions, half their mean).
+"""The paper's claims (Section 4.2) beside ours: each claim's effect with its 99 % interval
+over the independent units (the start poses), its verdict by the rule of
+:func:`aspjax.sweep.statistics.verdict`, the per-start evidence over seeds, the likely
+reasons in words, and the false-alarm rate of the same rule on placebo comparisons
+(docs/metrics.md, "Verdicts and their intervals", where each effect and band is defined;
+they were fixed there before any report used them).
 """
 
 from __future__ import annotations
 
-from typing import NamedTuple
+import dataclasses
+from typing import Callable, NamedTuple
 
 import numpy as np
+import scipy.stats
 
 from aspjax.metrics import rate_str
+from aspjax.sweep import statistics as st
 from aspjax.sweep.config import pose_label
-from aspjax.sweep.tables import find_row, mean_std
+from aspjax.sweep.tables import find_row, group_stats, unit_values
 
 #: The paper's reported reductions in collisions against AR 0 (Section 4.2).
 PAPER_REDUCTION = {0.01: 70.0, 1.0: 96.0}
-AGREE_POINTS = 15.0  # a reduction within this many percentage points of the paper's "agrees"
-DOUBLED = (1.6, 2.5)  # explored-area ratio that counts as "about doubled"
-VERDICTS = ("agrees", "agrees pooled, not per start", "same direction, different size", "partly", "disagrees")
+AGREE_POINTS = 15.0  # a reduction's band: the paper's value +- this many percentage points
+DOUBLED = (60.0, 150.0)  # explored area "about doubled": x1.6 to x2.5, as a % increase
+CLOSE_BOUND = 25.0  # "about the same from every start, low std": coefficients of variation at most this (%)
+VERDICTS = st.VERDICTS
 #: Verdicts under which a claim "holds" in a variant (claims.md counts them).
-HOLDS = ("agrees", "agrees pooled, not per start")
+HOLDS = (st.AGREES,)
+#: The unit of a pooled interval, as the tables name it.
+UNIT = st.UNIT
+PLACEBO_SPLITS = 50  # placebo splits of a sweep's rate-0 trials per claim (a study: PLACEBO_SPLITS_STUDY per variant)
+PLACEBO_SPLITS_STUDY = 10
 
 
 class Claim(NamedTuple):
     key: str  # short identifier (claims.csv)
     paper: str  # the paper's claim
-    ours: str  # our numbers
+    ours: str  # our numbers, with their intervals
     verdict: str  # one of VERDICTS
     reason: str  # likely reasons
+    effect: float = np.nan  # the effect (docs/metrics.md), its 99 % interval over the units (VERDICT_CONFIDENCE)
+    low: float = np.nan
+    high: float = np.nan
+
+
+@dataclasses.dataclass(frozen=True)
+class Comparison:
+    """A claim that compares rates: ``effect`` maps the arms' statistics (..., arms), one arm
+    per rate of ``rates``, to the effect, positive in the paper's direction; ``band`` is the
+    paper's value (None: a direction alone)."""
+
+    key: str
+    paper: str
+    metric: str
+    rates: tuple[float, ...]
+    effect: Callable[[np.ndarray], np.ndarray]
+    band: tuple[float, float] | None
+    unit: str = "%"  # of the effect: % or points
 
 
 def is_paper_setup(cfg) -> bool:
     """The paper's Section-4 experiment: its stimulus (the sonars, never blinded), Eq. 8 as published."""
     return cfg.stimulus.is_paper_setup and cfg.rule.is_eq8
-
-
-def reduction_verdict(ours: float, paper: float, per_start: list[float]) -> str:
-    """Our pooled reduction (%) against the paper's, and whether every start agrees too."""
-    if abs(ours - paper) <= AGREE_POINTS:
-        return "agrees pooled, not per start" if any(abs(p - paper) > AGREE_POINTS for p in per_start) else "agrees"
-    return "same direction, different size" if ours > 0 else "disagrees"
 
 
 #: The other definitions of a "detected collision" (docs/metrics.md), computed in every run:
@@ -54,43 +72,163 @@ OTHER_COLLISION_DEFINITIONS = {
 }
 
 
-def reduction_claims(cfg, rows: list[dict], metric: str = "collisions", note: str = "", motion_note=lambda rate: "") -> list[Claim]:
-    """The paper's two reductions (AR 0.01: -70 %, AR 1: -96 % against AR 0) measured with
-    ``metric`` (``collisions``, or one of :data:`OTHER_COLLISION_DEFINITIONS`)."""
-    get = lambda rate, pose="all": find_row(rows, rate, pose)
-    suffix, words = ("", "") if metric == "collisions" else OTHER_COLLISION_DEFINITIONS[metric]
-    change = lambda r, b: 100.0 * (r[f"{metric}_mean"] - b[f"{metric}_mean"]) / b[f"{metric}_mean"] if b[f"{metric}_mean"] else np.nan
+def _reduction(a):
+    return 100.0 * (1.0 - a[..., 1] / a[..., 0])
+
+
+def _worse(a):
+    return 100.0 * (a[..., 0] / np.max(a[..., 1:], axis=-1) - 1.0)
+
+
+def _more_trapped(a):
+    return 100.0 * (a[..., 0] - np.mean(a[..., 1:], axis=-1))
+
+
+def _area_ratio(a):
+    return 100.0 * (np.mean(a[..., 1:], axis=-1) / a[..., 0] - 1.0)
+
+
+def _spearman_with_rate(a):
+    """100 x Spearman's rho between the arms' order (the rates, ascending) and their values."""
+    ranks = scipy.stats.rankdata(a, axis=-1)
+    x = np.arange(a.shape[-1], dtype=np.float64)
+    x = x - x.mean()
+    r = ranks - ranks.mean(axis=-1, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return 100.0 * (r * x).sum(-1) / np.sqrt((r * r).sum(-1) * (x * x).sum())
+
+
+def comparisons(cfg) -> list[Comparison]:
+    """The comparison claims ``cfg``'s rates allow, in the report's order."""
+    rates = list(cfg.rates)
     out = []
-    for rate, paper in PAPER_REDUCTION.items():
-        r, base = get(rate), get(0.0)
-        if r is None or base is None:
-            continue
-        ours = -change(r, base)
-        per_start = [-change(get(rate, p), get(0.0, p)) for p in cfg.pose_numbers]
-        starts = ", ".join(f"start {pose_label(p)}: {v:.0f}%" for p, v in zip(cfg.pose_numbers, per_start))
-        fmt = "{:.1f}"
-        out.append(Claim(f"reduction_ar{rate:g}" + (f"_{suffix}" if suffix else ""),
-                         f"AR {rate:g}: about {paper:.0f}% fewer collisions than AR 0" + (f" ({words})" if words else ""),
-                         f"{ours:.0f}% fewer pooled ({mean_std(r, metric, fmt)} vs {mean_std(base, metric, fmt)}); {starts} fewer",
-                         reduction_verdict(ours, paper, per_start),
-                         (note + motion_note(rate) + " A start that traps the AR-0 robot dominates the pooled mean.") if note else
-                         f"The same reduction with {words}: docs/metrics.md."))
+    for metric in ("collisions", *OTHER_COLLISION_DEFINITIONS):
+        suffix, words = ("", "") if metric == "collisions" else OTHER_COLLISION_DEFINITIONS[metric]
+        for rate, paper in PAPER_REDUCTION.items():
+            if rate in rates and 0.0 in rates:
+                out.append(Comparison(f"reduction_ar{rate:g}" + (f"_{suffix}" if suffix else ""),
+                                      f"AR {rate:g}: about {paper:.0f}% fewer collisions than AR 0" + (f" ({words})" if words else ""),
+                                      metric, (0.0, rate), _reduction, (paper - AGREE_POINTS, paper + AGREE_POINTS)))
+    positive = tuple(x for x in rates if x > 0.001)
+    if 0.001 in rates and positive:
+        out.append(Comparison("ar0.001_worse", "AR 0.001 worse than the other positive ARs", "collisions", (0.001, *positive), _worse, None))
+        out.append(Comparison("ar0.001_trapped", "... because the robot gets trapped in a corner (AR 0.001 trapped more often than the other positive ARs)",
+                              "trapped", (0.001, *positive), _more_trapped, None, "points"))
+    with_asp = tuple(x for x in rates if x >= 0.01)
+    if 0.0 in rates and with_asp:
+        out.append(Comparison("area_doubled", "Explored area about doubled with ASP", "explored_area_m2", (0.0, *with_asp), _area_ratio, DOUBLED))
+    if len(rates) >= 3:
+        out.append(Comparison("dead_end_turning", "The higher the AR, the more time spent turning carefully in the dead ends",
+                              "dead_end_turning_time_s", tuple(rates), _spearman_with_rate, None, "rho x 100"))
     return out
 
 
-def claims(cfg, rows: list[dict]) -> list[Claim]:
-    """Every claim whose rates ``cfg`` has, point by point, from the numbers in ``rows``."""
+def judge(spec: Comparison, arms: list[list[np.ndarray]], rng: np.random.Generator, n_resamples: int = st.RESAMPLES,
+          statistic: str = "mean") -> tuple[float, float, float, str]:
+    """(effect, low, high, verdict) of ``spec`` on ``arms`` (one per rate, units aligned):
+    the interval at the verdicts' level (:data:`~aspjax.sweep.statistics.VERDICT_CONFIDENCE`)."""
+    point, lo, hi = st.cluster_bootstrap(arms, spec.effect, rng, statistic, n_resamples, st.VERDICT_CONFIDENCE)
+    return point, lo, hi, st.verdict(lo, hi, spec.band)
+
+
+def _fmt(point, lo, hi, unit):
+    u = "%" if unit == "%" else ""
+    return st.format_interval(point, lo, hi, unit=u)
+
+
+def _per_start(res, spec: Comparison, base_seed: int, name: str) -> list[tuple[int, float, float, float, str]]:
+    """Per start: (pose, effect, low, high, verdict), the interval over that start's seeds (BCa)."""
     out = []
+    for u, pose in enumerate(res.config.pose_numbers):
+        samples = [unit_values(res, spec.metric, r)[u] for r in spec.rates]
+        if any(len(s) == 0 for s in samples):
+            continue
+        with np.errstate(all="ignore"):
+            point = float(spec.effect(np.array([s.mean() for s in samples])))
+        lo, hi = st.seed_contrast_interval(lambda *m: spec.effect(np.stack(m, axis=-1)), samples, st.stream(base_seed, name, spec.key, "start", pose),
+                                           st.VERDICT_CONFIDENCE)
+        out.append((pose, point, lo, hi, st.verdict(lo, hi, spec.band)))
+    return out
+
+
+def _per_start_text(per_start, unit) -> str:
+    if len(per_start) <= 5:
+        return "; ".join(f"start {pose_label(p)}: {_fmt(v, lo, hi, unit)} {verdict}" for p, v, lo, hi, verdict in per_start)
+    counts = {v: sum(s[4] == v for s in per_start) for v in VERDICTS}
+    return f"{len(per_start)} starts: " + ", ".join(f"{n} {v}" for v, n in counts.items() if n)
+
+
+def _comparison_claim(res, spec: Comparison, name: str, reason: str) -> Claim:
+    cfg = res.config
+    arms = [unit_values(res, spec.metric, r) for r in spec.rates]
+    point, lo, hi, verdict = judge(spec, arms, st.stream(cfg.base_seed, name, spec.key, "pooled"))
+    means = ", ".join(f"{np.concatenate(a).mean():.3g}" for a in arms)
+    text = f"{_fmt(point, lo, hi, spec.unit)} over {len(cfg.pose_numbers)} starts (means {means} at AR {', '.join(rate_str(r) for r in spec.rates)})"
+    if spec.effect is _reduction:
+        ip, il, ih, _ = judge(spec, arms, st.stream(cfg.base_seed, name, spec.key, "pooled iqm"), statistic="iqm")
+        text += f"; IQM: {_fmt(ip, il, ih, spec.unit)}"
+    text += "; per start, over seeds: " + _per_start_text(_per_start(res, spec, cfg.base_seed, name), spec.unit)
+    return Claim(spec.key, spec.paper, text, verdict, reason, point, lo, hi)
+
+
+def _starts_close(res, rates, name) -> Claim | None:
+    """"For AR 0.01-1 the counts are about the same from every start, with low std": the
+    between-start and within-start coefficients of variation (%), the larger of them at the
+    worst AR, with its interval over the seeds of these starts (units fixed); the intraclass
+    correlation (share of the variance between starts) per AR beside it."""
+    cfg = res.config
+    if len(cfg.pose_numbers) < 2 or not rates:
+        return None
+    arms = [unit_values(res, "collisions", r) for r in rates]
+    if any(len(u) < 2 for arm in arms for u in arm):
+        return None
+    rng = st.stream(cfg.base_seed, name, "starts_close")
+
+    def cv(means, stds):  # (..., arms, units) -> (...,): the worst arm's larger CV, in %
+        with np.errstate(all="ignore"):
+            level = means.mean(-1)
+            between = means.std(-1, ddof=1) / level
+            within = np.sqrt((stds ** 2).mean(-1)) / level
+        return 100.0 * np.max(np.maximum(between, within), axis=-1)
+
+    # two generators in the same state: the stds are of the same resamples as the means
+    means = st.resample_arms(arms, rng, st.RESAMPLES, "mean", resample_units=False, per_unit=True)
+    stds = st.resample_arms(arms, st.stream(cfg.base_seed, name, "starts_close"), st.RESAMPLES, "std", resample_units=False, per_unit=True)
+    point = float(cv(np.array([[u.mean() for u in arm] for arm in arms]), np.array([[u.std(ddof=1) for u in arm] for arm in arms])))
+    lo, hi = st.percentile_interval(cv(means, stds), st.VERDICT_CONFIDENCE)
+    icc = []
+    for arm in arms:
+        start_means = np.array([u.mean() for u in arm])
+        within = np.mean([u.var(ddof=1) for u in arm])
+        between = start_means.var(ddof=1)
+        icc.append(between / (between + within) if between + within > 0 else np.nan)
+    spread = [float(np.ptp([u.mean() for u in arm])) for arm in arms]
+    return Claim("starts_close", "For AR 0.01-1 the collision counts are about the same from every start position, with low standard deviation",
+                 f"largest coefficient of variation {_fmt(point, lo, hi, '%')} (between or within starts, over the seeds of these {len(cfg.pose_numbers)} starts; "
+                 f"agrees at most {CLOSE_BOUND:.0f}%); spread of the start means: " + ", ".join(f"{s:.1f}" for s in spread)
+                 + "; share of variance between starts: " + ", ".join(f"{v:.2f}" for v in icc) + f" for AR {', '.join(rate_str(x) for x in rates)}",
+                 st.bound_verdict(lo, hi, CLOSE_BOUND),
+                 "The start poses are our own choice (no world file is public). Large spreads and standard deviations come from a few "
+                 "trials that bump repeatedly in a dead-end corner before the association is strong enough (see trials.csv).", point, lo, hi)
+
+
+def claims(res, rows: list[dict] | None = None, name: str | None = None) -> list[Claim]:
+    """Every claim whose rates the variant ``res`` has, point by point, with its interval
+    over the start poses and its verdict; ``rows``: its :func:`group_stats` (computed when
+    not given), for the words; ``name``: the variant's name (seeds the bootstrap)."""
+    cfg = res.config
+    name = name or cfg.name
+    rows = rows if rows is not None else group_stats(res, intervals=False)
     get = lambda rate, pose="all": find_row(rows, rate, pose)
     base = get(0.0)
-    trapped = lambda rate, pose="all": get(rate, pose)["trapped_mean"] * 100 if get(rate, pose) else np.nan
+    trapped = lambda rate: get(rate)["trapped_mean"] * 100 if get(rate) else np.nan
     contact0 = base["contact_time_s_mean"] / cfg.duration * 100 if base else np.nan
+    path0 = base["path_length_m_mean"] if base else np.nan
     baseline_note = (
         f"At AR 0, {trapped(0.0):.0f}% of trials end trapped and the robot touches a wall {contact0:.0f}% of the time; "
         "a collision is a bumper onset, so pressing a wall for a long time counts once, and head-on or rear-quarter "
-        "contacts are invisible to the bumpers (docs/modelling.md)."
+        "contacts are invisible to the bumpers (docs/modelling.md). A start that traps the AR-0 robot dominates the pooled mean."
     )
-    path0 = base["path_length_m_mean"] if base else np.nan
 
     def motion_note(rate):
         r = get(rate)
@@ -100,66 +238,85 @@ def claims(cfg, rows: list[dict]) -> list[Claim]:
                 "the learned sonar response, a graded 'virtual touch', cancels the reflex's forward drive and the robot comes to rest "
                 "facing a wall, so part of the drop in collisions is a drop in motion.")
 
-    out += reduction_claims(cfg, rows, "collisions", baseline_note, motion_note)
-
-    # AR 0.001 worse than the larger rates, from trapping, persistent from one start (the paper's start 3)
-    positive = [x for x in cfg.rates if x > 0.001]
+    reasons = {}
+    for spec in comparisons(cfg):
+        if spec.key.startswith("reduction"):
+            reasons[spec.key] = (baseline_note + motion_note(spec.rates[1])) if spec.metric == "collisions" else \
+                f"The same reduction with {OTHER_COLLISION_DEFINITIONS[spec.metric][1]}: docs/metrics.md."
     r001 = get(0.001)
-    if r001 is not None and positive and len(cfg.pose_numbers) > 1:
-        others = [get(x)["collisions_mean"] for x in positive]
-        worse = r001["collisions_mean"] > max(others)
-        per_pose = {p: trapped(0.001, p) for p in cfg.pose_numbers}
-        worst = max(per_pose, key=per_pose.get)
-        t_worst = per_pose[worst]
-        t_other = np.nanmean([v for p, v in per_pose.items() if p != worst])
-        persistent = t_worst >= 50.0 and t_worst > t_other
-        ours = (f"{mean_std(r001, 'collisions')} vs {', '.join(f'{o:.1f}' for o in others)} at AR {', '.join(f'{x:g}' for x in positive)}; "
-                f"trapped {t_worst:.0f}% of runs from start {pose_label(worst)}, {t_other:.0f}% from the others")
-        verdict = "agrees" if worse and persistent else ("partly" if worse or persistent else "disagrees")
-        reason = (
-            "At AR 0.001 the association grows slowly (degree "
-            f"{r001['degree_of_association_mean']:.2f} after {cfg.duration:.0f} s), so the robot behaves much as at AR 0; "
-            "trapped = 60 s within 0.3 m with at least 3 collisions (docs/metrics.md). A start facing a corner is one the touch reflex "
-            "alone cannot leave (it backs straight out and drives straight back)."
-        )
-        out.append(Claim("ar0.001_worse", "AR 0.001 worse than the other positive ARs, because the robot gets trapped in a corner (persistently from one start)",
-                         ours, verdict, reason))
-
-    # explored area about doubled
-    pos_rates = [x for x in cfg.rates if x >= 0.01]
-    if base is not None and pos_rates:
-        areas = [get(x)["explored_area_m2_mean"] for x in pos_rates]
-        ratio = np.mean(areas) / base["explored_area_m2_mean"]
-        verdict = "agrees" if DOUBLED[0] <= ratio <= DOUBLED[1] else ("same direction, different size" if ratio > 1 else "disagrees")
-        why = ("trapped AR-0 robots sweep little, so the ratio is large." if ratio > DOUBLED[1]
-               else "the AR-0 robot already travels far in our arena." if ratio < DOUBLED[0] else "—")
-        out.append(Claim("area_doubled", "Explored area about doubled with ASP",
-                         f"x{ratio:.2f} (AR >= 0.01: {np.mean(areas):.2f} m² vs AR 0: {base['explored_area_m2_mean']:.2f} m²)", verdict,
-                         "Explored area is the floor swept by the body on a 5 cm grid; " + why))
-
-    # more time turning carefully in the dead ends as AR grows
-    turn = [get(x)["dead_end_turning_time_s_mean"] for x in cfg.rates]
-    dead = [get(x)["dead_end_time_s_mean"] for x in cfg.rates]
-    increasing = all(b >= a for a, b in zip(turn, turn[1:]))
-    out.append(Claim(
-        "dead_end_turning", "The higher the AR, the more time spent turning carefully in the dead ends",
-        "turning in dead ends (s): " + ", ".join(f"{t:.1f}" for t in turn) + "; in dead ends (s): " + ", ".join(f"{d:.1f}" for d in dead)
-        + f" for AR {', '.join(rate_str(x) for x in cfg.rates)}",
-        "agrees" if increasing else ("partly" if turn[-1] > turn[0] else "disagrees"),
-        "Turning = the commanded wheel speeds turn more than they drive (|wr - wl| > |wr + wl|) with the axle in a dead-end zone. "
-        + ("" if increasing else "Trapped AR-0 robots also spend long in the dead ends, which blurs the trend.")))
-
-    # lines close regardless of start position for AR >= 0.01
-    spread, close = [], []
-    for x in pos_rates:
-        means = [get(x, p)["collisions_mean"] for p in cfg.pose_numbers]
-        spread.append(np.max(means) - np.min(means))
-        close.append(spread[-1] <= max(5.0, 0.5 * np.mean(means)))
-    if spread:
-        out.append(Claim(
-            "starts_close", "For AR 0.01-1 the collision counts are about the same from every start position, with low standard deviation",
-            "spread of the per-start means: " + ", ".join(f"{s:.1f}" for s in spread) + f" collisions for AR {', '.join(rate_str(x) for x in pos_rates)}",
-            "agrees" if all(close) else ("partly" if any(close) else "disagrees"),
-            "The start poses are our own choice (no world file is public). Large spreads and standard deviations come from a few "
-            "trials that bump repeatedly in a dead-end corner before the association is strong enough (see trials.csv)."))
+    reasons["ar0.001_worse"] = reasons["ar0.001_trapped"] = (
+        (f"At AR 0.001 the association grows slowly (degree {r001['degree_of_association_mean']:.2f} after {cfg.duration:.0f} s), so the robot "
+         "behaves much as at AR 0; trapped = 60 s within 0.3 m with at least 3 collisions (docs/metrics.md). A start facing a corner is one "
+         "the touch reflex alone cannot leave (it backs straight out and drives straight back).") if r001 else "")
+    reasons["area_doubled"] = "Explored area is the floor swept by the body on a 5 cm grid; trapped AR-0 robots sweep little, free ones far."
+    reasons["dead_end_turning"] = ("Turning = the commanded wheel speeds turn more than they drive (|wr - wl| > |wr + wl|) with the axle in a "
+                                   "dead-end zone. Trapped AR-0 robots also spend long in the dead ends, which blurs the trend.")
+    specs = comparisons(cfg)
+    order = [s for s in specs if s.metric == "collisions" or not s.key.startswith("reduction")]
+    out = [_comparison_claim(res, s, name, reasons[s.key]) for s in order]
+    close = _starts_close(res, [x for x in cfg.rates if x >= 0.01], name)
+    if close is not None:
+        out.append(close)
+    out += [_comparison_claim(res, s, name, reasons[s.key]) for s in specs if s not in order]
     return out
+
+
+def placebo_verdicts(res, splits: int = PLACEBO_SPLITS, name: str | None = None) -> dict[str, list["Placebo"]]:
+    """Claim key -> its verdicts (and interval widths) on ``splits`` placebo comparisons: the rate-0 trials of
+    each start dealt into the claim's arms, in seed order (by seed parity for two arms),
+    then after random permutations within each start (docs/metrics.md)."""
+    cfg = res.config
+    name = name or cfg.name
+    if 0.0 not in cfg.rates:
+        return {}
+    rate0 = {}
+    out = {}
+    for spec in comparisons(cfg):
+        units = rate0.setdefault(spec.metric, unit_values(res, spec.metric, 0.0))
+        got = []
+        for i in range(splits):
+            perm = None if i == 0 else st.stream(cfg.base_seed, name, spec.key, "placebo split", i)
+            arms = st.placebo_arms(units, len(spec.rates), perm)
+            if any(len(u) == 0 for arm in arms for u in arm):
+                break
+            _, lo, hi, verdict = judge(spec, arms, st.stream(cfg.base_seed, name, spec.key, "placebo", i), st.PLACEBO_RESAMPLES)
+            got.append(Placebo(verdict, hi - lo))
+        out[spec.key] = got
+    return out
+
+
+class Placebo(NamedTuple):
+    verdict: str
+    width: float  # of its 99 % interval (what the rule's power is limited by)
+
+
+def false_alarm_lines(placebo: dict[str, list[Placebo]], papers: dict[str, str], extra: str = "") -> list[str]:
+    """The placebo table printed under a claims table: per claim, how often each verdict came
+    out by chance, the false-alarm rate, and the placebos' median interval width (the power
+    the rule has: an effect below about half of it is not told from none)."""
+    if not placebo:
+        return []
+    total = sum(len(v) for v in placebo.values())
+    alarms = sum(p.verdict in st.FALSE_ALARMS for got in placebo.values() for p in got)
+    lines = ["", f"**False alarms, measured**: each comparison claim judged again on placebos where nothing differs (rate-0 trials of each start "
+                 f"dealt into the claim's arms by seed, in seed order and after random permutations within each start{extra}); "
+                 f"'agrees' or 'opposite' there is a false alarm. All claims: {alarms} of {total} ({100 * alarms / max(total, 1):.1f}%; "
+                 f"target: at most 5%). The median width of the placebos' intervals is what the rule's power is limited by: a true effect "
+                 "smaller than about half of it reads 'no effect' or 'inconclusive'.", "",
+             "| claim | placebos | " + " | ".join(VERDICTS) + " | false alarms | median interval width |", "|---|---|" + "---|" * len(VERDICTS) + "---|---|"]
+    for key, got in placebo.items():
+        n = len(got)
+        share = lambda v: f"{100 * sum(p.verdict == v for p in got) / n:.0f}%" if n else "-"
+        fa = sum(p.verdict in st.FALSE_ALARMS for p in got)
+        widths = [p.width for p in got if np.isfinite(p.width)]
+        lines.append(f"| {papers.get(key, key)} | {n} | " + " | ".join(share(v) for v in VERDICTS) + f" | **{100 * fa / max(n, 1):.1f}%** | "
+                     + (f"{np.median(widths):.0f} |" if widths else "- |"))
+    return lines
+
+
+def placebo_summary(placebo: dict[str, list[Placebo]]) -> dict[str, float]:
+    """Claim key -> its false-alarm rate (fraction of its placebos judged agrees or opposite)."""
+    return {k: (sum(p.verdict in st.FALSE_ALARMS for p in got) / len(got) if got else np.nan) for k, got in placebo.items()}
+
+
+__all__ = ["Claim", "Comparison", "HOLDS", "VERDICTS", "claims", "comparisons", "false_alarm_lines", "is_paper_setup", "placebo_verdicts", "unit_values"]

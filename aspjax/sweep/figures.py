@@ -20,21 +20,42 @@ def _rate_axis(ax, rates):
     ax.set_xlabel("association rate (AR)")
 
 
+#: Start poses up to which a by-rate figure draws each start in colour (more: thin grey medians).
+MAX_START_LINES = 6
+
+
 def plot_metric_by_rate(path, res, rows, metric, ylabel, title, log=False):
+    """``metric`` against the rate: per start its mean with the 95 % interval over its seeds
+    (filled marker) and its median (open marker); pooled over the starts (black) the mean
+    with its 95 % two-stage interval over the starts, and the median. With many starts,
+    each start is a thin grey line of medians."""
     cfg = res.config
-    fig, ax = subplots(figsize=(6, 4.2))
+    fig, ax = subplots(figsize=(6.4, 4.4))
     xs = np.arange(len(cfg.rates))
+    many = len(cfg.pose_numbers) > MAX_START_LINES
+    err = lambda r: np.nan_to_num(np.abs(np.array([r[f"{metric}_ci_low"], r[f"{metric}_ci_high"]]) - r[f"{metric}_mean"]))
     for j, p in enumerate(cfg.pose_numbers):
-        means = [find_row(rows, r, p)[f"{metric}_mean"] for r in cfg.rates]
-        stds = [find_row(rows, r, p)[f"{metric}_std"] for r in cfg.rates]
-        ax.errorbar(xs + (j - 1) * 0.06, means, yerr=np.nan_to_num(stds), marker="o", capsize=3, label=f"position {pose_label(p)}")
+        group = [find_row(rows, r, p) for r in cfg.rates]
+        medians = [g[f"{metric}_median"] for g in group]
+        if many:
+            ax.plot(xs, medians, color="0.6", lw=0.5, alpha=0.6, label="one start (median over seeds)" if j == 0 else None)
+            continue
+        x = xs - 0.06 + (j - (len(cfg.pose_numbers) - 1) / 2) * 0.07
+        line = ax.errorbar(x, [g[f"{metric}_mean"] for g in group], yerr=np.stack([err(g) for g in group], axis=1), marker="o", ms=4,
+                           capsize=3, lw=1, label=f"start {pose_label(p)}: mean, 95% CI over seeds")
+        ax.plot(x, medians, ls="none", marker="o", ms=7, mfc="none", color=line[0].get_color())
+    pooled = [find_row(rows, r, "all") for r in cfg.rates]
+    x = xs + (0.0 if many else 0.2)
+    ax.errorbar(x, [g[f"{metric}_mean"] for g in pooled], yerr=np.stack([err(g) for g in pooled], axis=1), color="black", marker="s", ms=5,
+                capsize=4, lw=1.6, label=f"all {len(cfg.pose_numbers)} starts: mean, 95% CI over starts")
+    ax.plot(x, [g[f"{metric}_median"] for g in pooled], ls="none", marker="s", ms=8, mfc="none", color="black", label="open markers: medians")
     _rate_axis(ax, cfg.rates)
     ax.set_ylabel(ylabel)
     if log:  # start poses can differ by 100x; symlog keeps 0 on the axis
         ax.set_yscale("symlog", linthresh=1)
         ax.set_ylim(bottom=0)
     ax.set_title(title, fontsize=10)
-    ax.legend()
+    ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

@@ -6,85 +6,162 @@
 
 from __future__ import annotations
 
+import dataclasses
 import pathlib
 from typing import Callable
+
+import numpy as np
 
 from aspjax import numerics
 from aspjax.metrics import rate_str
 from aspjax.plasticity import RULES
 from aspjax.sweep import figures, study, tables
-from aspjax.sweep.claims import AGREE_POINTS, OTHER_COLLISION_DEFINITIONS, PAPER_REDUCTION, claims, is_paper_setup, reduction_claims
+from aspjax.sweep import statistics as st
+from aspjax.sweep.claims import AGREE_POINTS, PAPER_REDUCTION, claims, false_alarm_lines, is_paper_setup, placebo_verdicts
 from aspjax.sweep.config import pose_label
-from aspjax.sweep.tables import find_row, mean_std
+from aspjax.sweep.tables import find_row, interval, mean_std
+
+
+#: Start poses up to which summary.md gives each its own column (more: summary.csv has them).
+MAX_START_COLUMNS = 6
+
+
+def _robust(row, metric, fmt="{:.1f}") -> str:
+    """``median / IQM / mean [95 % interval]`` of a group row."""
+    if row is None or not np.isfinite(row[f"{metric}_mean"]):
+        return "n/a"
+    return f"{fmt.format(row[f'{metric}_median'])} / {fmt.format(row[f'{metric}_iqm'])} / {fmt.format(row[f'{metric}_mean'])} {interval(row, metric, fmt)}"
+
+
+#: summary.md's own section headings; any other is a stimulus's (it reads traces).
+OWN_SECTIONS = ("## Collisions per run (Fig. 2)", "## Other metrics (all start poses)", "## The paper's claims, point by point")
+
+
+def _carried_sections(path: pathlib.Path) -> list[str]:
+    """A stimulus's sections of the previous summary.md at ``path`` (each a heading, its text
+    and one table), for a report rewritten without traces."""
+    if not path.exists():
+        return []
+    out, inside, in_table = [], False, False
+    for line in path.read_text().splitlines():
+        if line.startswith("## "):
+            inside, in_table = line not in OWN_SECTIONS, False
+            if inside:
+                out += ["", line]
+            continue
+        if inside:
+            if in_table and not line.startswith("|"):
+                inside = False
+                continue
+            in_table = in_table or line.startswith("|")
+            out.append(line)
+    return out
 
 
 def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> None:
-    """summary.md of one variant ``res``: Fig. 2 as a table, the other metrics, the
-    stimulus's own section and, for the paper's set-up, its claims beside ours. ``name``:
-    the run's (default: the variant's config's)."""
+    """summary.md of one variant ``res``: Fig. 2 as a table, its robust aggregates and
+    intervals, the other metrics, the stimulus's own section and, for the paper's set-up,
+    its claims beside ours with their intervals and the measured false-alarm rate.
+    ``name``: the run's (default: the variant's config's)."""
     cfg = res.config
+    k = len(cfg.pose_numbers)
+    columns = list(cfg.pose_numbers) if k <= MAX_START_COLUMNS else []
     lines = [f"# Sweep `{name or cfg.name}`: {len(res.ids)} trials", ""]
     arena = cfg.world.arena_geometry().label
-    lines.append(f"{arena} arena, start poses {[pose_label(p) for p in cfg.pose_numbers]}, ARs {list(cfg.rates)}, {cfg.seeds} seeds, {cfg.duration:g} s each. "
-                 f"Failed trials: {int(res.failed.sum())}. Mean ± std over seeds. Written by `aspjax-sweep`; metric definitions in docs/metrics.md.")
-    lines += ["", "## Collisions per run (Fig. 2)", ""]
-    header = "| AR | " + " | ".join(f"start {pose_label(p)}" for p in cfg.pose_numbers) + " | all | change vs AR 0 | paper |"
-    lines += [header, "|" + "---|" * (len(cfg.pose_numbers) + 4)]
+    starts = [pose_label(p) for p in cfg.pose_numbers]
+    lines.append(f"{arena} arena, {k} start poses {starts if columns else f'({starts[0]} ... {starts[-1]})'}, ARs {list(cfg.rates)}, {cfg.seeds} seeds, {cfg.duration:g} s each. "
+                 f"Failed trials: {int(res.failed.sum())}. Written by `aspjax-sweep`; metric definitions and the interval rules in docs/metrics.md.")
+    lines += ["", f"Units: the {k} start poses are the independent units; the seeds of one start vary only the sensor and slip noise. "
+              "A start's column: over its seeds (interval: BCa bootstrap over seeds). `all`: pooled over the starts (interval: the two-stage "
+              "bootstrap, starts then seeds). The tables' intervals are 95 %, the claims' 99 % (docs/metrics.md)."]
+    lines += ["", "## Collisions per run (Fig. 2)", "", "Mean ± std (the paper's form)" + ("" if columns else f"; the {k} starts one by one: summary.csv") + ".", ""]
+    lines += ["| AR | " + "".join(f"start {pose_label(p)} | " for p in columns) + "all | change vs AR 0 [95% CI over starts] | paper |",
+              "|" + "---|" * (len(columns) + 4)]
     for rate in cfg.rates:
-        cells = [mean_std(find_row(rows, rate, p), "collisions") for p in cfg.pose_numbers]
+        cells = [mean_std(find_row(rows, rate, p), "collisions") for p in columns]
         allr = find_row(rows, rate, "all")
-        change = allr["collisions_change_pct"]
         paper = f"-{PAPER_REDUCTION[rate]:.0f}%" if rate in PAPER_REDUCTION else ""
-        lines.append(f"| {rate_str(rate)} | " + " | ".join(cells) + f" | {mean_std(allr, 'collisions')} | {'' if rate == 0 else f'{change:+.0f}%'} | {paper} |")
-    lines += ["", "## Other metrics (all start poses)", ""]
+        change = "" if rate == 0 else st.format_interval(allr["collisions_change_pct"], allr["collisions_change_ci_low"], allr["collisions_change_ci_high"], "{:+.0f}", "%")
+        lines.append(f"| {rate_str(rate)} | " + "".join(f"{c} | " for c in cells) + f"{mean_std(allr, 'collisions')} | {change} | {paper} |")
+    lines += ["", "Median / IQM (interquartile mean) / mean [95% CI of the mean]:", "",
+              "| AR | " + "".join(f"start {pose_label(p)} (over seeds) | " for p in columns) + f"all (over {k} starts) |", "|" + "---|" * (len(columns) + 2)]
+    for rate in cfg.rates:
+        lines.append(f"| {rate_str(rate)} | " + "".join(f"{_robust(find_row(rows, rate, p), 'collisions')} | " for p in columns)
+                     + f"{_robust(find_row(rows, rate, 'all'), 'collisions')} |")
+    lines += ["", "## Other metrics (all start poses)", "", f"Pooled over the {k} starts: mean ± std; median; IQM; [95% CI of the mean over starts].", ""]
     names = [("explored_area_m2", "explored area (m²)", "{:.2f}"), ("contact_time_s", "contact time (s)", "{:.1f}"), ("path_length_m", "path (m)", "{:.1f}"),
              ("dead_end_time_s", "in dead ends (s)", "{:.1f}"), ("dead_end_turning_time_s", "turning in dead ends (s)", "{:.1f}"), ("rest_time_s", "at rest (s)", "{:.1f}"),
              ("confined", "confined (fraction)", "{:.2f}"), ("trapped", "trapped (fraction)", "{:.2f}"), ("collisions_refractory", "collisions, 1 s refractory", "{:.1f}"),
              ("degree_of_association", "degree of association", "{:.2f}")]
-    lines += ["| AR | " + " | ".join(n for _, n, _ in names) + " |", "|" + "---|" * (len(names) + 1)]
-    for rate in cfg.rates:
-        r = find_row(rows, rate, "all")
-        lines.append(f"| {rate_str(rate)} | " + " | ".join(mean_std(r, m, f) for m, _, f in names) + " |")
-    lines += cfg.stimulus.report_lines(res)
+    lines += ["| metric | " + " | ".join(f"AR {rate_str(r)}" for r in cfg.rates) + " |", "|" + "---|" * (len(cfg.rates) + 1)]
+    for m, words, f in names:
+        cells = []
+        for rate in cfg.rates:
+            r = find_row(rows, rate, "all")
+            cells.append(f"{mean_std(r, m, f)}; {f.format(r[f'{m}_median'])}; {f.format(r[f'{m}_iqm'])}; {interval(r, m, f)}")
+        lines.append(f"| {words} | " + " | ".join(cells) + " |")
+    lines += cfg.stimulus.report_lines(res) if len(res.traces) else _carried_sections(path)
     if is_paper_setup(cfg):
-        lines += ["", "## The paper's claims, point by point", "", "| paper | ours | verdict | likely reasons |", "|---|---|---|---|"]
-        others = [c for m in OTHER_COLLISION_DEFINITIONS for c in reduction_claims(cfg, rows, m)]
-        for _, claim, ours, verdict, reason in claims(cfg, rows) + others:
-            lines.append(f"| {claim} | {ours} | **{verdict}** | {reason} |")
-        lines += ["", f"'agrees' for a reduction means within {AGREE_POINTS:.0f} percentage points of the paper's. The set-up follows the paper and shared/FACTS.md; nothing was tuned toward the paper's numbers (docs/modelling.md)."]
+        found = claims(res, rows)
+        lines += ["", "## The paper's claims, point by point", "",
+                  f"Each claim's effect (docs/metrics.md, where every effect, band and the verdict rule are defined) with its 99 % interval over the "
+                  f"{k} start poses (two-stage bootstrap); the verdict reads that interval: agrees (inside the paper's band), other size, same "
+                  "direction (clear of it), no effect (within ±15 around 0), opposite (below 0), inconclusive (too wide to tell). Per start: "
+                  "the same effect over that start's seeds.", "",
+                  "| paper | ours: effect [99% CI] | verdict | likely reasons |", "|---|---|---|---|"]
+        for c in found:
+            lines.append(f"| {c.paper} | {c.ours} | **{c.verdict}** | {c.reason} |")
+        lines += false_alarm_lines(placebo_verdicts(res), {c.key: c.paper for c in found})
+        lines += ["", f"A reduction's band is the paper's value ± {AGREE_POINTS:.0f} percentage points. The set-up follows the paper and shared/FACTS.md; "
+                  "nothing was tuned toward the paper's numbers (docs/modelling.md)."]
     elif cfg.rule.kind == "asp" and (beta := cfg.rule.parameters()["dissociation_rate"]) > 0:
         lines += ["", f"This sweep adds the CS-without-US dissociation term (beta = {beta:g}, docs/modelling.md), which the paper leaves out; compare with the beta = 0 sweep of the same set-up."]
     elif cfg.rule.kind != "asp":
         lines += ["", f"This sweep runs the plasticity rule `{cfg.rule.kind}` instead of ASP (docs/rules.md); its rates are the rule's {RULES[cfg.rule.kind].rate_means}."]
     if res.failed.any():
         lines += ["", f"**{int(res.failed.sum())} trial(s) failed** (non-finite state); see the `failed` and `failed_step` columns of trials.csv."]
-    made = numerics.provenance()
+    made = res.provenance or numerics.provenance()
     lines += ["", f"_{made[0].upper() + made[1:]}: compiled so that AVX-512 and AVX2 processors agree (docs/metrics.md, Reproducibility)._"]
     path.write_text("\n".join(lines) + "\n")
 
 
 def sweep_files(res, name: str) -> dict[str, Callable[[pathlib.Path], None]]:
-    """The report of one variant ``res`` (of the run ``name``): file name -> writer."""
+    """The report of one variant ``res`` (of the run ``name``): file name -> writer. Without
+    traces (a report from trials.csv alone) the figures that draw traces are left out."""
     rows = tables.group_stats(res)
     files = {
         "summary.csv": lambda p: tables.write_summary_csv(p, rows),
         "summary.md": lambda p: write_summary_md(p, res, rows, name),
         "fig2.png": lambda p: figures.plot_metric_by_rate(p, res, rows, "collisions", "collisions per run (symlog)", "Count of all detected collisions during a complete run (cf. paper Fig. 2)", log=True),
         "explored_area.png": lambda p: figures.plot_metric_by_rate(p, res, rows, "explored_area_m2", "explored area (m²)", "Floor area swept by the robot's body"),
-        "association.png": lambda p: figures.plot_association(p, res),
-        "trajectories.png": lambda p: figures.plot_trajectories(p, res),
     }
-    files.update({file: (lambda p, plot=plot: plot(p, res)) for file, plot in res.config.stimulus.figures().items()})
+    if len(res.traces):
+        files["association.png"] = lambda p: figures.plot_association(p, res)
+        files["trajectories.png"] = lambda p: figures.plot_trajectories(p, res)
+        files.update({file: (lambda p, plot=plot: plot(p, res)) for file, plot in res.config.stimulus.figures().items()})
     return files
 
 
-def write_outputs(out: pathlib.Path, res) -> list[pathlib.Path]:
-    """Every result file of a run; returns their paths. ``trials.csv`` always (a study's
-    names each trial's variant); a run of one variant adds its report (summary.*, the
-    figures), a study its claims per variant (variants.csv, claims.*). (``resolved.yaml``
+def as_written(res):
+    """``res`` with its metrics as trials.csv holds them (integers, or 6 significant
+    digits), so that a report computed in the run and one rewritten from trials.csv
+    (``aspjax-report``) are the same bytes."""
+    metrics = {}
+    for m, values in res.metrics.items():
+        cells = [tables.metric_cell(m, v) for v in values]
+        metrics[m] = np.array([np.nan if c == "" else float(c) for c in cells], np.float64)
+    return dataclasses.replace(res, metrics=metrics)
+
+
+def write_outputs(out: pathlib.Path, res, trials_csv: bool = True) -> list[pathlib.Path]:
+    """Every result file of a run; returns their paths. ``trials.csv`` (unless
+    ``trials_csv`` is False: a report rewritten from it); a run of one variant adds its
+    report (summary.*, the figures), a study its claims per variant (variants.csv,
+    claims.*). Every table reads the metrics as trials.csv holds them. (``resolved.yaml``
     is written by the CLI when the run starts.)"""
     out.mkdir(parents=True, exist_ok=True)
-    files = {"trials.csv": lambda p: tables.write_trials_csv(p, res)}
+    files = {"trials.csv": lambda p: tables.write_trials_csv(p, res)} if trials_csv else {}
+    res = as_written(res)
     if len(res.names) == 1:
         files.update(sweep_files(res.variant(0), res.config.name))
     if res.is_study:

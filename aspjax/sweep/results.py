@@ -55,7 +55,8 @@ class Results:
     failed_step: np.ndarray  # (n,) int, -1 if not failed
     timing: dict[str, float]
     networks: list  # each variant's network
-    start_poses: np.ndarray  # (n, 3) each trial's start pose
+    start_poses: np.ndarray | None  # (n, 3) each trial's start pose (None: a report from trials.csv alone)
+    provenance: str | None = None  # the processor and math mode the trials were made with (None: this process's)
 
     @property
     def is_study(self) -> bool:
@@ -72,7 +73,7 @@ class Results:
         ids = dataclasses.replace(ids, variant=np.zeros_like(ids.variant))
         return Results(self.configs[v], [self.names[v]], [self.configs[v]], ids, {m: x[rows] for m, x in self.metrics.items()},
                        _RowTraces(len(rows), [(self.traces, np.arange(len(rows)), rows)]), self.failed[rows], self.failed_step[rows], self.timing, [self.networks[v]],
-                       self.start_poses[rows])
+                       None if self.start_poses is None else self.start_poses[rows], self.provenance)
 
     def select(self, rate=None, pose=None) -> np.ndarray:
         """Mask of the finished (not failed) trials of ``rate`` and/or start ``pose`` (a pose number)."""

@@ -30,7 +30,12 @@ from typing import Callable, Sequence
 import numpy as np
 import scipy.stats
 
-CONFIDENCE = 0.95  # every interval's level
+CONFIDENCE = 0.95  # the level of the tables' intervals
+#: The level of the intervals a verdict reads: 99 %, not 95 %, because at 95 % the placebo
+#: of "AR 0.001 worse than the other positive ARs" came out "opposite" in 10.9 % of the
+#: robustness study's placebos (the plan fixed in docs/metrics.md before: raise the level
+#: for every claim; at 99 % it is 2.5 %).
+VERDICT_CONFIDENCE = 0.99
 RESAMPLES = 10_000  # bootstrap resamples of an interval that is printed
 PLACEBO_RESAMPLES = 2_000  # of each placebo split's interval (it is judged, not printed)
 
@@ -41,6 +46,8 @@ VERDICTS = (AGREES, OTHER_SIZE, NO_EFFECT, OPPOSITE, INCONCLUSIVE)
 FALSE_ALARMS = (AGREES, OPPOSITE)
 #: |effect| below this (in the effect's unit: % or percentage points) is "no effect".
 NO_EFFECT_MARGIN = 15.0
+#: The unit of a pooled interval, as the tables name it.
+UNIT = "start poses (two-stage bootstrap: starts, then seeds)"
 
 
 def stream(base_seed: int, *names) -> np.random.Generator:
@@ -54,9 +61,11 @@ def iqm(x, axis=-1):
 
 
 def _sorted_rows_stat(rows: np.ndarray, kind: str) -> np.ndarray:
-    """``kind`` ("mean", "median", "iqm") of each row of (B, m), NaN meaning absent."""
+    """``kind`` ("mean", "std", "median", "iqm") of each row of (B, m), NaN meaning absent."""
     if kind == "mean":
         return np.nanmean(rows, axis=1) if np.isnan(rows).any() else rows.mean(axis=1)
+    if kind == "std":  # the sample std
+        return np.nanstd(rows, axis=1, ddof=1) if np.isnan(rows).any() else rows.std(axis=1, ddof=1)
     valid = ~np.isnan(rows)
     if valid.all():
         return np.median(rows, axis=1) if kind == "median" else iqm(rows, axis=1)
@@ -110,20 +119,22 @@ def seed_intervals(rows: Sequence[np.ndarray], rng: np.random.Generator | int, s
     return out
 
 
-def seed_contrast_interval(effect: Callable[..., np.ndarray], samples: Sequence[np.ndarray], rng: np.random.Generator | int) -> tuple[float, float]:
-    """95 % BCa interval of a contrast between independent samples of one start (e.g. a
+def seed_contrast_interval(effect: Callable[..., np.ndarray], samples: Sequence[np.ndarray], rng: np.random.Generator | int,
+                           level: float = CONFIDENCE) -> tuple[float, float]:
+    """BCa interval (at ``level``) of a contrast between independent samples of one start (e.g. a
     reduction: rate x's seeds against rate 0's), ``effect(*means) -> value``, by
     ``scipy.stats.bootstrap`` with each sample resampled on its own. Where BCa is
     undefined (constant samples) the point value twice."""
     samples = [np.asarray(s, np.float64) for s in samples]
-    point = float(effect(*(s.mean() for s in samples)))
+    with np.errstate(all="ignore"):
+        point = float(effect(*(s.mean() for s in samples))) if all(len(s) for s in samples) else np.nan
     if any(len(s) < 2 for s in samples):
         return (np.nan, np.nan)
     seed = rng if isinstance(rng, (int, np.integer)) else int(rng.integers(2**63))
     with warnings.catch_warnings(), np.errstate(all="ignore"):
         warnings.simplefilter("ignore")
         ci = scipy.stats.bootstrap(samples, lambda *xs, axis: effect(*(x.mean(axis=axis) for x in xs)), vectorized=True, axis=-1,
-                                   n_resamples=RESAMPLES, confidence_level=CONFIDENCE, method="BCa",
+                                   n_resamples=RESAMPLES, confidence_level=level, method="BCa",
                                    rng=np.random.default_rng(seed)).confidence_interval
     lo, hi = float(ci.low), float(ci.high)
     return (lo, hi) if np.isfinite(lo) and np.isfinite(hi) else (point, point) if np.isfinite(point) else (np.nan, np.nan)
@@ -134,23 +145,39 @@ def resample_arms(arms: Sequence[Sequence[np.ndarray]], rng: np.random.Generator
     """Two-stage bootstrap replicates of each arm's ``statistic``.
 
     ``arms[a][u]``: the values of arm ``a`` (e.g. a rate) in unit ``u`` (e.g. a start), the
-    units aligned across arms. Each replicate draws the units with replacement (all of them,
-    in order, with ``resample_units=False``: a stratified bootstrap over seeds alone), then,
-    for every arm, the seeds of each chosen unit with replacement. Returns (B, arms) of the
-    statistic over the pooled resample, or with ``per_unit`` (B, arms, units) per chosen unit."""
+    units aligned across arms; (n,) arrays, or (n, M) for M metrics of the same trials at
+    once (``statistic`` "mean" only). Each replicate draws the units with replacement (all
+    of them, in order, with ``resample_units=False``: a stratified bootstrap over seeds
+    alone), then, for every arm, the seeds of each chosen unit with replacement. Returns
+    (B, arms) of the statistic over the pooled resample, or with ``per_unit`` (B, arms,
+    units) per chosen unit; with M metrics a trailing axis of M."""
     k = len(arms[0])
     units = rng.integers(0, k, (n_resamples, k)) if resample_units else np.broadcast_to(np.arange(k), (n_resamples, k))
     out = []
     for arm in arms:
         sizes = np.array([len(u) for u in arm])
         n_max = max(1, int(sizes.max()))
-        padded = np.full((k, n_max), np.nan)
+        extra = np.asarray(arm[0]).shape[1:]
+        padded = np.full((k, n_max) + extra, np.nan)
         for u, values in enumerate(arm):
             padded[u, :len(values)] = values
         chosen = sizes[units]  # (B, k)
         pick = (rng.random((n_resamples, k, n_max)) * chosen[..., None]).astype(np.int64)
+        ragged = bool((sizes != n_max).any())
+        if extra:  # the mean of M metrics, in slices of replicates (memory)
+            if statistic != "mean" or per_unit:
+                raise ValueError("several metrics at once: the pooled mean only")
+            step = max(1, 4_000_000 // (k * n_max * int(np.prod(extra))))
+            parts = []
+            for lo in range(0, n_resamples, step):
+                values = padded[units[lo:lo + step, :, None], pick[lo:lo + step]]
+                if ragged:
+                    values[np.arange(n_max) >= chosen[lo:lo + step, :, None]] = np.nan
+                parts.append(np.nanmean(values, axis=(1, 2)) if ragged else values.mean(axis=(1, 2)))
+            out.append(np.concatenate(parts))
+            continue
         values = padded[units[..., None], pick]
-        if (sizes != n_max).any():
+        if ragged:
             values[np.arange(n_max) >= chosen[..., None]] = np.nan
         if per_unit:
             out.append(_sorted_rows_stat(values.reshape(-1, n_max), statistic).reshape(n_resamples, k))
@@ -159,30 +186,30 @@ def resample_arms(arms: Sequence[Sequence[np.ndarray]], rng: np.random.Generator
     return np.stack(out, axis=1)
 
 
-def percentile_interval(replicates: np.ndarray) -> tuple[float, float]:
-    """The central 95 % of bootstrap replicates (NaN replicates ignored)."""
+def percentile_interval(replicates: np.ndarray, level: float = CONFIDENCE) -> tuple[float, float]:
+    """The central ``level`` of bootstrap replicates (NaN replicates ignored)."""
     r = np.asarray(replicates, np.float64)
     r = r[np.isfinite(r)]
     if not r.size:
         return (np.nan, np.nan)
-    lo, hi = np.percentile(r, [50 * (1 - CONFIDENCE), 100 - 50 * (1 - CONFIDENCE)])
+    lo, hi = np.percentile(r, [50 * (1 - level), 100 - 50 * (1 - level)])
     return float(lo), float(hi)
 
 
 def cluster_bootstrap(arms: Sequence[Sequence[np.ndarray]], effect: Callable[[np.ndarray], np.ndarray], rng: np.random.Generator,
-                      statistic: str = "mean", n_resamples: int = RESAMPLES) -> tuple[float, float, float]:
-    """(point, low, high): ``effect`` of the arms' pooled ``statistic`` and its 95 %
-    two-stage percentile interval over the units (:func:`resample_arms`). ``effect`` maps
+                      statistic: str = "mean", n_resamples: int = RESAMPLES, level: float = CONFIDENCE) -> tuple[float, float, float]:
+    """(point, low, high): ``effect`` of the arms' pooled ``statistic`` and its two-stage
+    percentile interval at ``level`` over the units (:func:`resample_arms`). ``effect`` maps
     (B, arms) to (B,)."""
     pooled = np.array([[aggregate(np.concatenate([np.asarray(v, np.float64) for v in arm]) if arm else np.array([]), statistic) for arm in arms]])
     with np.errstate(all="ignore"):
         point = float(effect(pooled)[0])
-        lo, hi = percentile_interval(effect(resample_arms(arms, rng, n_resamples, statistic)))
+        lo, hi = percentile_interval(effect(resample_arms(arms, rng, n_resamples, statistic)), level)
     return point, lo, hi
 
 
 def verdict(low: float, high: float, band: tuple[float, float] | None, margin: float = NO_EFFECT_MARGIN) -> str:
-    """A claim's verdict from its effect's 95 % interval [low, high] (positive: the
+    """A claim's verdict from its effect's interval (at :data:`VERDICT_CONFIDENCE`) [low, high] (positive: the
     paper's direction) and the paper's value as a band (None: a direction alone):
 
     - opposite: the interval lies below 0;

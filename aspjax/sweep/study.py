@@ -14,13 +14,15 @@ import hashlib
 import numpy as np
 
 from aspjax.metrics import rate_str
+from aspjax.sweep import statistics as st
 from aspjax.sweep import tables
-from aspjax.sweep.claims import HOLDS, OTHER_COLLISION_DEFINITIONS, VERDICTS, claims, reduction_claims
+from aspjax.sweep.claims import HOLDS, PLACEBO_SPLITS_STUDY, Placebo, VERDICTS, claims, false_alarm_lines, placebo_verdicts
 from aspjax.sweep.config import SweepConfig, pose_label
 
-#: Colours of the verdicts in claims.png (green holds, amber in between, red fails).
-VERDICT_COLOURS = {"agrees": "#2e7d32", "agrees pooled, not per start": "#81c784", "same direction, different size": "#ffb300",
-                   "partly": "#ffe082", "disagrees": "#c62828", "n/a": "#bdbdbd"}
+#: Colours of the verdicts in claims.png (green holds, amber another size, blue no effect,
+#: red the opposite, pale grey with a "?" inconclusive).
+VERDICT_COLOURS = {st.AGREES: "#2e7d32", st.OTHER_SIZE: "#ffb300", st.NO_EFFECT: "#64b5f6", st.OPPOSITE: "#c62828",
+                   st.INCONCLUSIVE: "#eeeeee", "n/a": "#9e9e9e"}
 
 
 #: docs/modelling.md, "The paper sweep's arena": the AR-0 criterion and its thresholds.
@@ -92,21 +94,38 @@ def study_files(res) -> dict:
     keys = varied_keys(res.config)
     views = [res.variant(v) for v in range(len(res.names))]
     stats = [tables.group_stats(view) for view in views]
-    verdicts = [claims(view.config, rows) + [c for m in OTHER_COLLISION_DEFINITIONS for c in reduction_claims(view.config, rows, m)]
-                for view, rows in zip(views, stats)]
+    verdicts = [claims(view, rows) for view, rows in zip(views, stats)]
+    placebo = study_placebo(res, views, keys, verdicts)
     claim_keys = list(dict.fromkeys(c.key for vc in verdicts for c in vc))
     table = {(name, c.key): c for name, vc in zip(res.names, verdicts) for c in vc}
     # the arena criterion is the robustness study's, with ASP and Table 1
     baseline = [] if varies_rule(keys) or "sensitivity" in keys else baseline_table(res)
     files = {"variants.csv": lambda p: _write_variants_csv(p, res, keys, stats),
              "claims.csv": lambda p: _write_claims_csv(p, res.names, verdicts),
-             "claims.md": lambda p: p.write_text("\n".join(_claims_lines(res, keys, verdicts, claim_keys, table, baseline, stats)) + "\n")}
+             "claims.md": lambda p: p.write_text("\n".join(_claims_lines(res, keys, verdicts, claim_keys, table, baseline, stats, placebo)) + "\n")}
     if baseline:
         files["baseline.csv"] = lambda p: _write_baseline_csv(p, baseline)
     files["claims.png"] = lambda p: _plot_claims(p, res.names, claim_keys, table)
     if varies_rule(keys):
         files["rules.png"] = lambda p: _plot_rules(p, res, keys, stats)
     return files
+
+
+def study_placebo(res, views, keys, verdicts) -> dict[str, list[Placebo]]:
+    """Claim key -> its verdicts on the study's placebos: every variant's rate-0 trials
+    dealt into the claim's arms (``PLACEBO_SPLITS_STUDY`` splits per variant) and, in a
+    study of rules, the ``none`` rule's own verdicts (other trial keys, the same network)."""
+    out: dict[str, list[Placebo]] = {}
+    for view in views:
+        for key, got in placebo_verdicts(view, PLACEBO_SPLITS_STUDY).items():
+            out.setdefault(key, []).extend(got)
+    if varies_rule(keys):
+        for cfg, vc in zip(res.configs, verdicts):
+            if cfg.rule.kind == "none":
+                for c in vc:
+                    if c.key in out:
+                        out[c.key].append(Placebo(c.verdict, c.high - c.low))
+    return out
 
 
 def _is_rule_key(key: str) -> bool:
@@ -151,9 +170,9 @@ def _plot_rules(path, res, keys, stats) -> None:
         for row, (metric, words) in enumerate(RULE_FIGURE_METRICS):
             pooled = [tables.find_row(rows, r, "all") for r in rates]
             mean = np.array([p[f"{metric}_mean"] for p in pooled])
-            sem = np.array([p[f"{metric}_std"] / np.sqrt(max(p["n"], 1)) for p in pooled])
+            err = np.abs(np.array([[p[f"{metric}_ci_low"] for p in pooled], [p[f"{metric}_ci_high"] for p in pooled]]) - mean)
             ax = axes[row, col]
-            ax.errorbar(x + 0.06 * (rules.index(rule) - len(rules) / 2), mean, yerr=sem, color=colour, marker="o", ms=3.5, lw=1.2,
+            ax.errorbar(x + 0.06 * (rules.index(rule) - len(rules) / 2), mean, yerr=np.nan_to_num(err), color=colour, marker="o", ms=3.5, lw=1.2,
                         capsize=2, label=rule)
             ax.set_ylabel(words if col == 0 else "")
             if metric == "collisions":
@@ -168,7 +187,7 @@ def _plot_rules(path, res, keys, stats) -> None:
         ax.grid(alpha=0.3)
     axes[0, -1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     fig.suptitle(f"Plasticity rules on the paper's set-up, {res.config.seeds} seeds x {len(res.config.pose_numbers)} starts per point "
-                 "(mean ± s.e.m.)", fontsize=11)
+                 "(mean, 95% interval over the starts: two-stage bootstrap)", fontsize=11)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 
@@ -177,27 +196,32 @@ def _describe(cfg: SweepConfig, keys: list[str]) -> dict:
     return {"world.arena": cfg.world.arena, **{k: _value(cfg, k) for k in keys if k != "world.arena"}}
 
 
+#: The statistics of each metric in variants.csv.
+STATS = ("mean", "std", "median", "iqm", "ci_low", "ci_high")
+
+
 def _write_variants_csv(path, res, keys, stats) -> None:
     metrics = tables.SUMMARY_METRICS
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         head = list(_describe(res.configs[0], keys))
-        w.writerow(["variant", *head, "rate", "start_pose", "n", *(f"{m}_{s}" for m in metrics for s in ("mean", "std"))])
+        w.writerow(["variant", *head, "rate", "start_pose", "n", "interval_unit", *(f"{m}_{s}" for m in metrics for s in STATS)])
         for name, cfg, rows in zip(res.names, res.configs, stats):
             d = _describe(cfg, keys)
             for r in rows:
                 start = pose_label(r["start_pose"]) if r["start_pose"] != "all" else "all"
-                w.writerow([name, *(d[h] for h in head), rate_str(r["rate"]), start, r["n"],
-                            *(f"{r[f'{m}_{s}']:.6g}" for m in metrics for s in ("mean", "std"))])
+                w.writerow([name, *(d[h] for h in head), rate_str(r["rate"]), start, r["n"], r["interval_unit"],
+                            *(f"{r[f'{m}_{s}']:.6g}" for m in metrics for s in STATS)])
 
 
 def _write_claims_csv(path, names, verdicts) -> None:
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["variant", "claim", "verdict", "ours", "paper"])
+        w.writerow(["variant", "claim", "verdict", "effect", "ci_low", "ci_high", "interval_unit", "ours", "paper"])
         for name, vc in zip(names, verdicts):
             for c in vc:
-                w.writerow([name, c.key, c.verdict, c.ours, c.paper])
+                unit = "seeds of the variant's starts" if c.key == "starts_close" else st.UNIT
+                w.writerow([name, c.key, c.verdict, *(f"{v:.4g}" for v in (c.effect, c.low, c.high)), unit, c.ours, c.paper])
 
 
 def _write_baseline_csv(path, baseline) -> None:
@@ -208,7 +232,7 @@ def _write_baseline_csv(path, baseline) -> None:
             w.writerow({k: f"{v:.4g}" if isinstance(v, float) else v for k, v in r.items()})
 
 
-def _claims_lines(res, keys, verdicts, claim_keys, table, baseline, stats) -> list[str]:
+def _claims_lines(res, keys, verdicts, claim_keys, table, baseline, stats, placebo) -> list[str]:
     cfg, names = res.config, res.names
     paper_text = {c.key: c.paper for vc in verdicts for c in vc}
     title = (f"# Rule study `{cfg.name}`: the paper's claims under each plasticity rule (docs/rules.md)" if varies_rule(keys) else
@@ -217,14 +241,17 @@ def _claims_lines(res, keys, verdicts, claim_keys, table, baseline, stats) -> li
     lines = [title, "",
              f"{len(names)} variants x {cfg.n_trials} trials ({len(cfg.pose_numbers)} starts x {len(cfg.rates)} ARs "
              f"x {cfg.seeds} seeds, {cfg.duration:g} s each) = {len(res.ids):,} trials in {res.timing['programs']} compiled "
-             f"program(s). A claim *holds* in a variant when its verdict is {' or '.join(repr(h) for h in HOLDS)}; verdicts and thresholds as in "
-             "summary.md (aspjax/sweep/claims.py). Written by `aspjax-sweep`; per-variant numbers in variants.csv and claims.csv.", "",
-             "| claim | holds in | same direction, other size, or partly | disagrees |", "|---|---|---|---|"]
+             f"program(s). In each variant a claim's verdict reads its effect's 99 % interval over that variant's {len(cfg.pose_numbers)} start "
+             "poses (two-stage bootstrap: starts, then seeds; docs/metrics.md, where the effects, bands and the rule are defined); a claim "
+             f"*holds* when it {' or '.join(HOLDS)}. With {len(cfg.pose_numbers)} starts an interval is wide, and 'inconclusive' is an honest "
+             "answer. Written by `aspjax-sweep`; per-variant effects and intervals in claims.csv, numbers in variants.csv.", "",
+             "| claim | " + " | ".join(VERDICTS) + " |", "|---|" + "---|" * len(VERDICTS)]
     for key in claim_keys:
         got = [table[(n, key)].verdict for n in names if (n, key) in table]
-        holds = sum(v in HOLDS for v in got)
-        fails = sum(v == "disagrees" for v in got)
-        lines.append(f"| {paper_text[key]} | **{holds} of {len(got)}** | {len(got) - holds - fails} | {fails} |")
+        lines.append(f"| {paper_text[key]} | " + " | ".join((f"**{sum(v == x for v in got)} of {len(got)}**" if x in HOLDS else str(sum(v == x for v in got)))
+                                                          for x in VERDICTS) + " |")
+    extra = f"; {PLACEBO_SPLITS_STUDY} splits per variant" + ("; and the `none` rule's own verdicts at every rate" if varies_rule(keys) else "")
+    lines += false_alarm_lines(placebo, paper_text, extra)
     if varies_rule(keys):
         lines += _rule_lines(res, keys, claim_keys, table, stats)
     for key in claim_keys:
@@ -257,32 +284,40 @@ def _claims_lines(res, keys, verdicts, claim_keys, table, baseline, stats) -> li
 
 def _rule_lines(res, keys, claim_keys, table, stats) -> list[str]:
     """claims.md's per-rule tables: for each rule in each setting, the change of every
-    metric of rules.png at each positive rate against the same variant's rate 0, then how
-    many of the claims hold."""
+    metric of rules.png at each positive rate against the same variant's rate 0 with its
+    95 % interval over the starts, and pooled over the settings (units: the (arena, start)
+    pairs); then how many of the claims hold."""
     labels = [_rule_and_setting(c, keys) for c in res.configs]
     settings = list(dict.fromkeys(s for _, s in labels))
     rules = list(dict.fromkeys(r for r, _ in labels))
     rates = [r for r in res.config.rates if r > 0]
-    head = ["| rule | " + " | ".join(settings) + " |", "|---|" + "---|" * len(settings)]
+    views = [res.variant(v) for v in range(len(res.names))]
+    pooled = "all settings" if len(settings) > 1 else None
+    head = ["| rule | " + " | ".join(settings + ([pooled] if pooled else [])) + " |", "|---|" + "---|" * (len(settings) + bool(pooled))]
     lines = ["", "## Per rule and setting", "",
-             f"Pooled over starts; the change at each of the rule's rates ({', '.join(rate_str(r) for r in rates)}) against the "
-             "same variant's rate 0, where every rule is the network as trained (the same trials, bit for bit). The `none` rule's "
-             "changes are chance alone: other trial keys, the same network."]
+             f"The change in the mean at each of the rule's rates ({', '.join(rate_str(r) for r in rates)}) against the same variant's rate 0, "
+             "where every rule is the network as trained (the same trials, bit for bit), with its 95 % interval over the units: a setting's "
+             "start poses" + (", and for 'all settings' the (arena, start) pairs of every setting" if pooled else "") + " (two-stage bootstrap). "
+             "The `none` rule's changes are chance alone: other trial keys, the same network."]
+    change = lambda a: 100.0 * (a[..., 1] / a[..., 0] - 1.0)
     for metric, words in RULE_FIGURE_METRICS:
         cells = {}
-        for (rule, setting), rows in zip(labels, stats):
-            base = tables.find_row(rows, 0.0, "all")
-            changes = []
-            for r in rates:
-                row = tables.find_row(rows, r, "all")
-                ok = row is not None and base is not None and base[f"{metric}_mean"]
-                changes.append(f"{100 * (row[f'{metric}_mean'] - base[f'{metric}_mean']) / base[f'{metric}_mean']:+.0f}%" if ok else "n/a")
-            cells[(rule, setting)] = " / ".join(changes) + (f" (rate 0: {base[f'{metric}_mean']:.3g})" if base is not None else "")
+        for rule in rules:
+            members = [v for v, (r_, _) in enumerate(labels) if r_ == rule]
+            groups = [(labels[v][1], [v]) for v in members] + ([(pooled, members)] if pooled else [])
+            for setting, vs in groups:
+                base = [u for v in vs for u in tables.unit_values(views[v], metric, 0.0)]
+                parts = []
+                for r in rates:
+                    at = [u for v in vs for u in tables.unit_values(views[v], metric, r)]
+                    point, lo, hi = st.cluster_bootstrap([base, at], change, st.stream(res.config.base_seed, rule, setting, metric, r, "rule change"))
+                    parts.append(st.format_interval(point, lo, hi, "{:+.0f}", "%"))
+                cells[(rule, setting)] = " / ".join(parts) + f" (rate 0: {np.concatenate(base).mean():.3g})"
         lines += ["", f"**{words}**", "", *head]
-        lines += [f"| {rule} | " + " | ".join(cells.get((rule, s), "") for s in settings) + " |" for rule in rules]
+        lines += [f"| {rule} | " + " | ".join(cells.get((rule, s), "") for s in settings + ([pooled] if pooled else [])) + " |" for rule in rules]
     held = {(rule, setting): sum(table[(n, k)].verdict in HOLDS for k in claim_keys if (n, k) in table)
             for n, (rule, setting) in zip(res.names, labels)}
-    lines += ["", f"**claims that hold (of {len(claim_keys)})**", "", *head]
+    lines += ["", f"**claims that agree (of {len(claim_keys)})**", "", "| rule | " + " | ".join(settings) + " |", "|---|" + "---|" * len(settings)]
     lines += [f"| {rule} | " + " | ".join(str(held.get((rule, s), "")) for s in settings) + " |" for rule in rules]
     return lines
 
@@ -301,8 +336,12 @@ def _plot_claims(path, names, claim_keys, table) -> None:
     ax.set_xticklabels(names, rotation=70, ha="right", fontsize=7)
     ax.set_yticks(range(len(claim_keys)))
     ax.set_yticklabels(claim_keys, fontsize=8)
-    ax.set_title("The paper's claims (rows) in each variant (columns)", fontsize=10)
-    ax.legend(handles=[Patch(color=c, label=v) for v, c in VERDICT_COLOURS.items()], fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    for (i, j), code in np.ndenumerate(grid):
+        if order[code] == st.INCONCLUSIVE:
+            ax.text(j, i, "?", ha="center", va="center", fontsize=7, color="#616161")
+    ax.set_title("The paper's claims (rows) in each variant (columns): verdicts from 99% intervals over the starts; ? = inconclusive", fontsize=10)
+    ax.legend(handles=[Patch(facecolor=c, edgecolor="#9e9e9e", label=v + (" (?)" if v == st.INCONCLUSIVE else "")) for v, c in VERDICT_COLOURS.items()],
+              fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 

@@ -42,28 +42,73 @@ def write_trials_csv(path: pathlib.Path, res) -> None:
             w.writerow(row)
 
 
-def group_stats(res) -> list[dict]:
-    """Mean and sample std of every metric per (rate, start pose), and per rate over all
-    poses ("all"), counting finished (not failed) trials only; with the change in mean
-    collisions against AR 0 of the same start pose."""
-    rows = []
+def unit_values(res, metric: str, rate: float) -> list[np.ndarray]:
+    """``metric`` of the finished trials at ``rate``, one array per start pose (the units),
+    each in seed order."""
+    out = []
+    for pose in res.config.pose_numbers:
+        idx = np.flatnonzero(res.select(rate=rate, pose=pose))
+        idx = idx[np.argsort(res.ids.seed[idx], kind="stable")]
+        out.append(np.asarray(res.metrics[metric], np.float64)[idx])
+    return out
+
+
+def group_stats(res, intervals: bool = True) -> list[dict]:
+    """Per (rate, start pose), and per rate over all poses ("all"), of every metric: mean,
+    sample std, median and interquartile mean (IQM), and with ``intervals`` a 95 % interval
+    of the mean: over the seeds of that start (BCa, ``scipy.stats.bootstrap``), or for
+    "all" over the start poses (the two-stage bootstrap: docs/metrics.md); with the change
+    in mean collisions against AR 0 of the same start (or pooled), and its interval.
+    Finished (not failed) trials only."""
+    from aspjax.sweep import statistics as st
+
+    cfg = res.config
     ok = ~res.failed
-    poses = list(res.config.pose_numbers)
-    base = {}
-    for rate in res.config.rates:
+    poses = list(cfg.pose_numbers)
+    rows = []
+    for rate in cfg.rates:
         for pose in poses + ["all"]:
             sel = ok & np.isclose(res.ids.rate, rate) & ((res.ids.pose_number == pose) if pose != "all" else True)
-            row = {"rate": rate, "start_pose": pose, "n": int(sel.sum())}
+            row = {"rate": rate, "start_pose": pose, "n": int(sel.sum()),
+                   "interval_unit": "seeds of this start (BCa)" if pose != "all" else st.UNIT}
             for m in SUMMARY_METRICS:
                 v = res.metrics[m][sel].astype(np.float64)
                 row[f"{m}_mean"] = float(v.mean()) if len(v) else np.nan
                 row[f"{m}_std"] = float(v.std(ddof=1)) if len(v) > 1 else np.nan
+                row[f"{m}_median"] = float(np.median(v)) if len(v) else np.nan
+                row[f"{m}_iqm"] = float(st.iqm(v)) if len(v) else np.nan
             rows.append(row)
-            if rate == 0.0:
-                base[pose] = row["collisions_mean"]
+    if intervals:
+        for m in SUMMARY_METRICS:
+            per_start = [r for r in rows if r["start_pose"] != "all"]
+            ci = st.seed_intervals([unit_values(res, m, r["rate"])[poses.index(r["start_pose"])] for r in per_start],
+                                   st.stream(cfg.base_seed, cfg.name, "summary", m))
+            for r, (lo, hi) in zip(per_start, ci):
+                r[f"{m}_ci_low"], r[f"{m}_ci_high"] = float(lo), float(hi)
+        for r in rows:  # pooled: every metric's mean from the same two-stage resamples
+            if r["start_pose"] == "all":
+                units = [np.stack([unit_values(res, m, r["rate"])[u] for m in SUMMARY_METRICS], axis=-1) for u in range(len(poses))]
+                with np.errstate(all="ignore"):
+                    reps = st.resample_arms([units], st.stream(cfg.base_seed, cfg.name, "summary", r["rate"]))[:, 0]
+                for j, m in enumerate(SUMMARY_METRICS):
+                    r[f"{m}_ci_low"], r[f"{m}_ci_high"] = st.percentile_interval(reps[:, j])
+    base = {r["start_pose"]: r["collisions_mean"] for r in rows if r["rate"] == 0.0}
+    reduction = lambda a: 100.0 * (a[..., 1] / a[..., 0] - 1.0)
     for row in rows:
         b = base.get(row["start_pose"], np.nan)
         row["collisions_change_pct"] = 100.0 * (row["collisions_mean"] - b) / b if b and np.isfinite(b) else np.nan
+        if not intervals:
+            continue
+        lo = hi = np.nan
+        if row["rate"] != 0.0 and np.isfinite(row["collisions_change_pct"]):
+            at = [unit_values(res, "collisions", r) for r in (0.0, row["rate"])]
+            seed = st.stream(cfg.base_seed, cfg.name, "summary change", row["rate"], row["start_pose"])
+            if row["start_pose"] == "all":
+                _, lo, hi = st.cluster_bootstrap(at, reduction, seed)
+            else:
+                u = poses.index(row["start_pose"])
+                lo, hi = st.seed_contrast_interval(lambda *m: reduction(np.stack(m, -1)), [at[0][u], at[1][u]], seed)
+        row["collisions_change_ci_low"], row["collisions_change_ci_high"] = lo, hi
     return rows
 
 
@@ -73,6 +118,13 @@ def find_row(rows: list[dict], rate, pose) -> dict | None:
         if np.isclose(r["rate"], rate) and r["start_pose"] == pose:
             return r
     return None
+
+
+def interval(row: dict | None, metric: str, fmt: str = "{:.1f}") -> str:
+    """``[low, high]``, the 95 % interval of ``metric``'s mean in a group row."""
+    if row is None or f"{metric}_ci_low" not in row or not np.isfinite(row[f"{metric}_ci_low"]):
+        return "[n/a]"
+    return ("[" + fmt + ", " + fmt + "]").format(row[f"{metric}_ci_low"], row[f"{metric}_ci_high"])
 
 
 def mean_std(row: dict | None, metric: str, fmt: str = "{:.1f}") -> str:

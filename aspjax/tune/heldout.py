@@ -143,6 +143,19 @@ def heldout_lines(tune: TuneConfig, rows: list[dict], rate: float, training: lis
     return lines
 
 
+def read_training_lines(path: pathlib.Path) -> list[dict]:
+    """The training-arena rows of a previous heldout.md (its "On the training arenas" table),
+    for a report rewritten without rerunning the search's check."""
+    out, inside = [], False
+    for line in path.read_text().splitlines() if path.exists() else []:
+        if line.startswith("## "):
+            inside = line.startswith("## On the training arenas")
+        elif inside and line.startswith("| ") and not line.startswith("| matrix"):
+            matrix, fitness, trials = (c.strip() for c in line.strip("|").split("|"))
+            out.append({"matrix": matrix, "fitness": float(fitness), "trials": int(trials)})
+    return out
+
+
 def plot_matrices(path: pathlib.Path, learned: np.ndarray, table1: np.ndarray) -> None:
     """The learned matrix beside Table 1, as the paper prints it (rows u1..u5, columns c1..)."""
     from aspjax.figure import subplots

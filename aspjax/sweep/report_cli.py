@@ -1,0 +1,146 @@
+"""``aspjax-report FOLDER [FOLDER ...]``: rewrite a result folder's tables and figures from
+its ``resolved.yaml`` and ``trials.csv`` alone, in seconds, without simulating: a change in
+the statistics never needs a rerun (``aspjax-sweep CONFIG --report-only`` does the same for
+the config's output folder).
+
+A sweep's or a study's folder gets every file :func:`aspjax.sweep.report.write_outputs`
+writes from trials (``trials.csv`` is read, never written). What reads the per-step
+traces (association.png, trajectories.png, a stimulus's figures and its summary.md
+section, the tune's superstition columns) is kept as it is: those do not depend on the
+statistics, and the committed folders do not hold their traces. An ``aspjax-tune`` folder
+(``learned.csv`` beside ``heldout/``) gets its held-out study rewritten, then
+``heldout.csv`` and ``heldout.md``.
+
+Exit codes: 0 done; 2 bad input (no such folder, no resolved.yaml / trials.csv, a
+trials.csv that does not match its config).
+"""
+
+from __future__ import annotations
+
+import csv
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+from aspjax.config import CliParser, ConfigError
+
+
+class FolderError(ValueError):
+    """A folder that cannot be reported on, in one line."""
+
+
+def _provenance(resolved: pathlib.Path) -> str | None:
+    first = resolved.read_text().splitlines()[0] if resolved.exists() else ""
+    return first[2:] if first.startswith("# made on") else None
+
+
+def load_results(folder: str | pathlib.Path):
+    """The :class:`~aspjax.sweep.results.Results` of a finished run, from its folder's
+    ``resolved.yaml`` and ``trials.csv``: identities, metrics (as trials.csv holds them) and
+    failures; no traces, start poses or networks."""
+    from aspjax.metrics import METRIC_COLUMNS
+    from aspjax.sweep.config import load_config, parse_pose_label, structure, variant_configs
+    from aspjax.sweep.identity import Identities
+    from aspjax.sweep.results import Results
+
+    folder = pathlib.Path(folder)
+    resolved, trials = folder / "resolved.yaml", folder / "trials.csv"
+    for path in (resolved, trials):
+        if not path.is_file():
+            raise FolderError(f"{folder} holds no {path.name}: not a result folder of aspjax-sweep")
+    try:
+        config = load_config(resolved, on_note=lambda message: None)
+    except ConfigError as err:
+        raise FolderError(f"{resolved}: {err}") from None
+    named = variant_configs(config)
+    names, configs = [n for n, _ in named], [c for _, c in named]
+    with open(trials, newline="") as f:
+        rows = list(csv.DictReader(f))
+    missing = [c for c in ("trial", "start_pose", "rate", "seed", *METRIC_COLUMNS, "failed", "failed_step") if rows and c not in rows[0]]
+    if not rows or missing:
+        raise FolderError(f"{trials}: " + ("no trials" if not rows else f"missing column(s) {', '.join(missing)}"))
+    index = {n: i for i, n in enumerate(names)}
+    try:
+        variant = np.array([index[r["variant"]] if config.variants is not None else 0 for r in rows], np.int32)
+    except KeyError as err:
+        raise FolderError(f"{trials}: variant {err} is not one of {resolved.name}'s") from None
+    ids = Identities(np.array([parse_pose_label(r["start_pose"]) for r in rows], np.int32), np.array([float(r["rate"]) for r in rows], np.float32),
+                     np.array([int(r["seed"]) for r in rows], np.int32), variant)
+    expected = config.n_trials * len(names)
+    if len(rows) != expected:
+        raise FolderError(f"{trials}: {len(rows)} trials, but {resolved.name} describes {expected}")
+    metrics = {m: np.array([float(r[m]) if r[m] != "" else np.nan for r in rows]) for m in METRIC_COLUMNS}
+    failed_step = np.array([int(r["failed_step"]) for r in rows], np.int64)
+    timing = {"programs": len({structure(c) for c in configs})}
+    return Results(config, names, configs, ids, metrics, {}, failed_step >= 0, failed_step, timing, [None] * len(names), None, _provenance(resolved))
+
+
+def rewrite_folder(folder: str | pathlib.Path) -> list[pathlib.Path]:
+    """Every file of a run's report that reads trials only, rewritten (module doc)."""
+    from aspjax.sweep import report
+
+    return report.write_outputs(pathlib.Path(folder), load_results(folder), trials_csv=False)
+
+
+def rewrite_tune_folder(folder: str | pathlib.Path) -> list[pathlib.Path]:
+    """An aspjax-tune folder's held-out study (``heldout/``) rewritten, then heldout.csv and
+    heldout.md; the training-arena fitness and the superstition columns (traces) carried over
+    from the previous heldout.md / heldout.csv."""
+    from aspjax.tune import heldout
+    from aspjax.tune.config import load_tune_config
+
+    folder = pathlib.Path(folder)
+    try:
+        tune = load_tune_config(folder / "resolved.yaml")
+    except ConfigError as err:
+        raise FolderError(f"{folder / 'resolved.yaml'}: {err}") from None
+    written = rewrite_folder(folder / "heldout")
+    res = load_results(folder / "heldout")
+    learned_rate = tune.training.rate
+    with open(folder / "learned.csv", newline="") as f:
+        for row in csv.reader(f):
+            if row and row[0] == "rate":
+                learned_rate = float(row[1])
+    rate = heldout.report_rate(tune, learned_rate)
+    old = {(r["matrix"], r["geometry"]): r for r in csv.DictReader(open(folder / "heldout.csv", newline=""))} if (folder / "heldout.csv").exists() else {}
+    rows = heldout.heldout_rows(tune, res, folder / "heldout" / "claims.csv", rate)
+    for r in rows:  # what the traces gave, as the run wrote it
+        for key in ("distractor_weight", "distractor_speed_change"):
+            value = old.get((r["matrix"], r["geometry"]), {}).get(key, "")
+            if value != "":
+                r[key] = float(value)
+    heldout.write_heldout_csv(folder / "heldout.csv", rows)
+    training = heldout.read_training_lines(folder / "heldout.md")
+    (folder / "heldout.md").write_text("\n".join(heldout.heldout_lines(tune, rows, rate, training)) + "\n")
+    return written + [folder / "heldout.csv", folder / "heldout.md"]
+
+
+def report(folder: str | pathlib.Path) -> list[pathlib.Path]:
+    """Rewrite one folder, a sweep's, a study's or an aspjax-tune run's."""
+    folder = pathlib.Path(folder)
+    if not folder.is_dir():
+        raise FolderError(f"{folder} is not a folder")
+    if (folder / "learned.csv").exists() and (folder / "heldout").is_dir():
+        return rewrite_tune_folder(folder)
+    return rewrite_folder(folder)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = CliParser(prog="aspjax-report", description="Rewrite result folders' tables and figures from their trials.csv, without simulating.")
+    parser.add_argument("folders", nargs="+", help="result folders of aspjax-sweep or aspjax-tune, e.g. sweeps/paper")
+    args = parser.parse_args(argv)
+    for folder in args.folders:
+        t0 = time.perf_counter()
+        try:
+            written = report(folder)
+        except (FolderError, OSError) as err:
+            print(f"aspjax-report: error: {err}", file=sys.stderr)
+            return 2
+        print(f"{folder}: rewrote {' '.join(sorted({str(p.relative_to(folder)) for p in written}))} in {time.perf_counter() - t0:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
