@@ -1,100 +1,115 @@
-"""The paper's claims judged on made-up trials: every verdict of every claim is reachable,
-and each follows the numbers (aspjax/sweep/claims.py)."""
-
-import types
+"""The paper's claims judged on made-up trials: each verdict follows the interval of the
+claim's effect over the start poses (aspjax/sweep/claims.py, docs/metrics.md)."""
 
 import numpy as np
 import pytest
 
 from aspjax.metrics import METRIC_COLUMNS
-from aspjax.sweep.claims import VERDICTS, claims, reduction_verdict
+from aspjax.sweep import statistics as st
+from aspjax.sweep.claims import VERDICTS, claims, placebo_verdicts
 from aspjax.sweep.config import SweepConfig
-from aspjax.sweep.tables import group_stats
+from aspjax.sweep.identity import Identities
+from aspjax.sweep.results import Results
 
-CFG = SweepConfig(seeds=2)
-RATES, POSES = CFG.rates, CFG.start_poses
+CFG = SweepConfig(seeds=8)
+RATES, POSES = CFG.rates, CFG.pose_numbers
 
-# A made-up sweep in which every claim agrees: AR 0 bumps 100 times from every start, AR
-# 0.001 is worst among the positive rates and trapped from start 3, AR 0.01 and 1 cut
-# collisions by 70 % and 96 %, ASP doubles the area, turning grows with the rate.
+# A made-up sweep in which every claim of the paper agrees: AR 0 bumps 100 times from every
+# start, AR 0.001 is worst among the positive rates and always trapped, AR 0.01 and 1 cut
+# collisions by 70 % and 96 %, ASP doubles the area, turning grows with the rate. Each seed
+# adds 1 % noise, so the intervals are narrow; the other collision definitions do not change.
 AGREEING = {
     "collisions": lambda rate, pose: {0.0: 100.0, 0.001: 50.0, 0.01: 30.0, 0.1: 10.0, 1.0: 4.0}[rate],
-    "trapped": lambda rate, pose: float(rate == 0.001 and pose == 3),
+    "trapped": lambda rate, pose: float(rate == 0.001),
     "explored_area_m2": lambda rate, pose: 0.5 if rate < 0.01 else 1.0,
     "dead_end_turning_time_s": lambda rate, pose: {0.0: 1.0, 0.001: 2.0, 0.01: 3.0, 0.1: 4.0, 1.0: 5.0}[rate],
 }
 
 
-def verdicts(**changes):
-    """Claim -> verdict for the AGREEING sweep with some metrics replaced by ``changes``."""
+def made_up(noise=0.01, **changes) -> Results:
+    """The AGREEING sweep with some metrics replaced by ``changes``, as a run's Results."""
     values = dict(AGREEING, **changes)
     grid = [(p, r, s) for p in POSES for r in RATES for s in range(CFG.seeds)]
-    pose, rate, _ = (np.array(v) for v in zip(*grid))
-    metrics = {m: np.array([values[m](r, p) if m in values else 1.0 for p, r, _ in grid]) for m in METRIC_COLUMNS}
-    ids = types.SimpleNamespace(pose_number=pose, rate=rate.astype(np.float32))
-    res = types.SimpleNamespace(config=CFG, ids=ids, metrics=metrics, failed=np.zeros(len(grid), bool))
-    found = {c.paper: c.verdict for c in claims(CFG, group_stats(res))}
-    assert len(found) == 6 and set(found.values()) <= set(VERDICTS)
+    pose, rate, seed = (np.array(v) for v in zip(*grid))
+    jitter = 1.0 + noise * np.random.default_rng(0).standard_normal(len(grid))
+    metrics = {m: np.array([values[m](r, p) if m in values else 1.0 for p, r, _ in grid]) * (jitter if m in values and m != "trapped" else 1.0)
+               for m in METRIC_COLUMNS}
+    ids = Identities(pose.astype(np.int32), rate.astype(np.float32), seed.astype(np.int32), np.zeros(len(grid), np.int32))
+    return Results(CFG, [CFG.name], [CFG], ids, metrics, {}, np.zeros(len(grid), bool), -np.ones(len(grid), np.int64), {}, [None], None)
+
+
+def verdicts(res) -> dict[str, str]:
+    found = {c.key: c.verdict for c in claims(res)}
+    assert set(found.values()) <= set(VERDICTS)
     return found
 
 
-def verdict_of(found, words):
-    (match,) = [v for claim, v in found.items() if words in claim]
-    return match
-
-
 def test_a_sweep_that_agrees_gets_agrees_everywhere():
-    assert set(verdicts().values()) == {"agrees"}
+    found = verdicts(made_up())
+    paper = {k: v for k, v in found.items() if not k.endswith(("_refractory", "_contact"))}
+    assert len(paper) == 7 and set(paper.values()) == {"agrees"}
+    # the other collision definitions do not move here: no effect, not agreement
+    assert {v for k, v in found.items() if k.endswith(("_refractory", "_contact"))} == {"no effect"}
 
 
 @pytest.mark.parametrize("at_001, want", [
     ({1: 30.0, 2: 30.0, 3: 30.0}, "agrees"),  # 70 % from every start
-    ({1: 90.0, 2: 0.0, 3: 0.0}, "agrees pooled, not per start"),  # pooled 70 %; per start 10 %, 100 %, 100 %
-    ({1: 80.0, 2: 80.0, 3: 80.0}, "same direction, different size"),  # 20 %
-    ({1: 120.0, 2: 120.0, 3: 120.0}, "disagrees"),  # more collisions than AR 0
+    ({1: 90.0, 2: 0.0, 3: 0.0}, "inconclusive"),  # pooled 70 %, but 10 % from one start: the starts cannot tell
+    ({1: 80.0, 2: 80.0, 3: 80.0}, "other size, same direction"),  # 20 %, clear of 55-85
+    ({1: 100.0, 2: 100.0, 3: 100.0}, "no effect"),  # the same as AR 0 up to noise
+    ({1: 120.0, 2: 120.0, 3: 120.0}, "opposite"),  # more collisions than AR 0
 ])
 def test_reduction_verdicts(at_001, want):
     base = AGREEING["collisions"]
-    found = verdicts(collisions=lambda rate, pose: at_001[pose] if rate == 0.01 else base(rate, pose))
-    assert verdict_of(found, "AR 0.01: about 70%") == want
-    assert verdict_of(found, "AR 1: about 96%") == "agrees"
+    found = verdicts(made_up(collisions=lambda rate, pose: at_001[pose] if rate == 0.01 else base(rate, pose)))
+    assert found["reduction_ar0.01"] == want
+    assert found["reduction_ar1"] == "agrees"
 
 
-def test_reduction_verdict_thresholds():
-    assert reduction_verdict(70.0 + 15.0, 70.0, [85.0]) == "agrees"
-    assert reduction_verdict(70.0 + 15.1, 70.0, [85.1]) == "same direction, different size"
-    assert reduction_verdict(0.0, 70.0, [0.0]) == "disagrees"
-
-
-@pytest.mark.parametrize("collisions_001, trapped, want", [
-    (50.0, lambda rate, pose: float(rate == 0.001 and pose == 3), "agrees"),
-    (50.0, lambda rate, pose: 0.0, "partly"),  # worse, but not from trapping at start 3
-    (1.0, lambda rate, pose: 0.0, "disagrees"),  # better than AR 0.01 and 0.1, no trapping
-])
-def test_slow_rate_verdicts(collisions_001, trapped, want):
+def test_noise_alone_never_agrees():
+    """Rate 0.01 drawn like rate 0 with heavy noise: the interval holds 0, so no verdict fires."""
     base = AGREEING["collisions"]
-    found = verdicts(collisions=lambda rate, pose: collisions_001 if rate == 0.001 else base(rate, pose), trapped=trapped)
-    assert verdict_of(found, "AR 0.001 worse") == want
+    found = verdicts(made_up(noise=0.5, collisions=lambda rate, pose: 100.0 if rate == 0.01 else base(rate, pose)))
+    assert found["reduction_ar0.01"] in ("no effect", "inconclusive")
 
 
-@pytest.mark.parametrize("area_with_asp, want", [(1.0, "agrees"), (2.0, "same direction, different size"), (0.4, "disagrees")])
+@pytest.mark.parametrize("collisions_001, want", [(50.0, "agrees"), (30.0, "no effect"), (10.0, "opposite")])
+def test_slow_rate_verdicts(collisions_001, want):
+    base = AGREEING["collisions"]
+    found = verdicts(made_up(collisions=lambda rate, pose: collisions_001 if rate == 0.001 else base(rate, pose)))
+    assert found["ar0.001_worse"] == want
+
+
+def test_trapping_from_one_start_is_inconclusive_over_three():
+    found = verdicts(made_up(trapped=lambda rate, pose: float(rate == 0.001 and pose == 3)))
+    assert found["ar0.001_trapped"] == "inconclusive"
+
+
+@pytest.mark.parametrize("area_with_asp, want", [(1.0, "agrees"), (2.0, "other size, same direction"), (0.5, "no effect"), (0.3, "opposite")])
 def test_explored_area_verdicts(area_with_asp, want):
-    found = verdicts(explored_area_m2=lambda rate, pose: 0.5 if rate < 0.01 else area_with_asp)
-    assert verdict_of(found, "Explored area") == want
+    found = verdicts(made_up(explored_area_m2=lambda rate, pose: 0.5 if rate < 0.01 else area_with_asp))
+    assert found["area_doubled"] == want
 
 
-@pytest.mark.parametrize("turning, want", [
-    ([1, 2, 3, 4, 5], "agrees"),
-    ([1, 3, 2, 4, 5], "partly"),  # not monotonic, but more at AR 1 than at AR 0
-    ([5, 4, 3, 2, 1], "disagrees"),
-])
+@pytest.mark.parametrize("turning, want", [([1, 2, 3, 4, 5], "agrees"), ([5, 4, 3, 2, 1], "opposite")])
 def test_dead_end_turning_verdicts(turning, want):
-    found = verdicts(dead_end_turning_time_s=lambda rate, pose: float(turning[RATES.index(rate)]))
-    assert verdict_of(found, "turning carefully") == want
+    found = verdicts(made_up(dead_end_turning_time_s=lambda rate, pose: float(turning[RATES.index(rate)])))
+    assert found["dead_end_turning"] == want
 
 
-@pytest.mark.parametrize("spread_at, want", [((), "agrees"), ((0.01, 0.1), "partly"), ((0.01, 0.1, 1.0), "disagrees")])
+@pytest.mark.parametrize("spread_at, want", [((), "agrees"), ((0.1,), "opposite")])
 def test_start_position_verdicts(spread_at, want):
     base = AGREEING["collisions"]
-    found = verdicts(collisions=lambda rate, pose: base(rate, pose) * (1 + 3 * (pose == 3)) if rate in spread_at else base(rate, pose))
-    assert verdict_of(found, "from every start position") == want
+    found = verdicts(made_up(collisions=lambda rate, pose: base(rate, pose) * (1 + 3 * (pose == 3)) if rate in spread_at else base(rate, pose)))
+    assert found["starts_close"] == want
+
+
+def test_placebo_of_a_made_up_sweep_rarely_raises_an_alarm():
+    """Rate-0 trials against rate-0 trials, split by seed parity and at random (40 splits,
+    two reductions): at most 5 % of the verdicts say that something changed."""
+    placebo = placebo_verdicts(made_up(noise=0.2), splits=40)
+    assert set(placebo) >= {"reduction_ar0.01", "reduction_ar1", "ar0.001_worse", "area_doubled", "dead_end_turning"}
+    got = placebo["reduction_ar0.01"] + placebo["reduction_ar1"]
+    assert len(got) == 80
+    alarms = sum(p.verdict in st.FALSE_ALARMS for p in got)
+    assert alarms <= 4, [p.verdict for p in got]

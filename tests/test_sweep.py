@@ -12,25 +12,17 @@ import pytest
 import yaml
 
 from aspjax.sweep import checkpoints, load_config, run
-from aspjax.sweep.claims import OTHER_COLLISION_DEFINITIONS, VERDICTS, claims, reduction_claims
+from aspjax.sweep.claims import VERDICTS, claims
 from aspjax.sweep.cli import main as sweep_main
 from aspjax.sweep.config import from_dict
+from aspjax.sweep.report_cli import load_results
+from aspjax.sweep.report_cli import main as report_main
 from aspjax.sweep.results import differing_results
 
 TRIAL_COLUMNS = ["trial", "start_pose", "rate", "seed", "collisions", "contact_time_s", "explored_area_m2", "path_length_m", "dead_end_time_s",
                  "dead_end_turning_time_s", "confined", "confined_at_s", "mean_conditioned_weight", "degree_of_association", "trapped", "trapped_at_s",
                  "collisions_refractory", "rest_time_s", "free_time_s", "failed", "failed_step"]
 OUTPUTS = ["resolved.yaml", "trials.csv", "summary.csv", "summary.md", "fig2.png", "explored_area.png", "association.png", "trajectories.png"]
-
-
-def summary_rows(read_csv, path):
-    """summary.csv back as group rows (numbers as floats, start_pose an int or "all")."""
-    rows = []
-    for r in read_csv(path):
-        row = {k: float(v) for k, v in r.items() if k not in ("start_pose", "n")}
-        row.update(start_pose=r["start_pose"] if r["start_pose"] == "all" else int(r["start_pose"]), n=int(r["n"]))
-        rows.append(row)
-    return rows
 
 
 def test_smoke_end_to_end(tmp_path, capsys, smoke, read_csv):
@@ -51,16 +43,19 @@ def test_smoke_end_to_end(tmp_path, capsys, smoke, read_csv):
     assert all(r["failed"] == "0" for r in rows)
     summary = read_csv(out / "summary.csv")
     assert len(summary) == 5 * 4 and "collisions_change_pct" in summary[0]
-    # the claims table holds every claim with the verdict its numbers give
+    # the claims table holds every claim with the verdict its trials give (the paper's six,
+    # the trapping clause, then the two reductions under each other definition of a collision)
     md = (out / "summary.md").read_text()
-    shown = [line.split(" | ")[2].strip("*") for line in md.splitlines() if line.startswith("| ") and " | **" in line]
-    config, rows = load_config(smoke), summary_rows(read_csv, out / "summary.csv")
-    expected = [c.verdict for c in claims(config, rows)]
-    assert len(expected) == 6 and set(expected) <= set(VERDICTS)
-    # then the two reductions under each other definition of a collision
-    others = [c.verdict for m in OTHER_COLLISION_DEFINITIONS for c in reduction_claims(config, rows, m)]
-    assert len(others) == 4
-    assert shown == expected + others
+    table = md.split("## The paper's claims, point by point")[1].split("**False alarms")[0]
+    shown = [line.split(" | ")[2].strip("*") for line in table.splitlines() if line.startswith("| ") and " | **" in line]
+    expected = [c.verdict for c in claims(load_results(out))]
+    assert len(expected) == 11 and set(expected) <= set(VERDICTS)
+    assert shown == expected
+    assert "False alarms, measured" in md and "99% CI" in md
+    # the report rewritten from trials.csv alone is the run's, byte for byte
+    before = {name: (out / name).read_bytes() for name in OUTPUTS}
+    assert report_main([str(out)]) == 0
+    assert {name: (out / name).read_bytes() for name in OUTPUTS} == before
     assert load_config(out / "resolved.yaml").fingerprint() == load_config(smoke).fingerprint()
 
 

@@ -57,6 +57,12 @@ class Comparison:
     effect: Callable[[np.ndarray], np.ndarray]
     band: tuple[float, float] | None
     unit: str = "%"  # of the effect: % or points
+    #: ``effect`` gives several contrasts (..., m) and the claim is that all of them hold: its
+    #: effect is their minimum, its interval [min of the lows, min of the highs] of the m
+    #: contrasts' intervals at the Bonferroni level 1 - (1 - level) / m, a simultaneous
+    #: interval. (A bootstrap of the minimum itself is biased below 0 when nothing differs:
+    #: docs/metrics.md.)
+    simultaneous: bool = False
 
 
 def is_paper_setup(cfg) -> bool:
@@ -77,7 +83,9 @@ def _reduction(a):
 
 
 def _worse(a):
-    return 100.0 * (a[..., 0] / np.max(a[..., 1:], axis=-1) - 1.0)
+    """(..., others): AR 0.001 against each other positive AR, in % more collisions; the
+    claim is their minimum (:attr:`Comparison.simultaneous`)."""
+    return 100.0 * (a[..., :1] / a[..., 1:] - 1.0)
 
 
 def _more_trapped(a):
@@ -111,7 +119,8 @@ def comparisons(cfg) -> list[Comparison]:
                                       metric, (0.0, rate), _reduction, (paper - AGREE_POINTS, paper + AGREE_POINTS)))
     positive = tuple(x for x in rates if x > 0.001)
     if 0.001 in rates and positive:
-        out.append(Comparison("ar0.001_worse", "AR 0.001 worse than the other positive ARs", "collisions", (0.001, *positive), _worse, None))
+        out.append(Comparison("ar0.001_worse", "AR 0.001 worse than the other positive ARs", "collisions", (0.001, *positive), _worse, None,
+                              simultaneous=True))
         out.append(Comparison("ar0.001_trapped", "... because the robot gets trapped in a corner (AR 0.001 trapped more often than the other positive ARs)",
                               "trapped", (0.001, *positive), _more_trapped, None, "points"))
     with_asp = tuple(x for x in rates if x >= 0.01)
@@ -126,9 +135,19 @@ def comparisons(cfg) -> list[Comparison]:
 def judge(spec: Comparison, arms: list[list[np.ndarray]], rng: np.random.Generator, n_resamples: int = st.RESAMPLES,
           statistic: str = "mean") -> tuple[float, float, float, str]:
     """(effect, low, high, verdict) of ``spec`` on ``arms`` (one per rate, units aligned):
-    the interval at the verdicts' level (:data:`~aspjax.sweep.statistics.VERDICT_CONFIDENCE`)."""
-    point, lo, hi = st.cluster_bootstrap(arms, spec.effect, rng, statistic, n_resamples, st.VERDICT_CONFIDENCE)
-    return point, lo, hi, st.verdict(lo, hi, spec.band)
+    the interval at the verdicts' level (:data:`~aspjax.sweep.statistics.VERDICT_CONFIDENCE`),
+    simultaneous over the contrasts of a :attr:`Comparison.simultaneous` claim."""
+    if not spec.simultaneous:
+        point, lo, hi = st.cluster_bootstrap(arms, spec.effect, rng, statistic, n_resamples, st.VERDICT_CONFIDENCE)
+        return point, lo, hi, st.verdict(lo, hi, spec.band)
+    pooled = np.array([st.aggregate(np.concatenate(arm), statistic) for arm in arms])
+    with np.errstate(all="ignore"):
+        points = spec.effect(pooled)
+        reps = spec.effect(st.resample_arms(arms, rng, n_resamples, statistic))
+    level = 1.0 - (1.0 - st.VERDICT_CONFIDENCE) / points.shape[-1]
+    intervals = np.array([st.percentile_interval(reps[:, j], level) for j in range(points.shape[-1])])
+    lo, hi = float(np.min(intervals[:, 0])), float(np.min(intervals[:, 1]))
+    return float(np.min(points)), lo, hi, st.verdict(lo, hi, spec.band)
 
 
 def _fmt(point, lo, hi, unit):
@@ -144,9 +163,15 @@ def _per_start(res, spec: Comparison, base_seed: int, name: str) -> list[tuple[i
         if any(len(s) == 0 for s in samples):
             continue
         with np.errstate(all="ignore"):
-            point = float(spec.effect(np.array([s.mean() for s in samples])))
-        lo, hi = st.seed_contrast_interval(lambda *m: spec.effect(np.stack(m, axis=-1)), samples, st.stream(base_seed, name, spec.key, "start", pose),
-                                           st.VERDICT_CONFIDENCE)
+            point = float(np.min(spec.effect(np.array([s.mean() for s in samples]))))
+        rng = st.stream(base_seed, name, spec.key, "start", pose)
+        if spec.simultaneous:  # each contrast at the Bonferroni level, as in judge()
+            m = len(samples) - 1
+            ends = [st.seed_contrast_interval(lambda *x, j=j: spec.effect(np.stack(x, axis=-1))[..., j], samples, rng,
+                                              1.0 - (1.0 - st.VERDICT_CONFIDENCE) / m) for j in range(m)]
+            lo, hi = min(e[0] for e in ends), min(e[1] for e in ends)
+        else:
+            lo, hi = st.seed_contrast_interval(lambda *x: spec.effect(np.stack(x, axis=-1)), samples, rng, st.VERDICT_CONFIDENCE)
         out.append((pose, point, lo, hi, st.verdict(lo, hi, spec.band)))
     return out
 
@@ -300,7 +325,7 @@ def false_alarm_lines(placebo: dict[str, list[Placebo]], papers: dict[str, str],
     alarms = sum(p.verdict in st.FALSE_ALARMS for got in placebo.values() for p in got)
     lines = ["", f"**False alarms, measured**: each comparison claim judged again on placebos where nothing differs (rate-0 trials of each start "
                  f"dealt into the claim's arms by seed, in seed order and after random permutations within each start{extra}); "
-                 f"'agrees' or 'opposite' there is a false alarm. All claims: {alarms} of {total} ({100 * alarms / max(total, 1):.1f}%; "
+                 f"any verdict that says something changed ('agrees', 'other size, same direction', 'opposite') is a false alarm. All claims: {alarms} of {total} ({100 * alarms / max(total, 1):.1f}%; "
                  f"target: at most 5%). The median width of the placebos' intervals is what the rule's power is limited by: a true effect "
                  "smaller than about half of it reads 'no effect' or 'inconclusive'.", "",
              "| claim | placebos | " + " | ".join(VERDICTS) + " | false alarms | median interval width |", "|---|---|" + "---|" * len(VERDICTS) + "---|---|"]
@@ -315,7 +340,7 @@ def false_alarm_lines(placebo: dict[str, list[Placebo]], papers: dict[str, str],
 
 
 def placebo_summary(placebo: dict[str, list[Placebo]]) -> dict[str, float]:
-    """Claim key -> its false-alarm rate (fraction of its placebos judged agrees or opposite)."""
+    """Claim key -> its false-alarm rate (the fraction of its placebos with a verdict of change)."""
     return {k: (sum(p.verdict in st.FALSE_ALARMS for p in got) / len(got) if got else np.nan) for k, got in placebo.items()}
 
 

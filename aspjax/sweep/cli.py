@@ -2,9 +2,11 @@
 
     aspjax-sweep configs/paper.yaml [--seeds N] [--duration S] [--block-trials B] [--out DIR] [--fresh] [--quiet]
         [--devices N] [--cpu-devices N] [--coordinator HOST:PORT --num-processes P --process-id I]
-        [--compile-cache DIR | --no-compile-cache] [--ignore-memory-estimate]
+        [--compile-cache DIR | --no-compile-cache] [--ignore-memory-estimate] [--report-only]
 
 A plain sweep is a study of one variant: one run, one set of files (aspjax/sweep/report.py).
+``--report-only`` simulates nothing: it rewrites the output folder's tables and figures from
+its trials.csv (``aspjax-report``, aspjax/sweep/report_cli.py).
 The first line gives the trial count, env-steps, programs, device layout, waves and a memory
 estimate; a sweep whose estimate exceeds the available memory is refused before anything is
 written.
@@ -105,6 +107,20 @@ def default_cpu_devices(config) -> int:
     return max(1, min(cores, blocks))
 
 
+def _report_only(config, out: pathlib.Path) -> int:
+    """``--report-only``: the folder's report rewritten from its trials.csv, if it holds this config's run."""
+    from aspjax.sweep import report_cli
+    from aspjax.sweep.config import ConfigError, load_config
+
+    try:
+        held = load_config(out / "resolved.yaml", on_note=lambda message: None).fingerprint()
+    except (ConfigError, OSError):
+        held = None
+    if held != config.fingerprint():
+        return _error(f"{out} holds no finished run of this config (resolved.yaml differs or is missing); --report-only rewrites a finished run's report")
+    return report_cli.main([str(out)])
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = CliParser(prog="aspjax-sweep", description="Run a conditioning sweep (start poses x association rates x seeds) as one batched rollout.")
     parser.add_argument("config", help="sweep YAML, e.g. configs/paper.yaml")
@@ -120,6 +136,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--num-processes", type=int, help="multi-host run: number of processes")
     parser.add_argument("--process-id", type=int, help="multi-host run: this process's index, 0..num-processes-1")
     parser.add_argument("--ignore-memory-estimate", action="store_true", help="run even when the estimated memory exceeds what is available")
+    parser.add_argument("--report-only", action="store_true", help="simulate nothing: rewrite --out's tables and figures from its trials.csv (aspjax-report)")
     compile_cache.add_arguments(parser)
     args = parser.parse_args(argv)
     t_start = time.perf_counter()
@@ -150,6 +167,8 @@ def main(argv: list[str] | None = None) -> int:
         return _error(err)
     for message in notes if lead else []:
         print(f"aspjax-sweep: note: {message}", file=sys.stderr)
+    if args.report_only:
+        return _report_only(config, pathlib.Path(args.out) if args.out else pathlib.Path("sweeps") / config.name)
 
     import jax
 

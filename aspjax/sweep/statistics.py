@@ -42,8 +42,10 @@ PLACEBO_RESAMPLES = 2_000  # of each placebo split's interval (it is judged, not
 #: The verdicts of a claim, from its effect's interval (:func:`verdict`).
 AGREES, OTHER_SIZE, NO_EFFECT, OPPOSITE, INCONCLUSIVE = "agrees", "other size, same direction", "no effect", "opposite", "inconclusive"
 VERDICTS = (AGREES, OTHER_SIZE, NO_EFFECT, OPPOSITE, INCONCLUSIVE)
-#: The verdicts that are false alarms when nothing changed (the placebo's).
-FALSE_ALARMS = (AGREES, OPPOSITE)
+#: The verdicts that are false alarms when nothing changed (the placebo's): every verdict
+#: that says something changed ("other size, same direction" too, stricter than agrees /
+#: opposite alone).
+FALSE_ALARMS = (AGREES, OTHER_SIZE, OPPOSITE)
 #: |effect| below this (in the effect's unit: % or percentage points) is "no effect".
 NO_EFFECT_MARGIN = 15.0
 #: The unit of a pooled interval, as the tables name it.

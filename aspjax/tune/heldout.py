@@ -15,6 +15,7 @@ import pathlib
 import numpy as np
 
 from aspjax.metrics import rate_str
+from aspjax.sweep import statistics as st
 from aspjax.sweep.claims import HOLDS
 from aspjax.train.network import N_SONAR, N_TOUCH
 from aspjax.tune.config import TuneConfig
@@ -79,11 +80,14 @@ def superstition(res, rows: np.ndarray) -> dict[str, float]:
 
 def heldout_rows(tune: TuneConfig, res, claims_csv: pathlib.Path, rate: float) -> list[dict]:
     """heldout.csv: per matrix (and ar0) and geometry ("all" pooled), the metrics at ``rate``
-    (ar0: at 0), the tune's fitness on these trials, the claims held over the study and the
-    superstition measures."""
+    (ar0: at 0) as mean, std, median, IQM and the mean's 95 % interval over the units (a
+    geometry's start poses; pooled, the (geometry, start) pairs: the two-stage bootstrap),
+    the tune's fitness on these trials with its interval, the claims held over the study
+    and the superstition measures."""
     held = _claims_held(claims_csv)
     labels = [g.label(tune.sweep()) for g in tune.heldout.geometries]
     ids, metrics, ok = res.ids, res.metrics, ~res.failed
+    base_seed = res.config.base_seed
     out = []
     for name in ROWS:
         matrix = "table1" if name == "ar0" else name
@@ -91,12 +95,27 @@ def heldout_rows(tune: TuneConfig, res, claims_csv: pathlib.Path, rate: float) -
         for geometry in ["all", *labels]:
             variants = [i for i, v in enumerate(res.names) if v.split(" ", 1)[0] == matrix and (geometry == "all" or v.endswith(geometry))]
             rows = np.flatnonzero(np.isin(ids.variant, variants) & np.isclose(ids.rate, at) & ok)
-            row = {"matrix": name, "geometry": geometry, "rate": at, "n": len(rows)}
-            for m in METRICS:
+            row = {"matrix": name, "geometry": geometry, "rate": at, "n": len(rows),
+                   "interval_unit": "(geometry, start) pairs" if geometry == "all" else "start poses"}
+            row["units"] = len({(int(ids.variant[i]), int(ids.pose_number[i])) for i in rows})
+            # the units: every (variant, start) of the group, each with its trials' metrics
+            units = []
+            for v in variants:
+                for pose in res.configs[v].pose_numbers:
+                    sel = rows[(ids.variant[rows] == v) & (ids.pose_number[rows] == pose)]
+                    units.append(np.stack([np.asarray(metrics[m], np.float64)[sel] for m in METRICS], axis=-1))
+            reps = st.resample_arms([units], st.stream(base_seed, "heldout", name, geometry))[:, 0]
+            for j, m in enumerate(METRICS):
                 x = np.asarray(metrics[m], np.float64)[rows]
                 row[f"{m}_mean"], row[f"{m}_std"] = float(x.mean()), float(x.std(ddof=1)) if len(x) > 1 else 0.0
+                row[f"{m}_median"], row[f"{m}_iqm"] = float(np.median(x)), float(st.iqm(x))
+                row[f"{m}_ci_low"], row[f"{m}_ci_high"] = st.percentile_interval(reps[:, j])
             row["fitness"] = float(fitness_of({m: metrics[m][rows] for m in METRICS}, np.zeros(len(rows), np.int64), 1,
                                               tune.training.contact_weight)[0])
+            w = tune.training.contact_weight
+            with np.errstate(all="ignore"):
+                fit = (reps[:, 0] + w * reps[:, 1]) / np.maximum(reps[:, 3], 1e-3)
+            row["fitness_ci_low"], row["fitness_ci_high"] = st.percentile_interval(fit)
             k = [held[res.names[v]] for v in variants] if name != "ar0" else []
             row["claims_held"] = f"{sum(a for a, _ in k)}/{sum(b for _, b in k)}" if k else ""
             row.update(superstition(res, rows))
@@ -115,17 +134,22 @@ def write_heldout_csv(path: pathlib.Path, rows: list[dict]) -> None:
 def heldout_lines(tune: TuneConfig, rows: list[dict], rate: float, training: list[dict]) -> list[str]:
     """heldout.md: the pooled table, per geometry, the training arenas' check, the superstitions."""
     base = tune.sweep()
-    fmt = lambda r, m, f="{:.1f}": (f + " ± " + f).format(r[f"{m}_mean"], r[f"{m}_std"])
+    fmt = lambda r, m, f="{:.1f}": (f + " ± " + f + "; " + f + "; " + f + "; [" + f + ", " + f + "]").format(
+        *(r[f"{m}_{s}"] for s in ("mean", "std", "median", "iqm", "ci_low", "ci_high")))
     lines = [f"# Held-out test of the learned sensitivity matrix ({tune.name})", "",
              f"Held-out geometries (never trained on): {', '.join(g.label(base) for g in tune.heldout.geometries)}; "
              f"{len(base.pose_numbers)} starts x {base.seeds} seeds x {base.duration:g} s per rate. Rows at AR {rate_str(rate)} "
              "(the training rate); `ar0`: the same trials at AR 0, which no matrix changes. Fitness: the search's, "
              f"(collisions + {tune.training.contact_weight:g} x contact s) per metre driven, lower is better. Claims held: the study's "
              "verdicts (heldout/claims.md) over every rate and geometry.", "",
-             "| matrix | geometry | collisions | contact (s) | explored area (m²) | path (m) | fitness | claims held |", "|---|---|---|---|---|---|---|---|"]
+             "Each cell: mean ± std; median; IQM (interquartile mean); [95% interval of the mean over the units]. The units are the start poses "
+             "of a geometry (its rows), and the (geometry, start) pairs for `all` (two-stage bootstrap: units, then seeds); the seeds of one start "
+             "are nearly repeats, so the interval is over the units, never over trials.", "",
+             "| matrix | geometry | units | collisions | contact (s) | explored area (m²) | path (m) | fitness [95% CI] | claims held |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append(f"| {r['matrix']} | {r['geometry']} | {fmt(r, 'collisions')} | {fmt(r, 'contact_time_s')} | {fmt(r, 'explored_area_m2', '{:.2f}')} | "
-                     f"{fmt(r, 'path_length_m')} | {r['fitness']:.2f} | {r['claims_held'] or '-'} |")
+        lines.append(f"| {r['matrix']} | {r['geometry']} | {r['units']} | {fmt(r, 'collisions')} | {fmt(r, 'contact_time_s')} | {fmt(r, 'explored_area_m2', '{:.2f}')} | "
+                     f"{fmt(r, 'path_length_m')} | {r['fitness']:.2f} [{r['fitness_ci_low']:.2f}, {r['fitness_ci_high']:.2f}] | {r['claims_held'] or '-'} |")
     if training:
         lines += ["", "## On the training arenas (fresh seeds, the search's own fitness)", "",
                   "| matrix | fitness | trials |", "|---|---|---|"]

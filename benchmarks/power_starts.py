@@ -1,0 +1,84 @@
+"""How many random starts (and seeds per start) configs/paper_starts.yaml needs: the power
+argument, from pilot data only (the committed robustness study), fixed before that sweep runs.
+
+Criterion, stated first: the verdicts read a 99 % interval (docs/metrics.md), and a
+reduction can only be told to "agree" with the paper when its interval fits inside the
+band, 30 percentage points wide (the paper's value ± 15). So we want the **median 99 %
+two-stage interval width of the AR-1 and AR-0.01 reductions to be at most 20 points** (room
+for the interval to sit inside the band), at the fewest trials.
+
+Two pilots, and the design must meet the target under both: (a) the committed paper sweep's
+three starts (this very geometry: bay, 0.9 m, 0.3 m; one of the three traps the AR-0 robot);
+(b) the robustness study's six kinematic `bay` variants (widths 0.55 / 0.7 / 0.9 m, depths
+0.1 / 0.3 m; 18 seeded random starts, most of which trap the AR-0 robot in the narrower
+geometries). Each simulated experiment draws k starts from a pilot with replacement and n
+of each start's 30 seeds without replacement, and computes the 99 % two-stage interval
+(2,000 resamples) of both reductions; 100 experiments per (k, n).
+
+    python benchmarks/power_starts.py            # ~2 min on a 2-core machine
+"""
+
+from __future__ import annotations
+
+import pathlib
+import sys
+
+import numpy as np
+
+from aspjax.sweep import statistics as st
+from aspjax.sweep.claims import _reduction
+from aspjax.sweep.report_cli import load_results
+from aspjax.sweep.tables import unit_values
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+PILOT = [f"bay w={w} d={d} drive=kinematic" for w in (0.55, 0.7, 0.9) for d in (0.1, 0.3)]
+STARTS = (10, 20, 30, 40, 60)
+SEEDS = (2, 4, 8)
+TARGET = 20.0  # median 99 % interval width, percentage points
+EXPERIMENTS = 100
+
+
+def pilot_pool(folder: pathlib.Path, variants=None) -> dict[float, list[np.ndarray]]:
+    """rate -> one array of collision counts per pilot start (its 30 seeds), of ``variants`` (all: None)."""
+    res = load_results(folder)
+    pool: dict[float, list[np.ndarray]] = {0.0: [], 0.01: [], 1.0: []}
+    for v, name in enumerate(res.names):
+        if variants is None or name in variants:
+            view = res.variant(v)
+            for rate in pool:
+                pool[rate] += unit_values(view, "collisions", rate)
+    return pool
+
+
+def widths(pool, k: int, n: int, rng: np.random.Generator) -> dict[float, float]:
+    """Median 99 % interval width of each reduction over simulated experiments of k starts x n seeds."""
+    out = {}
+    for rate in (0.01, 1.0):
+        got = []
+        for e in range(EXPERIMENTS):
+            starts = rng.integers(0, len(pool[0.0]), k)
+            arms = [[pool[r][s][rng.choice(len(pool[r][s]), n, replace=False)] for s in starts] for r in (0.0, rate)]
+            _, lo, hi = st.cluster_bootstrap(arms, _reduction, rng, n_resamples=2000, level=st.VERDICT_CONFIDENCE)
+            got.append(hi - lo)
+        out[rate] = float(np.median(got))
+    return out
+
+
+def main() -> int:
+    pilots = {"paper sweep (3 starts)": pilot_pool(ROOT / "sweeps" / "paper"),
+              "robustness bay, kinematic (18 starts)": pilot_pool(ROOT / "sweeps" / "robustness", PILOT)}
+    for name, pool in pilots.items():
+        print(f"pilot {name}: AR-0 start means {np.round(sorted(u.mean() for u in pool[0.0]), 1).tolist()}")
+    rng = np.random.default_rng(0)
+    print("| starts | seeds | trials (x 5 ARs) | " + " | ".join(f"{p}: AR 0.01 / AR 1 width" for p in pilots) + " | meets the target |")
+    print("|---|---|---|" + "---|" * len(pilots) + "---|")
+    for k in STARTS:
+        for n in SEEDS:
+            w = [widths(pool, k, n, rng) for pool in pilots.values()]
+            ok = max(max(x.values()) for x in w) <= TARGET
+            print(f"| {k} | {n} | {k * n * 5} | " + " | ".join(f"{x[0.01]:.1f} / {x[1.0]:.1f}" for x in w) + f" | {'yes' if ok else 'no'} |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,108 @@
+"""The intervals and the verdict rule (aspjax/sweep/statistics.py): scipy's bootstrap over
+seeds, the two-stage bootstrap's coverage against a naive one, the rule on synthetic
+intervals, the false-alarm rate and aspjax-report on a committed sweep."""
+
+import shutil
+
+import numpy as np
+import pytest
+import scipy.stats
+
+from aspjax.sweep import statistics as st
+from aspjax.sweep.claims import placebo_summary, placebo_verdicts
+from aspjax.sweep.report_cli import load_results
+from aspjax.sweep.cli import main as sweep_main
+from aspjax.sweep.report_cli import main as report_main
+
+
+def test_per_start_interval_is_scipys():
+    rng = np.random.default_rng(1)
+    rows = [rng.gamma(2.0, 10.0, 30), rng.normal(5.0, 1.0, 30), np.full(30, 7.0), rng.normal(0.0, 1.0, 12)]
+    got = st.seed_intervals(rows, 123)
+    for row, (lo, hi) in zip(rows, got):
+        if np.all(row == row[0]):
+            assert lo == hi == row[0]  # BCa is undefined on a constant sample: its value twice
+            continue
+        want = scipy.stats.bootstrap((row,), np.mean, n_resamples=st.RESAMPLES, confidence_level=st.CONFIDENCE, method="BCa",
+                                     rng=np.random.default_rng(123)).confidence_interval
+        assert (lo, hi) == pytest.approx((want.low, want.high), rel=1e-12)
+    a, b = rng.normal(10, 1, 30), rng.normal(20, 2, 30)
+    effect = lambda x, y: 100 * (1 - x / y)
+    want = scipy.stats.bootstrap((a, b), lambda x, y, axis: effect(x.mean(axis), y.mean(axis)), n_resamples=st.RESAMPLES,
+                                 confidence_level=st.CONFIDENCE, rng=np.random.default_rng(9)).confidence_interval
+    assert st.seed_contrast_interval(effect, [a, b], 9) == pytest.approx((want.low, want.high), rel=1e-12)
+
+
+def _two_level(rng, units=20, seeds=10):
+    """Units with effects N(0, 1), seeds nearly repeats within them (N(0, 0.1)): true mean 0."""
+    return [rng.normal(0.0, 1.0) + rng.normal(0.0, 0.1, seeds) for _ in range(units)]
+
+
+def test_cluster_bootstrap_covers_and_the_naive_one_does_not():
+    rng = np.random.default_rng(2026)
+    cluster = naive = 0
+    for i in range(200):
+        data = _two_level(rng)
+        _, lo, hi = st.cluster_bootstrap([data], lambda a: a[..., 0], st.stream(i, "coverage"), n_resamples=1000)
+        cluster += lo <= 0.0 <= hi
+        trials = np.concatenate(data)  # every trial as if independent
+        means = trials[rng.integers(0, len(trials), (1000, len(trials)))].mean(axis=1)
+        naive += np.percentile(means, 2.5) <= 0.0 <= np.percentile(means, 97.5)
+    assert cluster >= 180, cluster  # >= 90 % of 200
+    assert naive < 160, naive  # the trial-level bootstrap is overconfident here
+
+
+def test_pairing_by_unit_is_kept():
+    """A contrast between two rates in the same units: a constant 50 % reduction in every unit,
+    however different the units are, has a narrow interval."""
+    rng = np.random.default_rng(3)
+    base = [rng.lognormal(3, 1.5) * (1 + 0.01 * rng.standard_normal(10)) for _ in range(5)]
+    half = [0.5 * b for b in base]
+    point, lo, hi = st.cluster_bootstrap([base, half], lambda a: 100 * (1 - a[..., 1] / a[..., 0]), st.stream(0, "pairing"))
+    assert point == pytest.approx(50, abs=0.5) and 48 < lo <= hi < 52
+
+
+@pytest.mark.parametrize("interval, band, want", [
+    ((90.0, 99.0), (81.0, 111.0), "agrees"),  # clear agreement
+    ((20.0, 40.0), (55.0, 85.0), "other size, same direction"),
+    ((-60.0, -20.0), (55.0, 85.0), "opposite"),  # clear opposite
+    ((-5.0, 8.0), (55.0, 85.0), "no effect"),  # noise only: never "agrees"
+    ((-40.0, 97.0), (81.0, 111.0), "inconclusive"),  # too wide to tell
+    ((11.0, 97.0), (81.0, 111.0), "inconclusive"),  # fewer, but of which size?
+    ((5.0, 30.0), None, "agrees"),  # a direction-only claim
+])
+def test_verdict_rule(interval, band, want):
+    assert st.verdict(*interval, band) == want
+
+
+def test_iqm_is_rliables():
+    x = np.arange(1.0, 21.0)
+    assert st.iqm(x) == pytest.approx(np.mean(np.sort(x)[5:15]))
+    rows = np.array([[1.0, 2.0, 3.0, 4.0, 100.0, np.nan, np.nan, np.nan], [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]])
+    from aspjax.sweep.statistics import _sorted_rows_stat  # the NaN-aware row statistic: scipy on the valid part
+    assert _sorted_rows_stat(rows, "iqm") == pytest.approx([st.iqm(rows[0, :5]), st.iqm(rows[1])])
+
+
+def test_placebo_rate_of_the_committed_paper_sweep(root):
+    placebo = placebo_verdicts(load_results(root / "sweeps" / "paper"), splits=10)
+    rates = placebo_summary(placebo)
+    assert len(rates) == 10 and all(len(got) == 10 for got in placebo.values())
+    assert max(rates.values()) <= 0.05, rates
+
+
+def test_report_only_reproduces_a_committed_folder(root, tmp_path):
+    folder = tmp_path / "paper"
+    shutil.copytree(root / "sweeps" / "paper", folder)
+    before = {p.name: p.read_bytes() for p in folder.iterdir()}
+    assert report_main([str(folder)]) == 0
+    assert {p.name: p.read_bytes() for p in folder.iterdir()} == before
+    assert sweep_main([str(root / "configs" / "paper.yaml"), "--report-only", "--out", str(folder)]) == 0
+    assert {p.name: p.read_bytes() for p in folder.iterdir()} == before
+    # another config's folder is refused in one line, and nothing is written
+    assert sweep_main([str(root / "configs" / "paper_corridor.yaml"), "--report-only", "--out", str(folder)]) == 2
+    assert {p.name: p.read_bytes() for p in folder.iterdir()} == before
+
+
+def test_report_refuses_a_folder_without_trials(tmp_path, capsys):
+    assert report_main([str(tmp_path)]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
