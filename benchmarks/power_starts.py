@@ -27,7 +27,7 @@ import numpy as np
 
 from aspjax.sweep import statistics as st
 from aspjax.sweep.claims import _reduction
-from aspjax.sweep.report_cli import load_results
+from aspjax.sweep.reload import load_results
 from aspjax.sweep.tables import unit_values
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]

@@ -10,9 +10,9 @@ import scipy.stats
 
 from aspjax.sweep import statistics as st
 from aspjax.sweep.claims import placebo_summary, placebo_verdicts
-from aspjax.sweep.report_cli import load_results
+from aspjax.sweep.reload import load_results
 from aspjax.sweep.cli import main as sweep_main
-from aspjax.sweep.report_cli import main as report_main
+from aspjax.report import main as report_main
 
 
 def test_per_start_interval_is_scipys():
@@ -50,6 +50,20 @@ def test_cluster_bootstrap_covers_and_the_naive_one_does_not():
         naive += np.percentile(means, 2.5) <= 0.0 <= np.percentile(means, 97.5)
     assert cluster >= 180, cluster  # >= 90 % of 200
     assert naive < 160, naive  # the trial-level bootstrap is overconfident here
+
+
+def test_two_stage_resampling_is_the_loop_it_vectorises():
+    """resample_arms against a plain loop over the same draws, on units of unequal size."""
+    rng = np.random.default_rng(4)
+    arms = [[rng.normal(size=n) for n in (3, 5, 4)], [rng.normal(size=n) for n in (2, 5, 1)]]
+    got = st.resample_arms(arms, np.random.default_rng(7), n_resamples=50, statistic="iqm")
+    draw = np.random.default_rng(7)
+    units = draw.integers(0, 3, (50, 3))
+    for a, arm in enumerate(arms):
+        u = draw.random((50, 3, max(len(v) for v in arm)))
+        for b in range(50):
+            pooled = np.concatenate([arm[j][(u[b, s, :len(arm[j])] * len(arm[j])).astype(int)] for s, j in enumerate(units[b])])
+            assert got[b, a] == pytest.approx(st.iqm(pooled))
 
 
 def test_pairing_by_unit_is_kept():

@@ -15,8 +15,8 @@ from aspjax.sweep import checkpoints, load_config, run
 from aspjax.sweep.claims import VERDICTS, claims
 from aspjax.sweep.cli import main as sweep_main
 from aspjax.sweep.config import from_dict
-from aspjax.sweep.report_cli import load_results
-from aspjax.sweep.report_cli import main as report_main
+from aspjax.sweep.reload import load_results
+from aspjax.report import main as report_main
 from aspjax.sweep.results import differing_results
 
 TRIAL_COLUMNS = ["trial", "start_pose", "rate", "seed", "collisions", "contact_time_s", "explored_area_m2", "path_length_m", "dead_end_time_s",

@@ -6,7 +6,7 @@
 
 A plain sweep is a study of one variant: one run, one set of files (aspjax/sweep/report.py).
 ``--report-only`` simulates nothing: it rewrites the output folder's tables and figures from
-its trials.csv (``aspjax-report``, aspjax/sweep/report_cli.py).
+its trials.csv (aspjax/sweep/reload.py; ``aspjax-report FOLDER`` does the same for any folder).
 The first line gives the trial count, env-steps, programs, device layout, waves and a memory
 estimate; a sweep whose estimate exceeds the available memory is refused before anything is
 written.
@@ -109,8 +109,8 @@ def default_cpu_devices(config) -> int:
 
 def _report_only(config, out: pathlib.Path) -> int:
     """``--report-only``: the folder's report rewritten from its trials.csv, if it holds this config's run."""
-    from aspjax.sweep import report_cli
     from aspjax.sweep.config import ConfigError, load_config
+    from aspjax.sweep.reload import FolderError, rewrite_folder
 
     try:
         held = load_config(out / "resolved.yaml", on_note=lambda message: None).fingerprint()
@@ -118,7 +118,13 @@ def _report_only(config, out: pathlib.Path) -> int:
         held = None
     if held != config.fingerprint():
         return _error(f"{out} holds no finished run of this config (resolved.yaml differs or is missing); --report-only rewrites a finished run's report")
-    return report_cli.main([str(out)])
+    t0 = time.perf_counter()
+    try:
+        written = rewrite_folder(out)
+    except (FolderError, OSError) as err:
+        return _error(err)
+    print(f"{out}: rewrote {' '.join(p.name for p in written)} in {time.perf_counter() - t0:.1f} s")
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -136,7 +142,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--num-processes", type=int, help="multi-host run: number of processes")
     parser.add_argument("--process-id", type=int, help="multi-host run: this process's index, 0..num-processes-1")
     parser.add_argument("--ignore-memory-estimate", action="store_true", help="run even when the estimated memory exceeds what is available")
-    parser.add_argument("--report-only", action="store_true", help="simulate nothing: rewrite --out's tables and figures from its trials.csv (aspjax-report)")
+    parser.add_argument("--report-only", action="store_true", help="simulate nothing: rewrite --out's tables and figures from its trials.csv (as aspjax-report does)")
     compile_cache.add_arguments(parser)
     args = parser.parse_args(argv)
     t_start = time.perf_counter()

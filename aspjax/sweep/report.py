@@ -69,13 +69,17 @@ def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> 
     lines = [f"# Sweep `{name or cfg.name}`: {len(res.ids)} trials", ""]
     arena = cfg.world.arena_geometry().label
     starts = [pose_label(p) for p in cfg.pose_numbers]
-    lines.append(f"{arena} arena, {k} start poses {starts if columns else f'({starts[0]} ... {starts[-1]})'}, ARs {list(cfg.rates)}, {cfg.seeds} seeds, {cfg.duration:g} s each. "
+    lines.append(f"{arena} arena, {k} start pose{'s' if k > 1 else ''} {starts if columns else f'({starts[0]} ... {starts[-1]})'}, ARs {list(cfg.rates)}, {cfg.seeds} seeds, {cfg.duration:g} s each. "
                  f"Failed trials: {int(res.failed.sum())}. Written by `aspjax-sweep`; metric definitions and the interval rules in docs/metrics.md.")
-    lines += ["", f"Units: the {k} start poses are the independent units; the seeds of one start vary only the sensor and slip noise. "
-              "A start's column: over its seeds (interval: BCa bootstrap over seeds). `all`: pooled over the starts (interval: the two-stage "
-              "bootstrap, starts then seeds). The tables' intervals are 95 %, the claims' 99 % (docs/metrics.md)."]
+    if k > 1:
+        lines += ["", f"Units: the {k} start poses are the independent units; the seeds of one start vary only the sensor and slip noise. "
+                  "A start's column: over its seeds (interval: BCa bootstrap over seeds). `all`: pooled over the starts (interval: the two-stage "
+                  "bootstrap, starts then seeds). The tables' intervals are 95 %, the claims' 99 % (docs/metrics.md)."]
+    else:
+        lines += ["", "Units: one start pose, so every interval is over its seeds, which vary only the sensor and slip noise: it says how well "
+                  "the seeds pin this start down, nothing about other starts. The tables' intervals are 95 % (docs/metrics.md)."]
     lines += ["", "## Collisions per run (Fig. 2)", "", "Mean ± std (the paper's form)" + ("" if columns else f"; the {k} starts one by one: summary.csv") + ".", ""]
-    lines += ["| AR | " + "".join(f"start {pose_label(p)} | " for p in columns) + "all | change vs AR 0 [95% CI over starts] | paper |",
+    lines += ["| AR | " + "".join(f"start {pose_label(p)} | " for p in columns) + f"all | change vs AR 0 [95% CI over {'starts' if k > 1 else 'seeds'}] | paper |",
               "|" + "---|" * (len(columns) + 4)]
     for rate in cfg.rates:
         cells = [mean_std(find_row(rows, rate, p), "collisions") for p in columns]
@@ -84,11 +88,12 @@ def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> 
         change = "" if rate == 0 else st.format_interval(allr["collisions_change_pct"], allr["collisions_change_ci_low"], allr["collisions_change_ci_high"], "{:+.0f}", "%")
         lines.append(f"| {rate_str(rate)} | " + "".join(f"{c} | " for c in cells) + f"{mean_std(allr, 'collisions')} | {change} | {paper} |")
     lines += ["", "Median / IQM (interquartile mean) / mean [95% CI of the mean]:", "",
-              "| AR | " + "".join(f"start {pose_label(p)} (over seeds) | " for p in columns) + f"all (over {k} starts) |", "|" + "---|" * (len(columns) + 2)]
+              "| AR | " + "".join(f"start {pose_label(p)} (over seeds) | " for p in columns) + (f"all (over {k} starts) |" if k > 1 else "all (over seeds) |"), "|" + "---|" * (len(columns) + 2)]
     for rate in cfg.rates:
         lines.append(f"| {rate_str(rate)} | " + "".join(f"{_robust(find_row(rows, rate, p), 'collisions')} | " for p in columns)
                      + f"{_robust(find_row(rows, rate, 'all'), 'collisions')} |")
-    lines += ["", "## Other metrics (all start poses)", "", f"Pooled over the {k} starts: mean ± std; median; IQM; [95% CI of the mean over starts].", ""]
+    lines += ["", "## Other metrics (all start poses)", "", (f"Pooled over the {k} starts: mean ± std; median; IQM; [95% CI of the mean over starts]." if k > 1 else
+                                                                  "Mean ± std; median; IQM; [95% CI of the mean over seeds]."), ""]
     names = [("explored_area_m2", "explored area (m²)", "{:.2f}"), ("contact_time_s", "contact time (s)", "{:.1f}"), ("path_length_m", "path (m)", "{:.1f}"),
              ("dead_end_time_s", "in dead ends (s)", "{:.1f}"), ("dead_end_turning_time_s", "turning in dead ends (s)", "{:.1f}"), ("rest_time_s", "at rest (s)", "{:.1f}"),
              ("confined", "confined (fraction)", "{:.2f}"), ("trapped", "trapped (fraction)", "{:.2f}"), ("collisions_refractory", "collisions, 1 s refractory", "{:.1f}"),

@@ -63,7 +63,14 @@ def iqm(x, axis=-1):
 
 
 def _sorted_rows_stat(rows: np.ndarray, kind: str) -> np.ndarray:
-    """``kind`` ("mean", "std", "median", "iqm") of each row of (B, m), NaN meaning absent."""
+    """``kind`` ("mean", "std", "median", "iqm") of each row of (B, m), NaN meaning absent
+    (a row with nothing present: NaN)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # rows of absent values (a start whose trials all failed)
+        return _rows_stat(rows, kind)
+
+
+def _rows_stat(rows: np.ndarray, kind: str) -> np.ndarray:
     if kind == "mean":
         return np.nanmean(rows, axis=1) if np.isnan(rows).any() else rows.mean(axis=1)
     if kind == "std":  # the sample std
@@ -175,7 +182,9 @@ def resample_arms(arms: Sequence[Sequence[np.ndarray]], rng: np.random.Generator
                 values = padded[units[lo:lo + step, :, None], pick[lo:lo + step]]
                 if ragged:
                     values[np.arange(n_max) >= chosen[lo:lo + step, :, None]] = np.nan
-                parts.append(np.nanmean(values, axis=(1, 2)) if ragged else values.mean(axis=(1, 2)))
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", RuntimeWarning)  # a start whose trials all failed
+                    parts.append(np.nanmean(values, axis=(1, 2)) if ragged else values.mean(axis=(1, 2)))
             out.append(np.concatenate(parts))
             continue
         values = padded[units[..., None], pick]

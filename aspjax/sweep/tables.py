@@ -42,15 +42,26 @@ def write_trials_csv(path: pathlib.Path, res) -> None:
             w.writerow(row)
 
 
+def _unit_rows(res) -> dict:
+    """(rate, pose) -> the finished trials' rows in seed order, built once per Results."""
+    rows = res.__dict__.get("_unit_rows")
+    if rows is None:
+        rows = {}
+        for rate in res.config.rates:
+            at = np.flatnonzero(res.select(rate=rate))
+            for pose in res.config.pose_numbers:
+                idx = at[res.ids.pose_number[at] == pose]
+                rows[(rate, pose)] = idx[np.argsort(res.ids.seed[idx], kind="stable")]
+        res.__dict__["_unit_rows"] = rows
+    return rows
+
+
 def unit_values(res, metric: str, rate: float) -> list[np.ndarray]:
     """``metric`` of the finished trials at ``rate``, one array per start pose (the units),
     each in seed order."""
-    out = []
-    for pose in res.config.pose_numbers:
-        idx = np.flatnonzero(res.select(rate=rate, pose=pose))
-        idx = idx[np.argsort(res.ids.seed[idx], kind="stable")]
-        out.append(np.asarray(res.metrics[metric], np.float64)[idx])
-    return out
+    rows = _unit_rows(res)
+    values = np.asarray(res.metrics[metric], np.float64)
+    return [values[rows[(rate, pose)]] for pose in res.config.pose_numbers]
 
 
 def group_stats(res, intervals: bool = True) -> list[dict]:
@@ -70,7 +81,7 @@ def group_stats(res, intervals: bool = True) -> list[dict]:
         for pose in poses + ["all"]:
             sel = ok & np.isclose(res.ids.rate, rate) & ((res.ids.pose_number == pose) if pose != "all" else True)
             row = {"rate": rate, "start_pose": pose, "n": int(sel.sum()),
-                   "interval_unit": "seeds of this start (BCa)" if pose != "all" else st.UNIT}
+                   "interval_unit": "seeds of this start (BCa)" if pose != "all" else st.UNIT if len(poses) > 1 else "seeds of the one start"}
             for m in SUMMARY_METRICS:
                 v = res.metrics[m][sel].astype(np.float64)
                 row[f"{m}_mean"] = float(v.mean()) if len(v) else np.nan
