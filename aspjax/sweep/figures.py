@@ -1,5 +1,6 @@
-"""A sweep's figures: Fig. 2 and the explored area by rate, association over time, one
-trajectory per rate. (A stimulus's own figures, the bell's and the blinding's time
+"""A run's figures: Fig. 2 and the explored area by rate (with their intervals), association
+over time, one trajectory per rate, and a study's claims.png (verdicts and intervals per
+variant). (A stimulus's own figures, the bell's and the blinding's time
 courses, are the stimulus's: :mod:`aspjax.stimulus`.) Each reads back only the traces it
 draws: one rate's, or one trial's."""
 
@@ -10,8 +11,14 @@ import numpy as np
 from aspjax.draw import setup_axes
 from aspjax.figure import subplots
 from aspjax.metrics import rate_str
+from aspjax.sweep import statistics as st
 from aspjax.sweep.config import pose_label
 from aspjax.sweep.tables import find_row
+
+#: Colours of the verdicts in claims.png (green holds, amber another size, blue no effect,
+#: red the opposite, pale grey with a "?" inconclusive).
+VERDICT_COLOURS = {st.AGREES: "#2e7d32", st.OTHER_SIZE: "#ffb300", st.NO_EFFECT: "#64b5f6", st.OPPOSITE: "#c62828",
+                   st.INCONCLUSIVE: "#eeeeee", "n/a": "#9e9e9e"}
 
 
 def _rate_axis(ax, rates):
@@ -100,3 +107,58 @@ def plot_trajectories(path, res, pose_number=None, seed=0):
     fig.suptitle(f"One trial per rate (start {pose_label(pose_number)}, seed {seed}); x = collision", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
+
+
+def plot_claims(path, names, claim_keys, table, bands) -> None:
+    """claims.png: the verdict of every claim (rows) in every variant (columns), inconclusive
+    cells marked "?"; below it one panel per claim with each variant's effect and its 99 %
+    interval over the starts (coloured by verdict), the paper's band shaded."""
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    from aspjax.figure import figure
+
+    order = list(VERDICT_COLOURS)
+    grid = np.array([[order.index(table[(n, k)].verdict if (n, k) in table else "n/a") for n in names] for k in claim_keys])
+    cols = 4
+    rows = -(-len(claim_keys) // cols)
+    width = max(12, 0.38 * len(names) + 3)
+    map_h, panel_h = 0.5 * len(claim_keys) + 2.8, max(2.5, 0.11 * len(names) + 1.0)
+    fig = figure(figsize=(width, map_h + rows * panel_h))
+    outer = fig.add_gridspec(2, 1, height_ratios=[map_h, rows * panel_h], hspace=0.25)
+    ax = fig.add_subplot(outer[0])
+    ax.imshow(grid, cmap=ListedColormap(list(VERDICT_COLOURS.values())), vmin=-0.5, vmax=len(order) - 0.5, aspect="auto")
+    ax.set_xticks(range(len(names)))
+    ax.set_xticklabels(names, rotation=70, ha="right", fontsize=7)
+    ax.set_yticks(range(len(claim_keys)))
+    ax.set_yticklabels(claim_keys, fontsize=8)
+    for (i, j), code in np.ndenumerate(grid):
+        if order[code] == st.INCONCLUSIVE:
+            ax.text(j, i, "?", ha="center", va="center", fontsize=7, color="#616161")
+    ax.set_title("The paper's claims (rows) in each variant (columns): verdicts from 99% intervals over the starts; ? = inconclusive", fontsize=10)
+    ax.legend(handles=[Patch(facecolor=c, edgecolor="#9e9e9e", label=v + (" (?)" if v == st.INCONCLUSIVE else "")) for v, c in VERDICT_COLOURS.items()],
+              fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    panels = outer[1].subgridspec(rows, cols, hspace=0.45, wspace=0.08)
+    y = np.arange(len(names))
+    for k, key in enumerate(claim_keys):
+        pa = fig.add_subplot(panels[k // cols, k % cols])
+        band = bands.get(key)
+        if band is not None:
+            pa.axvspan(*band, color=VERDICT_COLOURS[st.AGREES], alpha=0.15, lw=0)
+        pa.axvline(0.0, color="0.4", lw=0.6)
+        for j, n in enumerate(names):
+            c = table.get((n, key))
+            if c is None or not np.isfinite(c.effect):
+                continue
+            colour = VERDICT_COLOURS[c.verdict] if c.verdict != st.INCONCLUSIVE else "0.55"
+            pa.plot([c.low, c.high], [j, j], color=colour, lw=1.6, solid_capstyle="butt")
+            pa.plot([c.effect], [j], "o", color=colour, ms=2.5)
+        pa.set_xscale("symlog", linthresh=100)
+        pa.set_ylim(len(names) - 0.5, -0.5)
+        pa.set_yticks(y if k % cols == 0 else [])
+        if k % cols == 0:
+            pa.set_yticklabels(names, fontsize=4.5)
+        pa.tick_params(axis="x", labelsize=6)
+        pa.set_title(key + ("" if band is None else f" (band {band[0]:g} to {band[1]:g})"), fontsize=7)
+        pa.grid(axis="x", alpha=0.3)
+    fig.savefig(path, dpi=110, bbox_inches="tight")

@@ -15,15 +15,9 @@ import numpy as np
 
 from aspjax.metrics import rate_str
 from aspjax.sweep import statistics as st
-from aspjax.sweep import tables
-from aspjax.sweep.claims import HOLDS, PLACEBO_SPLITS_STUDY, Placebo, VERDICTS, claims, false_alarm_lines, placebo_verdicts
+from aspjax.sweep import figures, tables
+from aspjax.sweep.claims import CLOSE_BOUND, HOLDS, PLACEBO_SPLITS_STUDY, Placebo, comparisons, VERDICTS, claims, false_alarm_lines, placebo_verdicts
 from aspjax.sweep.config import SweepConfig, pose_label
-
-#: Colours of the verdicts in claims.png (green holds, amber another size, blue no effect,
-#: red the opposite, pale grey with a "?" inconclusive).
-VERDICT_COLOURS = {st.AGREES: "#2e7d32", st.OTHER_SIZE: "#ffb300", st.NO_EFFECT: "#64b5f6", st.OPPOSITE: "#c62828",
-                   st.INCONCLUSIVE: "#eeeeee", "n/a": "#9e9e9e"}
-
 
 #: docs/modelling.md, "The paper sweep's arena": the AR-0 criterion and its thresholds.
 BASELINE_REACH = 0.5  # at least this fraction of AR-0 trials spend time in a dead end
@@ -105,7 +99,8 @@ def study_files(res) -> dict:
              "claims.md": lambda p: p.write_text("\n".join(_claims_lines(res, keys, verdicts, claim_keys, table, baseline, stats, placebo)) + "\n")}
     if baseline:
         files["baseline.csv"] = lambda p: _write_baseline_csv(p, baseline)
-    files["claims.png"] = lambda p: _plot_claims(p, res.names, claim_keys, table)
+    bands = {spec.key: spec.band for spec in comparisons(res.config)} | {"starts_close": (0.0, CLOSE_BOUND)}
+    files["claims.png"] = lambda p: figures.plot_claims(p, res.names, claim_keys, table, bands)
     if varies_rule(keys):
         files["rules.png"] = lambda p: _plot_rules(p, res, keys, stats)
     return files
@@ -320,30 +315,6 @@ def _rule_lines(res, keys, claim_keys, table, stats) -> list[str]:
     lines += ["", f"**claims that agree (of {len(claim_keys)})**", "", "| rule | " + " | ".join(settings) + " |", "|---|" + "---|" * len(settings)]
     lines += [f"| {rule} | " + " | ".join(str(held.get((rule, s), "")) for s in settings) + " |" for rule in rules]
     return lines
-
-
-def _plot_claims(path, names, claim_keys, table) -> None:
-    from matplotlib.colors import ListedColormap
-    from matplotlib.patches import Patch
-
-    from aspjax.figure import subplots
-
-    order = list(VERDICT_COLOURS)
-    grid = np.array([[order.index(table[(n, k)].verdict if (n, k) in table else "n/a") for n in names] for k in claim_keys])
-    fig, ax = subplots(figsize=(max(8, 0.38 * len(names) + 3), 0.5 * len(claim_keys) + 2.8))
-    ax.imshow(grid, cmap=ListedColormap(list(VERDICT_COLOURS.values())), vmin=-0.5, vmax=len(order) - 0.5, aspect="auto")
-    ax.set_xticks(range(len(names)))
-    ax.set_xticklabels(names, rotation=70, ha="right", fontsize=7)
-    ax.set_yticks(range(len(claim_keys)))
-    ax.set_yticklabels(claim_keys, fontsize=8)
-    for (i, j), code in np.ndenumerate(grid):
-        if order[code] == st.INCONCLUSIVE:
-            ax.text(j, i, "?", ha="center", va="center", fontsize=7, color="#616161")
-    ax.set_title("The paper's claims (rows) in each variant (columns): verdicts from 99% intervals over the starts; ? = inconclusive", fontsize=10)
-    ax.legend(handles=[Patch(facecolor=c, edgecolor="#9e9e9e", label=v + (" (?)" if v == st.INCONCLUSIVE else "")) for v, c in VERDICT_COLOURS.items()],
-              fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
 
 
 __all__ = ["VERDICTS", "baseline_table", "study_files", "varied_keys", "varies_rule"]
