@@ -325,7 +325,8 @@ def false_alarm_lines(placebo: dict[str, list[Placebo]], papers: dict[str, str],
     alarms = sum(p.verdict in st.FALSE_ALARMS for got in placebo.values() for p in got)
     lines = ["", f"**False alarms, measured**: each comparison claim judged again on placebos where nothing differs (rate-0 trials of each start "
                  f"dealt into the claim's arms by seed, in seed order and after random permutations within each start{extra}); "
-                 f"any verdict that says something changed ('agrees', 'other size, same direction', 'opposite') is a false alarm. All claims: {alarms} of {total} ({100 * alarms / max(total, 1):.1f}%; "
+                 f"any verdict that says something changed ('agrees', 'other size, same direction', 'opposite') is a false alarm. All claims: {alarms} of {total} "
+                 f"({f'{100 * alarms / total:.1f}%' if total else 'none measurable'}; "
                  f"target: at most 5%). The median width of the placebos' intervals is what the rule's power is limited by: a true effect "
                  "smaller than about half of it reads 'no effect' or 'inconclusive'.", "",
              "| claim | placebos | " + " | ".join(VERDICTS) + " | false alarms | median interval width |", "|---|---|" + "---|" * len(VERDICTS) + "---|---|"]
@@ -334,7 +335,8 @@ def false_alarm_lines(placebo: dict[str, list[Placebo]], papers: dict[str, str],
         share = lambda v: f"{100 * sum(p.verdict == v for p in got) / n:.0f}%" if n else "-"
         fa = sum(p.verdict in st.FALSE_ALARMS for p in got)
         widths = [p.width for p in got if np.isfinite(p.width)]
-        lines.append(f"| {papers.get(key, key)} | {n} | " + " | ".join(share(v) for v in VERDICTS) + f" | **{100 * fa / max(n, 1):.1f}%** | "
+        rate = f"**{100 * fa / n:.1f}%**" if n else "n/a (fewer seeds per start than the claim has arms)"
+        lines.append(f"| {papers.get(key, key)} | {n} | " + " | ".join(share(v) for v in VERDICTS) + f" | {rate} | "
                      + (f"{np.median(widths):.0f} |" if widths else "- |"))
     return lines
 
