@@ -140,7 +140,7 @@ def judge(spec: Comparison, arms: list[list[np.ndarray]], rng: np.random.Generat
     if not spec.simultaneous:
         point, lo, hi = st.cluster_bootstrap(arms, spec.effect, rng, statistic, n_resamples, st.VERDICT_CONFIDENCE)
         return point, lo, hi, st.verdict(lo, hi, spec.band)
-    pooled = np.array([st.aggregate(np.concatenate(arm), statistic) for arm in arms])
+    pooled = st.pooled_statistic(arms, statistic)
     with np.errstate(all="ignore"):
         points = spec.effect(pooled)
         reps = spec.effect(st.resample_arms(arms, rng, n_resamples, statistic))
@@ -263,8 +263,9 @@ def claims(res, rows: list[dict] | None = None, name: str | None = None) -> list
                 "the learned sonar response, a graded 'virtual touch', cancels the reflex's forward drive and the robot comes to rest "
                 "facing a wall, so part of the drop in collisions is a drop in motion.")
 
+    specs = comparisons(cfg)
     reasons = {}
-    for spec in comparisons(cfg):
+    for spec in specs:
         if spec.key.startswith("reduction"):
             reasons[spec.key] = (baseline_note + motion_note(spec.rates[1])) if spec.metric == "collisions" else \
                 f"The same reduction with {OTHER_COLLISION_DEFINITIONS[spec.metric][1]}: docs/metrics.md."
@@ -276,7 +277,6 @@ def claims(res, rows: list[dict] | None = None, name: str | None = None) -> list
     reasons["area_doubled"] = "Explored area is the floor swept by the body on a 5 cm grid; trapped AR-0 robots sweep little, free ones far."
     reasons["dead_end_turning"] = ("Turning = the commanded wheel speeds turn more than they drive (|wr - wl| > |wr + wl|) with the axle in a "
                                    "dead-end zone. Trapped AR-0 robots also spend long in the dead ends, which blurs the trend.")
-    specs = comparisons(cfg)
     order = [s for s in specs if s.metric == "collisions" or not s.key.startswith("reduction")]
     out = [_comparison_claim(res, s, name, reasons[s.key]) for s in order]
     close = _starts_close(res, [x for x in cfg.rates if x >= 0.01], name)

@@ -112,7 +112,7 @@ def seed_intervals(rows: Sequence[np.ndarray], rng: np.random.Generator | int, s
             continue
         data = np.asarray([rows[g] for g in members], np.float64)
         constant = np.all(data == data[:, :1], axis=1)
-        lo = hi = data[:, 0].copy()
+        lo, hi = data[:, 0].copy(), data[:, 0].copy()
         vary = ~constant & np.all(np.isfinite(data), axis=1)
         if vary.any():
             with warnings.catch_warnings():
@@ -120,7 +120,6 @@ def seed_intervals(rows: Sequence[np.ndarray], rng: np.random.Generator | int, s
                 ci = scipy.stats.bootstrap((data[vary],), lambda x, axis: fn(x, axis=axis), vectorized=True, axis=-1, n_resamples=RESAMPLES,
                                            confidence_level=CONFIDENCE, method="BCa", rng=np.random.default_rng(seed),
                                            batch=max(1, 2_000_000 // max(1, vary.sum() * n))).confidence_interval
-            lo, hi = lo.copy(), hi.copy()
             lo[vary], hi[vary] = ci.low, ci.high
         lo = np.where(np.all(np.isfinite(data), axis=1), lo, np.nan)
         hi = np.where(np.all(np.isfinite(data), axis=1), hi, np.nan)
@@ -207,12 +206,17 @@ def percentile_interval(replicates: np.ndarray, level: float = CONFIDENCE) -> tu
     return float(lo), float(hi)
 
 
+def pooled_statistic(arms: Sequence[Sequence[np.ndarray]], statistic: str = "mean") -> np.ndarray:
+    """(arms,): each arm's ``statistic`` over all its units' values pooled (the point estimate)."""
+    return np.array([aggregate(np.concatenate([np.asarray(v, np.float64) for v in arm]) if len(arm) else np.array([]), statistic) for arm in arms])
+
+
 def cluster_bootstrap(arms: Sequence[Sequence[np.ndarray]], effect: Callable[[np.ndarray], np.ndarray], rng: np.random.Generator,
                       statistic: str = "mean", n_resamples: int = RESAMPLES, level: float = CONFIDENCE) -> tuple[float, float, float]:
     """(point, low, high): ``effect`` of the arms' pooled ``statistic`` and its two-stage
     percentile interval at ``level`` over the units (:func:`resample_arms`). ``effect`` maps
     (B, arms) to (B,)."""
-    pooled = np.array([[aggregate(np.concatenate([np.asarray(v, np.float64) for v in arm]) if arm else np.array([]), statistic) for arm in arms]])
+    pooled = pooled_statistic(arms, statistic)[None, :]
     with np.errstate(all="ignore"):
         point = float(effect(pooled)[0])
         lo, hi = percentile_interval(effect(resample_arms(arms, rng, n_resamples, statistic)), level)

@@ -96,7 +96,7 @@ def study_files(res) -> dict:
     baseline = [] if varies_rule(keys) or "sensitivity" in keys else baseline_table(res)
     files = {"variants.csv": lambda p: _write_variants_csv(p, res, keys, stats),
              "claims.csv": lambda p: _write_claims_csv(p, res.names, verdicts),
-             "claims.md": lambda p: p.write_text("\n".join(_claims_lines(res, keys, verdicts, claim_keys, table, baseline, stats, placebo)) + "\n")}
+             "claims.md": lambda p: p.write_text("\n".join(_claims_lines(res, views, keys, verdicts, claim_keys, table, baseline, placebo)) + "\n")}
     if baseline:
         files["baseline.csv"] = lambda p: _write_baseline_csv(p, baseline)
     bands = {spec.key: spec.band for spec in comparisons(res.config)} | {"starts_close": (0.0, CLOSE_BOUND)}
@@ -227,7 +227,7 @@ def _write_baseline_csv(path, baseline) -> None:
             w.writerow({k: f"{v:.4g}" if isinstance(v, float) else v for k, v in r.items()})
 
 
-def _claims_lines(res, keys, verdicts, claim_keys, table, baseline, stats, placebo) -> list[str]:
+def _claims_lines(res, views, keys, verdicts, claim_keys, table, baseline, placebo) -> list[str]:
     cfg, names = res.config, res.names
     paper_text = {c.key: c.paper for vc in verdicts for c in vc}
     title = (f"# Rule study `{cfg.name}`: the paper's claims under each plasticity rule (docs/rules.md)" if varies_rule(keys) else
@@ -248,7 +248,7 @@ def _claims_lines(res, keys, verdicts, claim_keys, table, baseline, stats, place
     extra = f"; {PLACEBO_SPLITS_STUDY} splits per variant" + ("; and the `none` rule's own verdicts at every rate" if varies_rule(keys) else "")
     lines += false_alarm_lines(placebo, paper_text, extra)
     if varies_rule(keys):
-        lines += _rule_lines(res, keys, claim_keys, table, stats)
+        lines += _rule_lines(res, views, keys, claim_keys, table)
     for key in claim_keys:
         lines += ["", f"## {paper_text[key]}", ""]
         for k in keys:
@@ -277,7 +277,7 @@ def _claims_lines(res, keys, verdicts, claim_keys, table, baseline, stats, place
     return lines
 
 
-def _rule_lines(res, keys, claim_keys, table, stats) -> list[str]:
+def _rule_lines(res, views, keys, claim_keys, table) -> list[str]:
     """claims.md's per-rule tables: for each rule in each setting, the change of every
     metric of rules.png at each positive rate against the same variant's rate 0 with its
     95 % interval over the starts, and pooled over the settings (units: the (arena, start)
@@ -286,7 +286,6 @@ def _rule_lines(res, keys, claim_keys, table, stats) -> list[str]:
     settings = list(dict.fromkeys(s for _, s in labels))
     rules = list(dict.fromkeys(r for r, _ in labels))
     rates = [r for r in res.config.rates if r > 0]
-    views = [res.variant(v) for v in range(len(res.names))]
     pooled = "all settings" if len(settings) > 1 else None
     head = ["| rule | " + " | ".join(settings + ([pooled] if pooled else [])) + " |", "|---|" + "---|" * (len(settings) + bool(pooled))]
     lines = ["", "## Per rule and setting", "",

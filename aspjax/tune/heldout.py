@@ -201,7 +201,10 @@ def rewrite_tune_folder(folder: str | pathlib.Path) -> list[pathlib.Path]:
             if row and row[0] == "rate":
                 learned_rate = float(row[1])
     rate = report_rate(tune, learned_rate)
-    old = {(r["matrix"], r["geometry"]): r for r in csv.DictReader(open(folder / "heldout.csv", newline=""))} if (folder / "heldout.csv").exists() else {}
+    old = {}
+    if (folder / "heldout.csv").exists():
+        with open(folder / "heldout.csv", newline="") as f:
+            old = {(r["matrix"], r["geometry"]): r for r in csv.DictReader(f)}
     rows = heldout_rows(tune, res, folder / "heldout" / "claims.csv", rate)
     for r in rows:  # what the traces gave, as the run wrote it
         for key in ("distractor_weight", "distractor_speed_change"):
