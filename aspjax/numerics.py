@@ -117,11 +117,17 @@ def processor() -> str:
     return f"{model} ({isa})"
 
 
-def provenance() -> str:
-    """One line for the outputs: the processor and the math mode a run was made with."""
+def math_line() -> str:
+    """The math mode a run was made with, as its committed files record it: the same line
+    on every processor that computes the same bytes (the processor goes to ``run.txt``)."""
     mode = math_mode()
     detail = f"XLA capped at {PORTABLE_ISA}" if mode == "portable" else "XLA's own instruction set"
-    return f"made on {processor()}, math: {mode} ({detail}; aspjax.numerics)"
+    return f"math: {mode} ({detail}; aspjax.numerics)"
+
+
+def provenance() -> str:
+    """The processor and the math mode of this process, for a run's ``run.txt`` (not committed)."""
+    return f"made on {processor()}, {math_line()}"
 
 
 def ordered_sum(x: jax.Array, axis: int = -1) -> jax.Array:

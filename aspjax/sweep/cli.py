@@ -34,6 +34,8 @@ from aspjax.config import CliParser
 
 MAX_CPU_DEVICES = 256
 MAX_PROCESSES = 1024
+#: The run's processor and timings (in .gitignore): the one output file that differs between processors.
+RUN_FILE = "run.txt"
 
 
 def _peak_memory_gib() -> float:
@@ -273,7 +275,7 @@ def _run_in(out, config, planned, args, lead, quiet, sharding, lock, t_start) ->
                 path.unlink(missing_ok=True)
     out.mkdir(parents=True, exist_ok=True)
     if lead:
-        resolved.write_text(f"# {numerics.provenance()}\n" + dump_config(config))
+        resolved.write_text(f"# {numerics.math_line()}\n" + dump_config(config))
 
     bar = ProgressBar(config.control_dt, quiet)
     note = lambda message: print(f"aspjax-sweep: note: {message}", file=sys.stderr)
@@ -317,10 +319,14 @@ def _run_in(out, config, planned, args, lead, quiet, sharding, lock, t_start) ->
     t = res.timing
     if t["steps_this_run"] == 0:
         print(f"all chunks were already done in {out}: outputs rewritten from its checkpoint(s) (use --fresh to rerun)")
-    print(f"wrote {out}/: {' '.join(p.name for p in written)}")
     programs = f"; {len(res.names)} variants in {t['programs']} program(s)" if res.is_study else ""
-    print(f"done: {len(res.ids)} trials x {config.duration:g} s in {wall:.1f} s wall (trace {t['trace_s']:.1f} s, compile {t['compile_s']:.1f} s, "
-          f"simulate {t['compute_s']:.1f} s at {t['env_steps_per_s']:,.0f} env-steps/s){programs}, peak memory {_peak_memory_gib():.2f} GiB")
+    done = (f"done: {len(res.ids)} trials x {config.duration:g} s in {wall:.1f} s wall (trace {t['trace_s']:.1f} s, compile {t['compile_s']:.1f} s, "
+            f"simulate {t['compute_s']:.1f} s at {t['env_steps_per_s']:,.0f} env-steps/s){programs}, peak memory {_peak_memory_gib():.2f} GiB")
+    # the processor and timings of this run: not committed (.gitignore), so that the committed
+    # files are the same bytes on every processor that computes the same trials
+    (out / RUN_FILE).write_text(f"{numerics.provenance()}\n{done}\n")
+    print(f"wrote {out}/: {' '.join(p.name for p in written)} {RUN_FILE}")
+    print(done)
     if failed:
         print(f"aspjax-sweep: {failed} of {len(res.ids)} trials turned non-finite and are marked failed in trials.csv", file=sys.stderr)
         return 3

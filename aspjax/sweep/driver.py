@@ -105,7 +105,7 @@ def run(
     networks = [b.network for program in programs for b in program.built]
     by_variant = dict(zip([i for program in programs for i in program.members], networks))
     return Results(config, names, configs, all_ids, metrics, traces, failed_step >= 0, failed_step, timing,
-                   [by_variant[i] for i in sorted(by_variant)], cat([p["start_poses"] for p in parts]))
+                   [by_variant[i] for i in sorted(by_variant)], cat([p["start_poses"] for p in parts]), numerics.math_line())
 
 
 def run_program(

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import csv
 import pathlib
+import re
 
 import numpy as np
 
@@ -25,8 +26,10 @@ class FolderError(ValueError):
 
 
 def _provenance(resolved: pathlib.Path) -> str | None:
+    """The math line of resolved.yaml's first line (an older folder's also named the processor)."""
     first = resolved.read_text().splitlines()[0] if resolved.exists() else ""
-    return first[2:] if first.startswith("# made on") else None
+    found = re.match(r"# (?:made on .*?, )?(math: .*)$", first)
+    return found.group(1) if found else None
 
 
 def load_results(folder: str | pathlib.Path):

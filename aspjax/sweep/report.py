@@ -125,7 +125,7 @@ def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> 
         lines += ["", f"This sweep runs the plasticity rule `{cfg.rule.kind}` instead of ASP (docs/rules.md); its rates are the rule's {RULES[cfg.rule.kind].rate_means}."]
     if res.failed.any():
         lines += ["", f"**{int(res.failed.sum())} trial(s) failed** (non-finite state); see the `failed` and `failed_step` columns of trials.csv."]
-    made = res.provenance or numerics.provenance()
+    made = res.provenance or numerics.math_line()
     lines += ["", f"_{made[0].upper() + made[1:]}: compiled so that AVX-512 and AVX2 processors agree (docs/metrics.md, Reproducibility)._"]
     path.write_text("\n".join(lines) + "\n")
 

@@ -56,7 +56,7 @@ class Results:
     timing: dict[str, float]
     networks: list  # each variant's network
     start_poses: np.ndarray | None  # (n, 3) each trial's start pose (None: a report from trials.csv alone)
-    provenance: str | None = None  # the processor and math mode the trials were made with (None: this process's)
+    provenance: str | None = None  # the math mode the trials were made with (numerics.math_line; None: this process's)
 
     @property
     def is_study(self) -> bool:

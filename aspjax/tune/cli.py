@@ -50,6 +50,10 @@ def main(argv: list[str] | None = None) -> int:
     compile_cache.add_arguments(parser)
     args = parser.parse_args(argv)
     t_start = time.perf_counter()
+    import importlib.util
+
+    if importlib.util.find_spec("evosax") is None:  # an extra: the main install leaves flax & co. out
+        return _error('aspjax-tune needs evosax and flax, the "tune" extra: pip install -e ".[tune]"')
 
     from aspjax.config import ConfigError
     from aspjax.tune.config import load_tune_config
@@ -111,7 +115,7 @@ def _run_in(out: pathlib.Path, tune, args, t_start: float) -> int:
         for path in (out / search.CHECKPOINT, out / "heldout" / "checkpoint.npz"):
             path.unlink(missing_ok=True)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "resolved.yaml").write_text(f"# {numerics.provenance()}\n" + yaml.safe_dump(to_plain(tune), sort_keys=False))
+    (out / "resolved.yaml").write_text(f"# {numerics.math_line()}\n" + yaml.safe_dump(to_plain(tune), sort_keys=False))
     s = tune.search
     evaluator = search.Evaluator(tune, args.devices)
     _say(args.quiet, f"aspjax-tune: {s.strategy} over {tune.n_genes} genes, population {s.population}, {s.generations} generations; "
@@ -146,10 +150,14 @@ def _run_in(out: pathlib.Path, tune, args, t_start: float) -> int:
         written += _heldout(out, tune, learned, learned_rate, training, args)
     wall = time.perf_counter() - t_start
     per = f"{np.median(result.seconds):.1f} s per generation (median of {len(result.seconds)}, {np.median(result.env_steps_per_s):,.0f} env-steps/s)" if result.seconds else "all generations were in the checkpoint"
-    print(f"wrote {out}/: {' '.join(written)}")
+    from aspjax.sweep.cli import RUN_FILE
+
+    done = f"done in {wall:.1f} s wall: {per}; search trace {result.trace_s:.1f} s, compile {result.compile_s:.1f} s"
+    (out / RUN_FILE).write_text(f"{numerics.provenance()}\n{done}\n")  # not committed: the processor and timings
+    print(f"wrote {out}/: {' '.join(written)} {RUN_FILE}")
     print(f"learned matrix ({q} x 5) in learned.csv; training fitness on fresh seeds: "
           + ", ".join(f"{t['matrix']} {t['fitness']:.3f}" for t in training))
-    print(f"done in {wall:.1f} s wall: {per}; search trace {result.trace_s:.1f} s, compile {result.compile_s:.1f} s")
+    print(done)
     return 0
 
 
@@ -167,7 +175,7 @@ def _heldout(out: pathlib.Path, tune, learned, learned_rate, training, args) -> 
     raw = heldout.heldout_raw(tune, learned)
     (folder / "config.yaml").write_text("# the held-out study of aspjax-tune (aspjax-sweep reruns it)\n" + yaml.safe_dump(raw, sort_keys=False))
     config = from_dict(raw, str(folder / "config.yaml"))
-    (folder / "resolved.yaml").write_text(f"# {numerics.provenance()}\n" + dump_config(config))
+    (folder / "resolved.yaml").write_text(f"# {numerics.math_line()}\n" + dump_config(config))
     n = config.n_trials * len(tune.heldout.geometries) * len(heldout.MATRICES)
     _say(args.quiet, f"aspjax-tune: held-out test: {n:,} trials ({len(heldout.MATRICES)} matrices x {len(tune.heldout.geometries)} geometries x "
                      f"{len(config.pose_numbers)} starts x {len(config.rates)} rates x {config.seeds} seeds), {config.duration:g} s each, in {folder}")

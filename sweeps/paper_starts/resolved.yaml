@@ -1,4 +1,4 @@
-# made on AMD EPYC (AVX2), math: portable (XLA capped at AVX2; aspjax.numerics)
+# math: portable (XLA capped at AVX2; aspjax.numerics)
 name: paper_starts
 start_poses: []
 random_starts: 60

@@ -1,4 +1,4 @@
-# made on Intel(R) Xeon(R) Processor (AVX-512), math: portable (XLA capped at AVX2; aspjax.numerics)
+# math: portable (XLA capped at AVX2; aspjax.numerics)
 name: tune_no_distractors
 experiment:
   start_poses: []

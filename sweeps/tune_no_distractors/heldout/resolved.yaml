@@ -1,4 +1,4 @@
-# made on Intel(R) Xeon(R) Processor (AVX-512), math: portable (XLA capped at AVX2; aspjax.numerics)
+# math: portable (XLA capped at AVX2; aspjax.numerics)
 name: heldout
 start_poses: []
 random_starts: 3
