@@ -1,5 +1,6 @@
-"""Checkpoints of a sweep, after each chunk: every batched state leaf and the traces so far
-of the wave running, and the trials.csv rows of the waves finished before it.
+"""Checkpoints of a sweep, after each chunk: every batched state leaf of the wave running
+and the trials.csv rows of the waves finished before it (the traces are in the run's
+TraceStore, written chunk by chunk; a checkpoint of an older engine holds its wave's too).
 
 One file per process (``checkpoint.npz`` for one process), written to a temporary name,
 fsynced and renamed. With several processes each also keeps its checkpoint of the chunk
@@ -84,10 +85,12 @@ def checkpoint_meta(path: pathlib.Path) -> dict | None:
 
 
 def resume_point(path: pathlib.Path | None, fingerprint: str, sharding: jax.sharding.NamedSharding,
-                 note: Callable[[str], None] = lambda message: None) -> tuple[int, pathlib.Path | None]:
+                 note: Callable[[str], None] = lambda message: None,
+                 traces_kept: Callable[[dict], bool] = lambda meta: True) -> tuple[int, pathlib.Path | None]:
     """``(chunks done, checkpoint to load)`` to resume from: the latest chunk that every
-    process holds a checkpoint of with this config's ``fingerprint``; ``(0, None)`` for none.
-    A checkpoint that cannot be read is moved aside (``*.unreadable``) and ``note`` told."""
+    process holds a checkpoint of with this config's ``fingerprint`` and, by
+    ``traces_kept(meta)``, the trace records up to it; ``(0, None)`` for none. A checkpoint
+    that cannot be read is moved aside (``*.unreadable``) and ``note`` told."""
     usable = {}  # chunks done -> this process's checkpoint of this config
     for candidate in ([] if path is None else [path, previous_checkpoint(path)]):
         meta = checkpoint_meta(candidate)
@@ -96,6 +99,9 @@ def resume_point(path: pathlib.Path | None, fingerprint: str, sharding: jax.shar
             os.replace(candidate, aside)
             note(f"{candidate} cannot be read (moved aside to {aside.name}); starting over")
         if meta is not None and meta["fingerprint"] == fingerprint:
+            if not traces_kept(meta):
+                note(f"{candidate.parent / 'traces'} holds another run's trace records; starting over")
+                continue
             usable.setdefault(meta["chunks_done"], candidate)
     agreed = process_min(max(usable, default=0), sharding)
     if agreed == 0:

@@ -221,7 +221,7 @@ def main(argv: list[str] | None = None) -> int:
         needed, available = memory_plan(config, n_dev, planned=planned), available_memory()
     except ParamsFileError as err:
         return _error(err)
-    names, groups = planned[0], [program.members for program in planned[2]]
+    names, groups = planned.names, [program.members for program in planned.programs]
     if not quiet:
         n_all = config.n_trials * len(names)
         sizes = [config.n_trials * len(g) for g in groups]

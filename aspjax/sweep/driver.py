@@ -10,6 +10,7 @@ from __future__ import annotations
 import os
 import pathlib
 import time
+from collections.abc import Mapping
 from typing import Callable, NamedTuple
 
 import jax
@@ -21,7 +22,7 @@ from aspjax.sweep import checkpoints
 from aspjax.sweep.builder import Program
 from aspjax.sweep.config import SweepConfig
 from aspjax.sweep.identity import Identities, trial_identities
-from aspjax.sweep.plan import planned_programs, program_fingerprint, program_folder
+from aspjax.sweep.plan import Plan, planned_programs, program_fingerprint, program_folder
 from aspjax.sweep.processes import TrialLayout, trial_sharding
 from aspjax.sweep.program import WAVE_TRIALS, chunk_plan, program_description, program_functions, trace_records, wave_blocks
 from aspjax.sweep.results import Results, TraceStore, _RowTraces
@@ -47,7 +48,7 @@ def run(
     on_note: Callable[[str], None] = lambda message: None,
     wave_trials: int = WAVE_TRIALS,
     on_program: Callable[[int, int, list[str]], None] = lambda k, n, names: None,
-    planned: tuple | None = None,
+    planned: Plan | None = None,
 ) -> Results:
     """Run every trial of every variant of ``config`` (a plain sweep: one variant) and
     return them as one :class:`Results`, variant-major.
@@ -63,49 +64,145 @@ def run(
     (:mod:`aspjax.sweep.program`)."""
     t_start = time.perf_counter()
     names, configs, programs = planned or planned_programs(config)
-    parts, totals = [], {"trace_s": 0.0, "compile_s": 0.0, "compute_s": 0.0, "steps": 0.0, "steps_done": 0.0}
+    parts: list[ProgramRun] = []
     budget = stop_after_chunks
-    layout_timing = {}
     for k, program in enumerate(programs):
         on_program(k, len(programs), [names[i] for i in program.members])
         group = [configs[i] for i in program.members]
-        part, timing = run_program(program, group, program_folder(out_dir, k, len(programs)), on_progress=on_progress,
-                                   stop_after_chunks=budget, devices=devices, on_note=on_note, wave_trials=wave_trials)
+        part = run_program(program, group, program_folder(out_dir, k, len(programs)), on_progress=on_progress,
+                           stop_after_chunks=budget, devices=devices, on_note=on_note, wave_trials=wave_trials)
         parts.append(part)
-        for key in ("trace_s", "compile_s", "compute_s"):
-            totals[key] += timing[key]
-        totals["steps"] += timing["steps_this_run"]
-        totals["steps_done"] += timing["steps_done"]
-        layout_timing.update(devices=timing["devices"], block_trials=timing["block_trials"],
-                             waves=layout_timing.get("waves", 0) + timing["waves"],
-                             padded_trials=layout_timing.get("padded_trials", 0) + timing["padded_trials"],
-                             wave_trials=max(layout_timing.get("wave_trials", 0), timing["wave_trials"]))
         if budget is not None:
-            budget -= timing["chunks_run"]
+            budget -= part.timing.chunks_run
             if budget <= 0 and k + 1 < len(programs):
                 break
     # variant-major order over the programs (a program holds any variants of the run)
-    ids = [p["ids"] for p in parts]
-    order = np.argsort(np.concatenate([i.variant for i in ids]), kind="stable")
+    order = np.argsort(np.concatenate([p.ids.variant for p in parts]), kind="stable")
     cat = lambda xs: np.concatenate(xs)[order]
-    all_ids = Identities(*(cat([getattr(i, f) for i in ids]) for f in ("pose_number", "rate", "seed", "variant")))
-    offsets = np.cumsum([0] + [len(i) for i in ids])
+    all_ids = Identities(*(cat([getattr(p.ids, f) for p in parts]) for f in ("pose_number", "rate", "seed", "variant")))
+    offsets = np.cumsum([0] + [len(p.ids) for p in parts])
     if len(parts) == 1:
-        traces = parts[0]["traces"]
+        traces = parts[0].traces
     else:  # each program's rows, at their places in the merged order
-        mine = [(order >= lo) & (order < lo + len(p["ids"])) for p, lo in zip(parts, offsets)]
-        traces = _RowTraces(len(order), [(p["traces"], np.flatnonzero(m), order[m] - lo) for p, lo, m in zip(parts, offsets, mine) if m.any()])
-    planned = config.n_trials * len(configs)  # per-trial step counts are over every trial of the run, finished or not
-    timing = {**layout_timing, "programs": len(programs), "trace_s": totals["trace_s"], "compile_s": totals["compile_s"],
-              "compute_s": totals["compute_s"], "wall_s": time.perf_counter() - t_start, "trials": len(all_ids),
-              "steps_this_run": totals["steps"] / planned, "steps_done": totals["steps_done"] / planned,
-              "env_steps_per_s": totals["steps"] / totals["compute_s"] if totals["compute_s"] else 0.0}
-    failed_step = cat([p["failed_step"] for p in parts])
-    metrics = {m: cat([p["metrics"][m] for p in parts]) for m in parts[0]["metrics"]}
+        mine = [(order >= lo) & (order < lo + len(p.ids)) for p, lo in zip(parts, offsets)]
+        traces = _RowTraces(len(order), [(p.traces, np.flatnonzero(m), order[m] - lo) for p, lo, m in zip(parts, offsets, mine) if m.any()])
+    failed_step = cat([p.failed_step for p in parts])
+    metrics = {m: cat([p.metrics[m] for p in parts]) for m in parts[0].metrics}
     networks = [b.network for program in programs for b in program.built]
     by_variant = dict(zip([i for program in programs for i in program.members], networks))
-    return Results(config, names, configs, all_ids, metrics, traces, failed_step >= 0, failed_step, timing,
-                   [by_variant[i] for i in sorted(by_variant)], cat([p["start_poses"] for p in parts]), numerics.math_line())
+    return Results(config, names, configs, all_ids, metrics, traces, failed_step >= 0, failed_step,
+                   _run_timing([p.timing for p in parts], config.n_trials * len(configs), len(programs), len(all_ids), t_start),
+                   [by_variant[i] for i in sorted(by_variant)], cat([p.start_poses for p in parts]), numerics.math_line())
+
+
+def _run_timing(timings: list[ProgramTiming], planned: int, n_programs: int, n_trials: int, t_start: float) -> dict[str, float]:
+    """``Results.timing``: the programs' seconds summed, their layout; per-trial step counts
+    are over every trial of the run (``planned``), finished or not."""
+    total = lambda field: sum(getattr(t, field) for t in timings)
+    compute_s, steps = total("compute_s"), total("steps_this_run")
+    return {"devices": timings[-1].devices, "block_trials": timings[-1].block_trials, "waves": total("waves"),
+            "padded_trials": total("padded_trials"), "wave_trials": max(t.wave_trials for t in timings),
+            "programs": n_programs, "trace_s": total("trace_s"), "compile_s": total("compile_s"), "compute_s": compute_s,
+            "wall_s": time.perf_counter() - t_start, "trials": n_trials, "steps_this_run": steps / planned,
+            "steps_done": total("steps_done") / planned, "env_steps_per_s": steps / compute_s if compute_s else 0.0}
+
+
+class ProgramTiming(NamedTuple):
+    """Where one program's time went, and its layout (:func:`run_program`)."""
+
+    devices: int
+    block_trials: int
+    padded_trials: int
+    waves: int
+    wave_trials: int
+    trace_s: float
+    compile_s: float
+    compute_s: float
+    wall_s: float
+    steps_this_run: int  # trial-steps simulated in this run
+    steps_done: int  # trial-steps done, resumed ones included
+    chunks_run: int
+
+
+class ProgramRun(NamedTuple):
+    """One program's finished trials (:func:`run_program`), in its trial order."""
+
+    ids: Identities
+    metrics: dict[str, np.ndarray]  # trials.csv column -> (finished,)
+    failed_step: np.ndarray
+    traces: Mapping[str, np.ndarray]  # name -> (finished, records, ...)
+    start_poses: np.ndarray
+    timing: ProgramTiming
+
+
+class _Wave(NamedTuple):
+    """One wave's trials on the devices: rows ``lo:hi`` of the program."""
+
+    lo: int
+    hi: int
+    layout: TrialLayout
+    carry: object
+    rates: jax.Array
+    keys: jax.Array
+    params: TrialParams
+
+
+class _Waves:
+    """The program's trials cut into waves of whole blocks, and each wave put on the
+    devices with its first carry (the init program compiled once per wave shape)."""
+
+    def __init__(self, program: Program, config: SweepConfig, ids: Identities, sharding, per_wave: int, description: dict):
+        self.program, self.config, self.ids, self.sharding, self.description = program, config, ids, sharding, description
+        self.size = per_wave * config.trials_per_block
+        self.count = -(-len(ids) // self.size)
+        self.key_data = ids.key_data(config.base_seed)
+        self.start_poses = program.trial_starts(config, ids)
+        self.init, self.chunk = program_functions(program.trial, config, sharding)
+        self.init_programs, self.trace_s, self.compile_s = {}, 0.0, 0.0
+
+    def params(self, lo: int, hi: int) -> TrialParams:
+        return self.program.trial_params(self.ids.variant[lo:hi])
+
+    def open(self, w: int) -> _Wave:
+        lo, hi = w * self.size, min(len(self.ids), (w + 1) * self.size)
+        layout = TrialLayout(self.sharding, hi - lo, self.config.trials_per_block)
+        params = jax.tree_util.tree_map(layout.put, self.params(lo, hi))
+        poses, rates = layout.put(self.start_poses[lo:hi]), layout.put(self.ids.rate[lo:hi])
+        if poses.shape not in self.init_programs:
+            self.init_programs[poses.shape], t_trace, t_compile = compile_cache.compile_traced(
+                self.init, (poses, rates, params), name="init", description=self.description, out_shardings=self.sharding,
+                compiler_options=numerics.COMPILER_OPTIONS)
+            self.trace_s, self.compile_s = self.trace_s + t_trace, self.compile_s + t_compile
+        carry = self.init_programs[poses.shape](poses, rates, params)
+        return _Wave(lo, hi, layout, carry, rates, layout.put(self.key_data[lo:hi]), params)
+
+
+def _compile_chunks(waves: _Waves, wave: _Wave, shapes) -> tuple[dict, float, float]:
+    """Each distinct chunk shape traced and compiled ahead of time, so both are reported
+    apart (a stored trace skips the tracing, the compilation cache the compiling:
+    compile_cache.compile_traced)."""
+    compiled, trace_s, compile_s = {}, 0.0, 0.0
+    for shape in shapes:
+        compiled[shape], t_trace, t_compile = compile_cache.compile_traced(
+            waves.chunk, (wave.carry, wave.rates, wave.keys, wave.params), {"records": shape[0], "tail": shape[1]}, name="chunk",
+            description=waves.description, out_shardings=waves.sharding, compiler_options=numerics.COMPILER_OPTIONS)
+        trace_s, compile_s = trace_s + t_trace, compile_s + t_compile
+    return compiled, trace_s, compile_s
+
+
+def _resume(ckpt, fingerprint: str, sharding, store: TraceStore | None, wave_trials: int, n: int, config: SweepConfig,
+            on_note) -> tuple[int, pathlib.Path | None, int]:
+    """``(chunks done, checkpoint to load, blocks per wave)``: a checkpoint of this program
+    is resumed only when the trace folder holds its records too (or, in an older format, the
+    checkpoint does); a fresh start claims the trace folder first."""
+    def traces_kept(meta) -> bool:
+        return store is None or store.folder is None or bool(meta["traces"]) or store.owner() == fingerprint
+
+    done_chunks, resume_from = checkpoints.resume_point(ckpt, fingerprint, sharding, on_note, traces_kept)
+    meta = checkpoints.checkpoint_meta(resume_from) if resume_from is not None else None
+    if not done_chunks and store is not None:
+        store.claim(fingerprint)
+    return done_chunks, resume_from, meta["wave_blocks"] if meta else wave_blocks(n, config.trials_per_block, wave_trials)
 
 
 def run_program(
@@ -117,7 +214,7 @@ def run_program(
     devices: int | None = None,
     on_note: Callable[[str], None] = lambda message: None,
     wave_trials: int = WAVE_TRIALS,
-) -> tuple[dict, dict]:
+) -> ProgramRun:
     """Run the trials of one compiled program (its variants ``configs``, which share their
     poses, rates and seeds), wave by wave, as one batched rollout.
 
@@ -126,125 +223,91 @@ def run_program(
     blocks of ``trials_per_block`` trials (:func:`aspjax.sweep.program.blockwise`), so the
     results are the same whatever the device or process count; padding trials are dropped.
     Programs of more than ``wave_trials`` trials run in waves of whole blocks
-    (:func:`aspjax.sweep.program.wave_blocks`): a wave's per-trial rows are kept and its
-    traces written out (to ``out_dir/traces/*.npy``) before the next starts, so memory does
-    not grow with the number of trials beyond those rows. With ``out_dir`` a checkpoint is
-    written there after each chunk and an existing one of the same fingerprint is resumed
-    (one process: whatever the device count; several: with the same layout; an unreadable
-    one is moved aside and ``on_note`` told). ``on_progress`` is called after compiling and
-    after each chunk. Returns the finished trials' columns and the timing."""
+    (:func:`aspjax.sweep.program.wave_blocks`): a wave's per-trial rows are kept before the
+    next starts, and each chunk's traces are written into their slice of the
+    :class:`TraceStore` (``out_dir/traces/*.npy``) as it finishes, so memory does not grow
+    with the number of trials or chunks and a checkpoint's cost does not grow with the
+    chunks done. With ``out_dir`` a checkpoint is written there after each chunk and an
+    existing one of the same fingerprint is resumed (one process: whatever the device count;
+    several: with the same layout; an unreadable one is moved aside and ``on_note`` told).
+    ``on_progress`` is called after compiling and after each chunk."""
     t_start = time.perf_counter()
     config = configs[0]
-    trial = program.trial
     ids = trial_identities(config, program.members)
     n = len(ids)
     fingerprint = program_fingerprint(configs)
     sharding = trial_sharding(devices)
-    key_data = ids.key_data(config.base_seed)
-    start_poses = program.trial_starts(config, ids)
-    init, chunk = program_functions(trial, config, sharding)
-    params_of = lambda lo, hi: program.trial_params(ids.variant[lo:hi])
     ckpt = None
     if out_dir is not None:
         pathlib.Path(out_dir).mkdir(parents=True, exist_ok=True)
         ckpt = pathlib.Path(out_dir) / checkpoints.checkpoint_name()
-    done_chunks, resume_from = checkpoints.resume_point(ckpt, fingerprint, sharding, on_note)
-    meta = checkpoints.checkpoint_meta(resume_from) if resume_from is not None else None
-    per_wave = meta["wave_blocks"] if meta else wave_blocks(n, config.trials_per_block, wave_trials)
-    wave_size = per_wave * config.trials_per_block
-    n_waves = -(-n // wave_size)  # wave_count, but with the checkpoint's wave size on a resume
-    plan, every = chunk_plan(config), config.record_every
-    steps_of = [r * every + t for r, t in plan]
     lead = jax.process_index() == 0
     store = TraceStore(None if out_dir is None else pathlib.Path(out_dir) / "traces", n, trace_records(config)) if lead else None
-    rows = {}  # trials.csv column -> (n,) host array, filled as waves finish
-
-    description = program_description(program, configs)
-    init_programs, init_timing = {}, [0.0, 0.0]  # per wave shape (all waves but a short last one share it)
-
-    def wave_inputs(w: int):
-        lo, hi = w * wave_size, min(n, (w + 1) * wave_size)
-        layout = TrialLayout(sharding, hi - lo, config.trials_per_block)
-        params = jax.tree_util.tree_map(layout.put, params_of(lo, hi))
-        poses, rates = layout.put(start_poses[lo:hi]), layout.put(ids.rate[lo:hi])
-        if poses.shape not in init_programs:
-            init_programs[poses.shape], t_trace, t_compile = compile_cache.compile_traced(
-                init, (poses, rates, params), name="init", description=description, out_shardings=sharding,
-                compiler_options=numerics.COMPILER_OPTIONS)
-            init_timing[0] += t_trace
-            init_timing[1] += t_compile
-        carry = init_programs[poses.shape](poses, rates, params)
-        return lo, hi, layout, carry, rates, layout.put(key_data[lo:hi]), params
-
-    wave = 0 if not done_chunks else (done_chunks - 1) // len(plan)
-    lo, hi, layout, carry, rates, keys, params = wave_inputs(wave)
-    traces = {}  # name -> (wave trials, records so far, ...)
-    if resume_from is not None:
-        _, saved, traces, rows = checkpoints.load_checkpoint(resume_from, layout.checkpoint_rows, layout.local_rows(carry))
-        carry = layout.from_local_rows(saved)
-
-    # trace and compile each distinct chunk shape ahead of time, so both are reported apart
-    # (a stored trace skips the tracing, the compilation cache the compiling:
-    # compile_cache.compile_traced); a run whose every chunk is in the checkpoint only
-    # rewrites its outputs and compiles nothing
-    shapes = sorted(set(plan)) if done_chunks < n_waves * len(plan) else []
-    compiled, trace_s, compile_s = {}, init_timing[0], init_timing[1]
-    for shape in shapes:
-        compiled[shape], t_trace, t_compile = compile_cache.compile_traced(
-            chunk, (carry, rates, keys, params), {"records": shape[0], "tail": shape[1]}, name="chunk",
-            description=description, out_shardings=sharding, compiler_options=numerics.COMPILER_OPTIONS)
-        trace_s, compile_s = trace_s + t_trace, compile_s + t_compile
-
+    done_chunks, resume_from, per_wave = _resume(ckpt, fingerprint, sharding, store, wave_trials, n, config, on_note)
+    waves = _Waves(program, config, ids, sharding, per_wave, program_description(program, configs))
+    plan = chunk_plan(config)
+    steps_of = [r * config.record_every + t for r, t in plan]
+    record_at = np.cumsum([0] + [r for r, _ in plan])  # each chunk's first trace record
     n_chunks = len(plan)
+
+    w = 0 if not done_chunks else (done_chunks - 1) // n_chunks
+    wave = waves.open(w)
+    rows = {}  # trials.csv column -> (n,) host array, filled as waves finish
+    if resume_from is not None:
+        _, saved, old_traces, rows = checkpoints.load_checkpoint(resume_from, wave.layout.checkpoint_rows, wave.layout.local_rows(wave.carry))
+        wave = wave._replace(carry=wave.layout.from_local_rows(saved))
+        if store is not None and old_traces:  # an older checkpoint that holds its wave's traces
+            store.write(wave.lo, old_traces)
+
+    # a run whose every chunk is in the checkpoint only rewrites its outputs and compiles nothing
+    shapes = sorted(set(plan)) if done_chunks < waves.count * n_chunks else []
+    compiled, trace_s, compile_s = _compile_chunks(waves, wave, shapes)
+    trace_s, compile_s = trace_s + waves.trace_s, compile_s + waves.compile_s
+
     g = done_chunks  # chunks done over all waves; the checkpoint holds the wave of the last one
-    steps_done = sum(min(wave_size, n - (c // n_chunks) * wave_size) * steps_of[c % n_chunks] for c in range(g))  # trial-steps
+    steps_done = sum(min(waves.size, n - (c // n_chunks) * waves.size) * steps_of[c % n_chunks] for c in range(g))  # trial-steps
     compute_s, steps_this_run, chunks_run = 0.0, 0, 0
     report = on_progress or (lambda progress: None)
     report(Progress(steps_done / n, config.total_steps, 0, 0.0, n))
-    finished = wave * wave_size  # trials whose rows are in ``rows``
+    finished = w * waves.size  # trials whose rows are in ``rows``
     while True:
-        if g - wave * n_chunks == n_chunks:  # the wave is complete: keep its rows, write its traces
-            _finish_wave(params_of(lo, hi), config, layout.gather(carry), traces, lo, rows, store, n)
-            finished, wave = hi, wave + 1
-            if wave == n_waves:
+        if g - w * n_chunks == n_chunks:  # the wave is complete: keep its rows
+            _finish_wave(waves.params(wave.lo, wave.hi), config, wave.layout.gather(wave.carry), wave.lo, rows, n)
+            finished, w = wave.hi, w + 1
+            if w == waves.count:
                 break
-            lo, hi, layout, carry, rates, keys, params = wave_inputs(wave)
-            traces = {}
+            wave = waves.open(w)
             continue
         if stop_after_chunks is not None and chunks_run >= stop_after_chunks:
             break
         t0 = time.perf_counter()
-        carry, chunk_traces = compiled[plan[g % n_chunks]](carry, rates, keys, params)
-        new = layout.gather(chunk_traces)
+        c = g % n_chunks
+        carry, chunk_traces = compiled[plan[c]](wave.carry, wave.rates, wave.keys, wave.params)
+        new = wave.layout.gather(chunk_traces)
+        wave = wave._replace(carry=carry)
         compute_s += time.perf_counter() - t0
-        traces = {k: np.concatenate([traces[k], v], axis=1) if k in traces else v for k, v in new.items()}
-        steps_this_run += (hi - lo) * steps_of[g % n_chunks]
-        steps_done += (hi - lo) * steps_of[g % n_chunks]
+        if store is not None:
+            store.write(wave.lo, new, int(record_at[c]))
+        steps_this_run += (wave.hi - wave.lo) * steps_of[c]
+        steps_done += (wave.hi - wave.lo) * steps_of[c]
         g, chunks_run = g + 1, chunks_run + 1
         if ckpt is not None:
-            checkpoints.save_checkpoint(ckpt, g, fingerprint, layout.checkpoint_rows, layout.local_rows(carry), traces,
-                                        rows, wave_blocks=per_wave, keep_previous=not layout.single)
+            checkpoints.save_checkpoint(ckpt, g, fingerprint, wave.layout.checkpoint_rows, wave.layout.local_rows(wave.carry), {},
+                                        rows, wave_blocks=per_wave, keep_previous=not wave.layout.single)
         report(Progress(steps_done / n, config.total_steps, steps_this_run / n, compute_s, n))
 
-    failed_step = rows["failed_step"][:finished] if rows else np.zeros(0, np.int64)
-    metrics = {k: v[:finished] for k, v in rows.items() if k != "failed_step"}
     kept = {k: v[:finished] for k, v in (store.arrays if store is not None else {}).items()}
-    timing = {"devices": layout.n_devices, "block_trials": layout.block, "padded_trials": layout.n_padded * n_waves, "waves": n_waves,
-              "wave_trials": wave_size, "trace_s": trace_s, "compile_s": compile_s, "compute_s": compute_s,
-              "wall_s": time.perf_counter() - t_start, "steps_this_run": steps_this_run, "steps_done": steps_done,
-              "chunks_run": chunks_run, "env_steps_per_s": steps_this_run / compute_s if compute_s else 0.0}
-    part = {"ids": ids.take(slice(0, finished)), "metrics": metrics, "traces": kept, "failed_step": failed_step,
-            "start_poses": start_poses[:finished]}
-    return part, timing
+    timing = ProgramTiming(wave.layout.n_devices, wave.layout.block, wave.layout.n_padded * waves.count, waves.count, waves.size,
+                           trace_s, compile_s, compute_s, time.perf_counter() - t_start, steps_this_run, steps_done, chunks_run)
+    return ProgramRun(ids.take(slice(0, finished)), {k: v[:finished] for k, v in rows.items() if k != "failed_step"},
+                      rows["failed_step"][:finished] if rows else np.zeros(0, np.int64), kept, waves.start_poses[:finished], timing)
 
 
-def _finish_wave(params: TrialParams, config: SweepConfig, final, traces, lo: int, rows: dict, store: TraceStore | None, n: int) -> None:
+def _finish_wave(params: TrialParams, config: SweepConfig, final, lo: int, rows: dict, n: int) -> None:
     """Add a finished wave's trials.csv rows (from its final ``(state, metrics)`` and its
-    trials' params on the host) to ``rows`` at ``lo``, and write its traces to ``store``."""
+    trials' params on the host) to ``rows`` at ``lo``."""
     state, metrics = final
     columns = trial_columns(metrics, state.w, params.w_init, params.w_target, params.hidden, config.control_dt, config.duration)
     columns["failed_step"] = np.asarray(metrics.failed_step).astype(np.int64)
     for name, values in columns.items():
         rows.setdefault(name, np.zeros(n, values.dtype))[lo:lo + len(values)] = values
-    if store is not None:
-        store.write(lo, traces)

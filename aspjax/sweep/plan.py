@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import hashlib
 import pathlib
+from typing import NamedTuple
 
 import jax
 import jax.numpy as jnp
@@ -34,17 +35,26 @@ def program_folder(out_dir, k: int, n_programs: int) -> pathlib.Path | None:
     return pathlib.Path(out_dir) if n_programs == 1 else pathlib.Path(out_dir) / "programs" / str(k)
 
 
-def planned_programs(config: SweepConfig) -> tuple[list[str], list[SweepConfig], list[Program]]:
-    """The run's variant names, configs and built programs (:func:`build_program`), in the
+class Plan(NamedTuple):
+    """A run's variants (names and configs, in the run's order) and its compiled programs,
+    each built once (:func:`planned_programs`)."""
+
+    names: list[str]
+    configs: list[SweepConfig]
+    programs: list[Program]
+
+
+def planned_programs(config: SweepConfig) -> Plan:
+    """The run's :class:`Plan`: variant names, configs and built programs (:func:`build_program`), in the
     run's order. Built anew on every call: a program holds the worlds and networks as they
     are now (a network file rewritten between two runs of one process is read again)."""
     named = variant_configs(config)
     names, configs = [n for n, _ in named], [c for _, c in named]
     programs = [build_program([configs[i] for i in members], tuple(members)) for members in programs_of(configs)]
-    return names, configs, programs
+    return Plan(names, configs, programs)
 
 
-def memory_plan(config: SweepConfig, n_devices: int, wave_trials: int = WAVE_TRIALS, planned: tuple | None = None) -> int:
+def memory_plan(config: SweepConfig, n_devices: int, wave_trials: int = WAVE_TRIALS, planned: Plan | None = None) -> int:
     """Bytes a run of ``config`` is expected to need at its peak, from the programs and waves
     it will run: for each program, the shapes of one trial's state and trace sample
     (``jax.eval_shape`` and :func:`aspjax.trial.blank_record`: no step is traced or run) and

@@ -97,30 +97,60 @@ def differing_results(a: Results, b: Results) -> list[str]:
 
 
 class TraceStore:
-    """The traces of every trial, ``(n_trials, records, ...)`` per name, filled wave by
-    wave: ``.npy`` files under ``folder``, written with plain file writes and read back
-    memory-mapped (``arrays``), so a sweep's traces never need to fit in memory; or host
-    arrays when ``folder`` is None."""
+    """The traces of every trial, ``(n_trials, records, ...)`` per name, preallocated and
+    filled chunk by chunk, each chunk into its slice: ``.npy`` files under ``folder``,
+    written with plain file writes and read back memory-mapped (``arrays``), so a sweep's
+    traces never need to fit in memory and a checkpoint need not hold them; or host arrays
+    when ``folder`` is None. The folder names the run whose records it holds
+    (:meth:`claim`, :meth:`owner`), so a resume never trusts another run's records."""
+
+    OWNER = "fingerprint.txt"
 
     def __init__(self, folder: pathlib.Path | None, n_trials: int, records: int):
         self.folder, self.n, self.records, self.arrays = folder, n_trials, records, {}
 
-    def write(self, start: int, traces: dict[str, np.ndarray]) -> None:
-        """Rows ``start ..`` of every trace (a finished wave's, all its records)."""
-        for name, values in traces.items():
-            shape, dtype = (self.n, self.records) + values.shape[2:], values.dtype
+    def claim(self, fingerprint: str) -> None:
+        """Mark the folder's records as this run's (before the first is written)."""
+        if self.folder is not None:
+            self.folder.mkdir(parents=True, exist_ok=True)
+            (self.folder / self.OWNER).write_text(fingerprint + "\n")
+
+    def owner(self) -> str | None:
+        """The fingerprint of the run whose records the folder holds (None: no folder or none)."""
+        path = None if self.folder is None else self.folder / self.OWNER
+        return path.read_text().strip() if path is not None and path.exists() else None
+
+    def _array(self, name: str, sample: np.ndarray) -> np.ndarray:
+        shape, dtype = (self.n, self.records) + sample.shape[2:], sample.dtype
+        if name not in self.arrays:
             if self.folder is None:
-                self.arrays.setdefault(name, np.zeros(shape, dtype))[start:start + len(values)] = values
-                continue
-            path = self.folder / f"{name}.npy"
-            if name not in self.arrays:
+                self.arrays[name] = np.zeros(shape, dtype)
+            else:
+                path = self.folder / f"{name}.npy"
                 self.folder.mkdir(parents=True, exist_ok=True)
                 old = np.load(path, mmap_mode="r") if path.exists() else None
                 if old is None or old.shape != shape or old.dtype != dtype:
                     del old
                     np.lib.format.open_memmap(path, mode="w+", dtype=dtype, shape=shape).flush()  # header + sparse file
                 self.arrays[name] = np.load(path, mmap_mode="r")
-            row = int(np.prod(shape[1:])) * dtype.itemsize
-            with open(path, "r+b") as f:  # not through the mapping: written pages never count as this process's memory
-                f.seek(self.arrays[name].offset + start * row)
-                f.write(np.ascontiguousarray(values).tobytes())
+        return self.arrays[name]
+
+    def write(self, start: int, traces: dict[str, np.ndarray], record: int = 0) -> None:
+        """Rows ``start ..`` and records ``record ..`` of every trace (a chunk's, or whole
+        rows when ``record`` is 0 and they hold every record)."""
+        for name, values in traces.items():
+            array = self._array(name, values)
+            if self.folder is None:
+                array[start:start + len(values), record:record + values.shape[1]] = values
+                continue
+            per_record = int(np.prod(array.shape[2:], dtype=np.int64)) * array.dtype.itemsize
+            row, span = self.records * per_record, values.shape[1] * per_record
+            data = np.ascontiguousarray(values).tobytes()
+            with open(self.folder / f"{name}.npy", "r+b") as f:  # not through the mapping: written pages never count as this process's memory
+                if span == row:
+                    f.seek(array.offset + start * row)
+                    f.write(data)
+                    continue
+                for i in range(len(values)):
+                    f.seek(array.offset + (start + i) * row + record * per_record)
+                    f.write(data[i * span:(i + 1) * span])
