@@ -236,8 +236,11 @@ def make_env(world: EnvConfig | str = "corridor", *, n_walls: int | None = None,
     ValueError naming the valid ones. ``n_walls`` / ``n_zones`` pad the walls and dead-end
     zones to a count shared by the worlds of one compiled program (default: the arena's own).
     """
-    base = {"arena": world} if isinstance(world, str) else to_plain(world)
-    config = decode(EnvConfig, {**base, **fields}, "make_env")  # an unknown arena or field: one line naming the valid ones
+    if isinstance(world, EnvConfig) and not fields:
+        config = world  # decoded and checked already: not decoded again
+    else:
+        base = {"arena": world} if isinstance(world, str) else to_plain(world)
+        config = decode(EnvConfig, {**base, **fields}, "make_env")  # an unknown arena or field: one line naming the valid ones
     arena_def = config.arena_geometry()
     n_walls = len(arena_def.walls) if n_walls is None else n_walls
     n_zones = max(1, len(arena_def.dead_end_zones)) if n_zones is None else n_zones

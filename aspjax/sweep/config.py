@@ -4,10 +4,9 @@ the one decoder of :mod:`aspjax.config`.
 Its sections are the other packages' own config classes: ``train`` is
 :class:`aspjax.train.TrainConfig`, ``world`` is :class:`aspjax.sim.EnvConfig` (the one
 description of a world: geometry, noise, drive, bumpers), ``bell`` is
-:class:`aspjax.stimulus.BellSchedule`, ``rule`` is :class:`aspjax.plasticity.config.RuleConfig`. Which keys a study may vary, and whether as per-trial
-data or as program structure, each field says itself (:func:`aspjax.config.field_roles`).
-Every user error is a one-line :class:`ConfigError` naming the file and the key; the CLI
-prints it and exits 2 before anything is written.
+:class:`aspjax.stimulus.BellSchedule`, ``rule`` is :class:`aspjax.plasticity.config.RuleConfig`. Which keys a study may vary, as
+per-trial data or as program structure, each field says itself (:func:`aspjax.config.field_roles`).
+Every user error is a one-line :class:`ConfigError` naming the file and the key.
 """
 
 from __future__ import annotations
@@ -152,8 +151,7 @@ class SweepConfig:
         return np.asarray(self.sensitivity, np.float32)
 
     def fingerprint(self) -> str:
-        """Hash of everything that changes the trials' results (not the name), with the
-        aspjax version, so that a checkpoint of another version is not resumed."""
+        """Hash of all that changes the trials' results (not the name) and the aspjax version."""
         from aspjax import __version__
 
         d = to_plain(self)
@@ -252,6 +250,9 @@ def upgrade(raw: dict, where: str, on_note: Callable[[str], None] | None = None)
     return raw
 
 
+_VARIANTS = "_variant_configs"  # where from_dict keeps a study's variants, decoded once (no field: not in YAML or fingerprint)
+
+
 def variant_configs(config: SweepConfig, where: str = "config", base_dir: pathlib.Path | None = None) -> list[tuple[str, SweepConfig]]:
     """The variants of a run, as (name, config): every combination of the ``variants.grid``
     values, then each of ``variants.named``, each on top of ``config``'s other settings and
@@ -260,6 +261,8 @@ def variant_configs(config: SweepConfig, where: str = "config", base_dir: pathli
     spec = config.variants
     if spec is None:
         return [(config.name, config)]
+    if _VARIANTS in config.__dict__:  # expanded and validated when the config was read (from_dict)
+        return list(config.__dict__[_VARIANTS])
     if not isinstance(spec, dict) or not set(spec) <= {"grid", "named"} or not spec:
         raise ConfigError(f"{where}: key 'variants' must be a mapping with 'grid' (key -> list of values) and/or 'named' (a list of mappings)")
     grid, named = spec.get("grid") or {}, spec.get("named") or []
@@ -319,8 +322,7 @@ def from_dict(raw: dict, where: str = "config", base_dir: pathlib.Path | None = 
     a relative ``network`` path is looked up in the working directory, then in ``base_dir``
     (the config's folder). A ``variants`` section is expanded and every variant validated too."""
     config = decode(SweepConfig, upgrade(raw, where, on_note), where)
-    if config.variants is not None:
-        variant_configs(config, where, base_dir)
+    variants = variant_configs(config, where, base_dir) if config.variants is not None else None
     if config.network is not None:
         path = pathlib.Path(config.network)
         if not path.is_absolute() and base_dir is not None and not path.exists():
@@ -328,6 +330,8 @@ def from_dict(raw: dict, where: str = "config", base_dir: pathlib.Path | None = 
         if not path.is_file():
             raise ConfigError(f"{where}: key 'network' names an unreadable network file {config.network!r}")
         config = dataclasses.replace(config, network=str(path))
+    if variants is not None:  # decoded once: the run's plan reads them from here (variant_configs)
+        object.__setattr__(config, _VARIANTS, tuple(variants))
     return config
 
 

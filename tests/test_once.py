@@ -1,0 +1,33 @@
+"""Each thing decoded and built once: a study's world sections are decoded once per variant
+(when the config is read), not again by the plan or the builder, and each arena geometry
+is built once per process."""
+
+import pytest
+
+from aspjax.sim import arenas
+from aspjax.sim.env import EnvConfig
+
+
+def test_a_world_is_decoded_once_per_variant_and_each_geometry_built_once(smoke, monkeypatch):
+    from aspjax.sweep import load_config
+    from aspjax.sweep.plan import planned_programs
+
+    made, original = [], EnvConfig.__post_init__
+    monkeypatch.setattr(EnvConfig, "__post_init__", lambda self: (made.append(self), original(self))[1])
+    config = load_config(smoke, {"seeds": 1, "duration": 0.32, "start_poses": [], "random_starts": 2, "variants": {"grid": {"world.corridor_width": [0.8, 0.9]}}})
+    assert len(made) == 3  # the study's own world section, then each variant's
+    arenas._built_arena.cache_clear()
+    plan = planned_programs(config)
+    assert len(made) == 3, "the plan or the builder decoded a world again"
+    assert [c.world.corridor_width for c in plan.configs] == [0.8, 0.9]
+    assert arenas._built_arena.cache_info().misses == 2  # one geometry per variant, however often asked for
+
+
+def test_a_plain_sweep_decodes_its_world_once(smoke, monkeypatch):
+    from aspjax.sweep import load_config
+    from aspjax.sweep.plan import planned_programs
+
+    made, original = [], EnvConfig.__post_init__
+    monkeypatch.setattr(EnvConfig, "__post_init__", lambda self: (made.append(self), original(self))[1])
+    planned_programs(load_config(smoke, {"seeds": 1, "duration": 0.32}))
+    assert len(made) == 1
