@@ -32,6 +32,8 @@ import platform
 import sys
 from typing import Any, Callable
 
+from aspjax.processor import processor_model_and_flags
+
 _ENABLED: dict = {}  # "folder": the cache folder enable() switched on
 
 
@@ -39,22 +41,6 @@ def default_cache_dir() -> pathlib.Path:
     """``$XDG_CACHE_HOME/aspjax/jax`` (``~/.cache/aspjax/jax``)."""
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
     return pathlib.Path(base) / "aspjax" / "jax"
-
-
-def processor_model_and_flags() -> tuple[str, list[str]]:
-    """This processor's model name and instruction-set flags (``/proc/cpuinfo``; on other
-    systems ``platform.processor()`` and no flags)."""
-    model, flags = "", []
-    try:
-        for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():
-            key, _, value = line.partition(":")
-            if key.strip() in ("model name", "Processor", "CPU part") and not model:
-                model = value.strip()
-            elif key.strip() in ("flags", "Features") and not flags:
-                flags = sorted(value.split())
-    except OSError:
-        pass
-    return model or platform.processor() or platform.machine(), flags
 
 
 def processor_key() -> str:

@@ -105,18 +105,6 @@ def jit_small(fn, **jit_kwargs):
     return jax.jit(fn, compiler_options=SMALL_PROGRAM_OPTIONS, **jit_kwargs)
 
 
-def processor() -> str:
-    """This machine's processor, as the outputs record it: model name and vector
-    instruction set, e.g. ``Intel(R) Xeon(R) Processor (AVX-512)``."""
-    import platform
-
-    from aspjax.compile_cache import processor_model_and_flags
-
-    model, flags = processor_model_and_flags()
-    isa = "AVX-512" if "avx512f" in flags else "AVX2" if "avx2" in flags else platform.machine()
-    return f"{model} ({isa})"
-
-
 def math_line() -> str:
     """The math mode a run was made with, as its committed files record it: the same line
     on every processor that computes the same bytes (the processor goes to ``run.txt``)."""
@@ -127,6 +115,8 @@ def math_line() -> str:
 
 def provenance() -> str:
     """The processor and the math mode of this process, for a run's ``run.txt`` (not committed)."""
+    from aspjax.processor import processor
+
     return f"made on {processor()}, {math_line()}"
 
 

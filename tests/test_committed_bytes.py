@@ -1,19 +1,28 @@
 """The committed sweeps, checked on whatever processor runs the suite.
 
-A trial's result does not depend on what else shares its batch (one key per trial, from
-its identity), so the first seeds of ``configs/paper.yaml`` and ``configs/paper_dynamic.yaml``
-are rows of the committed ``sweeps/paper`` and ``sweeps/paper_dynamic``: rerun here, they
-must be the same bytes (trials.csv's cells) on every processor the project runs on. A
-processor that cannot agree is listed in ``EXPECTED_DIFFERENCES`` with the operation found
-to differ (benchmarks/isa_stages.py) and the rows it moves, never skipped in silence.
+With the kinematic drive a trial's result does not depend on what else shares its batch
+(one key per trial, from its identity, and one compiled block: aspjax.sweep.program), so
+the first seeds of ``configs/paper.yaml`` are rows of the committed ``sweeps/paper``: rerun
+here, they must be the same bytes (trials.csv's cells) on every processor the project runs
+on. A processor that cannot agree is listed in ``EXPECTED_DIFFERENCES`` with the operation
+found to differ (benchmarks/isa_stages.py), never skipped in silence.
+
+The dynamic drive's trials depend on the program's layout (measured on an AMD EPYC, family
+25 model 1, 2026-12-17: ``--seeds 1`` moved 13 of 15 rows, ``--seeds 3 --block-trials 45``
+10 of 45, the whole config on one CPU device 56 of 450; the whole config as the CLI runs it
+here, two CPU devices, reproduced all 450 rows and every file byte for byte). So
+``paper_dynamic`` is checked whole, in its committed layout, by the slow case below
+(docs/metrics.md, Reproducibility).
 """
 
 import csv
 import pathlib
+import subprocess
+import sys
 
 import pytest
 
-from aspjax.compile_cache import processor_model_and_flags
+from aspjax.processor import model_number, processor_model_and_flags
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -21,18 +30,11 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 #: processor seen so far reproduces the committed bytes (docs/metrics.md, Reproducibility).
 EXPECTED_DIFFERENCES: dict[tuple[str, str], dict[str, str]] = {}
 
-CASES = [("paper", 2), ("paper_dynamic", 1)]  # the dynamic drive's trials are ~10x slower: one seed
 
 
 def _processor() -> tuple[str, str]:
-    """lscpu's "Model name" and "Model" (from /proc/cpuinfo, which lscpu reads)."""
-    number = ""
-    try:
-        number = next((line.partition(":")[2].strip() for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines()
-                       if line.partition(":")[0].strip() == "model"), "")
-    except OSError:
-        pass
-    return processor_model_and_flags()[0], number
+    """lscpu's "Model name" and "Model"."""
+    return processor_model_and_flags()[0], model_number()
 
 
 def _rows(path) -> dict[tuple, dict]:
@@ -40,16 +42,8 @@ def _rows(path) -> dict[tuple, dict]:
         return {(r["start_pose"], r["rate"], r["seed"]): {k: v for k, v in r.items() if k != "trial"} for r in csv.DictReader(f)}
 
 
-@pytest.mark.xdist_group("committed_bytes")
-@pytest.mark.parametrize("name, seeds", CASES)
-def test_the_committed_sweep_is_reproduced_on_this_processor(name, seeds, tmp_path):
-    from aspjax.sweep import load_config, run
-    from aspjax.sweep.tables import write_trials_csv
-
-    config = load_config(ROOT / "configs" / f"{name}.yaml", {"seeds": seeds})
-    write_trials_csv(tmp_path / "trials.csv", run(config))
-    fresh, committed = _rows(tmp_path / "trials.csv"), _rows(ROOT / "sweeps" / name / "trials.csv")
-    assert len(fresh) == len(config.pose_numbers) * len(config.rates) * seeds
+def _check(name: str, fresh: dict, committed: dict) -> None:
+    """Every fresh row equals the committed row of its identity, or the processor's listed difference holds."""
     differing = [(key, row, committed.get(key)) for key, row in sorted(fresh.items()) if committed.get(key) != row]
     processor = _processor()
     expected = EXPECTED_DIFFERENCES.get(processor, {}).get(name)
@@ -59,3 +53,26 @@ def test_the_committed_sweep_is_reproduced_on_this_processor(name, seeds, tmp_pa
     report = "\n".join(f"  {key}: ours {row}\n  {' ' * len(str(key))}  committed {old}" for key, row, old in differing[:6])
     assert not differing, (f"{len(differing)} of {len(fresh)} rows of sweeps/{name}/trials.csv differ on this processor "
                            f"(model name {processor[0]!r}, model {processor[1]}):\n{report}")
+
+
+def test_the_paper_sweeps_first_seeds_are_the_committed_rows_on_this_processor(tmp_path):
+    from aspjax.sweep import load_config, run
+    from aspjax.sweep.tables import write_trials_csv
+
+    config = load_config(ROOT / "configs" / "paper.yaml", {"seeds": 2})
+    write_trials_csv(tmp_path / "trials.csv", run(config))
+    fresh = _rows(tmp_path / "trials.csv")
+    assert len(fresh) == 30
+    _check("paper", fresh, _rows(ROOT / "sweeps" / "paper" / "trials.csv"))
+
+
+@pytest.mark.slow
+def test_the_dynamic_sweep_whole_is_the_committed_folder_on_this_processor(tmp_path):
+    """``aspjax-sweep configs/paper_dynamic.yaml`` as a user runs it on two cores (two CPU
+    devices): trials.csv, summary.* and resolved.yaml the committed bytes (~65 s here)."""
+    out = tmp_path / "paper_dynamic"
+    subprocess.run([sys.executable, "-m", "aspjax.sweep.cli", str(ROOT / "configs" / "paper_dynamic.yaml"), "--out", str(out),
+                    "--cpu-devices", "2", "--quiet"], check=True, capture_output=True, text=True)
+    _check("paper_dynamic", _rows(out / "trials.csv"), _rows(ROOT / "sweeps" / "paper_dynamic" / "trials.csv"))
+    for name in ("summary.csv", "summary.md", "resolved.yaml"):
+        assert (out / name).read_bytes() == (ROOT / "sweeps" / "paper_dynamic" / name).read_bytes(), name

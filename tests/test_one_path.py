@@ -200,6 +200,39 @@ def test_no_import_runs_back_up_the_layers_of_docs_layout():
     assert not bad, bad
 
 
+def test_no_two_modules_import_each_other_even_by_way_of_others():
+    """No circle among aspjax's modules (lazy imports too; a package's __init__ importing its own submodules aside)."""
+    def name(p):
+        parts = p.relative_to(ROOT).with_suffix("").parts
+        return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+    paths = {name(p): p for p in (ROOT / "aspjax").rglob("*.py")}
+    graph = {}
+    for me, path in paths.items():
+        found = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                found |= {a.name for a in node.names}
+            elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+                found |= {node.module} | {f"{node.module}.{a.name}" for a in node.names}
+        graph[me] = {m for m in found & set(paths) if m != me and not m.startswith(me + ".")}
+    state, circles = {}, []
+
+    def visit(m, trail):
+        state[m] = "open"
+        for other in sorted(graph[m]):
+            if state.get(other) == "open":
+                circles.append(trail[trail.index(other):] + [other])
+            elif other not in state:
+                visit(other, trail + [other])
+        state[m] = "done"
+
+    for m in sorted(graph):
+        if m not in state:
+            visit(m, [m])
+    assert not circles, circles
+
+
 def test_only_the_builder_calls_make_env_outside_the_simulator():
     callers = []
     for path in sorted([*(ROOT / "aspjax").rglob("*.py"), *(ROOT / "benchmarks").glob("*.py"), *(ROOT / "examples").glob("*.py")]):
