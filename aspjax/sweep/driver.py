@@ -59,9 +59,10 @@ def run(
     names)`` is told before program ``k`` of ``n`` starts. ``stop_after_chunks`` stops
     after that many chunks in all (for tests of resuming); the Results then hold the trials
     finished. ``planned``: :func:`aspjax.sweep.plan.planned_programs` of ``config``, when
-    the caller built it already (the CLI, for its memory plan). Results do not depend on
-    the device or process count, the wave size, the chunking or resumes
-    (:mod:`aspjax.sweep.program`)."""
+    the caller built it already (the CLI, for its memory plan). With the kinematic drive results do not
+    depend on the device or process count, the wave size, the chunking or resumes
+    (:mod:`aspjax.sweep.program`); the dynamic drive's last bits depend on the layout
+    (docs/metrics.md, Reproducibility)."""
     t_start = time.perf_counter()
     names, configs, programs = planned or planned_programs(config)
     parts: list[ProgramRun] = []
