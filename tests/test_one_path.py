@@ -96,7 +96,7 @@ def test_a_plain_sweep_and_a_one_variant_study_write_the_same_files(tmp_path, sm
     files = {p.name for p in plain.iterdir() if p.is_file() and not p.name.startswith((".", "checkpoint"))}
     study_files = {p.name for p in one.iterdir() if p.is_file() and not p.name.startswith((".", "checkpoint"))}
     assert files <= study_files and study_files - files == {"variants.csv", "claims.csv", "claims.md", "claims.png", "baseline.csv"}
-    for name in sorted(files - {"trials.csv", "resolved.yaml"}):
+    for name in sorted(files - {"trials.csv", "resolved.yaml", "run.txt"}):  # run.txt: this run's timings
         assert (plain / name).read_bytes() == (one / name).read_bytes(), name
     rows, study_rows = read_csv(plain / "trials.csv"), read_csv(one / "trials.csv")
     assert list(study_rows[0]) == ["variant", *rows[0]]  # the study adds the variant column, nothing else differs

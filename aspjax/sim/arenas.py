@@ -191,13 +191,14 @@ def get_arena(name: str, corridor_width: float | None = None, dead_end_depth: fl
                f"corridor_width must be in [{WIDTH_RANGE[0]}, {WIDTH_RANGE[1]}] m, got {corridor_width!r}")
     if dead_end_depth is not None:
         _check(dead_end_depth >= MIN_DEPTH or name == "openbox", f"dead_end_depth must be >= {MIN_DEPTH} m, got {dead_end_depth!r}")
-    return _built_arena(name, corridor_width, dead_end_depth)
+    return _built_arena(ARENAS[name], corridor_width, dead_end_depth)
 
 
 @functools.lru_cache(maxsize=256)
-def _built_arena(name: str, corridor_width: float | None, dead_end_depth: float | None) -> Arena:
-    """Each geometry built once per process (a run asks for its variants' arenas many times)."""
-    return ARENAS[name](corridor_width, dead_end_depth)
+def _built_arena(layout, corridor_width: float | None, dead_end_depth: float | None) -> Arena:
+    """Each geometry built once per process (a run asks for its variants' arenas many
+    times), keyed by the layout's function, so a layout replaced in ARENAS is built anew."""
+    return layout(corridor_width, dead_end_depth)
 
 
 def padded_walls(arena: Arena, n: int) -> np.ndarray:
