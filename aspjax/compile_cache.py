@@ -52,11 +52,12 @@ def processor_key() -> str:
 
 def enable(cache_dir: str | os.PathLike | None = None) -> pathlib.Path:
     """Switch JAX's persistent compilation cache on in ``cache_dir`` (default
-    :func:`default_cache_dir`), in this processor's subfolder; returns that folder.
-    Call before the first compilation."""
+    ``$JAX_COMPILATION_CACHE_DIR``, else :func:`default_cache_dir`: as the CLIs), in this
+    processor's subfolder; returns that folder. Call before the first compilation."""
     import jax
 
-    folder = pathlib.Path(cache_dir if cache_dir is not None else default_cache_dir()) / processor_key()
+    cache_dir = cache_dir if cache_dir is not None else os.environ.get("JAX_COMPILATION_CACHE_DIR") or default_cache_dir()
+    folder = pathlib.Path(cache_dir) / processor_key()
     folder.mkdir(parents=True, exist_ok=True)
     jax.config.update("jax_compilation_cache_dir", str(folder))
     # every program, the many small ones too: reading one back beats compiling it again

@@ -68,3 +68,25 @@ def corridor():
     from aspjax.sim import make_env
 
     return make_env("corridor")
+
+
+# ASPJAX_TEST_COMPILE_LOG=FOLDER: each worker appends, per test, the seconds JAX spent
+# tracing and compiling in-process (jax.monitoring), to find where the suite's time goes.
+if os.environ.get("ASPJAX_TEST_COMPILE_LOG"):
+    import jax.monitoring
+
+    _CURRENT = {"test": "(collection)"}
+    _LOG = pathlib.Path(os.environ["ASPJAX_TEST_COMPILE_LOG"]) / f"{os.environ.get('PYTEST_XDIST_WORKER', 'main')}.tsv"
+    _LOG.parent.mkdir(parents=True, exist_ok=True)
+
+    def _listen(event, duration, **kwargs):
+        if "compile" in event or "trace" in event:
+            with open(_LOG, "a") as f:
+                f.write(f"{_CURRENT['test']}\t{event}\t{duration:.3f}\n")
+
+    jax.monitoring.register_event_duration_secs_listener(_listen)
+
+    @pytest.fixture(autouse=True)
+    def _name_the_test(request):
+        _CURRENT["test"] = request.node.nodeid
+        yield
