@@ -234,30 +234,3 @@ def compile_traced(fn: Callable, args: tuple, static: dict | None = None, *, nam
     compiled = lowered.compile()
     call = lambda *xs: jax.tree_util.tree_unflatten(out_tree, compiled(*jax.tree_util.tree_leaves(xs)))
     return call, t1 - t0, time.perf_counter() - t1
-
-
-def add_arguments(parser) -> None:
-    """The CLIs' flags of how programs are compiled: ``--compile-cache DIR``,
-    ``--no-compile-cache`` and ``--native-math``."""
-    group = parser.add_mutually_exclusive_group()
-    group.add_argument("--compile-cache", metavar="DIR", help=f"persistent compilation cache (default: $JAX_COMPILATION_CACHE_DIR, else {default_cache_dir()})")
-    group.add_argument("--no-compile-cache", action="store_true", help="compile everything afresh, write no cache")
-    parser.add_argument("--native-math", action="store_true",
-                        help="let XLA compile for this processor's full instruction set instead of AVX2: results then differ between "
-                             "processors (the outputs say 'math: native'; docs/metrics.md, Reproducibility)")
-
-
-def from_arguments(args) -> pathlib.Path | None:
-    """Set the math mode (:func:`aspjax.numerics.configure_process`) and enable the cache as
-    the CLI flags say; returns the cache folder (None when off). Call before the first
-    computation."""
-    from aspjax import numerics
-
-    if args.native_math and not numerics.configure_process(native=True):
-        print("note: --native-math ignored: JAX was already running", file=sys.stderr)
-    if args.no_compile_cache:
-        import jax
-
-        jax.config.update("jax_enable_compilation_cache", False)  # also over $JAX_COMPILATION_CACHE_DIR
-        return None
-    return enable(args.compile_cache or os.environ.get("JAX_COMPILATION_CACHE_DIR") or None)

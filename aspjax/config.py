@@ -9,7 +9,6 @@ path, so every user error is one line: ``configs/x.yaml: key 'train.hidden' must
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import functools
 import math
@@ -23,14 +22,6 @@ import yaml
 
 class ConfigError(ValueError):
     """A user error in a configuration, as one line naming where and which key."""
-
-
-class CliParser(argparse.ArgumentParser):
-    """``argparse`` for the command-line tools: a bad flag (``--seeds 1e8``, a missing
-    value) is one line ``prog: error: ...`` and exit 2, like every other input error."""
-
-    def error(self, message: str):
-        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
 class InvalidValue(ConfigError):

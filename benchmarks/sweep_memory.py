@@ -32,7 +32,7 @@ def main() -> None:
     print(f"{'trials':>8} {'waves':>6} {'estimate GiB':>13} {'peak GiB':>9} {'wall s':>7}  done line")
     for seeds in args.seeds:
         with tempfile.TemporaryDirectory() as out:
-            cmd = [sys.executable, "-m", "aspjax.sweep.cli", args.config, "--seeds", str(seeds), "--duration", str(args.duration),
+            cmd = [sys.executable, "-m", "aspjax.commands.sweep", args.config, "--seeds", str(seeds), "--duration", str(args.duration),
                    "--out", out, "--fresh", *cache]
             if args.warm:
                 subprocess.run(cmd, capture_output=True, text=True)

@@ -18,7 +18,7 @@ import argparse
 import statistics
 import time
 
-from aspjax.sweep.cli import usable_cores
+from aspjax.commands.common import usable_cores
 
 
 def main() -> None:

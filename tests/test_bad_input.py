@@ -8,9 +8,9 @@ import math
 
 import pytest
 
-from aspjax.replay.cli import main as replay_main
-from aspjax.sweep.cli import main as sweep_main
-from aspjax.train.cli import main as train_main
+from aspjax.commands.replay import main as replay_main
+from aspjax.commands.sweep import main as sweep_main
+from aspjax.commands.train import main as train_main
 
 INF, NAN = math.inf, math.nan
 BAD_FLOATS = (INF, -INF, NAN)
@@ -190,7 +190,7 @@ def test_a_sweep_too_big_for_memory_is_refused_before_anything_is_written(tmp_pa
     import sys
 
     out = tmp_path / "out"
-    res = subprocess.run([sys.executable, "-m", "aspjax.sweep.cli", str(smoke), "--seeds", "100000000", "--out", str(out)],
+    res = subprocess.run([sys.executable, "-m", "aspjax.commands.sweep", str(smoke), "--seeds", "100000000", "--out", str(out)],
                          capture_output=True, text=True, timeout=300, env={**os.environ, "JAX_PLATFORMS": "cpu"})
     assert res.returncode == 2, res.stderr
     plan, error = res.stderr.strip().splitlines()

@@ -71,7 +71,7 @@ def test_the_dynamic_sweep_whole_is_the_committed_folder_on_this_processor(tmp_p
     """``aspjax-sweep configs/paper_dynamic.yaml`` as a user runs it on two cores (two CPU
     devices): trials.csv, summary.* and resolved.yaml the committed bytes (~65 s here)."""
     out = tmp_path / "paper_dynamic"
-    subprocess.run([sys.executable, "-m", "aspjax.sweep.cli", str(ROOT / "configs" / "paper_dynamic.yaml"), "--out", str(out),
+    subprocess.run([sys.executable, "-m", "aspjax.commands.sweep", str(ROOT / "configs" / "paper_dynamic.yaml"), "--out", str(out),
                     "--cpu-devices", "2", "--quiet"], check=True, capture_output=True, text=True)
     _check("paper_dynamic", _rows(out / "trials.csv"), _rows(ROOT / "sweeps" / "paper_dynamic" / "trials.csv"))
     for name in ("summary.csv", "summary.md", "resolved.yaml"):

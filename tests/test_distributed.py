@@ -13,7 +13,7 @@ import pytest
 
 from aspjax.sweep import checkpoints
 
-CLI = [sys.executable, "-m", "aspjax.sweep.cli"]
+CLI = [sys.executable, "-m", "aspjax.commands.sweep"]
 ENV = dict(os.environ, PYTHONUNBUFFERED="1")
 
 
@@ -74,7 +74,7 @@ def test_paper_batch_is_bit_identical_on_one_and_two_devices(root):
 
 def test_default_cpu_devices_follow_cores_and_blocks(root, smoke):
     from aspjax.sweep import load_config
-    from aspjax.sweep.cli import default_cpu_devices
+    from aspjax.commands.sweep import default_cpu_devices
 
     cores = len(os.sched_getaffinity(0))
     assert default_cpu_devices(load_config(root / "configs" / "paper.yaml")) == min(cores, 10)  # 10 blocks of 45

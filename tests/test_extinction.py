@@ -8,7 +8,7 @@ import yaml
 
 from aspjax.stimulus import BellSchedule
 from aspjax.sweep import load_config, run
-from aspjax.sweep.cli import main as sweep_main
+from aspjax.commands.sweep import main as sweep_main
 from aspjax.sweep.config import from_dict
 
 

@@ -11,7 +11,7 @@ import time
 
 from aspjax import compile_cache
 
-CLI = [sys.executable, "-m", "aspjax.sweep.cli"]
+CLI = [sys.executable, "-m", "aspjax.commands.sweep"]
 ENV = dict(os.environ, PYTHONUNBUFFERED="1")
 
 
@@ -68,10 +68,10 @@ def test_a_warm_cache_skips_compiling(tmp_path, smoke):
     assert (tmp_path / "cold" / "trials.csv").read_text() == (tmp_path / "warm" / "trials.csv").read_text()
     # the cache lives in this processor's subfolder; --no-compile-cache writes none
     assert [p.name for p in cache.iterdir()] == [compile_cache.processor_key()]
-    # (both CLIs take the flags from compile_cache.add_arguments; aspjax-train compiles in seconds)
+    # (both CLIs take the flags from commands.common.add_compile_arguments; aspjax-train compiles in seconds)
     off = tmp_path / "off-cache"
     env = dict(ENV, JAX_COMPILATION_CACHE_DIR=str(off))
-    res = subprocess.run([sys.executable, "-m", "aspjax.train.cli", "--steps", "20", "--out", str(tmp_path / "net.npz"), "--no-compile-cache"],
+    res = subprocess.run([sys.executable, "-m", "aspjax.commands.train", "--steps", "20", "--out", str(tmp_path / "net.npz"), "--no-compile-cache"],
                          env=env, capture_output=True, text=True, timeout=600)
     assert res.returncode in (0, 1), res.stderr[-2000:]  # 1: 20 steps miss the tolerance; it trained all the same
     assert "trained in" in res.stdout and not off.exists()

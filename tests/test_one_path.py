@@ -16,7 +16,7 @@ from aspjax.config import DATA, STRUCTURE, field_roles
 from aspjax.sim import EnvConfig
 from aspjax.sweep import build, build_program, dump_config, from_dict, load_config
 from aspjax.sweep.builder import programs_of
-from aspjax.sweep.cli import main as sweep_main
+from aspjax.commands.sweep import main as sweep_main
 from aspjax.sweep.config import DATA_KEYS, STRUCTURE_KEYS, SweepConfig, structure
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -261,7 +261,7 @@ def test_no_kind_of_stimulus_is_compared_as_a_string_outside_it():
 
 
 def test_compare_reads_the_old_formats_and_names_what_differs(tmp_path, capsys):
-    from aspjax.sweep.compare import main as compare_main
+    from aspjax.commands.compare import main as compare_main
 
     old, new = tmp_path / "old", tmp_path / "new"
     old.mkdir()

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from aspjax.replay.cli import main as replay_main
+from aspjax.commands.replay import main as replay_main
 from aspjax.replay.simulate import find_trial, load_sweep, replay_trial
-from aspjax.sweep.cli import main as sweep_main
+from aspjax.commands.sweep import main as sweep_main
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +70,7 @@ def test_mp4_from_a_later_start(sweep_dir, tmp_path):
 
 def test_3d_view_renders_or_says_why_not_in_one_line(sweep_dir, tmp_path):
     out = tmp_path / "c.gif"
-    res = subprocess.run([sys.executable, "-m", "aspjax.replay.cli", str(sweep_dir), "--start", "2", "--rate", "1", "--seed", "0",
+    res = subprocess.run([sys.executable, "-m", "aspjax.commands.replay", str(sweep_dir), "--start", "2", "--rate", "1", "--seed", "0",
                           "--seconds", "2", "--view", "3d", "--size", "160", "--out", str(out)], capture_output=True, text=True, timeout=600)
     assert res.returncode in (0, 2), res.stderr[-2000:]
     if res.returncode == 0:

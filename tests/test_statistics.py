@@ -11,8 +11,8 @@ import scipy.stats
 from aspjax.sweep import statistics as st
 from aspjax.sweep.claims import placebo_summary, placebo_verdicts
 from aspjax.sweep.reload import load_results
-from aspjax.sweep.cli import main as sweep_main
-from aspjax.report import main as report_main
+from aspjax.commands.sweep import main as sweep_main
+from aspjax.commands.report import main as report_main
 
 
 def test_per_start_interval_is_scipys():

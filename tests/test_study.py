@@ -10,7 +10,7 @@ import pytest
 from aspjax.sim import make_env
 from aspjax.sim.arenas import LAYOUTS, START_CLEARANCE, _pose_clearance, free_space_mask, get_arena, random_start_poses
 from aspjax.sweep import build_program, run
-from aspjax.sweep.cli import main as sweep_main
+from aspjax.commands.sweep import main as sweep_main
 from aspjax.sweep.config import from_dict, load_config, variant_configs
 from aspjax.sweep.builder import programs_of
 

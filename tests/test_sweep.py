@@ -13,10 +13,10 @@ import yaml
 
 from aspjax.sweep import checkpoints, load_config, run
 from aspjax.sweep.claims import VERDICTS, claims
-from aspjax.sweep.cli import main as sweep_main
+from aspjax.commands.sweep import main as sweep_main
 from aspjax.sweep.config import from_dict
 from aspjax.sweep.reload import load_results
-from aspjax.report import main as report_main
+from aspjax.commands.report import main as report_main
 from aspjax.sweep.results import differing_results
 
 TRIAL_COLUMNS = ["trial", "start_pose", "rate", "seed", "collisions", "contact_time_s", "explored_area_m2", "path_length_m", "dead_end_time_s",
@@ -128,7 +128,7 @@ def test_waves_give_the_same_results_and_resume_across_wave_boundaries(tmp_path,
 def test_resume_after_sigkill_gives_identical_results(tmp_path, write_config):
     cfg = write_config("kill", duration=16.0, chunk_seconds=1.6, seeds=1)
     env = dict(os.environ, PYTHONUNBUFFERED="1")
-    cmd = [sys.executable, "-m", "aspjax.sweep.cli", str(cfg), "--quiet"]
+    cmd = [sys.executable, "-m", "aspjax.commands.sweep", str(cfg), "--quiet"]
     assert subprocess.run(cmd + ["--out", str(tmp_path / "ref")], env=env, capture_output=True).returncode == 0
     proc = subprocess.Popen(cmd + ["--out", str(tmp_path / "killed")], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     ckpt = tmp_path / "killed" / checkpoints.CHECKPOINT

@@ -25,7 +25,7 @@ from aspjax.train import (
     train_touch_network,
     trained_bounds,
 )
-from aspjax.train.cli import main as train_main
+from aspjax.commands.train import main as train_main
 
 
 def test_dataset_is_the_authors_reflex():
@@ -167,5 +167,5 @@ def test_cli_rejects_bad_yaml(tmp_path, capsys):
 
 
 def test_cli_entry_point_installed():
-    res = subprocess.run([sys.executable, "-m", "aspjax.train.cli", "--help"], capture_output=True, text=True)
+    res = subprocess.run([sys.executable, "-m", "aspjax.commands.train", "--help"], capture_output=True, text=True)
     assert res.returncode == 0 and "--force" in res.stdout

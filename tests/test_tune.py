@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import yaml
 
-from aspjax.tune.cli import main as tune_main
+from aspjax.commands.tune import main as tune_main
 from aspjax.tune.config import load_tune_config
 from conftest import ROOT
 
@@ -122,7 +122,7 @@ def test_tune_configs_round_trip_through_resolved_yaml(tmp_path):
 
 def test_importing_the_tune_config_does_not_load_evosax():
     # evosax (and flax) load with the search only: a config is read and checked without them
-    code = ("import sys, aspjax.tune, aspjax.tune.cli; heavy = [m for m in ('evosax', 'flax') if m in sys.modules];"
+    code = ("import sys, aspjax.tune, aspjax.commands.tune; heavy = [m for m in ('evosax', 'flax') if m in sys.modules];"
             "print(heavy); sys.exit(1 if heavy else 0)")
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stdout + res.stderr

@@ -1,6 +1,6 @@
 """A finished run's results read back from its folder (:func:`load_results`: resolved.yaml
 and trials.csv), and its report rewritten from them without simulating
-(:func:`rewrite_folder`; the command is ``aspjax-report``, :mod:`aspjax.report`, and
+(:func:`rewrite_folder`; the command is ``aspjax-report``, :mod:`aspjax.commands.report`, and
 ``aspjax-sweep CONFIG --report-only``).
 
 A sweep's or a study's folder gets every file :func:`aspjax.sweep.report.write_outputs`

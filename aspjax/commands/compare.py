@@ -1,7 +1,7 @@
 """Compare two result folders of ``aspjax-sweep`` column by column: is a rerun the committed
 result, and if not, where does it differ?
 
-    python -m aspjax.sweep.compare OLD_DIR NEW_DIR [--files trials.csv summary.csv ...]
+    python -m aspjax.commands.compare OLD_DIR NEW_DIR [--files trials.csv summary.csv ...]
 
 Rows are matched by their identity (variant, start, rate, seed for trials.csv; variant,
 rate, start for the tables), not by position, and the file formats of earlier engines are
@@ -15,11 +15,11 @@ compared byte for byte. Exit 0 when every common column and every other file is 
 
 from __future__ import annotations
 
-import argparse
 import csv
 import pathlib
 import sys
 
+from aspjax.commands.common import CliParser
 from aspjax.sweep.config import RANDOM_POSE_BASE
 
 #: Columns renamed since the first file formats: old name -> new name.
@@ -97,7 +97,7 @@ def compare_folders(old: pathlib.Path, new: pathlib.Path, files: list[str] | Non
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m aspjax.sweep.compare", description=__doc__.splitlines()[0])
+    parser = CliParser(prog="python -m aspjax.commands.compare", description=__doc__.splitlines()[0])
     parser.add_argument("old", type=pathlib.Path)
     parser.add_argument("new", type=pathlib.Path)
     parser.add_argument("--files", nargs="+", help="files to compare (default: every .csv and .md of either folder)")

@@ -16,7 +16,7 @@ import pathlib
 import sys
 import time
 
-from aspjax.config import CliParser
+from aspjax.commands.common import CliParser
 from aspjax.sweep.reload import FolderError, rewrite_folder
 
 

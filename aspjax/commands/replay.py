@@ -19,8 +19,7 @@ import sys
 import time
 import warnings
 
-from aspjax import compile_cache
-from aspjax.config import CliParser
+from aspjax.commands.common import CliParser, add_compile_arguments, from_compile_arguments
 from aspjax.sweep.config import parse_pose_label
 
 
@@ -69,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--view", choices=("top", "3d"), default="top")
     parser.add_argument("--size", type=int, default=480, help="frame width and height in pixels (default 480)")
     parser.add_argument("--out", required=True, help="video file, .gif or .mp4")
-    compile_cache.add_arguments(parser)
+    add_compile_arguments(parser)
     args = parser.parse_args(argv)
     t_start = time.perf_counter()
     if args.view == "3d" and "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
@@ -102,7 +101,7 @@ def main(argv: list[str] | None = None) -> int:
 
     import numpy as np
 
-    compile_cache.from_arguments(args)
+    from_compile_arguments(args)
     from aspjax.replay.frames import MujocoView, TopView
     from aspjax.replay.simulate import recorded_row, replay_trial
     from aspjax.replay.video import write_video

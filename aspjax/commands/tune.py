@@ -20,16 +20,15 @@ import pathlib
 import sys
 import time
 
-from aspjax import compile_cache
-from aspjax.config import CliParser
+from aspjax.commands.common import (RUN_FILE, CliParser, ProgressBar, add_compile_arguments, command_error, from_compile_arguments,
+                                    usable_cores, write_run_file)
 
 #: Fresh training seed sets the final matrices are compared on (fitness.png, heldout.md).
 CHECK_GENERATIONS = 4
 
 
 def _error(message) -> int:
-    print(f"aspjax-tune: error: {message}", file=sys.stderr)
-    return 2
+    return command_error("aspjax-tune", message)
 
 
 def _say(quiet: bool, message: str) -> None:
@@ -47,7 +46,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--skip-heldout", action="store_true", help="search only: no held-out test")
     parser.add_argument("--devices", type=int, help="shard the trials over this many local devices (default: all)")
     parser.add_argument("--cpu-devices", type=int, help="expose this many CPU devices (default: one per core)")
-    compile_cache.add_arguments(parser)
+    add_compile_arguments(parser)
     args = parser.parse_args(argv)
     t_start = time.perf_counter()
     import importlib.util
@@ -66,13 +65,12 @@ def main(argv: list[str] | None = None) -> int:
         return _error(f"--cpu-devices must be in 1..256, got {args.cpu_devices}")
     import jax
 
-    from aspjax.sweep.cli import usable_cores
 
     try:
         jax.config.update("jax_num_cpu_devices", args.cpu_devices or usable_cores())
     except RuntimeError:
         pass  # JAX already runs in this process (main() from Python): keep its devices
-    compile_cache.from_arguments(args)
+    from_compile_arguments(args)
     out = pathlib.Path(args.out) if args.out else pathlib.Path("sweeps") / tune.name
     resolved = out / "resolved.yaml"
     if resolved.exists() and not args.fresh:
@@ -150,10 +148,8 @@ def _run_in(out: pathlib.Path, tune, args, t_start: float) -> int:
         written += _heldout(out, tune, learned, learned_rate, training, args)
     wall = time.perf_counter() - t_start
     per = f"{np.median(result.seconds):.1f} s per generation (median of {len(result.seconds)}, {np.median(result.env_steps_per_s):,.0f} env-steps/s)" if result.seconds else "all generations were in the checkpoint"
-    from aspjax.sweep.cli import RUN_FILE
-
     done = f"done in {wall:.1f} s wall: {per}; search trace {result.trace_s:.1f} s, compile {result.compile_s:.1f} s"
-    (out / RUN_FILE).write_text(f"{numerics.provenance()}\n{done}\n")  # not committed: the processor and timings
+    write_run_file(out, numerics.provenance(), done)
     print(f"wrote {out}/: {' '.join(written)} {RUN_FILE}")
     print(f"learned matrix ({q} x 5) in learned.csv; training fitness on fresh seeds: "
           + ", ".join(f"{t['matrix']} {t['fitness']:.3f}" for t in training))
@@ -166,7 +162,6 @@ def _heldout(out: pathlib.Path, tune, learned, learned_rate, training, args) -> 
 
     from aspjax import numerics
     from aspjax.sweep import driver, report
-    from aspjax.sweep.cli import ProgressBar
     from aspjax.sweep.config import dump_config, from_dict
     from aspjax.tune import heldout
 

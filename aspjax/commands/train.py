@@ -13,8 +13,7 @@ import pathlib
 import sys
 import time
 
-from aspjax import compile_cache
-from aspjax.config import CliParser
+from aspjax.commands.common import CliParser, add_compile_arguments, from_compile_arguments
 from aspjax.config import ConfigError, decode, read_yaml
 from aspjax.train.io import ParamsFileError, save_params
 from aspjax.train.reflex import TrainConfig, pattern_table, train_touch_network
@@ -48,13 +47,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--learning-rate", type=float, dest="learning_rate")
     parser.add_argument("--out", default="reflex.npz", help="parameter file to write (default reflex.npz)")
     parser.add_argument("--force", action="store_true", help="overwrite --out if it exists")
-    compile_cache.add_arguments(parser)
+    add_compile_arguments(parser)
     args = parser.parse_args(argv)
     try:
         config = load_train_config(args.config, {"hidden": args.hidden, "seed": args.seed, "steps": args.steps, "learning_rate": args.learning_rate})
         if pathlib.Path(args.out).exists() and not args.force:
             raise ConfigError(f"{args.out}: exists; pass --force to overwrite it")
-        compile_cache.from_arguments(args)
+        from_compile_arguments(args)
         t0 = time.perf_counter()
         params = train_touch_network(config)
         elapsed = time.perf_counter() - t0

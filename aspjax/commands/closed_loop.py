@@ -1,7 +1,7 @@
 """Closed-loop check of the trained reflex: one 5-minute trial per start pose at
 association rate 0 (no ASP) in each arena, trajectory drawn with collision points.
 
-    python -m aspjax.sweep.closed_loop [--params reflex.npz] [--out docs] [--seed 0] [--config configs/paper.yaml]
+    python -m aspjax.commands.closed_loop [--params reflex.npz] [--out docs] [--seed 0] [--config configs/paper.yaml]
 
 Without --params each config's network is trained on the fly (the arenas' defaults: TrainConfig()).
 Writes closed_loop_<arena>.png for each arena at its defaults (its named start poses, or
@@ -12,7 +12,6 @@ arena and starts of ``--config``. Every world and trial is built by
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import pathlib
 import sys
@@ -20,6 +19,7 @@ import sys
 import jax
 import numpy as np
 
+from aspjax.commands.common import CliParser
 from aspjax.draw.world import draw_robot, setup_axes
 from aspjax.figure import subplots
 from aspjax.metrics import collision_onsets, explored_area
@@ -53,7 +53,7 @@ def draw_trace(ax, arena, records, m, title: str, control_dt: float) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = CliParser(prog="python -m aspjax.commands.closed_loop", description=__doc__.splitlines()[0])
     parser.add_argument("--params", help="trained network (aspjax-train); default: train one now")
     parser.add_argument("--out", default="docs")
     parser.add_argument("--seed", type=int, default=0)

@@ -29,76 +29,15 @@ import resource
 import sys
 import time
 
-from aspjax import compile_cache
-from aspjax.config import CliParser
+from aspjax.commands.common import (RUN_FILE, CliParser, ProgressBar, add_compile_arguments, available_memory, command_error,
+                                    from_compile_arguments, out_of_memory, peak_memory_gib, usable_cores, write_run_file)
 
 MAX_CPU_DEVICES = 256
 MAX_PROCESSES = 1024
-#: The run's processor and timings (in .gitignore): the one output file that differs between processors.
-RUN_FILE = "run.txt"
-
-
-def _peak_memory_gib() -> float:
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20  # KiB on Linux
-
-
-def available_memory() -> int:
-    """Bytes this process may still allocate: the kernel's MemAvailable, or less under a
-    cgroup (container) memory limit."""
-    limits = []
-    try:
-        for line in open("/proc/meminfo"):
-            if line.startswith("MemAvailable:"):
-                limits.append(int(line.split()[1]) * 1024)
-    except OSError:
-        limits.append(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
-    try:
-        limit, used = (pathlib.Path("/sys/fs/cgroup", f).read_text().strip() for f in ("memory.max", "memory.current"))
-        if limit != "max":
-            limits.append(int(limit) - int(used))
-    except (OSError, ValueError):
-        pass
-    return min(limits)
-
-
-def _out_of_memory(err: BaseException) -> bool:
-    """A failed allocation: Python's MemoryError or XLA's RESOURCE_EXHAUSTED."""
-    return isinstance(err, MemoryError) or "RESOURCE_EXHAUSTED" in str(err) or "Out of memory" in str(err)
 
 
 def _error(message) -> int:
-    print(f"aspjax-sweep: error: {message}", file=sys.stderr)
-    return 2
-
-
-class ProgressBar:
-    """The run's progress on stderr (tqdm): simulated seconds, env-steps/s, time left."""
-
-    def __init__(self, control_dt: float, quiet: bool):
-        self.dt, self.quiet, self.bar = control_dt, quiet, None
-
-    def update(self, p) -> None:
-        """``aspjax.sweep.run``'s ``on_progress``: first call after compiling, then per chunk."""
-        if self.quiet:
-            return
-        from tqdm import tqdm
-
-        done = p.steps_done * self.dt
-        if self.bar is None:
-            self.bar = tqdm(total=p.total_steps * self.dt, initial=done, file=sys.stderr, dynamic_ncols=True, miniters=1,
-                            bar_format="[{bar:30}] {n:6.1f}/{total:g} s simulated | {desc} | {remaining} left")
-        rate = p.steps_this_run * p.n_trials / p.compute_s if p.compute_s > 0 else 0.0
-        self.bar.set_description_str(f"{p.n_trials} trials | {rate:,.0f} env-steps/s", refresh=False)
-        self.bar.update(done - self.bar.n)
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
-
-
-def usable_cores() -> int:
-    """The cores this process may run on."""
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    return command_error("aspjax-sweep", message)
 
 
 def default_cpu_devices(config) -> int:
@@ -145,7 +84,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--process-id", type=int, help="multi-host run: this process's index, 0..num-processes-1")
     parser.add_argument("--ignore-memory-estimate", action="store_true", help="run even when the estimated memory exceeds what is available")
     parser.add_argument("--report-only", action="store_true", help="simulate nothing: rewrite --out's tables and figures from its trials.csv (as aspjax-report does)")
-    compile_cache.add_arguments(parser)
+    add_compile_arguments(parser)
     args = parser.parse_args(argv)
     t_start = time.perf_counter()
     if args.cpu_devices is not None and not 1 <= args.cpu_devices <= MAX_CPU_DEVICES:
@@ -186,7 +125,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.cpu_devices is not None:
             return _error(f"--cpu-devices: {err}")
         # called in a process whose JAX already runs (main() from Python): keep its devices
-    compile_cache.from_arguments(args)
+    from_compile_arguments(args)
     if args.coordinator is not None:
         jax.config.update("jax_cpu_collectives_implementation", "gloo")  # CPU collectives across processes
         jax.distributed.initialize(coordinator_address=args.coordinator, num_processes=args.num_processes, process_id=args.process_id)
@@ -291,7 +230,7 @@ def _run_in(out, config, planned, args, lead, quiet, sharding, lock, t_start) ->
     except (ParamsFileError, ValueError) as err:  # ValueError: e.g. a checkpoint of another process layout
         return _error(err)
     except Exception as err:  # an allocation that failed despite the estimate: the checkpoints so far stay
-        if not _out_of_memory(err):
+        if not out_of_memory(err):
             raise
         print(f"aspjax-sweep: error: out of memory ({type(err).__name__}: {str(err).splitlines()[0][:160] if str(err) else 'allocation failed'}); "
               f"the checkpoint in {out} keeps the chunks done: rerun the same command to resume, with fewer --cpu-devices or smaller "
@@ -321,10 +260,8 @@ def _run_in(out, config, planned, args, lead, quiet, sharding, lock, t_start) ->
         print(f"all chunks were already done in {out}: outputs rewritten from its checkpoint(s) (use --fresh to rerun)")
     programs = f"; {len(res.names)} variants in {t['programs']} program(s)" if res.is_study else ""
     done = (f"done: {len(res.ids)} trials x {config.duration:g} s in {wall:.1f} s wall (trace {t['trace_s']:.1f} s, compile {t['compile_s']:.1f} s, "
-            f"simulate {t['compute_s']:.1f} s at {t['env_steps_per_s']:,.0f} env-steps/s){programs}, peak memory {_peak_memory_gib():.2f} GiB")
-    # the processor and timings of this run: not committed (.gitignore), so that the committed
-    # files are the same bytes on every processor that computes the same trials
-    (out / RUN_FILE).write_text(f"{numerics.provenance()}\n{done}\n")
+            f"simulate {t['compute_s']:.1f} s at {t['env_steps_per_s']:,.0f} env-steps/s){programs}, peak memory {peak_memory_gib():.2f} GiB")
+    write_run_file(out, numerics.provenance(), done)
     print(f"wrote {out}/: {' '.join(p.name for p in written)} {RUN_FILE}")
     print(done)
     if failed:

@@ -1,7 +1,7 @@
 """Top-down pictures of the arenas: walls, dead-end zones, start poses, the robot's
 footprint, bumpers and sonar rays.
 
-    python -m aspjax.draw.arenas [--out docs]
+    python -m aspjax.commands.arenas [--out docs]
 
 writes arena_<name>.png for each arena at its defaults (named start poses numbered, three
 seeded random ones lettered r1-r3) and arena_family.png: every corridor layout at the
@@ -10,9 +10,9 @@ widths and depths of configs/robustness.yaml.
 
 from __future__ import annotations
 
-import argparse
 import pathlib
 
+from aspjax.commands.common import CliParser
 from aspjax.draw.world import draw_robot, setup_axes
 from aspjax.figure import subplots
 from aspjax.sim.arenas import ARENAS, LAYOUTS, get_arena, random_start_poses
@@ -37,7 +37,7 @@ def draw_arena(ax, arena, random_starts: int = 3, seed: int = 0, rays: bool = Tr
 
 
 def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(description="Draw each arena top-down, and the family of corridor layouts.")
+    parser = CliParser(prog="python -m aspjax.commands.arenas", description="Draw each arena top-down, and the family of corridor layouts.")
     parser.add_argument("--out", default="docs", help="folder for arena_<name>.png and arena_family.png")
     args = parser.parse_args(argv)
     out = pathlib.Path(args.out)

@@ -1,0 +1,1 @@
+"""The command-line tools, one module each, and what they share (:mod:`aspjax.commands.common`)."""
