@@ -14,6 +14,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from aspjax.columns import METRIC_COLUMNS, rate_str  # noqa: F401 (the columns' one place; imported from here too)
 from aspjax.numerics import jit_small, ordered_sum
 from aspjax.sim import geometry, robot
 from aspjax.sim.arenas import HALF_SIZE
@@ -27,24 +28,6 @@ REFRACTORY_SECONDS = 1.0  # s: a contact starting sooner after the last one is t
 REST_SPEED = 0.01  # m/s: slower than this ...
 REST_TURN_RATE = 0.05  # rad/s: ... and turning slower than this, untouched, is "at rest"
 
-#: The per-trial columns of trials.csv, in order (docs/metrics.md).
-METRIC_COLUMNS = (
-    "collisions",
-    "contact_time_s",
-    "explored_area_m2",
-    "path_length_m",
-    "dead_end_time_s",
-    "dead_end_turning_time_s",
-    "confined",
-    "confined_at_s",
-    "mean_conditioned_weight",
-    "degree_of_association",
-    "trapped",
-    "trapped_at_s",
-    "collisions_refractory",
-    "rest_time_s",
-    "free_time_s",
-)
 
 
 @jax.tree_util.register_dataclass
@@ -68,11 +51,6 @@ class Metrics:
     collisions_refractory: jax.Array  # int32: onsets more than REFRACTORY_SECONDS after the last contact
     last_touch_step: jax.Array  # int32: the last step with a bumper touching
     rest_steps: jax.Array  # int32: steps at rest (not moving, not turning, not touching)
-
-
-def rate_str(rate) -> str:
-    """An association rate as printed everywhere (tables, figures, reports): ``0.001``, ``1``."""
-    return f"{float(rate):g}"
 
 
 def body_centre(pose: jax.Array) -> jax.Array:

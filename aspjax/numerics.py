@@ -33,6 +33,8 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 
+from aspjax.processor import PORTABLE_ISA, configure_process, math_line, math_mode  # noqa: F401 (the math mode's one place; imported from here too)
+
 #: XLA options for the per-step rollouts (``jax.jit(..., compiler_options=...)``). XLA's
 #: CPU backend hands small dots and reductions to YNNPACK by default; for this model's
 #: batched 3x3 rotations and 16 x 25 ray tests those library calls cost more than XLA's
@@ -50,51 +52,6 @@ COMPILER_OPTIONS = {"xla_cpu_experimental_ynn_fusion_type": "", "xla_cpu_enable_
 #: faster (1.0-1.3 s against 1.6-3.8 s) and runs its 4,000 steps in well under a second.
 SMALL_PROGRAM_OPTIONS = {**COMPILER_OPTIONS, "xla_backend_optimization_level": 0}
 
-#: The instruction set every processor of the project has (x86-64 with AVX2 and FMA).
-PORTABLE_ISA = "AVX2"
-_ISA_FLAG = "--xla_cpu_max_isa="
-
-
-def configure_process(native: bool | None = None) -> bool:
-    """Cap XLA's CPU instruction set at :data:`PORTABLE_ISA` for this process (append it to
-    ``XLA_FLAGS``, where the last value wins over a user's), or with ``native`` remove that
-    cap again; ``native=None`` reads ``ASPJAX_NATIVE_MATH``. Effective only before JAX
-    starts its CPU backend (the first computation); called when ``aspjax.sim`` is imported
-    and by the CLIs' ``--native-math``. Returns whether it could still act."""
-    import os
-
-    if native is None:
-        native = os.environ.get("ASPJAX_NATIVE_MATH", "") not in ("", "0")
-    if _backend_started():
-        return False
-    flags = os.environ.get("XLA_FLAGS", "").split()
-    if _STATE.get("appended") and flags and flags[-1] == _STATE["appended"]:
-        flags.pop()  # ours, from an earlier call (a user's own flags are kept)
-    _STATE["appended"] = None if native else _ISA_FLAG + PORTABLE_ISA
-    if not native:
-        flags.append(_STATE["appended"])
-    os.environ["XLA_FLAGS"] = " ".join(flags)
-    return True
-
-
-_STATE: dict = {}
-
-
-def _backend_started() -> bool:
-    from jax._src import xla_bridge
-
-    return xla_bridge.backends_are_initialized()
-
-
-def math_mode() -> str:
-    """``portable`` when this process's XLA is capped at :data:`PORTABLE_ISA` (the last
-    ``--xla_cpu_max_isa`` of ``XLA_FLAGS``), else ``native``."""
-    import os
-
-    isa = [f[len(_ISA_FLAG):] for f in os.environ.get("XLA_FLAGS", "").split() if f.startswith(_ISA_FLAG)]
-    return "portable" if isa and isa[-1].upper() == PORTABLE_ISA else "native"
-
-
 def jit(fn, **jit_kwargs):
     """``jax.jit(fn, **jit_kwargs)`` with :data:`COMPILER_OPTIONS` (for the top-level rollouts)."""
     return jax.jit(fn, compiler_options=COMPILER_OPTIONS, **jit_kwargs)
@@ -103,14 +60,6 @@ def jit(fn, **jit_kwargs):
 def jit_small(fn, **jit_kwargs):
     """``jax.jit(fn, **jit_kwargs)`` with :data:`SMALL_PROGRAM_OPTIONS` (training, post-processing)."""
     return jax.jit(fn, compiler_options=SMALL_PROGRAM_OPTIONS, **jit_kwargs)
-
-
-def math_line() -> str:
-    """The math mode a run was made with, as its committed files record it: the same line
-    on every processor that computes the same bytes (the processor goes to ``run.txt``)."""
-    mode = math_mode()
-    detail = f"XLA capped at {PORTABLE_ISA}" if mode == "portable" else "XLA's own instruction set"
-    return f"math: {mode} ({detail}; aspjax.numerics)"
 
 
 def provenance() -> str:

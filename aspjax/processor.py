@@ -1,8 +1,11 @@
-"""This machine's processor, as the engine names it: model name, model number and
-instruction-set flags (``/proc/cpuinfo``, which ``lscpu`` reads). The bottom of the
-package: it imports nothing of aspjax, so the math mode (:mod:`aspjax.numerics`), the
-compilation cache's folder per processor (:mod:`aspjax.compile_cache`) and the tests all
-ask it, and neither of the first two imports the other for it."""
+"""This machine's processor, as the engine names it (model name, model number and
+instruction-set flags, from ``/proc/cpuinfo``, which ``lscpu`` reads), and the math mode:
+the cap of XLA's instruction set at the AVX2 every processor of the project has
+(portable math; why: :mod:`aspjax.numerics`, docs/metrics.md, Reproducibility). The bottom
+of the package, importing neither JAX nor anything of aspjax: the math mode is set before
+JAX starts (importing ``aspjax.sim`` does it), the compilation cache's folder per
+processor (:mod:`aspjax.compile_cache`) and the tests ask it, and the reports read the
+math line without JAX."""
 
 from __future__ import annotations
 
@@ -40,3 +43,60 @@ def processor() -> str:
     model, flags = processor_model_and_flags()
     isa = "AVX-512" if "avx512f" in flags else "AVX2" if "avx2" in flags else platform.machine()
     return f"{model} ({isa})"
+
+
+#: The instruction set every processor of the project has (x86-64 with AVX2 and FMA).
+PORTABLE_ISA = "AVX2"
+_ISA_FLAG = "--xla_cpu_max_isa="
+
+
+def configure_process(native: bool | None = None) -> bool:
+    """Cap XLA's CPU instruction set at :data:`PORTABLE_ISA` for this process (append it to
+    ``XLA_FLAGS``, where the last value wins over a user's), or with ``native`` remove that
+    cap again; ``native=None`` reads ``ASPJAX_NATIVE_MATH``. Effective only before JAX
+    starts its CPU backend (the first computation); called when ``aspjax.sim`` is imported
+    and by the CLIs' ``--native-math``. Returns whether it could still act."""
+    import os
+
+    if native is None:
+        native = os.environ.get("ASPJAX_NATIVE_MATH", "") not in ("", "0")
+    if _backend_started():
+        return False
+    flags = os.environ.get("XLA_FLAGS", "").split()
+    if _STATE.get("appended") and flags and flags[-1] == _STATE["appended"]:
+        flags.pop()  # ours, from an earlier call (a user's own flags are kept)
+    _STATE["appended"] = None if native else _ISA_FLAG + PORTABLE_ISA
+    if not native:
+        flags.append(_STATE["appended"])
+    os.environ["XLA_FLAGS"] = " ".join(flags)
+    return True
+
+
+_STATE: dict = {}
+
+
+def _backend_started() -> bool:
+    import sys
+
+    if "jax" not in sys.modules:  # JAX not even imported: its backend cannot have started
+        return False
+    from jax._src import xla_bridge
+
+    return xla_bridge.backends_are_initialized()
+
+
+def math_mode() -> str:
+    """``portable`` when this process's XLA is capped at :data:`PORTABLE_ISA` (the last
+    ``--xla_cpu_max_isa`` of ``XLA_FLAGS``), else ``native``."""
+    import os
+
+    isa = [f[len(_ISA_FLAG):] for f in os.environ.get("XLA_FLAGS", "").split() if f.startswith(_ISA_FLAG)]
+    return "portable" if isa and isa[-1].upper() == PORTABLE_ISA else "native"
+
+
+def math_line() -> str:
+    """The math mode a run was made with, as its committed files record it: the same line
+    on every processor that computes the same bytes (the processor goes to ``run.txt``)."""
+    mode = math_mode()
+    detail = f"XLA capped at {PORTABLE_ISA}" if mode == "portable" else "XLA's own instruction set"
+    return f"math: {mode} ({detail}; aspjax.numerics)"

@@ -25,10 +25,10 @@ import sys
 
 import numpy as np
 
-from aspjax.sweep import statistics as st
-from aspjax.sweep.claims import _reduction
+from aspjax.reports import statistics as st
+from aspjax.reports.claims import _reduction
 from aspjax.sweep.reload import load_results
-from aspjax.sweep.tables import unit_values
+from aspjax.reports.tables import unit_values
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 PILOT = [f"bay w={w} d={d} drive=kinematic" for w in (0.55, 0.7, 0.9) for d in (0.1, 0.3)]

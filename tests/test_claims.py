@@ -1,12 +1,12 @@
 """The paper's claims judged on made-up trials: each verdict follows the interval of the
-claim's effect over the start poses (aspjax/sweep/claims.py, docs/metrics.md)."""
+claim's effect over the start poses (aspjax/reports/claims.py, docs/metrics.md)."""
 
 import numpy as np
 import pytest
 
 from aspjax.metrics import METRIC_COLUMNS
-from aspjax.sweep import statistics as st
-from aspjax.sweep.claims import VERDICTS, claims, placebo_verdicts
+from aspjax.reports import statistics as st
+from aspjax.reports.claims import VERDICTS, claims, placebo_verdicts
 from aspjax.sweep.config import SweepConfig
 from aspjax.sweep.identity import Identities
 from aspjax.sweep.results import Results

@@ -57,7 +57,7 @@ def _check(name: str, fresh: dict, committed: dict) -> None:
 
 def test_the_paper_sweeps_first_seeds_are_the_committed_rows_on_this_processor(tmp_path):
     from aspjax.sweep import load_config, run
-    from aspjax.sweep.tables import write_trials_csv
+    from aspjax.reports.tables import write_trials_csv
 
     config = load_config(ROOT / "configs" / "paper.yaml", {"seeds": 2})
     write_trials_csv(tmp_path / "trials.csv", run(config))

@@ -171,10 +171,19 @@ def _module_of(path: pathlib.Path) -> str:
     return parts[0]
 
 
+def _runtime_nodes(path: pathlib.Path):
+    """Every node of ``path``'s code but the ``if typing.TYPE_CHECKING:`` blocks (annotations only)."""
+    tree = ast.parse(path.read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            node.body = []
+    return list(ast.walk(tree))
+
+
 def _imports(path: pathlib.Path) -> set[str]:
     """Every aspjax module ``path`` imports, at any depth of its code (lazy imports too)."""
     found = set()
-    for node in ast.walk(ast.parse(path.read_text())):
+    for node in _runtime_nodes(path):
         if isinstance(node, ast.Import):
             found |= {a.name for a in node.names if a.name.startswith("aspjax.")}
         elif isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("aspjax") and node.level == 0:
@@ -210,7 +219,7 @@ def test_no_two_modules_import_each_other_even_by_way_of_others():
     graph = {}
     for me, path in paths.items():
         found = set()
-        for node in ast.walk(ast.parse(path.read_text())):
+        for node in _runtime_nodes(path):
             if isinstance(node, ast.Import):
                 found |= {a.name for a in node.names}
             elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
@@ -287,3 +296,32 @@ def test_the_readmes_first_screen_says_what_how_and_the_result():
     assert "pip install -e . && .venv/bin/aspjax-sweep configs/paper.yaml" in first
     assert 'pip install -e ".[test]" && .venv/bin/python -m pytest -q' in first
     assert "## Result" in first and "![" in first and "| the paper's claim |" in first
+
+
+#: What the reports may import: NumPy, SciPy, matplotlib, the standard library, and these
+#: JAX-free parts of aspjax (tests/test_one_path.py checks the import too, in a fresh process).
+REPORT_IMPORTS = {"aspjax.columns", "aspjax.figure", "aspjax.draw", "aspjax.draw.world", "aspjax.sim", "aspjax.sim.robot", "aspjax.sim.arenas", "aspjax.processor"}
+
+
+def test_the_reports_import_no_jax():
+    """aspjax/reports (tables, claims, statistics, figures, study files, the stimuli's
+    sections, summary.md) import only JAX-free modules, at any depth of their code, and
+    importing all of them in a fresh process loads neither JAX nor MuJoCo."""
+    import subprocess
+    import sys
+
+    reports = sorted((ROOT / "aspjax" / "reports").glob("*.py"))
+    bad = []
+    for path in reports:
+        for node in _runtime_nodes(path):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else [node.module] if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module else []
+            for name in names:
+                top = name.split(".")[0]
+                if top in ("jax", "jaxlib", "mujoco", "optax", "evosax", "flax") or (top == "aspjax" and not name.startswith("aspjax.reports") and name not in REPORT_IMPORTS):
+                    bad.append(f"{path.name} imports {name}")
+    assert not bad, bad
+    modules = ", ".join(f"aspjax.reports.{p.stem}" for p in reports if p.stem != "__init__")
+    code = f"import sys, {modules}; print(sorted(m for m in ('jax', 'jaxlib', 'mujoco') if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
+    assert out == "[]", out
+

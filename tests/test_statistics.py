@@ -1,4 +1,4 @@
-"""The intervals and the verdict rule (aspjax/sweep/statistics.py): scipy's bootstrap over
+"""The intervals and the verdict rule (aspjax/reports/statistics.py): scipy's bootstrap over
 seeds, the two-stage bootstrap's coverage against a naive one, the rule on synthetic
 intervals, the false-alarm rate and aspjax-report on a committed sweep."""
 
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 import scipy.stats
 
-from aspjax.sweep import statistics as st
-from aspjax.sweep.claims import placebo_summary, placebo_verdicts
+from aspjax.reports import statistics as st
+from aspjax.reports.claims import placebo_summary, placebo_verdicts
 from aspjax.sweep.reload import load_results
 from aspjax.commands.sweep import main as sweep_main
 from aspjax.commands.report import main as report_main
@@ -93,7 +93,7 @@ def test_iqm_is_rliables():
     x = np.arange(1.0, 21.0)
     assert st.iqm(x) == pytest.approx(np.mean(np.sort(x)[5:15]))
     rows = np.array([[1.0, 2.0, 3.0, 4.0, 100.0, np.nan, np.nan, np.nan], [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]])
-    from aspjax.sweep.statistics import _sorted_rows_stat  # the NaN-aware row statistic: scipy on the valid part
+    from aspjax.reports.statistics import _sorted_rows_stat  # the NaN-aware row statistic: scipy on the valid part
     assert _sorted_rows_stat(rows, "iqm") == pytest.approx([st.iqm(rows[0, :5]), st.iqm(rows[1])])
 
 

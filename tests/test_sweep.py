@@ -12,7 +12,7 @@ import pytest
 import yaml
 
 from aspjax.sweep import checkpoints, load_config, run
-from aspjax.sweep.claims import VERDICTS, claims
+from aspjax.reports.claims import VERDICTS, claims
 from aspjax.commands.sweep import main as sweep_main
 from aspjax.sweep.config import from_dict
 from aspjax.sweep.reload import load_results

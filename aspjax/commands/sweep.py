@@ -4,7 +4,7 @@
         [--devices N] [--cpu-devices N] [--coordinator HOST:PORT --num-processes P --process-id I]
         [--compile-cache DIR | --no-compile-cache] [--ignore-memory-estimate] [--report-only]
 
-A plain sweep is a study of one variant: one run, one set of files (aspjax/sweep/report.py).
+A plain sweep is a study of one variant: one run, one set of files (aspjax/reports/report.py).
 ``--report-only`` simulates nothing: it rewrites the output folder's tables and figures from
 its trials.csv (aspjax/sweep/reload.py; ``aspjax-report FOLDER`` does the same for any folder).
 The first line gives the trial count, env-steps, programs, device layout, waves and a memory
@@ -194,7 +194,7 @@ def _run_in(out, config, planned, args, lead, quiet, sharding, lock, t_start) ->
     import jax
 
     # the report's modules (matplotlib: ~0.5 s) are imported while the trials run
-    importer = threading.Thread(target=importlib.import_module, args=("aspjax.sweep.report",), daemon=True)
+    importer = threading.Thread(target=importlib.import_module, args=("aspjax.reports.report",), daemon=True)
     importer.start()
 
     from aspjax import numerics
@@ -243,7 +243,7 @@ def _run_in(out, config, planned, args, lead, quiet, sharding, lock, t_start) ->
         bar.close()
     if lead:
         importer.join()
-        from aspjax.sweep import report
+        from aspjax.reports import report
 
         written = [resolved] + report.write_outputs(out, res)
     if jax.process_count() > 1:

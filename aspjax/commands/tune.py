@@ -161,7 +161,8 @@ def _heldout(out: pathlib.Path, tune, learned, learned_rate, training, args) -> 
     import yaml
 
     from aspjax import numerics
-    from aspjax.sweep import driver, report
+    from aspjax.reports import report
+    from aspjax.sweep import driver
     from aspjax.sweep.config import dump_config, from_dict
     from aspjax.tune import heldout
 

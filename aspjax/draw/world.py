@@ -7,7 +7,7 @@ import numpy as np
 from matplotlib import patches
 from matplotlib.collections import PatchCollection
 
-from aspjax.sim import geometry, robot, sonar_distances
+from aspjax.sim import robot
 from aspjax.sim.arenas import HALF_SIZE, Arena
 
 
@@ -28,6 +28,8 @@ def draw_walls(ax, arena: Arena, color="0.35") -> None:
 def draw_robot(ax, arena: Arena, pose: np.ndarray, label: str | None = None, rays: bool = True) -> None:
     """Footprint, bumpers and (optionally) sonar rays, to their first hit in ``arena``, of
     the robot at ``pose``."""
+    from aspjax.sim import geometry, sonar_distances  # the closed-form sensors (JAX's and NumPy's): only the robot needs them
+
     body = geometry.to_world(pose, np.array([[robot.BODY_OFFSET_X, 0.0]]), xp=np)[0]
     ax.add_patch(patches.Circle(body, robot.BODY_RADIUS, fill=False, ec="tab:red", lw=1.2))
     heading = np.array([np.cos(pose[2]), np.sin(pose[2])])

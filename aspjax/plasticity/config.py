@@ -46,3 +46,8 @@ class RuleConfig:
     def is_eq8(self) -> bool:
         """ASP as the paper publishes it (Eq. 8, no dissociation term)."""
         return self.kind == "asp" and self.parameters()["dissociation_rate"] == 0.0
+
+    @property
+    def rate_means(self) -> str:
+        """What a sweep's rate means for this kind (the rule's ``rate_means``, docs/rules.md)."""
+        return RULES[self.kind].rate_means

@@ -6,9 +6,10 @@ poses), :func:`run`, :class:`Results`, :func:`write_outputs`, the config schema
 (:class:`SweepConfig`, :func:`load_config`). Modules by job: ``config`` (the schema),
 ``identity`` (trial identities and keys), ``builder`` (the one builder), ``program`` (the
 blocked chunk program), ``plan`` (programs, their folders, the memory plan), ``driver``
-(the run over programs, waves and chunks), ``results``, ``checkpoints``, ``processes`` (devices, hosts), ``tables``, ``claims``, ``figures``,
-``study`` (claims per variant), ``report`` (the one writer), ``closed_loop`` (one AR-0 trial
-per start, drawn).
+(the run over programs, waves and chunks), ``results``, ``checkpoints``, ``processes``
+(devices, hosts), ``reload`` (a finished run read back from its folder). The tables,
+claims, figures and report files are :mod:`aspjax.reports` (no JAX); ``write_outputs`` is
+re-exported here.
 """
 
 from aspjax.sweep.builder import Built, Program, build, build_program
@@ -17,7 +18,7 @@ from aspjax.sweep.driver import run
 from aspjax.sweep.plan import memory_plan
 from aspjax.sweep.results import Results
 from aspjax.sweep.identity import trial_identities, trial_key
-from aspjax.sweep.report import write_outputs
+from aspjax.reports.report import write_outputs
 
 __all__ = ["Built", "ConfigError", "Program", "Results", "SweepConfig", "build", "build_program", "dump_config", "from_dict",
            "load_config", "memory_plan", "run", "trial_identities", "trial_key", "variant_configs", "write_outputs"]

@@ -22,6 +22,7 @@ from typing import Any, Callable, Literal
 import numpy as np
 import yaml
 
+from aspjax.columns import RANDOM_POSE_BASE, parse_pose_label, pose_label  # noqa: F401 (imported from here too)
 from aspjax.config import DATA, ROLE, STRUCTURE, ConfigError, InvalidValue, data_field, decode, field_roles, read_yaml, require, to_plain
 from aspjax.plasticity.config import RuleConfig
 from aspjax.plasticity.rules import rule_code
@@ -29,9 +30,6 @@ from aspjax.sim.env import EnvConfig
 from aspjax.stimulus import STIMULI, BellSchedule, Distractors, Stimulus
 from aspjax.train.reflex import TrainConfig
 
-#: Random start pose i (1-based) has pose number RANDOM_POSE_BASE + i (named poses are 1..k);
-#: the number is part of the trial's key, its label (``r1``) is what every file and flag shows.
-RANDOM_POSE_BASE = 100
 MAX_VARIANTS = 1000
 #: Keys of the config's earlier forms, before the world's geometry moved into ``world:`` and
 #: ASP's dissociation rate into ``rule:``.
@@ -167,21 +165,6 @@ def default_block(n_trials: int) -> int:
     divisors = [b for b in range(16, 65) if n_trials % b == 0]
     even = [b for b in divisors if (n_trials // b) % 2 == 0]
     return max(even or divisors or [min(n_trials, 64)])
-
-
-def pose_label(pose_number: int) -> str:
-    """``1`` for a named start pose, ``r1`` for random start pose 1."""
-    return f"r{pose_number - RANDOM_POSE_BASE}" if pose_number > RANDOM_POSE_BASE else str(pose_number)
-
-
-def parse_pose_label(text: str) -> int:
-    """The pose number of a label: ``3`` -> 3, ``r1`` -> RANDOM_POSE_BASE + 1 (argparse type)."""
-    import argparse
-
-    try:
-        return RANDOM_POSE_BASE + int(text[1:]) if text.startswith("r") else int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"a start pose is a number (1, 2, ...) or r1, r2, ... for random starts, got {text!r}") from None
 
 
 #: Dotted key -> ``data`` or ``structure``: the keys a study may vary, as each field declares

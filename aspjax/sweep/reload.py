@@ -3,7 +3,7 @@ and trials.csv), and its report rewritten from them without simulating
 (:func:`rewrite_folder`; the command is ``aspjax-report``, :mod:`aspjax.commands.report`, and
 ``aspjax-sweep CONFIG --report-only``).
 
-A sweep's or a study's folder gets every file :func:`aspjax.sweep.report.write_outputs`
+A sweep's or a study's folder gets every file :func:`aspjax.reports.report.write_outputs`
 writes from trials (``trials.csv`` is read, never written). What reads the per-step traces
 (association.png, trajectories.png, a stimulus's figures and its summary.md section) is
 kept as it is: those do not depend on the statistics, and the committed folders do not hold
@@ -75,6 +75,6 @@ def load_results(folder: str | pathlib.Path):
 
 def rewrite_folder(folder: str | pathlib.Path) -> list[pathlib.Path]:
     """Every file of a run's report that reads trials only, rewritten (module doc)."""
-    from aspjax.sweep import report
+    from aspjax.reports import report
 
     return report.write_outputs(pathlib.Path(folder), load_results(folder), trials_csv=False)

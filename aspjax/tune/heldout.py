@@ -15,8 +15,8 @@ import pathlib
 import numpy as np
 
 from aspjax.metrics import rate_str
-from aspjax.sweep import statistics as st
-from aspjax.sweep.claims import HOLDS
+from aspjax.reports import statistics as st
+from aspjax.reports.claims import HOLDS
 from aspjax.train.network import N_SONAR, N_TOUCH
 from aspjax.tune.config import TuneConfig
 from aspjax.tune.search import fitness_of

@@ -9,8 +9,7 @@ import pathlib
 
 import numpy as np
 
-from aspjax.metrics import METRIC_COLUMNS, rate_str
-from aspjax.sweep.config import pose_label
+from aspjax.columns import METRIC_COLUMNS, pose_label, rate_str
 
 #: Metrics summarised per group (the *_at_s times are undefined for most trials).
 SUMMARY_METRICS = [m for m in METRIC_COLUMNS if not m.endswith("_at_s")]
@@ -71,7 +70,7 @@ def group_stats(res, intervals: bool = True) -> list[dict]:
     "all" over the start poses (the two-stage bootstrap: docs/metrics.md); with the change
     in mean collisions against AR 0 of the same start (or pooled), and its interval.
     Finished (not failed) trials only."""
-    from aspjax.sweep import statistics as st
+    from aspjax.reports import statistics as st
 
     cfg = res.config
     ok = ~res.failed

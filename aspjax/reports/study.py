@@ -10,14 +10,17 @@ from __future__ import annotations
 import csv
 import dataclasses
 import hashlib
+import typing
 
 import numpy as np
 
-from aspjax.metrics import rate_str
-from aspjax.sweep import statistics as st
-from aspjax.sweep import figures, tables
-from aspjax.sweep.claims import CLOSE_BOUND, HOLDS, PLACEBO_SPLITS_STUDY, Placebo, comparisons, VERDICTS, claims, false_alarm_lines, placebo_verdicts
-from aspjax.sweep.config import SweepConfig, pose_label
+from aspjax.columns import pose_label, rate_str
+from aspjax.reports import figures, tables
+from aspjax.reports import statistics as st
+from aspjax.reports.claims import CLOSE_BOUND, HOLDS, PLACEBO_SPLITS_STUDY, Placebo, comparisons, VERDICTS, claims, false_alarm_lines, placebo_verdicts
+
+if typing.TYPE_CHECKING:  # the engine's type, for annotations only: the reports import no JAX
+    from aspjax.sweep.config import SweepConfig
 
 #: docs/modelling.md, "The paper sweep's arena": the AR-0 criterion and its thresholds.
 BASELINE_REACH = 0.5  # at least this fraction of AR-0 trials spend time in a dead end

@@ -1,8 +1,8 @@
 """The one writer of a run's results, a plain sweep's and a study's alike: ``trials.csv``
-(:mod:`~aspjax.sweep.tables`); for a run of one variant its report, ``summary.csv``,
-``summary.md`` with the claims (:mod:`~aspjax.sweep.claims`) and the figures
-(:mod:`~aspjax.sweep.figures`, and the stimulus's own); for a study the claims per variant
-(:mod:`~aspjax.sweep.study`)."""
+(:mod:`~aspjax.reports.tables`); for a run of one variant its report, ``summary.csv``,
+``summary.md`` with the claims (:mod:`~aspjax.reports.claims`) and the figures
+(:mod:`~aspjax.reports.figures`, and the stimulus's own); for a study the claims per variant
+(:mod:`~aspjax.reports.study`)."""
 
 from __future__ import annotations
 
@@ -12,14 +12,12 @@ from typing import Callable
 
 import numpy as np
 
-from aspjax import numerics
-from aspjax.metrics import rate_str
-from aspjax.plasticity import RULES
-from aspjax.sweep import figures, study, tables
-from aspjax.sweep import statistics as st
-from aspjax.sweep.claims import AGREE_POINTS, PAPER_REDUCTION, claims, false_alarm_lines, is_paper_setup, placebo_verdicts
-from aspjax.sweep.config import pose_label
-from aspjax.sweep.tables import find_row, interval, mean_std
+from aspjax.columns import pose_label, rate_str
+from aspjax.reports import figures, study, tables
+from aspjax.reports import statistics as st
+from aspjax.reports.stimuli import stimulus_figures, stimulus_lines
+from aspjax.reports.claims import AGREE_POINTS, PAPER_REDUCTION, claims, false_alarm_lines, is_paper_setup, placebo_verdicts
+from aspjax.reports.tables import find_row, interval, mean_std
 
 
 #: Start poses up to which summary.md gives each its own column (more: summary.csv has them).
@@ -105,7 +103,7 @@ def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> 
             r = find_row(rows, rate, "all")
             cells.append(f"{mean_std(r, m, f)}; {f.format(r[f'{m}_median'])}; {f.format(r[f'{m}_iqm'])}; {interval(r, m, f)}")
         lines.append(f"| {words} | " + " | ".join(cells) + " |")
-    lines += cfg.stimulus.report_lines(res) if len(res.traces) else _carried_sections(path)
+    lines += stimulus_lines(cfg.stimulus, res) if len(res.traces) else _carried_sections(path)
     if is_paper_setup(cfg):
         found = claims(res, rows)
         lines += ["", "## The paper's claims, point by point", "",
@@ -122,10 +120,10 @@ def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> 
     elif cfg.rule.kind == "asp" and (beta := cfg.rule.parameters()["dissociation_rate"]) > 0:
         lines += ["", f"This sweep adds the CS-without-US dissociation term (beta = {beta:g}, docs/modelling.md), which the paper leaves out; compare with the beta = 0 sweep of the same set-up."]
     elif cfg.rule.kind != "asp":
-        lines += ["", f"This sweep runs the plasticity rule `{cfg.rule.kind}` instead of ASP (docs/rules.md); its rates are the rule's {RULES[cfg.rule.kind].rate_means}."]
+        lines += ["", f"This sweep runs the plasticity rule `{cfg.rule.kind}` instead of ASP (docs/rules.md); its rates are the rule's {cfg.rule.rate_means}."]
     if res.failed.any():
         lines += ["", f"**{int(res.failed.sum())} trial(s) failed** (non-finite state); see the `failed` and `failed_step` columns of trials.csv."]
-    made = res.provenance or numerics.math_line()
+    made = res.provenance or "math: unknown"  # the engine and reload always set it
     lines += ["", f"_{made[0].upper() + made[1:]}: compiled so that AVX-512 and AVX2 processors agree (docs/metrics.md, Reproducibility)._"]
     path.write_text("\n".join(lines) + "\n")
 
@@ -143,7 +141,7 @@ def sweep_files(res, name: str) -> dict[str, Callable[[pathlib.Path], None]]:
     if len(res.traces):
         files["association.png"] = lambda p: figures.plot_association(p, res)
         files["trajectories.png"] = lambda p: figures.plot_trajectories(p, res)
-        files.update({file: (lambda p, plot=plot: plot(p, res)) for file, plot in res.config.stimulus.figures().items()})
+        files.update({file: (lambda p, plot=plot: plot(p, res)) for file, plot in stimulus_figures(res.config.stimulus).items()})
     return files
 
 

@@ -10,10 +10,9 @@ import numpy as np
 
 from aspjax.draw import setup_axes
 from aspjax.figure import subplots
-from aspjax.metrics import rate_str
-from aspjax.sweep import statistics as st
-from aspjax.sweep.config import pose_label
-from aspjax.sweep.tables import find_row
+from aspjax.columns import pose_label, rate_str
+from aspjax.reports import statistics as st
+from aspjax.reports.tables import find_row
 
 #: Colours of the verdicts in claims.png (green holds, amber another size, blue no effect,
 #: red the opposite, pale grey with a "?" inconclusive).

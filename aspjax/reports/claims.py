@@ -1,6 +1,6 @@
 """The paper's claims (Section 4.2) beside ours: each claim's effect with its 99 % interval
 over the independent units (the start poses), its verdict by the rule of
-:func:`aspjax.sweep.statistics.verdict`, the per-start evidence over seeds, the likely
+:func:`aspjax.reports.statistics.verdict`, the per-start evidence over seeds, the likely
 reasons in words, and the false-alarm rate of the same rule on placebo comparisons
 (docs/metrics.md, "Verdicts and their intervals", where each effect and band is defined;
 they were fixed there before any report used them).
@@ -14,10 +14,9 @@ from typing import Callable, NamedTuple
 import numpy as np
 import scipy.stats
 
-from aspjax.metrics import rate_str
-from aspjax.sweep import statistics as st
-from aspjax.sweep.config import pose_label
-from aspjax.sweep.tables import find_row, group_stats, unit_values
+from aspjax.columns import pose_label, rate_str
+from aspjax.reports import statistics as st
+from aspjax.reports.tables import find_row, group_stats, unit_values
 
 #: The paper's reported reductions in collisions against AR 0 (Section 4.2).
 PAPER_REDUCTION = {0.01: 70.0, 1.0: 96.0}
@@ -135,7 +134,7 @@ def comparisons(cfg) -> list[Comparison]:
 def judge(spec: Comparison, arms: list[list[np.ndarray]], rng: np.random.Generator, n_resamples: int = st.RESAMPLES,
           statistic: str = "mean") -> tuple[float, float, float, str]:
     """(effect, low, high, verdict) of ``spec`` on ``arms`` (one per rate, units aligned):
-    the interval at the verdicts' level (:data:`~aspjax.sweep.statistics.VERDICT_CONFIDENCE`),
+    the interval at the verdicts' level (:data:`~aspjax.reports.statistics.VERDICT_CONFIDENCE`),
     simultaneous over the contrasts of a :attr:`Comparison.simultaneous` claim."""
     if not spec.simultaneous:
         point, lo, hi = st.cluster_bootstrap(arms, spec.effect, rng, statistic, n_resamples, st.VERDICT_CONFIDENCE)
