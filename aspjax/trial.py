@@ -142,7 +142,7 @@ class Trial(NamedTuple):
 
 
 def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus: Stimulus = Sonar(), rule: str = "asp",
-               rule_parameters: dict | None = None) -> Trial:
+               rule_parameters: dict | None = None, hidden: int | None = None) -> Trial:
     """Bind world, trained network and plasticity rule into a :class:`Trial`, with the
     sensitivity matrix S (q, 5) of its own ``params`` (per-trial data: another
     :class:`TrialParams` may carry another S).
@@ -156,11 +156,12 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus:
     data. ``init`` takes the start pose, the rate and the params; ``step`` the state, the
     rate (alpha for ASP, Eq. 2), the trial's key and its :class:`TrialParams`
     (``Trial.params``, or another world's and network's from :func:`trial_params` with the
-    same structure: one compiled step serves them all).
+    same structure: one compiled step serves them all). ``hidden`` pads the network of
+    ``Trial.params`` to that many hidden units (a program shared with larger networks).
     """
     parameters = resolve_parameters(rule, rule_parameters)
     kind = RULES[rule]
-    params = trial_params(env, net, sensitivity, stimulus, rule_parameters=parameters)
+    params = trial_params(env, net, sensitivity, stimulus, hidden, rule_parameters=parameters)
     dt = env.config.control_dt
 
     def synapses(p: TrialParams) -> Synapses:

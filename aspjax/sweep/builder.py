@@ -21,7 +21,7 @@ from aspjax.sweep.identity import Identities
 from aspjax.train.io import load_params
 from aspjax.train.network import Params
 from aspjax.train.reflex import train_touch_network
-from aspjax.trial import Trial, TrialParams, make_trial, trial_params
+from aspjax.trial import Trial, TrialParams, make_trial
 
 
 def load_network(config: SweepConfig) -> Params:
@@ -61,11 +61,12 @@ def start_pose_table(config: SweepConfig, env: Env) -> dict[int, np.ndarray]:
     return table
 
 
-def bind_trial(config: SweepConfig, env: Env, net: Params) -> Trial:
-    """``config``'s trial in ``env`` with ``net``: its sensitivity, stimulus, Eq. 9 clamp
-    and plasticity rule (:func:`aspjax.trial.make_trial`)."""
+def bind_trial(config: SweepConfig, env: Env, net: Params, hidden: int | None = None) -> Trial:
+    """``config``'s trial in ``env`` with ``net`` (padded to ``hidden`` units): its
+    sensitivity, stimulus, Eq. 9 clamp and plasticity rule (:func:`aspjax.trial.make_trial`),
+    its :class:`TrialParams` built there, once."""
     return make_trial(env, net, config.sensitivity_matrix(), clamp=config.clamp, stimulus=config.stimulus,
-                      rule=config.rule.kind, rule_parameters=config.rule.parameters())
+                      rule=config.rule.kind, rule_parameters=config.rule.parameters(), hidden=hidden)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -80,14 +81,16 @@ class Built:
     start_poses: np.ndarray  # (P, 3) float32
 
 
-def build(config: SweepConfig, n_walls: int | None = None, n_zones: int | None = None) -> Built:
+def build(config: SweepConfig, n_walls: int | None = None, n_zones: int | None = None, hidden: int | None = None,
+          network: Params | None = None) -> Built:
     """The world, network, bound trial and start poses that ``config`` (one variant)
-    describes; ``n_walls`` / ``n_zones`` pad its world for a program shared with others."""
+    describes; ``n_walls`` / ``n_zones`` / ``hidden`` pad its world and network for a
+    program shared with others; ``network``: ``config``'s, when loaded already."""
     env = make_world(config, n_walls, n_zones)
-    net = load_network(config)
+    net = load_network(config) if network is None else network
     table = start_pose_table(config, env)
     poses = np.stack([table[p] for p in config.pose_numbers]).astype(np.float32)
-    return Built(config, env, net, bind_trial(config, env, net), poses)
+    return Built(config, env, net, bind_trial(config, env, net, hidden), poses)
 
 
 def programs_of(configs: list[SweepConfig]) -> list[list[int]]:
@@ -136,9 +139,9 @@ def build_program(configs: list[SweepConfig], members: tuple[int, ...] | None = 
     arenas = [c.world.arena_geometry() for c in configs]
     n_walls = max(len(a.walls) for a in arenas)
     n_zones = max(max(1, len(a.dead_end_zones)) for a in arenas)
-    built = tuple(build(c, n_walls, n_zones) for c in configs)
-    hidden = max(int(b.network.w1.shape[0]) for b in built)
-    params = [trial_params(b.env, b.network, c.sensitivity_matrix(), c.stimulus, hidden, c.rule.parameters()) for b, c in zip(built, configs)]
-    stacked = jax.tree_util.tree_map(lambda *x: np.stack([np.asarray(v) for v in x]), *params)
+    networks = [load_network(c) for c in configs]
+    hidden = max(int(net.w1.shape[0]) for net in networks)
+    built = tuple(build(c, n_walls, n_zones, hidden, net) for c, net in zip(configs, networks))
+    stacked = jax.tree_util.tree_map(lambda *x: np.stack([np.asarray(v) for v in x]), *[b.trial.params for b in built])
     poses = np.stack([b.start_poses for b in built])
     return Program(tuple(range(len(configs))) if members is None else tuple(members), built[0].trial, stacked, poses, built)

@@ -126,12 +126,16 @@ class TuneConfig:
 
     def sweep(self, **overrides) -> SweepConfig:
         """The experiment as a :class:`SweepConfig` (one geometry, Table 1), ``overrides``
-        (dotted keys) on top."""
-        raw = json.loads(json.dumps(self.experiment or {}))
-        raw.setdefault("name", self.name)
-        for key, value in overrides.items():
-            set_path(raw, key, value, f"{self.name} experiment")
-        return from_dict(raw, f"{self.name} experiment")
+        (dotted keys) on top; decoded once per set of overrides (kept on the config, not a field)."""
+        memo = self.__dict__.setdefault("_sweeps", {})
+        key = json.dumps(overrides, sort_keys=True, default=str)
+        if key not in memo:
+            raw = json.loads(json.dumps(self.experiment or {}))
+            raw.setdefault("name", self.name)
+            for name, value in overrides.items():
+                set_path(raw, name, value, f"{self.name} experiment")
+            memo[key] = from_dict(raw, f"{self.name} experiment")
+        return memo[key]
 
     @property
     def n_genes(self) -> int:
