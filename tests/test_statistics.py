@@ -106,7 +106,8 @@ def test_placebo_rate_of_the_committed_paper_sweep(root):
 
 def test_report_only_reproduces_a_committed_folder(root, tmp_path):
     folder = tmp_path / "paper"
-    shutil.copytree(root / "sweeps" / "paper", folder)
+    # the committed files only: a user who ran the README's main command first also has traces/ and run.txt there
+    shutil.copytree(root / "sweeps" / "paper", folder, ignore=shutil.ignore_patterns("traces", "run.txt", "checkpoint*", ".aspjax*"))
     before = {p.name: p.read_bytes() for p in folder.iterdir()}
     assert report_main([str(folder)]) == 0
     assert {p.name: p.read_bytes() for p in folder.iterdir()} == before
