@@ -15,14 +15,18 @@ from aspjax.figure import subplots
 
 def stimulus_lines(stimulus, res) -> list[str]:
     """summary.md's section of ``stimulus`` (a config's ``stimulus``) from ``res``'s traces."""
-    return {"sonar": _sonar_lines, "bell": _bell_lines}[stimulus.kind](stimulus, res)
+    lines, _ = _PARTS.get(stimulus.kind, (lambda stimulus, res: [], None))
+    return lines(stimulus, res)
 
 
 def stimulus_figures(stimulus) -> dict[str, Callable]:
     """``stimulus``'s figures of a sweep: file name -> ``plot(path, res)``."""
-    if stimulus.kind == "bell":
-        return {"bell.png": lambda path, res: plot_bell(stimulus, path, res)}
-    return {"dissociation.png": lambda path, res: plot_dissociation(stimulus, path, res)} if stimulus.blind_after is not None else {}
+    _, figures = _PARTS.get(stimulus.kind, (None, lambda stimulus: {}))
+    return {name: (lambda path, res, plot=plot: plot(stimulus, path, res)) for name, plot in figures(stimulus).items()}
+
+
+def _sonar_figures(sonar) -> dict[str, Callable]:
+    return {"dissociation.png": plot_dissociation} if sonar.blind_after is not None else {}
 
 
 def _sonar_lines(sonar, res) -> list[str]:
@@ -134,3 +138,7 @@ def plot_bell(bell, path, res, seed: int = 0) -> None:
     fig.suptitle("Experiment 1 (bell), as in the authors' figure; lower panels: degree of association of the bell's weights", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
+
+
+#: Each stimulus kind's (summary.md section, figures); a kind without an entry has neither.
+_PARTS = {"sonar": (_sonar_lines, _sonar_figures), "bell": (_bell_lines, lambda bell: {"bell.png": plot_bell})}
