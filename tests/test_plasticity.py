@@ -254,8 +254,9 @@ def test_dissociation_term_decays_unpaired_cs_and_stays_in_range():
     unchanged = np.asarray(asp_update(w, w1, w2, u, c, s, 0.5))
     np.testing.assert_array_equal(unchanged, w)  # Eq. 8: no US, no change
     decayed = w
+    step = jax.jit(lambda w: asp_update(w, w1, w2, u, c, s, 0.5, dissociation_rate=0.05))  # one program, not 200 eager dispatches of each op
     for _ in range(200):
-        decayed = np.asarray(asp_update(decayed, w1, w2, u, c, s, 0.5, dissociation_rate=0.05))
+        decayed = np.asarray(step(decayed))
         lam = fraction_between(decayed, w1, w2)
         assert np.all(lam >= -1e-9) and np.all(lam <= 1 + 1e-9)
     assert np.max(np.abs(fraction_between(decayed, w1, w2))) < 0.05  # back within 5 % of w'

@@ -47,8 +47,10 @@ def test_model_names_and_start_poses():
 
 
 def test_reset_step_sense_shapes_and_purity(env):
-    state = env.reset(env.start_poses[0])
-    touch, sonar = env.sense(state)
+    # jitted, not eager: eager MJX dispatches (and compiles) hundreds of small ops
+    state = jax.jit(env.reset)(env.start_poses[0])
+    sense_clean = jax.jit(lambda s: env.sense(s))
+    touch, sonar = sense_clean(state)
     assert touch.shape == (5,) and sonar.shape == (16,)
     assert set(np.unique(np.asarray(touch))) <= {0.0, 1.0}
     assert np.all((sonar >= 0) & (sonar <= 1024))
@@ -62,20 +64,20 @@ def test_reset_step_sense_shapes_and_purity(env):
     s1 = sense(a, jax.random.key(2))[1]
     s2 = sense(a, jax.random.key(3))[1]
     assert np.all((s1 >= 0) & (s1 <= 1024))
-    assert np.any(env.sense(a)[1] > 0)  # a wall in range of some sonar, so noise shows
+    assert np.any(sense_clean(a)[1] > 0)  # a wall in range of some sonar, so noise shows
     assert not np.array_equal(s1, s2)
 
 
 def test_vmap_over_robots(env):
     n = 12
     poses = jnp.asarray(np.repeat(env.start_poses, n // len(env.start_poses), axis=0), jnp.float32)
-    states = jax.vmap(env.reset)(poses)
+    states = jax.jit(jax.vmap(env.reset))(poses)  # jitted: eager MJX compiles hundreds of small ops
     speeds = jnp.tile(jnp.array([2.0, 4.0]), (n, 1))
     states = jax.jit(jax.vmap(env.step))(states, speeds, jax.random.split(jax.random.key(1), n))
-    touch, sonar = jax.vmap(env.sense)(states, jax.random.split(jax.random.key(2), n))
+    touch, sonar = jax.jit(jax.vmap(env.sense))(states, jax.random.split(jax.random.key(2), n))
     assert states.data.qpos.shape == (n, 3) and touch.shape == (n, 5) and sonar.shape == (n, 16)
     # robot 0 alone gives the same as robot 0 in the batch
-    alone = jax.jit(env.step)(env.reset(poses[0]), speeds[0], jax.random.split(jax.random.key(1), n)[0])
+    alone = jax.jit(env.step)(jax.jit(env.reset)(poses[0]), speeds[0], jax.random.split(jax.random.key(1), n)[0])
     np.testing.assert_allclose(alone.data.qpos, states.data.qpos[0], atol=1e-6)
 
 
@@ -426,22 +428,24 @@ def test_dynamic_drive_follows_the_kinematic_path_on_free_driving():
     assert reached[0] < 0.6 and np.all(np.diff(reached) >= 0) and reached[-1] > 0.999
 
 
-@pytest.mark.parametrize("angle_deg", [30, 45, 60])
-def test_a_wall_hit_at_an_angle_turns_the_dynamic_robot(angle_deg):
-    """Driving straight at the wall x = 1 at 30-60 degrees from its normal: the wall pushes on
-    the body's centre, 4.5 cm behind the axle, while ground friction holds the wheels, so
-    the dynamic robot turns until it faces the wall (measured: by 29.7, 44.5, 58.5 degrees);
-    the kinematic one slides along the wall at its own heading."""
+def test_a_wall_hit_at_an_angle_turns_the_dynamic_robot():
+    """Driving straight at the wall x = 1 at 30, 45 and 60 degrees from its normal (three
+    robots, one compiled rollout per drive): the wall pushes on the body's centre, 4.5 cm
+    behind the axle, while ground friction holds the wheels, so the dynamic robot turns until
+    it faces the wall (measured: by 29.7, 44.5, 58.5 degrees); the kinematic one slides
+    along the wall at its own heading."""
+    angles = np.array([30.0, 45.0, 60.0])
     commands = jnp.full((250, 2), 3.0)
-    pose = jnp.asarray([0.4, -0.4, np.deg2rad(angle_deg)], jnp.float32)
+    poses = jnp.asarray([[0.4, -0.4, np.deg2rad(a)] for a in angles], jnp.float32)
     turned = {}
     for name in drive.DRIVES:
         env = make_env("openbox", drive=name, slip_noise=0.0)
-        qpos = np.asarray(jax.jit(lambda p: scan_poses(env, p, commands))(pose)[0])
-        assert min(min_body_gap(env, q) for q in qpos) < 1e-3  # it did hit the wall
-        turned[name] = np.rad2deg(qpos[-1, 2]) - angle_deg
-    assert abs(turned["kinematic"]) < 1e-3
-    assert -angle_deg - 2.0 < turned["dynamic"] < -0.9 * angle_deg  # turned to face the wall
+        qpos = np.asarray(jax.jit(jax.vmap(lambda p: scan_poses(env, p, commands)[0]))(poses))
+        for k in range(len(angles)):
+            assert min(min_body_gap(env, q) for q in qpos[k]) < 1e-3, angles[k]  # it did hit the wall
+        turned[name] = np.rad2deg(qpos[:, -1, 2]) - angles
+    assert np.all(np.abs(turned["kinematic"]) < 1e-3), turned
+    assert np.all((-angles - 2.0 < turned["dynamic"]) & (turned["dynamic"] < -0.9 * angles)), turned  # turned to face the wall
 
 
 def test_dynamic_slip_noise_is_per_wheel_on_the_commanded_speed():
