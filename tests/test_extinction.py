@@ -81,3 +81,28 @@ def test_new_keys_are_validated(tmp_path, capsys, changes, value, write_config):
     err = capsys.readouterr().err
     assert value in err and str(cfg) in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "out").exists()
+
+
+def test_the_bell_report_has_a_row_per_rate_and_phase_and_its_figure(root, tmp_path):
+    """The bell's summary.md section and bell.png (aspjax/reports/stimuli.py) from a run's
+    traces, here made up: one row per rate and phase present, for every rate."""
+    from aspjax.reports.stimuli import stimulus_figures, stimulus_lines
+    from aspjax.sweep.identity import trial_identities
+    from aspjax.sweep.program import trace_records
+    from aspjax.sweep.results import Results
+
+    config = load_config(root / "configs" / "bell.yaml", {"seeds": 2, "duration": 130.0, "rates": [0.1, 1.0]})
+    ids = trial_identities(config, (0,))
+    n, records = len(ids), trace_records(config)
+    rng = np.random.default_rng(0)
+    traces = {"speed_sum": rng.normal(size=(n, records)).astype(np.float32), "conditioned": (rng.random((n, records)) < 0.3).astype(np.float32),
+              "touching": rng.random((n, records)) < 0.2, "association": rng.random((n, records)).astype(np.float32)}
+    res = Results(config, [config.name], [config], ids, {}, traces, np.zeros(n, bool), np.full(n, -1), {}, [None], None, "math: portable")
+    lines = stimulus_lines(config.stimulus, res)
+    assert "## Experiment 1 (bell), per phase" in lines
+    rows = [line for line in lines if line.startswith("| 0.1 |") or line.startswith("| 1 |")]
+    assert len(rows) == 2 * 3  # two rates x the three phases 130 s of 60-s phases reach
+    figures = stimulus_figures(config.stimulus)
+    assert list(figures) == ["bell.png"]
+    figures["bell.png"](tmp_path / "bell.png", res)
+    assert (tmp_path / "bell.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

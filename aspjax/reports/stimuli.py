@@ -79,21 +79,21 @@ def plot_dissociation(sonar, path, res, window_s: float = 15.0) -> None:
     fig.savefig(path, dpi=110)
 
 
-def record_phase(bell, res) -> np.ndarray:
+def record_phase(stimulus, res) -> np.ndarray:
     """The schedule's phase of each trace record (its own step's time)."""
     cfg = res.config
-    return bell.schedule.phase(res.record_times() - cfg.record_every * cfg.control_dt, xp=np)
+    return stimulus.schedule.phase(res.record_times() - cfg.record_every * cfg.control_dt, xp=np)
 
-def _bell_lines(bell, res) -> list[str]:
+def _bell_lines(stimulus, res) -> list[str]:
     """Per phase of experiment 1: mean speed sum with and without the bell."""
     cfg = res.config
-    phase = record_phase(bell, res)
+    phase = record_phase(stimulus, res)
     lines = ["", "## Experiment 1 (bell), per phase", "",
              "Mean sum of the wheel speeds (rad/s) while the bell rings without a collision, and while nothing happens; degree of association at the end of the phase.", "",
              "| AR | phase | bell, no collision | no bell, no collision | association |", "|---|---|---|---|---|"]
     for rate in cfg.rates:
         sel = res.select(rate=rate)
-        for k, name in enumerate(bell.phase_names):
+        for k, name in enumerate(stimulus.phase_names):
             m = phase == k
             if not m.any():
                 continue
@@ -105,11 +105,11 @@ def _bell_lines(bell, res) -> list[str]:
             lines.append(f"| {rate_str(rate)} | {name} | {fmt(with_bell)} | {fmt(quiet)} | {assoc:.2f} |")
     return lines
 
-def plot_bell(bell, path, res, seed: int = 0) -> None:
+def plot_bell(stimulus, path, res, seed: int = 0) -> None:
     """Like the authors' figure: sum of wheel speeds, key presses and collisions shaded,
     phases labelled; below, the bell's conditioned weights. One trial per rate."""
     cfg = res.config
-    seconds = bell.schedule.phase_seconds
+    seconds = stimulus.schedule.phase_seconds
     t = res.record_times() - cfg.record_every * cfg.control_dt
     n = len(cfg.rates)
     fig, axes = subplots(2 * n, 1, figsize=(12, 3.2 * n), sharex=True, gridspec_kw={"height_ratios": [2, 1] * n})
@@ -141,4 +141,4 @@ def plot_bell(bell, path, res, seed: int = 0) -> None:
 
 
 #: Each stimulus kind's (summary.md section, figures); a kind without an entry has neither.
-_PARTS = {"sonar": (_sonar_lines, _sonar_figures), "bell": (_bell_lines, lambda bell: {"bell.png": plot_bell})}
+_PARTS = {"sonar": (_sonar_lines, _sonar_figures), "bell": (_bell_lines, lambda stimulus: {"bell.png": plot_bell})}
