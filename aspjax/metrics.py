@@ -14,7 +14,6 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aspjax.columns import METRIC_COLUMNS, rate_str  # noqa: F401 (the columns' one place; imported from here too)
 from aspjax.numerics import jit_small, ordered_sum
 from aspjax.sim import geometry, robot
 from aspjax.sim.arenas import HALF_SIZE

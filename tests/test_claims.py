@@ -4,7 +4,7 @@ claim's effect over the start poses (aspjax/reports/claims.py, docs/metrics.md).
 import numpy as np
 import pytest
 
-from aspjax.metrics import METRIC_COLUMNS
+from aspjax.columns import METRIC_COLUMNS
 from aspjax.reports import statistics as st
 from aspjax.reports.claims import VERDICTS, claims, placebo_verdicts
 from aspjax.sweep.config import SweepConfig

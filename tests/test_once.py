@@ -2,8 +2,6 @@
 (when the config is read), not again by the plan or the builder, and each arena geometry
 is built once per process."""
 
-import pytest
-
 from aspjax.sim import arenas
 from aspjax.sim.env import EnvConfig
 

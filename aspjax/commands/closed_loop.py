@@ -25,7 +25,8 @@ from aspjax.figure import subplots
 from aspjax.metrics import collision_onsets, explored_area
 from aspjax.sim import ARENAS, EnvConfig, robot
 from aspjax.sweep.builder import build
-from aspjax.sweep.config import SweepConfig, load_config, pose_label
+from aspjax.columns import pose_label
+from aspjax.sweep.config import SweepConfig, load_config
 from aspjax.train.io import ParamsFileError, load_params
 from aspjax.trial import rollout_trial
 

@@ -124,4 +124,4 @@ def from_compile_arguments(args) -> pathlib.Path | None:
 
         jax.config.update("jax_enable_compilation_cache", False)  # also over $JAX_COMPILATION_CACHE_DIR
         return None
-    return compile_cache.enable(args.compile_cache or os.environ.get("JAX_COMPILATION_CACHE_DIR") or None)
+    return compile_cache.enable(args.compile_cache)  # None: $JAX_COMPILATION_CACHE_DIR, else the default folder

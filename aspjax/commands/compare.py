@@ -20,7 +20,7 @@ import pathlib
 import sys
 
 from aspjax.commands.common import CliParser
-from aspjax.sweep.config import RANDOM_POSE_BASE
+from aspjax.columns import RANDOM_POSE_BASE
 
 #: Columns renamed since the first file formats: old name -> new name.
 RENAMED = {"arena": "world.arena", "corridor_width": "world.corridor_width", "dead_end_depth": "world.dead_end_depth"}

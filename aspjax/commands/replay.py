@@ -20,7 +20,7 @@ import time
 import warnings
 
 from aspjax.commands.common import CliParser, add_compile_arguments, from_compile_arguments
-from aspjax.sweep.config import parse_pose_label
+from aspjax.columns import parse_pose_label
 
 
 def _error(message) -> int:

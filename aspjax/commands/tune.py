@@ -65,7 +65,6 @@ def main(argv: list[str] | None = None) -> int:
         return _error(f"--cpu-devices must be in 1..256, got {args.cpu_devices}")
     import jax
 
-
     try:
         jax.config.update("jax_num_cpu_devices", args.cpu_devices or usable_cores())
     except RuntimeError:

@@ -18,7 +18,8 @@ from aspjax import numerics
 from aspjax.config import ConfigError
 from aspjax.metrics import degree_of_association
 from aspjax.sweep.builder import build_program
-from aspjax.sweep.config import SweepConfig, load_config, pose_label
+from aspjax.columns import pose_label
+from aspjax.sweep.config import SweepConfig, load_config
 from aspjax.sweep.identity import trial_identities
 from aspjax.trial import measured_step
 

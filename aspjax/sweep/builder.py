@@ -16,7 +16,8 @@ import numpy as np
 from aspjax import compile_cache
 from aspjax.sim import Env, make_env
 from aspjax.sim.arenas import random_start_poses
-from aspjax.sweep.config import RANDOM_POSE_BASE, SweepConfig, structure
+from aspjax.columns import RANDOM_POSE_BASE
+from aspjax.sweep.config import SweepConfig, structure
 from aspjax.sweep.identity import Identities
 from aspjax.train.io import load_params
 from aspjax.train.network import Params

@@ -22,7 +22,7 @@ from typing import Any, Callable, Literal
 import numpy as np
 import yaml
 
-from aspjax.columns import RANDOM_POSE_BASE, parse_pose_label, pose_label  # noqa: F401 (imported from here too)
+from aspjax.columns import RANDOM_POSE_BASE
 from aspjax.config import DATA, ROLE, STRUCTURE, ConfigError, InvalidValue, data_field, decode, field_roles, read_yaml, require, to_plain
 from aspjax.plasticity.config import RuleConfig
 from aspjax.plasticity.rules import rule_code

@@ -36,8 +36,8 @@ def load_results(folder: str | pathlib.Path):
     """The :class:`~aspjax.sweep.results.Results` of a finished run, from its folder's
     ``resolved.yaml`` and ``trials.csv``: identities, metrics (as trials.csv holds them) and
     failures; no traces, start poses or networks."""
-    from aspjax.metrics import METRIC_COLUMNS
-    from aspjax.sweep.config import load_config, parse_pose_label, structure, variant_configs
+    from aspjax.columns import METRIC_COLUMNS, parse_pose_label
+    from aspjax.sweep.config import load_config, structure, variant_configs
     from aspjax.sweep.identity import Identities
     from aspjax.sweep.results import Results
 

@@ -14,7 +14,7 @@ import pathlib
 
 import numpy as np
 
-from aspjax.metrics import rate_str
+from aspjax.columns import rate_str
 from aspjax.reports import statistics as st
 from aspjax.reports.claims import HOLDS
 from aspjax.train.network import N_SONAR, N_TOUCH
