@@ -33,7 +33,8 @@ def timed_run(tree: pathlib.Path, config: str, out: pathlib.Path, flags: tuple[s
     """Run the sweep CLI of the checkout at ``tree`` (with extra ``flags``); its ``done:``
     line and the seconds in it."""
     env = {**os.environ, "PYTHONPATH": str(tree)}
-    cmd = [sys.executable, "-m", "aspjax.commands.sweep", config, "--out", str(out), "--fresh", "--quiet", *flags]
+    module = "aspjax.commands.sweep" if (tree / "aspjax" / "commands" / "sweep.py").exists() else "aspjax.sweep.cli"  # where revisions before 2026-12-17 kept it
+    cmd = [sys.executable, "-m", module, config, "--out", str(out), "--fresh", "--quiet", *flags]
     proc = subprocess.run(cmd, cwd=tree, env=env, capture_output=True, text=True)
     done = [line for line in proc.stdout.splitlines() if line.startswith("done:")]
     if proc.returncode != 0 or not done:
