@@ -1,6 +1,7 @@
 """Shared fixtures and helpers: the repository's paths, small configs, the trained reflex."""
 
 import csv
+import logging
 import os
 import pathlib
 import tempfile
@@ -85,6 +86,19 @@ if os.environ.get("ASPJAX_TEST_COMPILE_LOG"):
                 f.write(f"{_CURRENT['test']}\t{event}\t{duration:.3f}\n")
 
     jax.monitoring.register_event_duration_secs_listener(_listen)
+
+    class _CacheLog(logging.Handler):
+        """Each persistent-cache hit and miss, with the program's key (which tests share a program)."""
+
+        def emit(self, record):
+            if record.getMessage().lower().startswith("persistent compilation cache"):
+                module, key = record.args[:2]
+                with open(_LOG, "a") as f:
+                    f.write(f"{_CURRENT['test']}\tcache_{'hit' if 'hit' in record.msg else 'miss'}:{module}:{key}\t0\n")
+
+    _compiler_log = logging.getLogger("jax._src.compiler")
+    _compiler_log.addHandler(_CacheLog(logging.DEBUG))
+    _compiler_log.setLevel(logging.DEBUG)
 
     @pytest.fixture(autouse=True)
     def _name_the_test(request):
