@@ -62,17 +62,16 @@ def configure_process(native: bool | None = None) -> bool:
         native = os.environ.get("ASPJAX_NATIVE_MATH", "") not in ("", "0")
     if _backend_started():
         return False
-    flags = os.environ.get("XLA_FLAGS", "").split()
-    if _STATE.get("appended") and flags and flags[-1] == _STATE["appended"]:
-        flags.pop()  # ours, from an earlier call (a user's own flags are kept)
-    _STATE["appended"] = None if native else _ISA_FLAG + PORTABLE_ISA
+    flags, ours = os.environ.get("XLA_FLAGS", "").split(), _ISA_FLAG + PORTABLE_ISA
+    while flags and flags[-1] == ours:
+        # ours, from an earlier call or inherited from the process that started this one: not
+        # appended twice, since JAX's compilation cache keys hash XLA_FLAGS as written (a CLI
+        # started by a configured process compiled every program again)
+        flags.pop()
     if not native:
-        flags.append(_STATE["appended"])
+        flags.append(ours)
     os.environ["XLA_FLAGS"] = " ".join(flags)
     return True
-
-
-_STATE: dict = {}
 
 
 def _backend_started() -> bool:

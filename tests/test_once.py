@@ -1,6 +1,8 @@
 """Each thing decoded and built once: a study's world sections are decoded once per variant
 (when the config is read), not again by the plan or the builder, and each arena geometry
-is built once per process."""
+is built once per process; the process configuration is applied once, inherited or not."""
+
+import os
 
 from aspjax.sim import arenas
 from aspjax.sim.env import EnvConfig
@@ -29,3 +31,20 @@ def test_a_plain_sweep_decodes_its_world_once(smoke, monkeypatch):
     monkeypatch.setattr(EnvConfig, "__post_init__", lambda self: (made.append(self), original(self))[1])
     planned_programs(load_config(smoke, {"seeds": 1, "duration": 0.32}))
     assert len(made) == 1
+
+
+def test_the_isa_cap_is_appended_once_whoever_set_it_first(monkeypatch):
+    """A process started by a configured one inherits its XLA_FLAGS: configuring again must
+    not append the cap a second time, since JAX's compilation cache keys hash XLA_FLAGS as
+    written (every CLI the tests started compiled its programs again)."""
+    from aspjax import processor
+
+    monkeypatch.setattr(processor, "_backend_started", lambda: False)
+    cap = "--xla_cpu_max_isa=" + processor.PORTABLE_ISA
+    monkeypatch.setenv("XLA_FLAGS", f"--xla_dump_to=/x {cap}")  # as a configured parent leaves it
+    assert processor.configure_process(native=False) and processor.configure_process(native=False)
+    assert os.environ["XLA_FLAGS"] == f"--xla_dump_to=/x {cap}"
+    assert processor.configure_process(native=True) and os.environ["XLA_FLAGS"] == "--xla_dump_to=/x"  # native: the cap removed
+    monkeypatch.setenv("XLA_FLAGS", "--xla_cpu_max_isa=AVX512")  # a user's own: kept, the cap after it wins
+    processor.configure_process(native=False)
+    assert os.environ["XLA_FLAGS"] == f"--xla_cpu_max_isa=AVX512 {cap}"
