@@ -2,6 +2,8 @@
 compiles what it ran before, gives the bits of a freshly traced run, and a stored trace is
 never used for another program."""
 
+import os
+
 import jax
 import numpy as np
 import pytest
@@ -94,6 +96,6 @@ def test_stored_result_is_read_back_bit_for_bit_and_keyed_by_xla_flags(monkeypat
     second = compile_cache.stored_result("thing", {"seed": 0}, compute)
     assert len(calls) == 1 and np.asarray(second["w"]).tobytes() == np.asarray(first["w"]).tobytes()
     compile_cache.stored_result("thing", {"seed": 1}, compute)
-    monkeypatch.setenv("XLA_FLAGS", "--xla_cpu_max_isa=AVX2")
+    monkeypatch.setenv("XLA_FLAGS", os.environ.get("XLA_FLAGS", "") + " --xla_cpu_max_isa=SSE4_2")  # other flags than this process's
     compile_cache.stored_result("thing", {"seed": 0}, compute)
     assert len(calls) == 3
