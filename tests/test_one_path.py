@@ -18,6 +18,7 @@ from aspjax.sweep import build, build_program, dump_config, from_dict, load_conf
 from aspjax.sweep.builder import programs_of
 from aspjax.commands.sweep import main as sweep_main
 from aspjax.sweep.config import DATA_KEYS, STRUCTURE_KEYS, SweepConfig, structure
+from shapes import short
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -105,13 +106,13 @@ def test_a_plain_sweep_and_a_one_variant_study_write_the_same_files(tmp_path, sm
 
 
 def test_random_starts_are_labelled_r1_everywhere(tmp_path, read_csv):
-    config = from_dict(dict(BAY, name="bay", random_starts=2))
-    path = tmp_path / "bay.yaml"
+    config = from_dict(short(name="random", start_poses=[], random_starts=3))  # 15 trials: the short shape's program (tests/shapes.py)
+    path = tmp_path / "random.yaml"
     path.write_text(dump_config(config))
     assert sweep_main([str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 0
     rows = read_csv(tmp_path / "out" / "trials.csv")
-    assert {r["start_pose"] for r in rows} == {"r1", "r2"} and [r["trial"] for r in rows] == [str(i) for i in range(len(rows))]
-    assert {r["start_pose"] for r in read_csv(tmp_path / "out" / "summary.csv")} == {"r1", "r2", "all"}
+    assert {r["start_pose"] for r in rows} == {"r1", "r2", "r3"} and [r["trial"] for r in rows] == [str(i) for i in range(len(rows))]
+    assert {r["start_pose"] for r in read_csv(tmp_path / "out" / "summary.csv")} == {"r1", "r2", "r3", "all"}
     assert "start r1" in (tmp_path / "out" / "summary.md").read_text()
 
 

@@ -11,15 +11,15 @@ from PIL import Image
 from aspjax.commands.replay import main as replay_main
 from aspjax.replay.simulate import find_trial, load_sweep, replay_trial
 from aspjax.commands.sweep import main as sweep_main
+from shapes import short
 
 
 @pytest.fixture(scope="module")
 def sweep_dir(tmp_path_factory, smoke):
-    """The smoke sweep's shape (15 trials in one block) for 24 s: long enough for a 20 s clip."""
+    """The short shape (tests/shapes.py: 15 trials, its compiled chunk) for 24 s: long enough for a 20 s clip."""
     import yaml
 
-    raw = yaml.safe_load(smoke.read_text())
-    raw.update(seeds=1, duration=24.0, chunk_seconds=4.8)
+    raw = short(duration=24.0)
     folder = tmp_path_factory.mktemp("replay")
     (folder / "cfg.yaml").write_text(yaml.safe_dump(raw))
     assert sweep_main([str(folder / "cfg.yaml"), "--out", str(folder / "sweep"), "--quiet"]) == 0

@@ -13,6 +13,7 @@ from aspjax.sweep import build_program, run
 from aspjax.commands.sweep import main as sweep_main
 from aspjax.sweep.config import from_dict, load_config, variant_configs
 from aspjax.sweep.builder import programs_of
+from shapes import short
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -60,7 +61,8 @@ def test_a_variant_computes_the_same_alone_and_beside_another_arena_and_network(
     and each variant's trials are bit for bit those of its own sweep."""
     both = run(from_dict(SMALL_STUDY))
     # the corridor variant is the padded one in both ways (walls 25 -> 41, hidden 10 -> 32)
-    alone = run(from_dict(BASE))
+    alone = run(from_dict(STUDY_BASE))  # the short shape: its program is compiled by other tests too
+    assert both.metrics["collisions"][both.ids.variant == 0].sum() > 0  # the padded walls are touched
     for name, values in alone.metrics.items():
         np.testing.assert_array_equal(values, both.metrics[name][both.ids.variant == 0], err_msg=name)
     assert not np.array_equal(both.metrics["path_length_m"][both.ids.variant == 0], both.metrics["path_length_m"][both.ids.variant == 1])
@@ -114,8 +116,10 @@ def test_the_study_config_declares_at_least_24_variants_per_drive_in_four_progra
     assert len(programs) == 4  # everything is data but the drive and the bumper colliders
 
 
+#: The base of the small study: the short shape (tests/shapes.py) for 9.6 s, long enough for collisions.
+STUDY_BASE = short(start_poses=[], random_starts=3, duration=9.6)  # the horseshoe has no named starts
 #: A two-variant study of one program: the same program as the test above runs (compiled once).
-SMALL_STUDY = dict(BASE, variants={"named": [{"name": "corridor"}, {"name": "other", "world.arena": "horseshoe", "world.corridor_width": 0.55,
+SMALL_STUDY = dict(STUDY_BASE, variants={"named": [{"name": "corridor"}, {"name": "other", "world.arena": "horseshoe", "world.corridor_width": 0.55,
                                                                    "train.hidden": 20, "world.slip_noise": 0.2}]})
 
 
@@ -129,13 +133,13 @@ def test_a_small_study_writes_every_output_and_a_rerun_rewrites_them(tmp_path, c
     assert "2 variants in 1 program(s)" in capsys.readouterr().out
     rows = read_csv(out / "variants.csv")
     assert {r["variant"] for r in rows} == {"corridor", "other"} and "world.arena" in rows[0] and "world.corridor_width" in rows[0]
-    assert len(rows) == 2 * 2 * 2  # variants x AR x (1 start + all)
+    assert len(rows) == 2 * 5 * 4  # variants x AR x (3 random starts + all)
     claims = read_csv(out / "claims.csv")
     assert {"variant", "claim", "verdict"} <= set(claims[0]) and {c["variant"] for c in claims} == {"corridor", "other"}
     assert "of 2**" in (out / "claims.md").read_text()
     assert (out / "claims.png").stat().st_size > 10_000
     trials = read_csv(out / "trials.csv")
-    assert len(trials) == 2 * 1 * 2 * 2
+    assert len(trials) == 2 * 3 * 5 * 1  # variants x starts x AR x seeds
     before = (out / "variants.csv").read_bytes()
     assert sweep_main(argv) == 0  # every chunk done: the outputs are rewritten, nothing compiled
     assert "already done" in capsys.readouterr().out
