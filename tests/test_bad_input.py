@@ -199,6 +199,7 @@ def test_a_sweep_too_big_for_memory_is_refused_before_anything_is_written(tmp_pa
     assert not out.exists()
 
 
+@pytest.mark.xdist_group("short")  # tests/shapes.py
 def test_an_allocation_failure_is_one_line_exit_3_and_the_run_resumes(tmp_path, capsys, monkeypatch, write_config):
     """A failed allocation mid-run (injected after the first checkpoint, as MemoryError)
     ends in one line and exit 3; the same command then resumes to the same trials.csv."""

@@ -9,6 +9,8 @@ import subprocess
 import sys
 import time
 
+import pytest
+
 from aspjax import compile_cache
 
 CLI = [sys.executable, "-m", "aspjax.commands.sweep"]
@@ -27,6 +29,7 @@ def wait_for(condition, proc, seconds=300):
         time.sleep(0.05)
 
 
+@pytest.mark.xdist_group("short")  # tests/shapes.py
 def test_busy_folder_is_refused_untouched_and_a_dead_holder_is_taken_over(tmp_path, write_config):
     cfg = write_config(duration=0.32, seeds=1)  # the shape of other tests' runs: compiled once per test session
     out = tmp_path / "out"

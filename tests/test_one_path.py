@@ -87,6 +87,7 @@ print("differ", int((frames[0] != frames[1]).any(axis=-1).sum()))
     assert int(res.stdout.split()[-1]) > 100  # pixels that differ between the two arenas' frames
 
 
+@pytest.mark.xdist_group("smoke")  # tests/shapes.py
 def test_a_plain_sweep_and_a_one_variant_study_write_the_same_files(tmp_path, smoke, read_csv):
     raw = yaml.safe_load(smoke.read_text())
     study = dict(raw, variants={"named": [{"name": "smoke"}]})
@@ -105,6 +106,7 @@ def test_a_plain_sweep_and_a_one_variant_study_write_the_same_files(tmp_path, sm
     assert {r["start_pose"] for r in rows} == {"1", "2", "3"} and "failed_step" in rows[0]
 
 
+@pytest.mark.xdist_group("short")  # tests/shapes.py
 def test_random_starts_are_labelled_r1_everywhere(tmp_path, read_csv):
     config = from_dict(short(name="random", start_poses=[], random_starts=3))  # 15 trials: the short shape's program (tests/shapes.py)
     path = tmp_path / "random.yaml"
@@ -136,6 +138,7 @@ def test_the_world_description_says_which_fields_are_data_and_which_structure():
             assert structure(changed) != structure(base) and programs_of([base, changed]) == [[0], [1]], key
 
 
+@pytest.mark.xdist_group("short")  # tests/shapes.py
 def test_a_config_in_the_old_form_is_read_with_one_note(tmp_path, capsys, smoke):
     raw = yaml.safe_load(smoke.read_text())
     world = raw.pop("world")

@@ -13,6 +13,8 @@ from aspjax.replay.simulate import find_trial, load_sweep, replay_trial
 from aspjax.commands.sweep import main as sweep_main
 from shapes import short
 
+pytestmark = pytest.mark.xdist_group("short")  # its sweep is the short shape (tests/shapes.py)
+
 
 @pytest.fixture(scope="module")
 def sweep_dir(tmp_path_factory, smoke):

@@ -56,6 +56,7 @@ def test_padded_walls_change_no_sensor_reading():
 BASE = dict(world={"arena": "corridor"}, start_poses=[], random_starts=1, rates=[0.0, 0.1], seeds=2, duration=10.0, record_every=125)
 
 
+@pytest.mark.xdist_group("short")  # tests/shapes.py
 def test_a_variant_computes_the_same_alone_and_beside_another_arena_and_network():
     """Padding walls (25 -> 41), zones and hidden units (10 and 20 -> 32) is exactly neutral,
     and each variant's trials are bit for bit those of its own sweep."""
@@ -123,6 +124,7 @@ SMALL_STUDY = dict(STUDY_BASE, variants={"named": [{"name": "corridor"}, {"name"
                                                                    "train.hidden": 20, "world.slip_noise": 0.2}]})
 
 
+@pytest.mark.xdist_group("short")  # tests/shapes.py
 def test_a_small_study_writes_every_output_and_a_rerun_rewrites_them(tmp_path, capsys, read_csv):
     import yaml
 

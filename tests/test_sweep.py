@@ -25,6 +25,7 @@ TRIAL_COLUMNS = ["trial", "start_pose", "rate", "seed", "collisions", "contact_t
 OUTPUTS = ["resolved.yaml", "trials.csv", "summary.csv", "summary.md", "fig2.png", "explored_area.png", "association.png", "trajectories.png"]
 
 
+@pytest.mark.xdist_group("smoke")  # tests/shapes.py
 def test_smoke_end_to_end(tmp_path, capsys, smoke, read_csv):
     out = tmp_path / "smoke"
     assert sweep_main([str(smoke), "--out", str(out)]) == 0
@@ -59,6 +60,7 @@ def test_smoke_end_to_end(tmp_path, capsys, smoke, read_csv):
     assert load_config(out / "resolved.yaml").fingerprint() == load_config(smoke).fingerprint()
 
 
+@pytest.mark.xdist_group("short")  # tests/shapes.py
 def test_quiet_silences_progress(tmp_path, capsys, smoke):
     assert sweep_main([str(smoke), "--out", str(tmp_path / "q"), "--quiet", "--seeds", "1", "--duration", "0.32"]) == 0
     assert capsys.readouterr().err == ""
@@ -92,6 +94,7 @@ def test_batch_independence_over_30_seconds(smoke):
         np.testing.assert_allclose(alone.metrics["path_length_m"][0], big.metrics["path_length_m"][idx], rtol=1e-5)
 
 
+@pytest.mark.xdist_group("short")  # tests/shapes.py
 def test_resume_after_stop_equals_uninterrupted(tmp_path, smoke):
     config = from_dict(dict(yaml.safe_load(smoke.read_text()), seeds=1, duration=0.96, chunk_seconds=0.32))  # 3 chunks
     full = run(config, tmp_path / "full")
@@ -104,6 +107,7 @@ def test_resume_after_stop_equals_uninterrupted(tmp_path, smoke):
     assert differing_results(full, resumed) == []
 
 
+@pytest.mark.xdist_group("smoke")  # tests/shapes.py
 def test_waves_give_the_same_results_and_resume_across_wave_boundaries(tmp_path, smoke):
     """60 trials in blocks of 30 as 2 waves of one block (and as 1 wave): bit-identical,
     also when stopped inside the first wave and again inside the second, and resumed."""
@@ -143,6 +147,7 @@ def test_resume_after_sigkill_gives_identical_results(tmp_path, write_config):
     assert (tmp_path / "killed" / "trials.csv").read_text() == (tmp_path / "ref" / "trials.csv").read_text()
 
 
+@pytest.mark.xdist_group("short")  # tests/shapes.py
 def test_unreadable_checkpoint_is_moved_aside_and_the_run_starts_over(tmp_path, capsys, write_config):
     cfg = write_config(seeds=1, duration=0.32)
     out = tmp_path / "o"
@@ -159,6 +164,7 @@ def test_unreadable_checkpoint_is_moved_aside_and_the_run_starts_over(tmp_path, 
     assert (out / "trials.csv").read_text() == reference
 
 
+@pytest.mark.xdist_group("short")  # tests/shapes.py
 def test_other_config_in_same_folder_refused_unless_fresh(tmp_path, capsys, smoke, write_config, read_csv):
     out = tmp_path / "o"
     assert sweep_main([str(smoke), "--out", str(out), "--quiet", "--seeds", "1", "--duration", "0.32"]) == 0
@@ -270,6 +276,7 @@ def test_cli_overrides(tmp_path, capsys, smoke):
     assert len(err.splitlines()) == 1 and "block_trials" in err and not (tmp_path / "out").exists()
 
 
+@pytest.mark.xdist_group("smoke")  # tests/shapes.py
 def test_non_finite_trials_marked_failed_others_finish(tmp_path, capsys, monkeypatch, smoke, read_csv):
     import aspjax.sim.arenas as arenas
 

@@ -29,6 +29,7 @@ def no_cache(monkeypatch):
     monkeypatch.setitem(compile_cache._ENABLED, "folder", None)
 
 
+@pytest.mark.xdist_group("smoke")  # tests/shapes.py
 def test_stored_trace_gives_the_bits_of_a_fresh_trace(smoke, monkeypatch):
     config = load_config(smoke)  # the session's cache: the other tests' runs of smoke.yaml share its traces
     run(config)  # traces and stores, or reads what an earlier test stored

@@ -11,7 +11,9 @@ from aspjax.plasticity import TABLE_1_SENSITIVITY
 from aspjax.stimulus import Bell, Distractors, Sonar
 from aspjax.trial import blank_record, make_trial, run_single
 
-STEPS = 1500  # 48 s
+#: 70.4 s, every single-trial rollout here: one compiled program (the scan's length is in
+#: it) for the plain trial, long enough for start 3's 60 s in its corner
+STEPS = 2200
 
 
 def test_metrics_agree_with_the_records(trained_net, corridor):
@@ -59,7 +61,7 @@ def test_explored_area_of_a_single_cell_is_the_body_disc():
 def test_trapped_in_the_corner_is_detected(trained_net, corridor):
     # start 3 faces the bottom-left corner; without association the reflex backs straight
     # out and drives straight back in (docs/modelling.md)
-    _, m, _ = run_single(corridor, trained_net, TABLE_1_SENSITIVITY, corridor.start_poses[2], 0.0, jax.random.key(2), 2200)
+    _, m, _ = run_single(corridor, trained_net, TABLE_1_SENSITIVITY, corridor.start_poses[2], 0.0, jax.random.key(2), STEPS)
     assert int(m.confined_step) == int(round(60 / 0.032))  # 60 s within 0.3 m
     # and bumping: trapped (>= 3 collisions within the stay) as soon as it is confined
     assert int(m.collisions) >= 3 and int(m.trapped_step) == int(m.confined_step)
@@ -83,7 +85,7 @@ def test_distractors_with_zero_rows_change_nothing_and_fire_as_configured(traine
     """Table 1 with zero rows for two distractors: the same trial, pose for pose, as without
     them (their w' and w'' are 0, so ASP never moves them); the distractors fire in whole
     bursts with about the configured probability, from the trial's key alone."""
-    key, steps = jax.random.key(5), 400
+    key, steps = jax.random.key(5), STEPS
     plain = run_single(corridor, trained_net, TABLE_1_SENSITIVITY, corridor.start_poses[0], 1.0, key, steps)
     with_d = Sonar(distractors=Distractors(count=2, burst=0.64, probability=0.25))
     s, m, r = run_single(corridor, trained_net, with_d.named_matrix("table1"), corridor.start_poses[0], 1.0, key, steps, stimulus=with_d)
