@@ -14,7 +14,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aspjax import numerics
+from aspjax import compile_cache, numerics
 from aspjax.config import ConfigError
 from aspjax.metrics import degree_of_association
 from aspjax.sweep.builder import build_program
@@ -80,9 +80,11 @@ def find_trial(config: SweepConfig, start: int, rate: float, seed: int) -> int:
 
 
 def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
-    """Re-run trial ``index`` of ``config`` with its block and return its per-step record."""
+    """Re-run trial ``index`` of ``config`` with its block and return its per-step record.
+    Traced once per program as the sweep's chunks are (:func:`aspjax.compile_cache.compile_traced`):
+    with a cache on, a later replay of any trial of the sweep reads the stored trace."""
     from aspjax.sweep.processes import TrialLayout, trial_sharding
-    from aspjax.sweep.program import blockwise
+    from aspjax.sweep.program import blockwise, program_description
 
     program = build_program([config])  # as the sweep builds it: world and network are per-trial data
     trial, env = program.trial, program.built[0].env
@@ -110,6 +112,8 @@ def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
         carry = (trial.init(pose, rate, p), trial.init_metrics(pose))
         return jax.lax.scan(one_step, carry, None, length=config.total_steps)[1]
 
-    run = numerics.jit(blockwise(jax.vmap(run_one), block, sharding))
+    description = {**program_description(program, [config]), "steps": config.total_steps}
+    run = compile_cache.compile_traced(blockwise(jax.vmap(run_one), block, sharding), (poses, rates, keys, params), name="replay",
+                                       description=description, compiler_options=numerics.COMPILER_OPTIONS)[0]
     out = jax.tree_util.tree_map(lambda x: np.asarray(x)[index % block], run(poses, rates, keys, params))
     return TrialReplay(config, index, starts[index].astype(np.float64), *out, env=env)
