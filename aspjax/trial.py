@@ -21,7 +21,8 @@ import jax
 import jax.numpy as jnp
 
 from aspjax.metrics import Metrics, accumulate, distance, init_metrics
-from aspjax.numerics import jit, jit_small, matvec
+from aspjax import compile_cache
+from aspjax.numerics import COMPILER_OPTIONS, jit, jit_small, matvec
 from aspjax.plasticity import RULES, Synapses, clamp_net, target_weights
 from aspjax.plasticity.rules import resolve_parameters
 from aspjax.sim.env import Env, State, World
@@ -131,7 +132,9 @@ class Trial(NamedTuple):
     """``init(pose, rate, params) -> TrialState``; ``step(state, rate, key, params) -> (state,
     StepRecord)``; ``init_metrics(pose) -> Metrics``; ``accumulate(metrics, record, params)
     -> Metrics``; ``params``: the :class:`TrialParams` of the env and network it was made with;
-    ``stimulus``: its conditioned stimulus."""
+    ``stimulus``: its conditioned stimulus; ``description``: what its functions trace to
+    (:func:`make_trial`'s arguments, the arrays as a digest), so that :func:`rollout_trial`
+    may store and reuse its trace; ``None`` for a trial built otherwise (traced every time)."""
 
     init: Callable[[jax.Array, jax.Array, TrialParams], TrialState]
     step: Callable[..., tuple[TrialState, StepRecord]]
@@ -139,6 +142,7 @@ class Trial(NamedTuple):
     accumulate: Callable[[Metrics, StepRecord, TrialParams], Metrics]
     params: TrialParams
     stimulus: Stimulus
+    description: dict | None = None
 
 
 def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus: Stimulus = Sonar(), rule: str = "asp",
@@ -193,7 +197,25 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus:
     def meter(metrics: Metrics, record: StepRecord, p: TrialParams) -> Metrics:
         return accumulate(metrics, record, p.world.dead_end_zones, dt)
 
-    return Trial(init=init, step=step, init_metrics=init_metrics, accumulate=meter, params=params, stimulus=stimulus)
+    return Trial(init=init, step=step, init_metrics=init_metrics, accumulate=meter, params=params, stimulus=stimulus,
+                 description=_description(env, params, clamp, stimulus, rule))
+
+
+def _description(env: Env, params: TrialParams, clamp: bool, stimulus: Stimulus, rule: str) -> dict:
+    """What a trial of :func:`make_trial` traces to besides the arguments' shapes and the
+    package's source: the env's settings, the clamp, the stimulus and the rule (a rule of
+    one's own by its code), and a digest of every array its functions close over (the MJX
+    model, the arena, the network and weights: ``params``)."""
+    import hashlib
+
+    import numpy as np
+
+    from aspjax.plasticity.rules import rule_code
+
+    leaves = jax.tree_util.tree_leaves((env.mjx_model, params))
+    digest = hashlib.sha256(b"".join(np.asarray(x).tobytes() + f"{np.asarray(x).dtype}{np.shape(x)}".encode() for x in leaves)).hexdigest()
+    return {"env": repr(env.config), "walls": env.n_walls, "zones": env.n_zones, "clamp": bool(clamp), "stimulus": repr(stimulus),
+            "rule": rule, "rule_code": rule_code(rule), "constants": digest}
 
 
 def measured_step(trial: Trial, carry: tuple[TrialState, Metrics], rate: jax.Array, key: jax.Array, params: TrialParams | None = None):
@@ -210,13 +232,18 @@ def rollout_trial(trial: Trial, pose, rate: float, key: jax.Array, steps: int):
     """One trial of ``trial`` (its own :class:`TrialParams`) with its full per-step record:
     ``(final TrialState, final Metrics, StepRecord of (steps, ...))``."""
 
-    @jit
-    def go(pose, rate, key):
+    def go(pose, rate, raw_key):
+        key = jax.random.wrap_key_data(raw_key)
         (state, metrics), records = jax.lax.scan(lambda c, _: measured_step(trial, c, rate, key), (trial.init(pose, rate, trial.params), trial.init_metrics(pose)),
                                                  None, length=steps)
         return state, metrics, records
 
-    return go(jnp.asarray(pose, jnp.float32), jnp.float32(rate), key)
+    args = (jnp.asarray(pose, jnp.float32), jnp.float32(rate), jax.random.key_data(key))
+    if trial.description is None:
+        return jit(go)(*args)
+    # the trace stored and reused as the sweep's are (a cache on: aspjax.compile_cache.enable)
+    return compile_cache.compile_traced(go, args, name="rollout", description={**trial.description, "steps": steps},
+                                        compiler_options=COMPILER_OPTIONS)[0](*args)
 
 
 def run_single(env: Env, net: Params, sensitivity, pose, rate: float, key: jax.Array, steps: int, clamp: bool = True, **trial_options):
