@@ -59,6 +59,7 @@ def test_bad_tune_config_is_one_line_exit_2_nothing_written(case, tmp_path, caps
     assert not out.exists()
 
 
+@pytest.mark.xdist_group("tune")  # one search program: compiled once (tests/shapes.py)
 def test_search_resumes_bitwise_and_extends(tmp_path, capsys):
     """Two generations in one go, and one then another (a resume, and an extended search)
     write the same learned.csv and fitness.csv, byte for byte."""
@@ -75,6 +76,7 @@ def test_search_resumes_bitwise_and_extends(tmp_path, capsys):
     assert "generations" in capsys.readouterr().err
 
 
+@pytest.mark.xdist_group("tune")  # one search program: compiled once (tests/shapes.py)
 def test_tune_end_to_end(tmp_path):
     """The smoke tune: a learned matrix in [0, 1], the evolution's history, and the held-out
     study with rows learned, table1, uniform, ar0; rate-0 trials identical under every
