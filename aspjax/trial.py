@@ -201,12 +201,11 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus:
                  description=_description(env, params, clamp, stimulus, rule))
 
 
-def _description(env: Env, params: TrialParams, clamp: bool, stimulus: Stimulus, rule: str) -> dict | None:
+def _description(env: Env, params: TrialParams, clamp: bool, stimulus: Stimulus, rule: str) -> dict:
     """What a trial of :func:`make_trial` traces to besides the arguments' shapes and the
     package's source: the env's settings, the clamp, the stimulus and the rule (a rule of
     one's own by its code), and a digest of every array its functions close over (the MJX
-    model, the arena, the network and weights: ``params``). ``None`` for a trial made
-    under a trace (its arrays are not known yet)."""
+    model, the arena, the network and weights: ``params``)."""
     import hashlib
 
     import numpy as np
@@ -214,8 +213,6 @@ def _description(env: Env, params: TrialParams, clamp: bool, stimulus: Stimulus,
     from aspjax.plasticity.rules import rule_code
 
     leaves = jax.tree_util.tree_leaves((env.mjx_model, params))
-    if any(isinstance(x, jax.core.Tracer) for x in leaves):
-        return None
     digest = hashlib.sha256(b"".join(np.asarray(x).tobytes() + f"{np.asarray(x).dtype}{np.shape(x)}".encode() for x in leaves)).hexdigest()
     return {"env": repr(env.config), "walls": env.n_walls, "zones": env.n_zones, "clamp": bool(clamp), "stimulus": repr(stimulus),
             "rule": rule, "rule_code": rule_code(rule), "constants": digest}

@@ -10,11 +10,9 @@ import pytest
 import yaml
 
 from aspjax import compile_cache, numerics
+from shapes import ROOT, SMOKE  # the paths, defined once
 
 numerics.configure_process()  # portable math, as the CLIs run it, before any test starts JAX
-
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-SMOKE = ROOT / "configs" / "smoke.yaml"
 
 # One persistent compilation cache for the whole test session, the CLIs started as
 # subprocesses included (they read the variable): the many runs of the same small configs

@@ -10,12 +10,10 @@ devices or processes, the chunking or resumes.
 
 from __future__ import annotations
 
-import hashlib
 from typing import Callable
 
 import jax
 import jax.numpy as jnp
-import numpy as np
 
 from aspjax.metrics import Metrics, degree_of_association
 from aspjax.plasticity.rules import rule_code
@@ -138,13 +136,11 @@ def wave_count(n_trials: int, block: int, wave_trials: int = WAVE_TRIALS) -> int
 def program_description(program, configs: list[SweepConfig]) -> dict:
     """What a program's trace depends on besides its arguments' shapes and the code
     (:func:`aspjax.compile_cache.trace_key`): every variant's structure (all of its config but
-    the per-trial data) and a digest of the arrays the trial closes over (its first
-    variant's MJX model and trial params) and the code of a rule of one's own
+    the per-trial data) and the digest of the arrays the trial closes over (its first
+    variant's MJX model and trial params: ``Trial.description``) and the code of a rule of one's own
     (:func:`aspjax.plasticity.rules.rule_code`), so that a stored trace is never used for
     a program that would trace differently."""
-    leaves = jax.tree_util.tree_leaves((program.built[0].env.mjx_model, program.trial.params))
-    digest = hashlib.sha256(b"".join(np.asarray(x).tobytes() + str(np.asarray(x).dtype).encode() for x in leaves)).hexdigest()
-    return {"structures": [structure(c) for c in configs], "constants": digest, "record_every": configs[0].record_every,
+    return {"structures": [structure(c) for c in configs], "constants": program.trial.description["constants"], "record_every": configs[0].record_every,
             "block": configs[0].trials_per_block, "rule_code": rule_code(configs[0].rule.kind)}
 
 
