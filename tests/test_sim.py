@@ -8,8 +8,11 @@ import pytest
 
 from aspjax.sim import drive, make_env, robot, sonar_response
 from aspjax.sim.arenas import HALF_SIZE
+from rollouts import drive_robots, padded_env
 
 ARENAS = ["corridor", "openbox"]
+# the module's rollouts share tests/rollouts.py's programs: one worker compiles them once
+pytestmark = pytest.mark.xdist_group("sim")
 
 
 @pytest.fixture(scope="module", params=ARENAS)
@@ -54,47 +57,53 @@ def test_reset_step_sense_shapes_and_purity(env):
     assert touch.shape == (5,) and sonar.shape == (16,)
     assert set(np.unique(np.asarray(touch))) <= {0.0, 1.0}
     assert np.all((sonar >= 0) & (sonar <= 1024))
-    step = jax.jit(env.step)
-    a = step(state, jnp.array([3.0, 3.0]), jax.random.key(1))
-    b = step(state, jnp.array([3.0, 3.0]), jax.random.key(1))
-    np.testing.assert_array_equal(a.data.qpos, b.data.qpos)  # same key, same result
-    np.testing.assert_array_equal(state.data.qpos[:2], env.start_poses[0][:2].astype(np.float32))  # input untouched
+    world = padded_env(env.config.arena)  # the same world, stepped by the shared rollout (vmap of env.step)
+    poses = np.repeat(env.start_poses[:1], 2, axis=0)
+    before = poses.copy()
+    a, b = (drive_robots(world, poses, [[3.0, 3.0]], seed=1)[0] for _ in range(2))
+    assert a.shape == (2, 1, 3) and a.dtype == np.float32  # each robot's step: (x, y, yaw)
+    np.testing.assert_array_equal(a, b)  # same keys, same result
+    np.testing.assert_array_equal(poses, before)  # input untouched
+    other = drive_robots(world, poses, [[3.0, 3.0]], seed=2)[0]
+    assert not np.array_equal(a, other)  # slip noise from the key
     # noisy sensing differs by key, noise-free sensing ignores none
+    moved = env.reset(jnp.asarray(a[0, -1], jnp.float32))
     sense = jax.jit(env.sense)
-    s1 = sense(a, jax.random.key(2))[1]
-    s2 = sense(a, jax.random.key(3))[1]
+    s1 = sense(moved, jax.random.key(2))[1]
+    s2 = sense(moved, jax.random.key(3))[1]
     assert np.all((s1 >= 0) & (s1 <= 1024))
-    assert np.any(sense_clean(a)[1] > 0)  # a wall in range of some sonar, so noise shows
+    assert np.any(sense_clean(moved)[1] > 0)  # a wall in range of some sonar, so noise shows
     assert not np.array_equal(s1, s2)
 
 
 def test_vmap_over_robots(env):
     n = 12
-    poses = jnp.asarray(np.repeat(env.start_poses, n // len(env.start_poses), axis=0), jnp.float32)
-    states = jax.jit(jax.vmap(env.reset))(poses)  # jitted: eager MJX compiles hundreds of small ops
-    speeds = jnp.tile(jnp.array([2.0, 4.0]), (n, 1))
-    states = jax.jit(jax.vmap(env.step))(states, speeds, jax.random.split(jax.random.key(1), n))
-    touch, sonar = jax.jit(jax.vmap(env.sense))(states, jax.random.split(jax.random.key(2), n))
-    assert states.data.qpos.shape == (n, 3) and touch.shape == (n, 5) and sonar.shape == (n, 16)
-    # robot 0 alone gives the same as robot 0 in the batch
-    alone = jax.jit(env.step)(jax.jit(env.reset)(poses[0]), speeds[0], jax.random.split(jax.random.key(1), n)[0])
-    np.testing.assert_allclose(alone.data.qpos, states.data.qpos[0], atol=1e-6)
+    world = padded_env(env.config.arena)
+    poses = np.repeat(env.start_poses, n // len(env.start_poses), axis=0)
+    speeds = np.tile([[2.0, 4.0]], (n, 1))[:, None, :] * np.linspace(0.5, 1.5, n)[:, None, None]  # a speed of its own each
+    qpos, _, touch = drive_robots(world, poses, np.repeat(speeds, 5, axis=1), seed=1)
+    assert qpos.shape == (n, 5, 3) and touch.shape == (n, 5, 5)
+    _, sonar = jax.jit(jax.vmap(env.sense))(jax.vmap(env.reset)(jnp.asarray(qpos[:, -1], jnp.float32)),
+                                            jax.random.split(jax.random.key(2), n))
+    assert sonar.shape == (n, 16)
+    # robot 0 alone (the others idle) gives the same as robot 0 among the others
+    alone = drive_robots(world, poses[:1], np.repeat(speeds[:1], 5, axis=1), seed=1)[0]
+    np.testing.assert_allclose(alone[0], qpos[0], atol=1e-6)
+    assert not np.allclose(qpos[1], qpos[0])
 
 
 def test_wheel_speeds_are_clipped_and_slip_is_bounded():
-    env = make_env("openbox")
-    state = env.reset(jnp.array([0.0, 0.0, 0.0]))
-    step = jax.jit(env.step)
-    fast = step(state, jnp.array([100.0, 100.0]), None)
-    limit = step(state, jnp.array([10.0, 10.0]), None)
-    np.testing.assert_allclose(fast.data.qpos, limit.data.qpos, atol=1e-7)
-    dist = float(limit.data.qpos[0])
-    assert dist == pytest.approx(10.0 * robot.WHEEL_RADIUS * robot.CONTROL_DT, rel=1e-5)
-    keys = jax.random.split(jax.random.key(0), 200)
-    moves = np.asarray(jax.jit(jax.vmap(lambda k: env.step(state, jnp.array([5.0, 5.0]), k).data.qpos[0]))(keys))
+    quiet = padded_env("openbox", slip_noise=0.0)
+    fast, limit = drive_robots(quiet, np.zeros((2, 3)), [[[100.0, 100.0]], [[10.0, 10.0]]])[0][:, 0]
+    np.testing.assert_allclose(fast, limit, atol=1e-7)
+    assert float(limit[0]) == pytest.approx(10.0 * robot.WHEEL_RADIUS * robot.CONTROL_DT, rel=1e-5)
+    # 16 robots x 12 steps of slip noise (0.1): every step's move inside the +-10 % band
+    qpos = drive_robots(padded_env("openbox"), np.zeros((16, 3)), np.full((12, 2), 5.0))[0]
+    path = np.concatenate([np.zeros((16, 1, 3)), qpos], axis=1)
+    moves = np.hypot(*np.diff(path[..., :2], axis=1).reshape(-1, 2).T)
     nominal = 5.0 * robot.WHEEL_RADIUS * robot.CONTROL_DT
-    assert min(moves) >= nominal * 0.9 - 1e-7 and max(moves) <= nominal * 1.1 + 1e-7
-    assert max(moves) - min(moves) > nominal * 0.05  # the noise is there
+    assert moves.min() >= nominal * 0.9 - 1e-6 and moves.max() <= nominal * 1.1 + 1e-6
+    assert moves.max() - moves.min() > nominal * 0.05  # the noise is there
 
 
 def test_sonar_response_and_noise_semantics():
@@ -195,24 +204,16 @@ def test_rollout_matches_mj_step(arena, drive_name, steps, bound):
     steps, too close to the 1 mm bound to be a stable test.
     """
     with jax.enable_x64(True):
-        env = make_env(arena, drive=drive_name)
+        env = padded_env(arena, drive_name, slip_noise=0.0)
         commands = wall_driving_commands(steps, np.random.default_rng(1))
         pose0 = env.start_poses[0]
-
-        def rollout(pose, commands):
-            def body(state, cmd):
-                state = env.step(state, cmd, None)
-                return state, state.data.qpos
-
-            return jax.lax.scan(body, env.reset(pose), commands)[1]
-
-        ours = np.asarray(jax.jit(rollout)(jnp.asarray(pose0), jnp.asarray(commands)))
-        ref = c_rollout(env.mj_model, pose0, commands, drive_name)
-        contact_steps = sum(1 for q in ref if min_body_gap(env, q) < 1e-3)
-        assert contact_steps > steps / 10  # it really drives into walls
-        err = np.abs(ours[:, :2] - ref[:, :2]).max()
-        assert err < bound, err
-        assert np.abs(ours[:, 2] - ref[:, 2]).max() < 10 * bound
+        ours = drive_robots(env, pose0[None], commands)[0][0]
+    ref = c_rollout(env.mj_model, pose0, commands, drive_name)
+    contact_steps = sum(1 for q in ref if min_body_gap(env, q) < 1e-3)
+    assert contact_steps > steps / 10  # it really drives into walls
+    err = np.abs(ours[:, :2] - ref[:, :2]).max()
+    assert err < bound, err
+    assert np.abs(ours[:, 2] - ref[:, 2]).max() < 10 * bound
 
 
 def min_body_gap(env, pose):
@@ -228,19 +229,11 @@ def test_walls_stop_the_robot_at_any_speed():
     The drive is kinematic and a contact acts from the step after it starts, so one control
     step at full speed (10 rad/s -> 26 mm) is the most it can sink in; then it is pushed out.
     """
-    env = make_env("corridor")
+    env = padded_env("corridor", slip_noise=0.0)
     rng = np.random.default_rng(5)
     commands = np.concatenate([rng.uniform(-30, 30, (3000, 2)), np.zeros((60, 2))])
     one_step = robot.MAX_WHEEL_SPEED * robot.WHEEL_RADIUS * robot.CONTROL_DT
-
-    def rollout(pose):
-        def body(state, cmd):
-            state = env.step(state, cmd, None)
-            return state, state.data.qpos
-
-        return jax.lax.scan(body, env.reset(pose), jnp.asarray(commands))[1]
-
-    traj = np.asarray(jax.jit(jax.vmap(rollout))(jnp.asarray(env.start_poses, jnp.float32)))
+    traj = drive_robots(env, env.start_poses, commands)[0]
     gaps = np.array([[min_body_gap(env, q) for q in t[::3]] for t in traj])
     assert gaps.min() > -(one_step + 0.002)  # bounded sinking: never through a 5 cm wall
     assert gaps.min() < 0  # the commands do push into walls
@@ -323,21 +316,19 @@ def test_driving_into_walls_presses_the_facing_bumpers():
     """Physics, not placed poses: drive into the wall x = 1 with one side leading; at the
     first step any bumper reads 1, the leading side's bumper, and only it, does. (A
     differential drive cannot lead with its left or right side; those are posed above.)"""
-    env = make_env("openbox")
-    step, sense = jax.jit(env.step), jax.jit(env.sense)
+    env = padded_env("openbox", slip_noise=0.0)
     cases = {  # heading yaw, wheel speeds, the bumper expected
         "front-left corner": (-np.pi / 4, [2.0, 2.0], "front_left"),
         "front-right corner": (np.pi / 4, [2.0, 2.0], "front_right"),
         "back": (np.pi, [-2.0, -2.0], "back"),
     }
-    for label, (yaw, speeds, expected) in cases.items():
-        state = env.reset(jnp.array([0.4, 0.0, yaw], jnp.float32))
-        for _ in range(400):
-            state = step(state, jnp.array(speeds), None)
-            touch = np.asarray(sense(state)[0])
-            if touch.any():
-                break
-        pressed = {n for n, t in zip(robot.BUMPER_NAMES, touch) if t}
+    poses = [[0.4, 0.0, yaw] for yaw, _, _ in cases.values()]
+    commands = np.stack([np.tile(speeds, (400, 1)) for _, speeds, _ in cases.values()])
+    touch = drive_robots(env, poses, commands)[2]
+    for (label, (_, _, expected)), t in zip(cases.items(), touch):
+        assert t.any(), label
+        first = t[np.flatnonzero(t.any(axis=1))[0]]
+        pressed = {n for n, x in zip(robot.BUMPER_NAMES, first) if x}
         assert pressed == {expected}, label
 
 
@@ -345,14 +336,12 @@ def test_head_on_contact_is_blind_to_touch():
     """A layout fact, not a choice (docs/modelling.md): the body circle reaches 4.3 mm
     further forward than the two front bumper spheres, so pushing straight into a wall
     presses no bumper, while a few degrees off square does."""
-    env = make_env("openbox")
-    step, sense = jax.jit(env.step), jax.jit(env.sense)
-    for yaw_deg, expect_touch in [(0.0, False), (8.0, True)]:
-        state = env.reset(jnp.array([0.6, 0.0, np.deg2rad(yaw_deg)], jnp.float32))
-        for _ in range(100):
-            state = step(state, jnp.array([1.3, 1.3]), None)
-        assert min_body_gap(env, np.asarray(state.pose)) < 1e-4  # pressed against the wall
-        assert bool(np.asarray(sense(state)[0]).any()) == expect_touch, yaw_deg
+    env = padded_env("openbox", slip_noise=0.0)
+    cases = [(0.0, False), (8.0, True)]
+    qpos, _, touch = drive_robots(env, [[0.6, 0.0, np.deg2rad(yaw)] for yaw, _ in cases], np.full((100, 2), 1.3))
+    for (yaw_deg, expect_touch), q, t in zip(cases, qpos, touch):
+        assert min_body_gap(env, q[-1]) < 1e-4  # pressed against the wall
+        assert bool(t[-1].any()) == expect_touch, yaw_deg
 
 
 def test_mjx_copy_without_sensor_frames_steps_bit_identically():
@@ -386,19 +375,6 @@ def test_mjx_copy_without_sensor_frames_steps_bit_identically():
 
 # --- the dynamic drive (issue 13) ---------------------------------------------------
 
-
-def scan_poses(env, pose, commands, key=None):
-    """qpos and qvel after each control step (slip noise from ``key``: one key a step)."""
-    keys = None if key is None else jax.random.split(key, len(commands))
-
-    def body(state, xs):
-        cmd, k = xs
-        state = env.step(state, cmd, k)
-        return state, (state.data.qpos, state.data.qvel)
-
-    return jax.lax.scan(body, env.reset(pose), (commands, keys))[1]
-
-
 #: Fast straight, a left curve, straight, a right curve: 10 s inside openbox, never near a wall.
 FREE_DRIVING = [([8.0, 8.0], 25), ([1.0, 4.0], 120), ([4.0, 4.0], 40), ([4.0, 1.5], 128)]
 
@@ -408,17 +384,17 @@ def test_dynamic_drive_follows_the_kinematic_path_on_free_driving():
     friction caps the acceleration) the dynamic drive moves at the differential-drive
     velocity of the commanded speeds, and its path stays within 2 % of the kinematic
     drive's over 2.5 m."""
-    commands = jnp.asarray([c for c, n in FREE_DRIVING for _ in range(n)])
-    pose = jnp.asarray([-0.5, -0.65, 0.0])
+    commands = np.asarray([c for c, n in FREE_DRIVING for _ in range(n)], np.float64)
+    pose = np.asarray([-0.5, -0.65, 0.0])
     with jax.enable_x64(True):
-        kinematic, dynamic = (make_env("openbox", drive=name) for name in drive.DRIVES)
-        q_kin, _ = (np.asarray(a) for a in jax.jit(lambda p: scan_poses(kinematic, p, commands))(pose))
-        q_dyn, v_dyn = (np.asarray(a) for a in jax.jit(lambda p: scan_poses(dynamic, p, commands))(pose))
+        kinematic, dynamic = (padded_env("openbox", name, slip_noise=0.0) for name in drive.DRIVES)
+        q_kin = drive_robots(kinematic, pose[None], commands)[0][0]
+        q_dyn, v_dyn = (x[0] for x in drive_robots(dynamic, pose[None], commands)[:2])
     assert min(min_body_gap(kinematic, q) for q in np.concatenate([q_kin, q_dyn])) > 0.05  # never near a wall
     path = np.linalg.norm(np.diff(q_kin[:, :2], axis=0), axis=1).sum()
     assert path > 2.5
     assert np.abs(q_dyn[:, :2] - q_kin[:, :2]).max() < 0.02 * path
-    target = np.array([drive.kinematic_velocity(q, c) for q, c in zip(np.vstack([pose, q_dyn[:-1]]), np.asarray(commands))])
+    target = np.array([drive.kinematic_velocity(q, c) for q, c in zip(np.vstack([pose, q_dyn[:-1]]), commands)])
     start = 0
     for _, n in FREE_DRIVING:  # a few steps into every segment: the commanded velocity
         np.testing.assert_allclose(v_dyn[start + 5:start + n], target[start + 5:start + n], atol=1e-6)
@@ -435,12 +411,12 @@ def test_a_wall_hit_at_an_angle_turns_the_dynamic_robot():
     it faces the wall (measured: by 29.7, 44.5, 58.5 degrees); the kinematic one slides
     along the wall at its own heading."""
     angles = np.array([30.0, 45.0, 60.0])
-    commands = jnp.full((250, 2), 3.0)
-    poses = jnp.asarray([[0.4, -0.4, np.deg2rad(a)] for a in angles], jnp.float32)
+    commands = np.full((250, 2), 3.0)
+    poses = [[0.4, -0.4, np.deg2rad(a)] for a in angles]
     turned = {}
     for name in drive.DRIVES:
-        env = make_env("openbox", drive=name, slip_noise=0.0)
-        qpos = np.asarray(jax.jit(jax.vmap(lambda p: scan_poses(env, p, commands)[0]))(poses))
+        env = padded_env("openbox", name, slip_noise=0.0)
+        qpos = drive_robots(env, poses, commands)[0]
         for k in range(len(angles)):
             assert min(min_body_gap(env, q) for q in qpos[k]) < 1e-3, angles[k]  # it did hit the wall
         turned[name] = np.rad2deg(qpos[:, -1, 2]) - angles
@@ -452,10 +428,9 @@ def test_dynamic_slip_noise_is_per_wheel_on_the_commanded_speed():
     """Webots' slipNoise: each wheel's commanded speed times U(1 - s, 1 + s), drawn anew each
     step. Straight commands then end with a wheel-speed pair inside the band; the two
     wheels differ, so the robot turns (a common factor could not turn it)."""
-    env = make_env("openbox", drive="dynamic", slip_noise=0.1)
-    commands = jnp.full((40, 2), 3.0)
-    _, qvel = jax.jit(lambda p, k: scan_poses(env, p, commands, k))(jnp.zeros(3), jax.random.key(7))
-    qvel = np.asarray(qvel)[5:]  # past the start-up transient
+    env = padded_env("openbox", "dynamic", slip_noise=0.1)
+    qvel = drive_robots(env, np.zeros((1, 3)), np.full((40, 2), 3.0), seed=7)[1][0]
+    qvel = qvel[5:]  # past the start-up transient
     forward = np.hypot(qvel[:, 0], qvel[:, 1])
     nominal = 3.0 * robot.WHEEL_RADIUS
     assert np.all(forward > 0.9 * nominal - 1e-6) and np.all(forward < 1.1 * nominal + 1e-6)
@@ -469,10 +444,10 @@ def test_dynamic_slip_noise_is_per_wheel_on_the_commanded_speed():
 def test_dynamic_walls_stop_the_robot_at_any_speed():
     """As for the kinematic drive: full-speed pushes sink the body by at most a couple of cm
     into the soft contact, never through a wall; at rest it is pushed back out."""
-    env = make_env("corridor", drive="dynamic")
+    env = padded_env("corridor", "dynamic", slip_noise=0.0)
     rng = np.random.default_rng(5)
-    commands = jnp.asarray(np.concatenate([rng.uniform(-30, 30, (2000, 2)), np.zeros((60, 2))]))
-    traj = np.asarray(jax.jit(jax.vmap(lambda p: scan_poses(env, p, commands)[0]))(jnp.asarray(env.start_poses, jnp.float32)))
+    commands = np.concatenate([rng.uniform(-30, 30, (2000, 2)), np.zeros((60, 2))])
+    traj = drive_robots(env, env.start_poses, commands)[0]
     gaps = np.array([[min_body_gap(env, q) for q in t[::3]] for t in traj])
     assert gaps.min() > -0.03
     assert gaps.min() < 0

@@ -8,9 +8,9 @@ import jax.scipy.linalg
 import numpy as np
 import pytest
 
-from aspjax import numerics
-from aspjax.sim import env as env_module, make_env, small_linalg
+from aspjax.sim import env as env_module, small_linalg
 from aspjax.sim.env import mjx
+from rollouts import drive_robots, make_rollout, padded_env, rollout, rollout_inputs
 
 
 def lapack_calls(jitted, *args) -> int:
@@ -65,30 +65,20 @@ def test_the_swap_lasts_only_the_context_and_survives_errors():
     assert (jax.scipy.linalg.cho_factor, jax.scipy.linalg.cho_solve) == original
 
 
+@pytest.mark.xdist_group("sim")  # tests/rollouts.py's programs, compiled once with tests/test_sim.py's
 @pytest.mark.parametrize("drive", ["kinematic", "dynamic"])
 def test_env_step_has_no_lapack_call_and_follows_plain_mjx_step(drive):
     """The compiled step holds no LAPACK custom call, and 300 steps into and along the
     corridor's walls stay within float32 rounding of plain mjx.step's trajectory."""
-    env = make_env("corridor", drive=drive)
-    poses = jnp.asarray(env.start_poses, jnp.float32)
-    speeds = jnp.asarray([[4.0, 4.0], [5.0, 3.0], [3.0, 6.0]], jnp.float32)
-
-    def rollout(step):
-        def run(poses):
-            def body(states, _):
-                states = jax.vmap(lambda s, w: step(s, w))(states, speeds)
-                return states, states.data.qpos
-            return jax.lax.scan(body, jax.vmap(env.reset)(poses), None, length=300)[1]
-        return numerics.jit(run)
-
-    ours = rollout(lambda s, w: env.step(s, w, None))
-    assert lapack_calls(ours, poses) == 0
-
+    env = padded_env("corridor", drive, slip_noise=0.0)
+    speeds = np.repeat(np.asarray([[4.0, 4.0], [5.0, 3.0], [3.0, 6.0]])[:, None], 300, axis=1)
+    inputs = rollout_inputs(env, env.start_poses, speeds)
+    assert lapack_calls(rollout(drive, False), *inputs) == 0
     with mock.patch.object(env_module, "physics_step", mjx.step):  # Env.step with LAPACK's factorisations
-        reference = rollout(lambda s, w: env.step(s, w, None))
-        assert lapack_calls(reference, poses) >= 6  # 2 factorisations and 4 solves per step at least
-        want = np.asarray(reference(poses))  # traced inside the patch too
-    got = np.asarray(ours(poses))
-    moved = np.abs(want[-1, :, :2] - want[0, :, :2]).max()
+        reference = make_rollout(drive)
+        assert lapack_calls(reference, *inputs) >= 6  # 2 factorisations and 4 solves per step at least
+        want = drive_robots(env, env.start_poses, speeds, program=reference)[0]  # traced inside the patch too
+    got = drive_robots(env, env.start_poses, speeds)[0]
+    moved = np.abs(want[:, -1, :2] - want[:, 0, :2]).max()
     assert moved > 0.5  # the robots went somewhere (and into walls: the corridor is 0.6 m wide)
     np.testing.assert_allclose(got, want, atol=1e-4)
