@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from aspjax.sweep import checkpoints
+from shapes import SHORT
 
 CLI = [sys.executable, "-m", "aspjax.commands.sweep"]
 ENV = dict(os.environ, PYTHONUNBUFFERED="1")
@@ -39,10 +40,14 @@ def start_two_processes(config, out, cpu_devices=(1, 1)):
     ]
 
 
+@pytest.mark.xdist_group("short")  # tests/shapes.py
 def test_one_and_two_devices_give_identical_trials(tmp_path, write_config):
-    # 15 trials: two devices need one padding trial, dropped from the results
-    cfg = write_config(seeds=1)
-    sweep(cfg, "--out", tmp_path / "one", "--cpu-devices", "2", "--devices", "1")
+    # 15 trials: two devices need one padding trial, dropped from the results; the short
+    # shape (tests/shapes.py): the one-device process finds its program in the session's
+    # cache (JAX's cache key names every device of the process, so a 1-device run inside a
+    # 2-device process would compile it again)
+    cfg = write_config(**SHORT)
+    sweep(cfg, "--out", tmp_path / "one", "--cpu-devices", "1")
     sweep(cfg, "--out", tmp_path / "two", "--cpu-devices", "2")
     one, two = (tmp_path / d / "trials.csv" for d in ("one", "two"))
     assert len(one.read_text().splitlines()) == 16

@@ -14,6 +14,8 @@ from aspjax.trial import blank_record, make_trial, run_single
 #: 70.4 s, every single-trial rollout here: one compiled program (the scan's length is in
 #: it) for the plain trial, long enough for start 3's 60 s in its corner
 STEPS = 2200
+# ... compiled once: the module's trials run on one xdist worker
+pytestmark = pytest.mark.xdist_group("trial")
 
 
 def test_metrics_agree_with_the_records(trained_net, corridor):
