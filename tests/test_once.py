@@ -48,3 +48,20 @@ def test_the_isa_cap_is_appended_once_whoever_set_it_first(monkeypatch):
     monkeypatch.setenv("XLA_FLAGS", "--xla_cpu_max_isa=AVX512")  # a user's own: kept, the cap after it wins
     processor.configure_process(native=False)
     assert os.environ["XLA_FLAGS"] == f"--xla_cpu_max_isa=AVX512 {cap}"
+
+
+def test_a_tune_decodes_its_experiment_once(root, monkeypatch):
+    """The tune's experiment is decoded when the config is read; its training and held-out
+    sweeps are typed changes of it (aspjax.sweep.config.with_changes), never a re-decode."""
+    from aspjax.sweep import config as sweep_config
+    from aspjax.tune.config import load_tune_config
+
+    decoded, original = [], sweep_config.decode
+    monkeypatch.setattr(sweep_config, "decode", lambda cls, raw, *args, **kwargs: (decoded.append(cls.__name__), original(cls, raw, *args, **kwargs))[1])
+    tune = load_tune_config(root / "configs" / "tune_sensitivity.yaml")
+    assert decoded == ["SweepConfig"]
+    for geometry in tune.training.geometries + tune.heldout.geometries:
+        changed = tune.sweep(**geometry.world(), seeds=1, rates=(0.1,))
+        assert (changed.world.arena, changed.seeds, changed.rates, changed.train) == (geometry.arena, 1, (0.1,), tune.experiment.train)
+    tune.fingerprint()
+    assert decoded == ["SweepConfig"]

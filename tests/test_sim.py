@@ -49,6 +49,17 @@ def test_model_names_and_start_poses():
         np.testing.assert_allclose(geom.pos[:2], xy)
 
 
+def test_the_world_is_host_data_with_the_mjx_models_wall_fields(env):
+    """A world stays on the host until a sweep's wave puts it on the devices: NumPy arrays,
+    its wall fields bit for bit (dtype and shape too) those MJX put on the device."""
+    world = env.world
+    assert all(isinstance(leaf, (np.ndarray, np.generic)) for leaf in jax.tree_util.tree_leaves(world))
+    for name, host in world.model_fields.items():
+        device = getattr(env.mjx_model, name)
+        assert (host.dtype, host.shape) == (device.dtype, device.shape), name
+        np.testing.assert_array_equal(host, np.asarray(device), err_msg=name)
+
+
 def test_reset_step_sense_shapes_and_purity(env):
     # jitted, not eager: eager MJX dispatches (and compiles) hundreds of small ops
     state = jax.jit(env.reset)(env.start_poses[0])

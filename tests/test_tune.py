@@ -45,6 +45,7 @@ BAD = {
     "bell": (lambda r: r["experiment"].update(conditioned="bell", distractors={"count": 0}), "experiment.conditioned"),
     "rule without S": (lambda r: r["experiment"].update(rule={"kind": "hebbian"}), "experiment.rule.kind"),
     "experiment seeds": (lambda r: r["experiment"].update(seeds=0), "experiment.seeds"),
+    "experiment not a mapping": (lambda r: r.update(experiment=[1, 2]), "experiment"),
     "geometry range": (lambda r: r["training"].update(geometries=[{"arena": "bay", "corridor_width": 5.0}]), "training.geometries"),
 }
 
@@ -112,11 +113,9 @@ def test_tune_end_to_end(tmp_path):
 
 
 def test_tune_configs_round_trip_through_resolved_yaml(tmp_path):
-    from aspjax.config import to_plain
-
     for path in sorted((ROOT / "configs").glob("tune_*.yaml")):
         tune = load_tune_config(path)
-        (tmp_path / "r.yaml").write_text(yaml.safe_dump(to_plain(tune)))
+        (tmp_path / "r.yaml").write_text(yaml.safe_dump(tune.to_mapping()))  # what resolved.yaml holds
         again = load_tune_config(tmp_path / "r.yaml")
         assert again == tune and again.fingerprint() == tune.fingerprint(), path.name
         assert tune.n_genes == tune.sweep().stimulus.n_inputs * 5 + tune.search.search_rate

@@ -105,14 +105,13 @@ def _run_in(out: pathlib.Path, tune, args, t_start: float) -> int:
     import yaml
 
     from aspjax import numerics
-    from aspjax.config import to_plain
     from aspjax.tune import heldout, search
 
     if args.fresh:
         for path in (out / search.CHECKPOINT, out / "heldout" / "checkpoint.npz"):
             path.unlink(missing_ok=True)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "resolved.yaml").write_text(f"# {numerics.math_line()}\n" + yaml.safe_dump(to_plain(tune), sort_keys=False))
+    (out / "resolved.yaml").write_text(f"# {numerics.math_line()}\n" + yaml.safe_dump(tune.to_mapping(), sort_keys=False))
     s = tune.search
     evaluator = search.Evaluator(tune, args.devices)
     _say(args.quiet, f"aspjax-tune: {s.strategy} over {tune.n_genes} genes, population {s.population}, {s.generations} generations; "

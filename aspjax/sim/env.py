@@ -149,6 +149,7 @@ class Env:
 
     n_walls: int  # walls in the model, the arena's padded with walls out of reach
     n_zones: int
+    wall_fields: dict  # WALL_MODEL_FIELDS -> host copies of mjx_model's (dtype and shape as MJX has them)
 
     @property
     def start_poses(self) -> np.ndarray:
@@ -157,13 +158,15 @@ class Env:
 
     @property
     def world(self) -> World:
-        """This env's :class:`World` (its arena padded to ``n_walls`` walls, its noise)."""
+        """This env's :class:`World` (its arena padded to ``n_walls`` walls, its noise), as
+        host (NumPy) arrays: a sweep stacks the worlds of its trials on the host and puts
+        them on the devices once, with the wave (aspjax.sweep.driver)."""
         return World(
-            walls=jnp.asarray(padded_walls(self.arena, self.n_walls), jnp.float32),
-            dead_end_zones=jnp.asarray(padded_zones(self.arena, self.n_zones), jnp.float32),
-            slip_noise=jnp.float32(self.config.slip_noise),
-            sonar_noise=jnp.float32(self.config.sonar_noise),
-            model_fields={name: getattr(self.mjx_model, name) for name in WALL_MODEL_FIELDS},
+            walls=np.asarray(padded_walls(self.arena, self.n_walls), np.float32),
+            dead_end_zones=np.asarray(padded_zones(self.arena, self.n_zones), np.float32),
+            slip_noise=np.float32(self.config.slip_noise),
+            sonar_noise=np.float32(self.config.sonar_noise),
+            model_fields=dict(self.wall_fields),
         )
 
     # -- dynamics -------------------------------------------------------------------
@@ -252,7 +255,12 @@ def make_env(world: EnvConfig | str = "corridor", *, n_walls: int | None = None,
                              drive=config.drive)
     # on this process's own device: in a multi-process run jax.devices()[0] may be another host's
     mjx_model = mjx.put_model(mjx_source, device=jax.local_devices()[0])
-    return Env(arena=arena_def, config=config, mj_model=mj_model, mjx_model=mjx_model, n_walls=n_walls, n_zones=n_zones)
+    # the world's wall fields from the host model, as put_model converts them (its dtype,
+    # e.g. float32 without x64, and shape), so the world never leaves the host before a wave
+    wall_fields = {name: np.asarray(getattr(mjx_source, name), getattr(mjx_model, name).dtype).reshape(getattr(mjx_model, name).shape)
+                   for name in WALL_MODEL_FIELDS}
+    return Env(arena=arena_def, config=config, mj_model=mj_model, mjx_model=mjx_model, n_walls=n_walls, n_zones=n_zones,
+               wall_fields=wall_fields)
 
 
 __all__ = ["Env", "EnvConfig", "State", "World", "make_env", "physics_step", "sonar_distances", "sonar_response"]

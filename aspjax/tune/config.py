@@ -3,8 +3,10 @@ the held-out test, read by the one decoder of :mod:`aspjax.config`.
 
 ``experiment`` holds the sweep keys that training and the held-out test share (network,
 noise, rule, stimulus and distractors, starts, the held-out rates, seeds and duration):
-it is validated as an :class:`aspjax.sweep.config.SweepConfig`, without the keys the tune
-sets itself (the geometry, the sensitivity, variants). Every user error is one line
+it is decoded once, when the tune config is read, into an
+:class:`aspjax.sweep.config.SweepConfig`, without the keys the tune sets itself (the
+geometry, the sensitivity, variants); the training and held-out sweeps are that config with
+typed changes (:func:`aspjax.sweep.config.with_changes`). Every user error is one line
 naming the file and the key; the CLI prints it and exits 2 before anything is written.
 """
 
@@ -14,17 +16,19 @@ import dataclasses
 import hashlib
 import json
 import pathlib
-from typing import Any, Literal
+from typing import Literal
 
 from aspjax.config import ConfigError, decode, read_yaml, require, to_plain
 from aspjax.sim.arenas import LAYOUTS
 from aspjax.stimulus import STIMULI
-from aspjax.sweep.config import SweepConfig, from_dict, set_path
+from aspjax.sweep.config import SweepConfig, from_dict, set_path, with_changes
 
 #: The strategies of evosax the tune offers (``search.strategy``) -> their evosax class name.
 STRATEGIES = {"sep_cma_es": "Sep_CMA_ES", "cma_es": "CMA_ES", "snes": "SNES"}
 #: Sweep keys the tune sets itself, per trial or per variant.
 TUNE_OWNS = ("sensitivity", "variants", "name")
+#: ... and the world keys its geometries set (training.geometries, heldout.geometries).
+GEOMETRY_KEYS = ("arena", "corridor_width", "dead_end_depth")
 #: Built-in rules that never read the sensitivity matrix: tuning it would change nothing.
 RULES_WITHOUT_S = ("none", "hebbian", "rescorla_wagner")
 #: Training trials' seed numbers start here, so that they never draw the held-out trials'
@@ -116,30 +120,25 @@ class TuneConfig:
     """One tune: search the sensitivity matrix on ``training``, test it on ``heldout``."""
 
     name: str = "tune"
-    experiment: Any = None  # sweep keys shared by training and the held-out test (a SweepConfig mapping)
+    experiment: SweepConfig = SweepConfig()  # shared by training and the held-out test (decoded once: load_tune_config)
     training: Training = Training()
     search: Search = Search()
     heldout: HeldOut = HeldOut()
 
-    def __post_init__(self):
-        require(self.experiment is None or isinstance(self.experiment, dict), "experiment", "must be a mapping of sweep keys")
-
-    def sweep(self, **overrides) -> SweepConfig:
-        """The experiment as a :class:`SweepConfig` (one geometry, Table 1), ``overrides``
-        (dotted keys) on top; decoded once per set of overrides (kept on the config, not a field)."""
-        memo = self.__dict__.setdefault("_sweeps", {})
-        key = json.dumps(overrides, sort_keys=True, default=str)
-        if key not in memo:
-            raw = json.loads(json.dumps(self.experiment or {}))
-            raw.setdefault("name", self.name)
-            for name, value in overrides.items():
-                set_path(raw, name, value, f"{self.name} experiment")
-            memo[key] = from_dict(raw, f"{self.name} experiment")
-        return memo[key]
+    def sweep(self, **changes) -> SweepConfig:
+        """The experiment (one geometry, Table 1) with ``changes`` (dotted keys, typed values)."""
+        return with_changes(self.experiment, changes)
 
     @property
     def n_genes(self) -> int:
-        return self.sweep().stimulus.n_inputs * 5 + int(self.search.search_rate)
+        return self.experiment.stimulus.n_inputs * 5 + int(self.search.search_rate)
+
+    def to_mapping(self) -> dict:
+        """The tune as a plain mapping (what resolved.yaml holds, read back by
+        :func:`load_tune_config`): the experiment without the keys the tune sets itself."""
+        d = to_plain(self)
+        d["experiment"] = experiment_keys(self.experiment)
+        return d
 
     def fingerprint(self) -> str:
         """Hash of everything that changes the search's results: not the name, nor the number
@@ -147,34 +146,57 @@ class TuneConfig:
         extends by resuming it with more)."""
         from aspjax import __version__
 
-        d = to_plain(self)
+        d = self.to_mapping()
         d.pop("name")
         d["search"].pop("generations")
-        d["experiment_fingerprint"] = self.sweep().fingerprint()
+        d["experiment_fingerprint"] = self.experiment.fingerprint()
         d["aspjax_version"] = __version__
         return hashlib.sha256(json.dumps(d, sort_keys=True, default=str).encode()).hexdigest()
 
 
-def validate(config: TuneConfig, where: str) -> TuneConfig:
-    """The checks that need the experiment: its keys, its stimulus and rule, the geometries
-    (known, and none both trained and tested on). :class:`ConfigError` in one line."""
-    raw = config.experiment or {}
+def experiment_keys(experiment: SweepConfig) -> dict:
+    """The experiment's sweep keys as a plain mapping, without those the tune sets
+    (:data:`TUNE_OWNS`, the world's :data:`GEOMETRY_KEYS`)."""
+    d = to_plain(experiment)
+    for key in TUNE_OWNS:
+        d.pop(key)
+    for key in GEOMETRY_KEYS:
+        d["world"].pop(key)
+    return d
+
+
+def decode_experiment(raw, name: str, where: str) -> SweepConfig:
+    """The ``experiment`` mapping of a tune config as a :class:`SweepConfig` named ``name``,
+    decoded once; the keys the tune sets itself are refused in one line."""
+    if raw is None:
+        raw = {}
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{where}: key 'experiment' must be a mapping of sweep keys, got {raw!r}")
     for key in TUNE_OWNS:
         if key in raw:
             raise ConfigError(f"{where}: key 'experiment.{key}' is set by the tune (the search, the held-out matrices); remove it")
     world = raw.get("world") or {}
-    for key in ("arena", "corridor_width", "dead_end_depth"):
+    for key in GEOMETRY_KEYS:
         if isinstance(world, dict) and key in world:
             raise ConfigError(f"{where}: key 'experiment.world.{key}' is set by the geometries (training.geometries, heldout.geometries); remove it")
     conditioned = raw.get("conditioned", SweepConfig.conditioned)
     if conditioned not in STIMULI or "table1" not in STIMULI[conditioned].named_sensitivities:
         raise ConfigError(f"{where}: key 'experiment.conditioned' must be a stimulus with Table 1 (the sonars): the tune tests the "
                           f"learned matrix against it; got {conditioned!r}")
-    message = lambda err: str(err).split(": ", 1)[-1]
     try:
-        base = config.sweep()
+        return from_dict({**raw, "name": name}, f"{where} experiment")
     except ConfigError as err:
-        raise ConfigError(f"{where}: " + message(err).replace("key '", "key 'experiment.", 1)) from None
+        raise ConfigError(f"{where}: " + _message(err).replace("key '", "key 'experiment.", 1)) from None
+
+
+def _message(err: Exception) -> str:
+    return str(err).split(": ", 1)[-1]
+
+
+def validate(config: TuneConfig, where: str) -> TuneConfig:
+    """The checks that need the decoded experiment: its rule, the geometries (known, and
+    none both trained and tested on). :class:`ConfigError` in one line."""
+    base = config.experiment
     labels = {}
     for section in ("training", "heldout"):
         for i, g in enumerate(getattr(config, section).geometries):
@@ -182,7 +204,7 @@ def validate(config: TuneConfig, where: str) -> TuneConfig:
                 labels.setdefault(g.resolved(base), []).append(section)
                 config.sweep(**g.world())
             except (ConfigError, ValueError) as err:
-                raise ConfigError(f"{where}: key '{section}.geometries' item {i + 1}: {message(err)}") from None
+                raise ConfigError(f"{where}: key '{section}.geometries' item {i + 1}: {_message(err)}") from None
     if base.rule.kind in RULES_WITHOUT_S:
         raise ConfigError(f"{where}: key 'experiment.rule.kind' is {base.rule.kind!r}, which never reads the sensitivity matrix; tune 'asp' or 'oracle'")
     both = [f"{a} w={w:g} d={d:g}" for (a, w, d), sections in labels.items() if len(set(sections)) > 1]
@@ -203,4 +225,6 @@ def load_tune_config(path: str | pathlib.Path, overrides: dict | None = None) ->
     for key, value in (overrides or {}).items():
         if value is not None:
             set_path(raw, key, value, str(path))
-    return validate(decode(TuneConfig, raw, str(path)), str(path))
+    experiment = raw.pop("experiment", None)
+    tune = decode(TuneConfig, raw, str(path))
+    return validate(dataclasses.replace(tune, experiment=decode_experiment(experiment, tune.name, str(path))), str(path))

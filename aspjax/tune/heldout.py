@@ -18,7 +18,7 @@ from aspjax.columns import rate_str
 from aspjax.reports import statistics as st
 from aspjax.reports.claims import HOLDS
 from aspjax.train.network import N_SONAR, N_TOUCH
-from aspjax.tune.config import TuneConfig
+from aspjax.tune.config import TuneConfig, experiment_keys
 from aspjax.tune.search import fitness_of
 
 MATRICES = ("learned", "table1", "uniform")
@@ -28,12 +28,11 @@ METRICS = ("collisions", "contact_time_s", "explored_area_m2", "path_length_m")
 
 def heldout_raw(tune: TuneConfig, learned: np.ndarray) -> dict:
     """The held-out study as a sweep config mapping (written to ``heldout/config.yaml``, so
-    ``aspjax-sweep`` reruns it): a named variant per matrix and held-out geometry."""
-    import json
-
-    raw = json.loads(json.dumps(tune.experiment or {}))
-    base = tune.sweep()
-    raw.update(name="heldout", record_every=raw.get("record_every", 25), chunk_seconds=raw.get("chunk_seconds", 60.0))
+    ``aspjax-sweep`` reruns it): the experiment's keys (its traces and chunks included) and
+    a named variant per matrix and held-out geometry."""
+    raw = experiment_keys(tune.experiment)
+    base = tune.experiment
+    raw["name"] = "heldout"
     matrix = {"learned": [[round(float(v), 6) for v in row] for row in learned], "table1": "table1", "uniform": "uniform"}
     raw["variants"] = {"named": [{"name": f"{m} {g.label(base)}", "sensitivity": matrix[m], **g.world()}
                                  for m in MATRICES for g in tune.heldout.geometries]}

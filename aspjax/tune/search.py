@@ -77,7 +77,7 @@ class Evaluator:
         self.tune = tune
         tr = tune.training
         self.configs: list[SweepConfig] = [tune.sweep(**g.world(), name=g.label(tune.sweep()), duration=tr.duration, seeds=tr.seeds,
-                                                      rates=[tr.rate]) for g in tr.geometries]
+                                                      rates=(tr.rate,)) for g in tr.geometries]
         self.program: Program = build_program(self.configs)
         first = self.configs[0]
         self.q = first.stimulus.n_inputs

@@ -9,23 +9,39 @@ rates:
 - 1.0
 seeds: 30
 duration: 300.0
-clamp: true
-train:
-  hidden: 10
-  seed: 0
-  steps: 4000
-world:
-  slip_noise: 0.1
-  sonar_noise: 0.1
+conditioned: sonar
+bell:
+  phase_seconds: 60.0
+  period: 10.0
+  pressed: 3.0
+blind_after: null
 distractors:
   count: 2
   burst: 2.0
   probability: 0.25
 rule:
   kind: asp
+  dissociation_rate: null
+clamp: true
+network: null
+train:
+  hidden: 10
+  seed: 0
+  steps: 4000
+  learning_rate: 0.01
+  tolerance: 0.05
+world:
+  control_dt: 0.032
+  substeps: 1
+  slip_noise: 0.1
+  sonar_noise: 0.1
+  max_wheel_speed: 10.0
+  bumper_colliders: false
+  drive: kinematic
 base_seed: 0
-record_every: 25
 chunk_seconds: 60.0
+record_every: 25
+block_trials: null
 name: heldout
 variants:
   named:
