@@ -196,7 +196,8 @@ class Env:
         if key is not None:
             slip = jax.random.uniform(key, (2,), dtype, -world.slip_noise, world.slip_noise)
             speeds = speeds * (1.0 + slip)
-        model = self.mjx_model.replace(**world.model_fields)
+        # as JAX arrays: MJX reads NumPy model fields as static and would mix them with traced values
+        model = self.mjx_model.replace(**{name: jnp.asarray(value) for name, value in world.model_fields.items()})
         data = state.data
         dt = cfg.control_dt / cfg.substeps
         for _ in range(cfg.substeps):
