@@ -18,7 +18,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from aspjax.config import require
-from aspjax.plasticity import TABLE_1_SENSITIVITY
+from aspjax.plasticity import TABLE_1_SENSITIVITY, table1_mirrored, table1_shuffled
 from aspjax.sim import robot
 from aspjax.train.network import N_SONAR, N_TOUCH, Params
 
@@ -100,7 +100,8 @@ class Sonar:
 
     kind: ClassVar[str] = "sonar"
     takes_distractors: ClassVar[bool] = True
-    named_sensitivities: ClassVar[tuple[str, ...]] = ("table1", "uniform")  # the paper's Table 1; every CS to every US
+    # the paper's Table 1; every CS to every US; Table 1's rows mirrored or shuffled across the sonars (ablations)
+    named_sensitivities: ClassVar[tuple[str, ...]] = ("table1", "uniform", "table1_mirrored", "table1_shuffled")
 
     @classmethod
     def configured(cls, blind_after: float | None = None, bell: BellSchedule | None = None,
@@ -114,11 +115,13 @@ class Sonar:
         return N_SONAR + self.distractors.count
 
     def named_matrix(self, name: str = "table1") -> np.ndarray:
-        """S (q, 5): Table 1 (the distractors' rows zero), or ``uniform`` (every row
-        :data:`BELL_UNIFORM_SENSITIVITY`)."""
+        """S (q, 5): Table 1 (the distractors' rows zero), ``uniform`` (every row
+        :data:`BELL_UNIFORM_SENSITIVITY`), or Table 1 ``table1_mirrored`` / ``table1_shuffled``
+        (:mod:`aspjax.plasticity.sensitivity`)."""
         if name == "uniform":
             return np.repeat(BELL_UNIFORM_SENSITIVITY, self.n_inputs, axis=0)
-        return np.concatenate([np.asarray(TABLE_1_SENSITIVITY, np.float32), np.zeros((self.distractors.count, N_TOUCH), np.float32)])
+        sonars = {"table1": TABLE_1_SENSITIVITY, "table1_mirrored": table1_mirrored(), "table1_shuffled": table1_shuffled()}[name]
+        return np.concatenate([np.asarray(sonars, np.float32), np.zeros((self.distractors.count, N_TOUCH), np.float32)])
 
     @property
     def is_paper_setup(self) -> bool:

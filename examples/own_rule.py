@@ -1,13 +1,14 @@
 """A plasticity rule of one's own, run through the engine from Python.
 
 The rule is input-correlation (ICO) learning (Porr & Woergoetter 2006, Neural Computation
-18: 1380-1412), the differential Hebbian rule of robot obstacle-avoidance conditioning: a
-CS weight grows with the CS times the rise of the reflex input, so a distance reading
-that comes just before a bump takes over the bump's drive of each hidden unit. The rule
-is the 20 lines between the markers; registering it makes ``rule: {kind: ico}`` a config
-like any other, run by ``aspjax.sweep.run`` as one batched rollout.
+18: 1380-1412) as its authors write it, with the signed derivative of the reflex input: a
+CS weight grows with the CS times the rise of the reflex's drive and shrinks with its fall.
+(The built-in ``ico`` counts only the rise, docs/rules.md; this is the variant to compare
+it with.) The rule is the 20 lines between the markers; registering it makes
+``rule: {kind: ico_signed}`` a config like any other, run by ``aspjax.sweep.run`` as one
+batched rollout.
 
-    python examples/own_rule.py [--seeds 2] [--duration 4.8] [--out sweeps/ico]
+    python examples/own_rule.py [--seeds 2] [--duration 4.8] [--out sweeps/ico_signed]
 """
 
 from __future__ import annotations
@@ -28,16 +29,16 @@ class IcoState(NamedTuple):
     touch: jax.Array  # (p,) last step's unconditioned inputs, for their rise
 
 
-def ico(rate) -> PlasticityRule:
-    """dw_ij = rate c_j sum_k w_ik max(0, u_k(t) - u_k(t-1)): the CS times the rise of the
-    reflex's drive of hidden unit i (no decay: each bump onset adds to it)."""
+def ico_signed(rate) -> PlasticityRule:
+    """dw_ij = rate c_j sum_k w_ik (u_k(t) - u_k(t-1)): the CS times the change of the
+    reflex's drive of hidden unit i (a bump's onset adds, its release takes away)."""
 
     def init(synapses: Synapses) -> IcoState:
         return IcoState(w=synapses.w_init, touch=jnp.zeros(synapses.w_us.shape[1]))
 
     def update(state: IcoState, u, c, h, synapses: Synapses) -> IcoState:
-        rise = synapses.w_us @ jnp.maximum(u - state.touch, 0.0)  # (H,) the reflex's new drive
-        return IcoState(w=state.w + rate * rise[:, None] * c[None, :], touch=u)
+        change = synapses.w_us @ (u - state.touch)  # (H,) the change of the reflex's drive
+        return IcoState(w=state.w + rate * change[:, None] * c[None, :], touch=u)
 
     return PlasticityRule(init, update)
 # --- end of the rule -----------------------------------------------------------------
@@ -54,11 +55,11 @@ def main(argv=None) -> None:
     parser.add_argument("--out", help="also write the run's files (trials.csv, summary.md, figures) here")
     args = parser.parse_args(argv)
 
-    register_rule("ico", ico, rate_means="learning rate of ICO learning")
-    config = load_config(args.config, {"rule": {"kind": "ico"}, "seeds": args.seeds, "duration": args.duration,
+    register_rule("ico_signed", ico_signed, rate_means="learning rate of ICO learning (signed derivative)")
+    config = load_config(args.config, {"rule": {"kind": "ico_signed"}, "seeds": args.seeds, "duration": args.duration,
                                        "chunk_seconds": args.duration})
     results = run(config)
-    print(f"rule ico, {len(results.ids)} trials of {config.duration:g} s: mean collisions and conditioned weight per rate")
+    print(f"rule ico_signed, {len(results.ids)} trials of {config.duration:g} s: mean collisions and conditioned weight per rate")
     for rate in config.rates:
         rows = results.ids.rate == rate
         print(f"  rate {rate:g}: collisions {results.metrics['collisions'][rows].mean():.1f}, "

@@ -10,8 +10,9 @@ from conftest import ROOT
 
 
 def test_a_rule_of_ones_own_runs_through_the_engine(capsys, tmp_path, monkeypatch, read_csv):
-    """examples/own_rule.py: ICO learning, written in under 30 lines, registered and run as a
-    sweep; its weights grow with the rate and rate 0 leaves them at w' = 0."""
+    """examples/own_rule.py: ICO learning with the signed derivative, written in under 30
+    lines, registered and run as a sweep; rate 0 leaves the weights at w' = 0, the positive
+    rates move them, the more the higher the rate."""
     from aspjax.plasticity import RULES
 
     source = (ROOT / "examples" / "own_rule.py").read_text().splitlines()
@@ -21,17 +22,17 @@ def test_a_rule_of_ones_own_runs_through_the_engine(capsys, tmp_path, monkeypatc
     try:
         runpy.run_path(str(ROOT / "examples" / "own_rule.py"), run_name="__main__")
     finally:
-        RULES.pop("ico", None)
+        RULES.pop("ico_signed", None)
     out = capsys.readouterr().out
-    assert "rule ico, 15 trials" in out
+    assert "rule ico_signed, 15 trials" in out
     rows = read_csv(tmp_path / "trials.csv")
     weight = {float(r["rate"]): [] for r in rows}
     for r in rows:
         weight[float(r["rate"])].append(float(r["mean_conditioned_weight"]))
     assert all(w == 0.0 for w in weight[0.0])
-    means = [np.mean(weight[r]) for r in sorted(weight) if r > 0]
-    assert means == sorted(means) and means[-1] > 0, means
-    assert "learning rate of ICO learning" in (tmp_path / "summary.md").read_text()
+    moved = [np.mean(np.abs(weight[r])) for r in sorted(weight) if r > 0]
+    assert moved == sorted(moved) and moved[-1] > 0, moved
+    assert "learning rate of ICO learning (signed derivative)" in (tmp_path / "summary.md").read_text()
 
 
 #: The tutorial's small study: the smoke config with one seed, ASP with and without its

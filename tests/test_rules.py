@@ -16,14 +16,32 @@ from aspjax.plasticity import (
     Synapses,
     WeightState,
     asp,
+    asp_touch_target,
     asp_update,
     hebbian,
+    ico,
     no_plasticity,
     oracle,
     register_rule,
     rescorla_wagner,
+    rescorla_wagner_s,
+    rescorla_wagner_touch,
+    table1_mirrored,
+    table1_shuffled,
+    three_factor,
 )
-from reference import ref_asp_update, ref_oja, ref_oracle, ref_rescorla_wagner, ref_target_weights
+from reference import (
+    ref_asp_touch_target,
+    ref_asp_update,
+    ref_ico,
+    ref_oja,
+    ref_oracle,
+    ref_rescorla_wagner,
+    ref_rescorla_wagner_s,
+    ref_rescorla_wagner_touch,
+    ref_target_weights,
+    ref_three_factor,
+)
 
 
 @pytest.fixture
@@ -62,6 +80,15 @@ def ref_run(ref_step, w, steps):
     return np.stack(out)
 
 
+def ref_run_ico(w_us, w, steps, mu):
+    out, previous = [], np.zeros(w_us.shape[1])
+    for u, c, h in steps:
+        w = ref_ico(w, previous, w_us, u, c, mu)
+        previous = u
+        out.append(w)
+    return np.stack(out)
+
+
 @pytest.mark.parametrize("seed", range(5))
 def test_every_rule_matches_its_numpy_loop(x64, seed):
     rng = np.random.default_rng(seed)
@@ -74,8 +101,15 @@ def test_every_rule_matches_its_numpy_loop(x64, seed):
         "oracle": np.stack([ref_oracle(w1, w2, 0.7)] * len(steps)),
         "hebbian": ref_run(lambda w, u, c, h: ref_oja(w, h, c, eta), w1, steps),
         "rescorla_wagner": ref_run(lambda w, u, c, h: ref_rescorla_wagner(w, w_us, u, c, eta), w1, steps),
+        "rescorla_wagner_touch": ref_run(lambda w, u, c, h: ref_rescorla_wagner_touch(w, w_us, u, c, eta), w1, steps),
+        "rescorla_wagner_s": ref_run(lambda w, u, c, h: ref_rescorla_wagner_s(w, w_us, u, c, s, eta), w1, steps),
+        "asp_touch_target": ref_run(lambda w, u, c, h: ref_asp_touch_target(w, w1, w_us, u, c, s, alpha), w1, steps),
+        "ico": ref_run_ico(w_us, w1, steps, eta),
+        "three_factor": ref_run(lambda w, u, c, h: ref_three_factor(w, w1, w_us, u, c, eta), w1, steps),
     }
-    rules = {"asp": asp(alpha), "none": no_plasticity(), "oracle": oracle(0.7), "hebbian": hebbian(eta), "rescorla_wagner": rescorla_wagner(eta)}
+    rules = {"asp": asp(alpha), "none": no_plasticity(), "oracle": oracle(0.7), "hebbian": hebbian(eta), "rescorla_wagner": rescorla_wagner(eta),
+             "rescorla_wagner_touch": rescorla_wagner_touch(eta), "rescorla_wagner_s": rescorla_wagner_s(eta),
+             "asp_touch_target": asp_touch_target(alpha), "ico": ico(eta), "three_factor": three_factor(eta)}
     assert set(rules) == set(RULES)  # every built-in is checked here
     for kind, rule in rules.items():
         np.testing.assert_allclose(run_rule(rule, syn, steps), expected[kind], rtol=1e-10, atol=1e-12, err_msg=kind)
@@ -109,7 +143,7 @@ def test_the_asp_rule_is_asp_update_bit_for_bit():
     np.testing.assert_array_equal(np.asarray(direct), np.asarray(via_rule))
 
 
-@pytest.mark.parametrize("build", [asp, hebbian, rescorla_wagner, oracle])
+@pytest.mark.parametrize("build", [asp, hebbian, rescorla_wagner, oracle, ico, three_factor, rescorla_wagner_touch, rescorla_wagner_s, asp_touch_target])
 def test_hyperparameters_are_per_trial_data_under_vmap(build):
     """A rule built inside vmap from each trial's rate: one program, each trial as if alone."""
     rng = np.random.default_rng(2)
@@ -130,15 +164,21 @@ def test_hyperparameters_are_per_trial_data_under_vmap(build):
 
 
 def test_the_rules_bounds():
-    """Oja's rule stays bounded and the normalised delta rule never overshoots, at rate 1."""
+    """Oja's rule goes to c / h (no bound independent of h), the three-factor rule stays in
+    its hard bounds, and the normalised delta rule never overshoots, at rate 1."""
     rng = np.random.default_rng(3)
     syn, _ = case(rng)
     w_us, w1, _, _ = syn
-    w = np.zeros_like(w1)
-    heb = hebbian(1.0)
-    for _ in range(500):
-        w = np.asarray(heb.update(WeightState(w), None, rng.uniform(0, 1, 16), np.tanh(rng.normal(0, 2, 10)), syn).w)
-    assert np.abs(w).max() <= 1.25
+    oja, w = hebbian(0.5), np.zeros((1, 1))
+    for _ in range(3000):  # a weakly active unit: w -> c / h = 10
+        w = np.asarray(oja.update(WeightState(w), None, np.ones(1), np.full(1, 0.1), syn).w)
+    np.testing.assert_allclose(w, 10.0, rtol=1e-3)
+    bound = np.abs(w_us).max(axis=1, keepdims=True)
+    state, rule = WeightState(np.asarray(w1)), three_factor(1.0)
+    for _ in range(50):
+        state = rule.update(state, (rng.uniform(0, 1, 5) > 0.5).astype(float), rng.uniform(0, 1, 16), None, syn)
+    learned = np.abs(np.asarray(state.w) - np.asarray(w1))
+    assert np.all(learned <= bound + 1e-6) and np.any(np.isclose(learned, bound))
     rw = rescorla_wagner(1.0)
     u, c = (rng.uniform(0, 1, 5) > 0.5).astype(float), rng.uniform(0, 1, 16)
     state = WeightState(np.zeros_like(w1))
@@ -169,3 +209,56 @@ def test_importing_plasticity_loads_neither_mujoco_nor_matplotlib():
             "print(heavy); sys.exit(1 if heavy else 0)")
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stdout + res.stderr
+
+
+def test_the_ablated_tables_are_table1s_rows_on_other_sonars():
+    """Mirrored and shuffled, Table 1 keeps its rows (so its row sums) and moves them."""
+    from aspjax.stimulus import Sonar
+
+    table = np.asarray(TABLE_1_SENSITIVITY)
+    for name, matrix in (("table1_mirrored", table1_mirrored()), ("table1_shuffled", table1_shuffled())):
+        assert sorted(map(tuple, matrix)) == sorted(map(tuple, table)), name
+        moved = [j for j in range(16) if not np.array_equal(matrix[j], table[j])]
+        # mirrored: the ten side sonars now face the other side's bumpers (the back four and
+        # the two zero rows are their own mirror images); shuffled: most rows moved
+        assert len(moved) == 10 if name == "table1_mirrored" else len(moved) >= 12, (name, moved)
+        np.testing.assert_array_equal(Sonar().named_matrix(name), matrix, err_msg=name)  # the config's name
+    np.testing.assert_array_equal(table1_mirrored()[0], table[15])  # ds0 takes ds15's row
+    np.testing.assert_array_equal(table1_shuffled(), table1_shuffled())  # seeded
+
+
+def test_ico_learns_at_touch_onsets_only(x64):
+    """A held bumper gives one step of learning, at its onset; a release gives none."""
+    rng = np.random.default_rng(4)
+    syn, _ = case(rng)
+    rule, c = ico(0.5), np.full(16, 0.5)
+    state = rule.init(syn)
+    press, free = np.array([1.0, 0, 0, 0, 0]), np.zeros(5)
+    weights = []
+    for u in (free, press, press, press, free, free):
+        state = rule.update(state, u, c, None, syn)
+        weights.append(np.asarray(state.w))
+    changed = [not np.array_equal(a, b) for a, b in zip([np.asarray(syn.w_init)] + weights, weights)]
+    assert changed == [False, True, False, False, False, False]
+
+
+@pytest.mark.slow  # one compiled program per rule kind (~15 s each here)
+def test_every_built_in_rule_runs_in_the_engine_with_the_same_rate_0_trials(root):
+    """A study over every built-in rule (and the two ablated tables): each runs as a sweep
+    variant, and every variant's rate-0 trials are the trained network's, bit for bit."""
+    from aspjax.sweep import load_config, run
+    from aspjax.sweep.config import variant_configs
+
+    named = [{"name": kind, "rule": {"kind": kind}} for kind in sorted(RULES) if kind != "oracle"]
+    named += [{"name": f"asp {m}", "sensitivity": m} for m in ("table1_mirrored", "table1_shuffled")]
+    config = load_config(root / "configs" / "smoke.yaml", {"seeds": 1, "rates": [0.0, 0.1], "variants": {"named": named}})
+    names = [n for n, _ in variant_configs(config)]
+    res = run(config)
+    zero = res.ids.rate == 0.0
+    first = zero & (res.ids.variant == 0)
+    for v, name in enumerate(names):
+        rows = zero & (res.ids.variant == v)
+        for metric, values in res.metrics.items():
+            np.testing.assert_array_equal(values[rows], values[first], err_msg=f"{metric} of {name} at rate 0")
+    moved = res.metrics["mean_conditioned_weight"][(res.ids.rate > 0)]
+    assert np.all(np.isfinite(moved))

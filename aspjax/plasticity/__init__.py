@@ -18,13 +18,18 @@ from aspjax.plasticity.rules import (
     Synapses,
     WeightState,
     asp,
+    asp_touch_target,
     hebbian,
+    ico,
     no_plasticity,
     oracle,
     register_rule,
     rescorla_wagner,
+    rescorla_wagner_s,
+    rescorla_wagner_touch,
+    three_factor,
 )
-from aspjax.plasticity.sensitivity import PAPER_TABLE_1, TABLE_1_SENSITIVITY
+from aspjax.plasticity.sensitivity import PAPER_TABLE_1, TABLE_1_SENSITIVITY, table1_mirrored, table1_shuffled
 
 __all__ = [
     "PAPER_TABLE_1",
@@ -35,15 +40,22 @@ __all__ = [
     "Synapses",
     "WeightState",
     "asp",
+    "asp_touch_target",
     "asp_update",
     "association_drive",
     "clamp_net",
     "hebbian",
+    "ico",
     "net_bounds",
     "no_plasticity",
     "normalized_sensitivity",
     "oracle",
     "register_rule",
     "rescorla_wagner",
+    "rescorla_wagner_s",
+    "rescorla_wagner_touch",
+    "table1_mirrored",
+    "table1_shuffled",
     "target_weights",
+    "three_factor",
 ]

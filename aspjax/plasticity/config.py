@@ -17,7 +17,7 @@ class RuleConfig:
     rate, in the rule's own meaning). A parameter left null takes its kind's default; one
     the kind does not have is an error."""
 
-    kind: str = structure_field("asp")  # asp, none, oracle, hebbian, rescorla_wagner, or a kind registered from Python
+    kind: str = structure_field("asp")  # a kind of aspjax.plasticity.RULES (docs/rules.md), or one registered from Python
     dissociation_rate: float | None = data_field(None)  # asp only: beta of the CS-without-US term; null: 0 (Eq. 8 as published)
 
     def __post_init__(self):

@@ -17,7 +17,15 @@ The rules (equations and sources: docs/rules.md):
 * :func:`oracle`: the conditioned weights at w' + a (w'' - w') from the first step;
 * :func:`hebbian`: Oja's rule between the CS and the hidden activity (no w'', no S);
 * :func:`rescorla_wagner`: the CS learns to predict each hidden unit's US drive
-  (Rescorla & Wagner 1972, the delta rule), normalised so that it never overshoots.
+  (Rescorla & Wagner 1972, the delta rule), normalised so that it never overshoots;
+* :func:`ico`: input-correlation learning (Porr & Woergoetter 2006), the touch-gated
+  differential Hebbian rule of robot obstacle-avoidance conditioning;
+* :func:`three_factor`: a Hebbian rule modulated by the unconditioned drive (a
+  three-factor rule), with hard bounds;
+* the ablations of ASP (docs/rules.md): :func:`rescorla_wagner_touch` (the delta rule
+  learning only while a bumper is pressed), :func:`rescorla_wagner_s` (... only from the
+  touches S makes a CS sensitive to) and :func:`asp_touch_target` (Eq. 8 with the touch of
+  the moment as its target instead of Eq. 5's w'').
 
 Each builder takes the engine's per-trial rate as its first argument (the sweep's
 ``rates``): what it means is the rule's own (:data:`RULES`).
@@ -31,7 +39,7 @@ import jax
 import jax.numpy as jnp
 
 from aspjax.numerics import matvec
-from aspjax.plasticity.asp import asp_update
+from aspjax.plasticity.asp import association_drive, asp_update
 
 Array = jax.Array
 
@@ -105,9 +113,12 @@ def hebbian(learning_rate: Array | float) -> PlasticityRule:
 
     ``dw_ij = eta h_i (c_j - h_i w_ij)``
 
-    Plain Hebbian growth ``h_i c_j`` with the decay ``h_i^2 w_ij`` that keeps the weights
-    bounded; no w'', no sensitivity matrix. With eta, c in [0, 1] and h in [-1, 1] the
-    weights stay bounded (``w <- (1 - eta h^2) w + eta h c``). Starts at w'."""
+    Plain Hebbian growth ``h_i c_j`` with the decay ``h_i^2 w_ij``; no w'', no sensitivity
+    matrix. h is tanh of the unit's whole net input, bias included, so the unit's tonic
+    activity drives the rule too, touch or not. With eta, c in [0, 1] and h in [-1, 1],
+    ``w <- (1 - eta h^2) w + eta h c`` moves w toward c / h without passing it: w stays
+    between its start and the largest c / h met, which a weakly active unit makes large
+    (w -> 10 for a constant h = 0.1, c = 1): no bound independent of h. Starts at w'."""
 
     def update(state, u, c, h, synapses: Synapses):
         h = jnp.asarray(h)[:, None]
@@ -138,6 +149,120 @@ def rescorla_wagner(learning_rate: Array | float) -> PlasticityRule:
     return PlasticityRule(_start_at_w_init, update)
 
 
+def _delta_rule(state, u, c, synapses: Synapses, learning_rate, gate):
+    """The normalised delta rule's step with each CS's learning scaled by ``gate`` (q,) in [0, 1]."""
+    c = jnp.asarray(c)
+    error = matvec(synapses.w_us, u) - matvec(state.w, c)  # (H,)
+    power = jnp.maximum(1.0, jnp.sum(c * c))
+    return WeightState(state.w + (jnp.asarray(learning_rate) / power) * error[:, None] * (gate * c)[None, :])
+
+
+def rescorla_wagner_touch(learning_rate: Array | float) -> PlasticityRule:
+    """An ablation of ASP: :func:`rescorla_wagner` that learns only while a bumper is
+    pressed (ASP's touch gating, without its S mask or w''):
+
+    ``dw_ij = eta [max_k u_k > 0] c_j (y_i - sum_l w_il c_l) / max(1, sum_l c_l^2)``
+
+    Starts at w'."""
+
+    def update(state, u, c, h, synapses: Synapses):
+        touched = (jnp.max(jnp.asarray(u)) > 0).astype(jnp.asarray(c).dtype)
+        return _delta_rule(state, u, c, synapses, learning_rate, touched)
+
+    return PlasticityRule(_start_at_w_init, update)
+
+
+def rescorla_wagner_s(learning_rate: Array | float) -> PlasticityRule:
+    """An ablation of ASP: :func:`rescorla_wagner` whose CS j learns only from the touches
+    S makes it sensitive to, weighted as ASP weights them (Eq. 8's ``sum_k s'_jk u_k``;
+    ASP's touch gating and S mask, without its w''):
+
+    ``dw_ij = eta (sum_k s'_jk u_k) c_j (y_i - sum_l w_il c_l) / max(1, sum_l c_l^2)``
+
+    Starts at w'."""
+
+    def update(state, u, c, h, synapses: Synapses):
+        return _delta_rule(state, u, c, synapses, learning_rate, association_drive(u, synapses.sensitivity))
+
+    return PlasticityRule(_start_at_w_init, update)
+
+
+def asp_touch_target(rate: Array | float) -> PlasticityRule:
+    """An ablation of ASP: Eq. 8 with the designer's target w'' (Eq. 5) replaced by the
+    touch of the moment, each hidden unit's US drive ``y_i = sum_k w_ik u_k`` (touch
+    gating and the S mask kept, the designed target removed):
+
+    ``dw_ij = alpha [c_j (y_i - w_ij) - (w_ij - w'_ij)(1 - c_j)] sum_k s'_jk u_k``
+
+    With alpha, u, c in [0, 1] each step moves w_ij toward y_i or w'_ij without passing
+    them. Starts at w'."""
+
+    def update(state, u, c, h, synapses: Synapses):
+        c = jnp.asarray(c)
+        drive = association_drive(u, synapses.sensitivity)  # (q,)
+        target = matvec(synapses.w_us, u)[:, None]  # (H, 1)
+        delta = c * (target - state.w) - (state.w - synapses.w_init) * (1.0 - c)
+        return WeightState(state.w + jnp.asarray(rate) * drive * delta)
+
+    return PlasticityRule(_start_at_w_init, update)
+
+
+class IcoState(NamedTuple):
+    """ICO learning's state: the conditioned weights and the last step's touches (for their rise)."""
+
+    w: Array  # (H, q)
+    touch: Array  # (p,) u(t - 1)
+
+
+def ico(rate: Array | float) -> PlasticityRule:
+    """Input-correlation (ICO) learning (B. Porr and F. Woergoetter, Neural Computation 18:
+    1380-1412, 2006), the differential Hebbian rule of robot obstacle-avoidance
+    conditioning: a CS weight grows with the CS times the rise of the reflex input, so a
+    distance reading that comes just before a bump takes over the bump's drive of each
+    hidden unit:
+
+    ``dw_ij = mu c_j sum_k w_ik max(0, u_k(t) - u_k(t - 1))``
+
+    Porr and Woergoetter's rule is ``drho_j/dt = mu u_j du_0/dt``; the reflex input here
+    is the unit's US drive and only its rise counts (our choice, docs/rules.md: the bumpers
+    are binary and unfiltered, so the signed derivative would take back at each release
+    what the onset gave). No decay: learning stops when the bumps stop. Starts at w'."""
+
+    def init(synapses: Synapses) -> IcoState:
+        w_init = jnp.asarray(synapses.w_init)
+        return IcoState(w=w_init, touch=jnp.zeros(jnp.shape(synapses.w_us)[1], w_init.dtype))
+
+    def update(state: IcoState, u, c, h, synapses: Synapses) -> IcoState:
+        u = jnp.asarray(u)
+        rise = matvec(synapses.w_us, jnp.maximum(u - state.touch, 0.0))  # (H,) the reflex's new drive
+        return IcoState(w=state.w + jnp.asarray(rate) * rise[:, None] * jnp.asarray(c)[None, :], touch=u)
+
+    return PlasticityRule(init, update)
+
+
+def three_factor(learning_rate: Array | float) -> PlasticityRule:
+    """A three-factor (neuromodulated) Hebbian rule (N. Fremaux and W. Gerstner, Frontiers
+    in Neural Circuits 9: 85, 2016): presynaptic activity, the CS, times each hidden unit's
+    US drive, which is zero without touch (the modulating factor), with hard bounds as in
+    E. M. Izhikevich's dopamine-modulated rule (Cerebral Cortex 17: 2443-2452, 2007):
+
+    ``w_ij <- w'_ij + clip(w_ij - w'_ij + eta y_i c_j, -b_i, b_i)``, ``y_i = sum_k w_ik u_k``,
+    ``b_i = max_k |w_ik|``
+
+    The bound (our choice, docs/rules.md) lets a sonar at full reading add to a unit's
+    drive at most what its strongest bumper gives, the scale of ASP's w'' (Table 1's rows
+    sum to at most 1); around w', so that rate 0 is the trained network. Starts at w'."""
+
+    def update(state, u, c, h, synapses: Synapses):
+        w_us, w_init = jnp.asarray(synapses.w_us), jnp.asarray(synapses.w_init)
+        drive = matvec(w_us, u)  # (H,)
+        bound = jnp.max(jnp.abs(w_us), axis=1, keepdims=True)  # (H, 1)
+        learned = state.w - w_init + jnp.asarray(learning_rate) * drive[:, None] * jnp.asarray(c)[None, :]
+        return WeightState(w_init + jnp.clip(learned, -bound, bound))
+
+    return PlasticityRule(_start_at_w_init, update)
+
+
 class RuleKind(NamedTuple):
     """A named rule the engine can build: ``build(rate, **parameters) -> PlasticityRule``,
     what the sweep's per-trial rate means for it, and its parameters' defaults and ranges."""
@@ -154,6 +279,11 @@ RULES: dict[str, RuleKind] = {
     "oracle": RuleKind(oracle, "degree a of the fixed association w' + a (w'' - w')", {}),
     "hebbian": RuleKind(hebbian, "learning rate eta of Oja's rule", {}),
     "rescorla_wagner": RuleKind(rescorla_wagner, "learning rate eta of the normalised delta rule", {}),
+    "ico": RuleKind(ico, "learning rate mu of ICO learning", {}),
+    "three_factor": RuleKind(three_factor, "learning rate eta of the touch-modulated Hebbian rule", {}),
+    "rescorla_wagner_touch": RuleKind(rescorla_wagner_touch, "learning rate eta of the touch-gated delta rule", {}),
+    "rescorla_wagner_s": RuleKind(rescorla_wagner_s, "learning rate eta of the S-masked delta rule", {}),
+    "asp_touch_target": RuleKind(asp_touch_target, "association rate alpha of Eq. 8 with the touch as target", {}),
 }
 BUILT_IN_RULES = tuple(RULES)
 

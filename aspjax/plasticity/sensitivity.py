@@ -27,3 +27,20 @@ PAPER_TABLE_1.setflags(write=False)
 #: row j is conditioned input c_j, column k is unconditioned input u_k (s_jk).
 TABLE_1_SENSITIVITY = PAPER_TABLE_1.T.copy()
 TABLE_1_SENSITIVITY.setflags(write=False)
+
+
+#: The seed of :func:`table1_shuffled`'s permutation, fixed before any run.
+SHUFFLE_SEED = 0
+
+
+def table1_mirrored() -> np.ndarray:
+    """An ablation of Table 1: every sonar takes the row of its mirror image (ds_j <-> ds_15-j,
+    aspjax.sim.robot's layout), so a left sonar is sensitive to the right bumpers and the
+    back sonars swap sides; the rows (and their sums) are Table 1's."""
+    return np.ascontiguousarray(TABLE_1_SENSITIVITY[::-1])
+
+
+def table1_shuffled(seed: int = SHUFFLE_SEED) -> np.ndarray:
+    """An ablation of Table 1: its 16 rows on the sonars in a seeded random order (the rows,
+    and their sums, are Table 1's; which sonar predicts which bumper is lost)."""
+    return np.ascontiguousarray(TABLE_1_SENSITIVITY[np.random.default_rng(seed).permutation(len(TABLE_1_SENSITIVITY))])

@@ -48,7 +48,7 @@ class SweepConfig:
     seeds: int = 30  # runs per (start pose, rate)
     duration: float = 300.0  # s per trial
     conditioned: Literal["sonar", "bell"] = "sonar"  # "sonar" (16 distance sensors) or "bell" (experiment 1)
-    sensitivity: str | tuple[tuple[float, ...], ...] = data_field("table1")  # sonar: "table1", "uniform" or q x 5; bell: "uniform" or 1 x 5 (columns u1..u5)
+    sensitivity: str | tuple[tuple[float, ...], ...] = data_field("table1")  # sonar: "table1", "uniform", "table1_mirrored", "table1_shuffled" or q x 5; bell: "uniform" or 1 x 5 (columns u1..u5)
     bell: BellSchedule = BellSchedule()  # key schedule when conditioned is "bell"
     blind_after: float | None = None  # s: from then on the distance sensors read 0
     distractors: Distractors = Distractors()  # sonar: conditioned inputs unrelated to collisions, after the 16 sonars

@@ -28,6 +28,7 @@ import numpy as np
 
 from aspjax import compile_cache, numerics
 from aspjax.metrics import trial_columns
+from aspjax.reports.calibration import per_metre_fitness
 from aspjax.sweep.builder import Program, build_program
 from aspjax.sweep.config import SweepConfig, default_block
 from aspjax.sweep.identity import Identities
@@ -55,10 +56,9 @@ def genes_to_rates(genes: np.ndarray, q: int, rate: float, search_rate: bool) ->
 
 
 def fitness_of(columns: dict, candidate: np.ndarray, n_candidates: int, contact_weight: float) -> np.ndarray:
-    """(C,) each candidate's (collisions + contact_weight * contact s) per metre driven, over its trials."""
-    cost = columns["collisions"] + contact_weight * columns["contact_time_s"]
-    total = lambda x: np.bincount(candidate, weights=np.asarray(x, np.float64), minlength=n_candidates)
-    return total(cost) / np.maximum(total(columns["path_length_m"]), 1e-3)
+    """(C,) each candidate's (collisions + contact_weight * contact s) per metre driven, over
+    its trials (the fitness the rules' calibration uses too: aspjax.reports.calibration)."""
+    return per_metre_fitness(columns, candidate, n_candidates, contact_weight)
 
 
 class Generation(NamedTuple):
