@@ -5,6 +5,7 @@ import runpy
 import sys
 
 import numpy as np
+import pytest
 
 from conftest import ROOT
 
@@ -42,6 +43,7 @@ RULE_GRID = {"grid": {"rule": [{"kind": "asp"}, {"kind": "asp", "dissociation_ra
 ONE_SEED = {"seeds": 1}
 
 
+@pytest.mark.xdist_group("rules")  # the rules study's two programs, shared with the next test
 def test_rules_run_through_the_one_engine_and_the_tutorial_runs(tmp_path, read_csv, smoke, monkeypatch):
     """A study over rules: ASP with and without dissociation in one program (its parameter is
     per-trial data), Oja's rule in another; every rule's rate 0 is the trained network, bit
@@ -81,3 +83,32 @@ def test_rules_run_through_the_one_engine_and_the_tutorial_runs(tmp_path, read_c
     text = "".join(o.get("text", "") for o in outputs)
     assert "collisions" in text and "['asp', 'asp beta=0.5', 'hebbian'] 45 trials" in text, text
     assert sum("image/png" in o.get("data", {}) for o in outputs) >= 2  # the trial's path and the sweep's figure
+
+
+@pytest.mark.xdist_group("rules")  # the programs of the test above: rates are per-trial data
+def test_each_rule_may_have_its_own_rates(tmp_path, smoke):
+    """A rule study's variant may give its rule its own rate values (as many as the study's):
+    the rate column is then that rule's own knob, and a trial's key stays derived from its
+    identity, so rate 0 is the same trial under every rule and a (start, rate, seed) draws
+    the same trial whatever grid it sits in."""
+    from aspjax.config import ConfigError
+    from aspjax.sweep import load_config, run, write_outputs
+
+    own = [0.0, 1e-5, 1e-4, 0.001, 0.01]
+    named = [{"name": "asp", "rule": {"kind": "asp"}}, {"name": "asp beta=0.5", "rule": {"kind": "asp", "dissociation_rate": 0.5}},
+             {"name": "hebbian", "rule": {"kind": "hebbian"}, "rates": own}]
+    res = run(load_config(smoke, {**ONE_SEED, "variants": {"named": named}}))
+    common = run(load_config(smoke, {**ONE_SEED, "variants": RULE_GRID}))  # every rule at the study's rates
+    assert sorted(set(np.round(res.ids.rate[res.ids.variant == 2], 9))) == own
+    assert sorted(set(np.round(res.ids.rate[res.ids.variant == 0], 9))) == [0.0, 0.001, 0.01, 0.1, 1.0]
+    at = lambda r, v, rate: (r.ids.variant == v) & np.isclose(r.ids.rate, rate)
+    for metric, values in res.metrics.items():
+        for v in (1, 2):
+            np.testing.assert_array_equal(values[at(res, v, 0.0)], values[at(res, 0, 0.0)], err_msg=f"{metric} of {v} at rate 0")
+        for rate in (0.001, 0.01):  # in both grids: the same trials, bit for bit
+            np.testing.assert_array_equal(values[at(res, 2, rate)], common.metrics[metric][at(common, 2, rate)], err_msg=f"{metric} at {rate}")
+    write_outputs(tmp_path, res)
+    claims = (tmp_path / "claims.md").read_text()
+    assert "hebbian: 1e-05, 0.0001, 0.001, 0.01" in claims and "asp: 0.001, 0.01, 0.1, 1" in claims
+    with pytest.raises(ConfigError, match="variant 'hebbian' has 2 rates; each variant of a study runs as many as the study's 'rates' \\(5\\)"):
+        load_config(smoke, {**ONE_SEED, "variants": {"named": [*named[:2], {**named[2], "rates": [0.0, 0.1]}]}})

@@ -159,14 +159,15 @@ def _plot_rules(path, res, keys, stats) -> None:
     rules = list(dict.fromkeys(r for r, _ in labels))
     settings = list(dict.fromkeys(s for _, s in labels))
     rates = list(res.config.rates)
+    shared = all(tuple(c.rates) == tuple(rates) for c in res.configs)  # else each rule's own grid, by position
     x = np.arange(len(rates))
     fig, axes = subplots(len(RULE_FIGURE_METRICS), len(settings), figsize=(4.2 * len(settings) + 1.6, 3.0 * len(RULE_FIGURE_METRICS)),
                              squeeze=False, sharex=True)
     colours = matplotlib.colormaps["tab10"]
-    for (rule, setting), rows in zip(labels, stats):
+    for (rule, setting), rows, cfg in zip(labels, stats, res.configs):
         col, colour = settings.index(setting), colours(rules.index(rule) % 10)
         for row, (metric, words) in enumerate(RULE_FIGURE_METRICS):
-            pooled = [tables.find_row(rows, r, "all") for r in rates]
+            pooled = [tables.find_row(rows, r, "all") for r in cfg.rates]
             mean = np.array([p[f"{metric}_mean"] for p in pooled])
             err = np.abs(np.array([[p[f"{metric}_ci_low"] for p in pooled], [p[f"{metric}_ci_high"] for p in pooled]]) - mean)
             ax = axes[row, col]
@@ -179,8 +180,8 @@ def _plot_rules(path, res, keys, stats) -> None:
                 ax.set_title(setting, fontsize=10)
     for ax in axes[-1]:
         ax.set_xticks(x)
-        ax.set_xticklabels([rate_str(r) for r in rates])
-        ax.set_xlabel("the rule's rate (ASP: AR)")
+        ax.set_xticklabels([rate_str(r) for r in rates] if shared else [str(k + 1) for k in x])
+        ax.set_xlabel("the rule's rate (ASP: AR)" if shared else "the rule's rate: position in its own grid (claims.md, variants.csv)")
     for ax in axes.flat:
         ax.grid(alpha=0.3)
     axes[0, -1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
@@ -288,11 +289,15 @@ def _rule_lines(res, views, keys, claim_keys, table) -> list[str]:
     labels = [_rule_and_setting(c, keys) for c in res.configs]
     settings = list(dict.fromkeys(s for _, s in labels))
     rules = list(dict.fromkeys(r for r, _ in labels))
+    own = {rule: [r for r in res.configs[[r_ for r_, _ in labels].index(rule)].rates if r > 0] for rule in rules}
     rates = [r for r in res.config.rates if r > 0]
+    shared = all([r for r in c.rates if r > 0] == rates and 0.0 in c.rates for c in res.configs)
     pooled = "all settings" if len(settings) > 1 else None
     head = ["| rule | " + " | ".join(settings + ([pooled] if pooled else [])) + " |", "|---|" + "---|" * (len(settings) + bool(pooled))]
+    which = (f"the rule's rates ({', '.join(rate_str(r) for r in rates)})" if shared else "the rule's own positive rates ("
+             + "; ".join(f"{rule}: {', '.join(rate_str(r) for r in own[rule])}" for rule in rules) + ")")
     lines = ["", "## Per rule and setting", "",
-             f"The change in the mean at each of the rule's rates ({', '.join(rate_str(r) for r in rates)}) against the same variant's rate 0, "
+             f"The change in the mean at each of {which} against the same variant's rate 0, "
              "where every rule is the network as trained (the same trials, bit for bit), with its 95 % interval over the units: a setting's "
              "start poses" + (", and for 'all settings' the (arena, start) pairs of every setting" if pooled else "") + " (two-stage bootstrap). "
              "The `none` rule's changes are chance alone: other trial keys, the same network."]
@@ -303,9 +308,12 @@ def _rule_lines(res, views, keys, claim_keys, table) -> list[str]:
             members = [v for v, (r_, _) in enumerate(labels) if r_ == rule]
             groups = [(labels[v][1], [v]) for v in members] + ([(pooled, members)] if pooled else [])
             for setting, vs in groups:
+                if any(0.0 not in res.configs[v].rates or [r for r in res.configs[v].rates if r > 0] != own[rule] for v in vs):
+                    cells[(rule, setting)] = "- (needs rate 0 and one grid for the rule)"
+                    continue
                 base = [u for v in vs for u in tables.unit_values(views[v], metric, 0.0)]
                 parts = []
-                for r in rates:
+                for r in own[rule]:
                     at = [u for v in vs for u in tables.unit_values(views[v], metric, r)]
                     point, lo, hi = st.cluster_bootstrap([base, at], change, st.stream(res.config.base_seed, rule, setting, metric, r, "rule change"))
                     parts.append(st.format_interval(point, lo, hi, "{:+.0f}", "%"))

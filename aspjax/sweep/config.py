@@ -44,7 +44,7 @@ class SweepConfig:
     name: str = "sweep"
     start_poses: tuple[int, ...] = (1, 2, 3)  # named start poses, 1-based, as in the paper
     random_starts: int = 0  # seeded random start poses in free space, added after the named ones
-    rates: tuple[float, ...] = (0.0, 0.001, 0.01, 0.1, 1.0)  # the rule's per-trial rate: ASP's association rate alpha (Eq. 2)
+    rates: tuple[float, ...] = data_field((0.0, 0.001, 0.01, 0.1, 1.0))  # the rule's per-trial rate: ASP's association rate alpha (Eq. 2); a study's variant may have its own (as many)
     seeds: int = 30  # runs per (start pose, rate)
     duration: float = 300.0  # s per trial
     conditioned: Literal["sonar", "bell"] = "sonar"  # "sonar" (16 distance sensors) or "bell" (experiment 1)
@@ -300,7 +300,11 @@ def variant_configs(config: SweepConfig, where: str = "config", base_dir: pathli
         for key, value in overrides.items():
             set_path(raw, key, value)
         raw["name"] = name
-        out.append((name, from_dict(raw, f"{where} (variant {name})", base_dir)))
+        variant = from_dict(raw, f"{where} (variant {name})", base_dir)
+        if len(variant.rates) != len(config.rates):  # every variant's trial grid has the study's shape
+            raise ConfigError(f"{where}: variant {name!r} has {len(variant.rates)} rates; each variant of a study runs as many as the "
+                              f"study's 'rates' ({len(config.rates)}), its own values if it sets them")
+        out.append((name, variant))
     return out
 
 

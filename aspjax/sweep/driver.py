@@ -234,7 +234,7 @@ def run_program(
     ``on_progress`` is called after compiling and after each chunk."""
     t_start = time.perf_counter()
     config = configs[0]
-    ids = trial_identities(config, program.members)
+    ids = trial_identities(config, program.members, configs)
     n = len(ids)
     fingerprint = program_fingerprint(configs)
     sharding = trial_sharding(devices)

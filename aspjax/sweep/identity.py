@@ -57,9 +57,11 @@ def _key_data(base_seed: int, pose_number, rate_id, seed) -> jax.Array:
     return jax.random.key_data(jax.vmap(functools.partial(trial_key, base_seed))(pose_number, rate_id, seed))
 
 
-def trial_identities(config: SweepConfig, variants=(0,)) -> Identities:
+def trial_identities(config: SweepConfig, variants=(0,), configs: list[SweepConfig] | None = None) -> Identities:
     """The trials of ``variants`` (indices into the run's variants) in a fixed order:
-    variant, then start pose, then rate, then seed."""
-    grid = [(v, p, r, s) for v in variants for p in config.pose_numbers for r in config.rates for s in range(config.seeds)]
+    variant, then start pose, then rate, then seed; each variant's rates its own config's
+    (``configs``, one per variant listed; default ``config``'s for all)."""
+    rates = [c.rates for c in configs] if configs is not None else [config.rates] * len(variants)
+    grid = [(v, p, r, s) for v, own in zip(variants, rates) for p in config.pose_numbers for r in own for s in range(config.seeds)]
     v, p, r, s = zip(*grid)
     return Identities(np.array(p, np.int32), np.array(r, np.float32), np.array(s, np.int32), np.array(v, np.int32))
