@@ -191,23 +191,6 @@ def set_path(raw: dict, path: str, value, where: str = "variants") -> None:
     raw[leaf] = value
 
 
-def with_changes(config, changes: dict):
-    """``config`` (a frozen config dataclass) with the dotted keys of ``changes``
-    (``world.arena``) replaced: typed values on a decoded config, every section they pass
-    through checked again by its own ``__post_init__``; :class:`ConfigError` for a key
-    that is not a field."""
-    for path, value in changes.items():
-        config = _replace_path(config, path.split("."), value, path)
-    return config
-
-
-def _replace_path(node, parts: list[str], value, path: str):
-    head, *rest = parts
-    if not dataclasses.is_dataclass(node) or head not in {f.name for f in dataclasses.fields(node)}:
-        raise ConfigError(f"key '{path}' is not a config field")
-    return dataclasses.replace(node, **{head: _replace_path(getattr(node, head), rest, value, path) if rest else value})
-
-
 def _note(message: str) -> None:
     warnings.warn(message, FutureWarning, stacklevel=3)
 

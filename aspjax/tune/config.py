@@ -6,7 +6,7 @@ noise, rule, stimulus and distractors, starts, the held-out rates, seeds and dur
 it is decoded once, when the tune config is read, into an
 :class:`aspjax.sweep.config.SweepConfig`, without the keys the tune sets itself (the
 geometry, the sensitivity, variants); the training and held-out sweeps are that config with
-typed changes (:func:`aspjax.sweep.config.with_changes`). Every user error is one line
+typed changes (:func:`aspjax.config.with_changes`). Every user error is one line
 naming the file and the key; the CLI prints it and exits 2 before anything is written.
 """
 
@@ -18,10 +18,10 @@ import json
 import pathlib
 from typing import Literal
 
-from aspjax.config import ConfigError, decode, read_yaml, require, to_plain
+from aspjax.config import ConfigError, decode, read_yaml, require, to_plain, with_changes
 from aspjax.sim.arenas import LAYOUTS
 from aspjax.stimulus import STIMULI
-from aspjax.sweep.config import SweepConfig, from_dict, set_path, with_changes
+from aspjax.sweep.config import SweepConfig, from_dict, set_path
 
 #: The strategies of evosax the tune offers (``search.strategy``) -> their evosax class name.
 STRATEGIES = {"sep_cma_es": "Sep_CMA_ES", "cma_es": "CMA_ES", "snes": "SNES"}
