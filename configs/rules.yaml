@@ -1,15 +1,17 @@
-# Plasticity rules compared on the paper's set-up (docs/rules.md): no plasticity, ASP
-# (Eq. 8), ASP with the CS-without-US dissociation term, the oracle (the conditioned
-# weights at w' + a (w'' - w') from the first step), Oja's Hebbian rule and the
-# Rescorla-Wagner delta rule, each at the sweep's five rates (its own meaning of the rate:
-# aspjax.plasticity.RULES), 3 seeded random starts x 30 seeds x 300 s, in three arenas of
-# the family: the paper sweep's (bay, 0.9 m wide, 0.3 m dead ends) and the two other
-# layouts at the same width and depth. Chosen before any rule was run: the paper's arena,
-# and the other layouts with only the layout changed.
+# The plasticity rules compared fairly (docs/rules.md): every rule, the two touch-gated
+# rivals (ico, three_factor) and the five ablations of ASP, each at its own five rates,
+# 0 and the four half-decade rates of the calibration grid around its calibrated rate
+# (the two below it, it, the one above; shifted down at the grid's top edge, 1), from
+# sweeps/rules_calibration/calibration.csv, where each rule's rate was chosen on the
+# tune's training layouts by the tune's per-metre fitness. Compared on the held-out bay
+# (the paper sweep's arena, 0.9 m wide, 0.3 m dead ends), never calibrated on, from 60
+# seeded random starts (the independent units) x 2 seeds x 300 s. The oracle is a degree
+# of association, not a learning rate: its grid is the degrees 0 ... 1. Chosen before the
+# comparison was run.
 start_poses: []
-random_starts: 3
-rates: [0.0, 0.001, 0.01, 0.1, 1.0]
-seeds: 30
+random_starts: 60
+rates: [0.0, 0.03, 0.1, 0.3, 1.0]
+seeds: 2
 duration: 300.0
 sensitivity: table1
 clamp: true
@@ -19,12 +21,15 @@ base_seed: 0
 chunk_seconds: 60.0
 record_every: 375       # a trace sample every 12 s, as in the robustness study
 variants:
-  grid:
-    rule:
-      - {kind: none}
-      - {kind: asp}
-      - {kind: asp, dissociation_rate: 0.01}
-      - {kind: oracle}
-      - {kind: hebbian}
-      - {kind: rescorla_wagner}
-    world.arena: [bay, corridor, horseshoe]
+  named:
+    - {name: asp, rule: {kind: asp}}
+    - {name: asp table1_mirrored, rule: {kind: asp}, sensitivity: table1_mirrored}
+    - {name: asp table1_shuffled, rule: {kind: asp}, sensitivity: table1_shuffled}
+    - {name: asp_touch_target, rule: {kind: asp_touch_target}}
+    - {name: rescorla_wagner, rule: {kind: rescorla_wagner}, rates: [0.0, 0.003, 0.01, 0.03, 0.1]}
+    - {name: rescorla_wagner_s, rule: {kind: rescorla_wagner_s}}
+    - {name: rescorla_wagner_touch, rule: {kind: rescorla_wagner_touch}}
+    - {name: hebbian, rule: {kind: hebbian}, rates: [0.0, 0.001, 0.003, 0.01, 0.03]}
+    - {name: ico, rule: {kind: ico}}
+    - {name: three_factor, rule: {kind: three_factor}}
+    - {name: oracle, rule: {kind: oracle}, rates: [0.0, 0.25, 0.5, 0.75, 1.0]}

@@ -135,20 +135,28 @@ def varies_rule(keys: list[str]) -> bool:
     return any(map(_is_rule_key, keys))
 
 
+#: Varied keys that belong to the rule in a rule study, not to its setting: a rule's own
+#: rates, and its sensitivity matrix (Table 1's ablations are rules of their own).
+RULE_PART_KEYS = ("rates", "sensitivity")
+
+
 def _rule_and_setting(cfg: SweepConfig, keys: list[str]) -> tuple[str, str]:
-    """A variant's rule label and the rest of what the study varies in it (its geometry, ...)."""
-    rest = " ".join(str(_value(cfg, k)) for k in keys if not _is_rule_key(k))
-    return cfg.rule.label, rest or "all"
+    """A variant's rule label (with a named sensitivity other than Table 1) and the rest of
+    what the study varies in it (its geometry, ...)."""
+    rest = " ".join(str(_value(cfg, k)) for k in keys if not _is_rule_key(k) and k not in RULE_PART_KEYS)
+    matrix = cfg.sensitivity if "sensitivity" in keys else "table1"
+    rule = cfg.rule.label + ("" if matrix == "table1" else f" {matrix}" if isinstance(matrix, str) else f" S of {cfg.name}")
+    return rule, rest or "all"
 
 
 #: The metrics of rules.png and of claims.md's per-rule tables, with their labels (path length
 #: beside the issue's three: a rule can avoid contact by not moving).
 RULE_FIGURE_METRICS = (("collisions", "collisions per run"), ("contact_time_s", "time in contact (s)"), ("explored_area_m2", "explored area (m²)"),
-                       ("path_length_m", "path length (m)"))
+                       ("path_length_m", "path length (m)"), ("rest_time_s", "time at rest (s)"))
 
 
 def _plot_rules(path, res, keys, stats) -> None:
-    """rules.png: collisions, contact time, explored area and path length (rows) against the rule's rate,
+    """rules.png: collisions, contact time, explored area, path length and rest time (rows) against the rule's rate,
     one line per rule, one column per setting (e.g. geometry); pooled over starts, mean and
     its standard error over the trials."""
     import matplotlib
@@ -163,9 +171,9 @@ def _plot_rules(path, res, keys, stats) -> None:
     x = np.arange(len(rates))
     fig, axes = subplots(len(RULE_FIGURE_METRICS), len(settings), figsize=(4.2 * len(settings) + 1.6, 3.0 * len(RULE_FIGURE_METRICS)),
                              squeeze=False, sharex=True)
-    colours = matplotlib.colormaps["tab10"]
+    colours = matplotlib.colormaps["tab10" if len(rules) <= 10 else "tab20"]
     for (rule, setting), rows, cfg in zip(labels, stats, res.configs):
-        col, colour = settings.index(setting), colours(rules.index(rule) % 10)
+        col, colour = settings.index(setting), colours(rules.index(rule) % colours.N)
         for row, (metric, words) in enumerate(RULE_FIGURE_METRICS):
             pooled = [tables.find_row(rows, r, "all") for r in cfg.rates]
             mean = np.array([p[f"{metric}_mean"] for p in pooled])
@@ -185,7 +193,7 @@ def _plot_rules(path, res, keys, stats) -> None:
     for ax in axes.flat:
         ax.grid(alpha=0.3)
     axes[0, -1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
-    fig.suptitle(f"Plasticity rules on the paper's set-up, {res.config.seeds} seeds x {len(res.config.pose_numbers)} starts per point "
+    fig.suptitle(f"Plasticity rules on the paper's set-up, {res.config.seeds} seeds x {len(res.config.pose_numbers)} starts per point\n"
                  "(mean, 95% interval over the starts: two-stage bootstrap)", fontsize=11)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -252,7 +260,7 @@ def _claims_lines(res, views, keys, verdicts, claim_keys, table, baseline, place
     extra = f"; {PLACEBO_SPLITS_STUDY} splits per variant" + ("; and the `none` rule's own verdicts at every rate" if varies_rule(keys) else "")
     lines += false_alarm_lines(placebo, paper_text, extra)
     if varies_rule(keys):
-        lines += _rule_lines(res, views, keys, claim_keys, table)
+        lines += _rule_lines(res, views, keys)
     for key in claim_keys:
         lines += ["", f"## {paper_text[key]}", ""]
         for k in keys:
@@ -281,11 +289,11 @@ def _claims_lines(res, views, keys, verdicts, claim_keys, table, baseline, place
     return lines
 
 
-def _rule_lines(res, views, keys, claim_keys, table) -> list[str]:
+def _rule_lines(res, views, keys) -> list[str]:
     """claims.md's per-rule tables: for each rule in each setting, the change of every
     metric of rules.png at each positive rate against the same variant's rate 0 with its
     95 % interval over the starts, and pooled over the settings (units: the (arena, start)
-    pairs); then how many of the claims hold."""
+    pairs)."""
     labels = [_rule_and_setting(c, keys) for c in res.configs]
     settings = list(dict.fromkeys(s for _, s in labels))
     rules = list(dict.fromkeys(r for r, _ in labels))
@@ -320,10 +328,7 @@ def _rule_lines(res, views, keys, claim_keys, table) -> list[str]:
                 cells[(rule, setting)] = " / ".join(parts) + f" (rate 0: {np.concatenate(base).mean():.3g})"
         lines += ["", f"**{words}**", "", *head]
         lines += [f"| {rule} | " + " | ".join(cells.get((rule, s), "") for s in settings + ([pooled] if pooled else [])) + " |" for rule in rules]
-    held = {(rule, setting): sum(table[(n, k)].verdict in HOLDS for k in claim_keys if (n, k) in table)
-            for n, (rule, setting) in zip(res.names, labels)}
-    lines += ["", f"**claims that agree (of {len(claim_keys)})**", "", "| rule | " + " | ".join(settings) + " |", "|---|" + "---|" * len(settings)]
-    lines += [f"| {rule} | " + " | ".join(str(held.get((rule, s), "")) for s in settings) + " |" for rule in rules]
+    # no count of the claims that agree: it would score a rule for reproducing the paper's failures too
     return lines
 
 

@@ -1,14 +1,14 @@
 # math: portable (XLA capped at AVX2; aspjax.numerics)
 name: rules
 start_poses: []
-random_starts: 3
+random_starts: 60
 rates:
 - 0.0
-- 0.001
-- 0.01
+- 0.03
 - 0.1
+- 0.3
 - 1.0
-seeds: 30
+seeds: 2
 duration: 300.0
 conditioned: sonar
 sensitivity: table1
@@ -48,16 +48,57 @@ chunk_seconds: 60.0
 record_every: 375
 block_trials: null
 variants:
-  grid:
+  named:
+  - name: asp
     rule:
-    - kind: none
-    - kind: asp
-    - kind: asp
-      dissociation_rate: 0.01
-    - kind: oracle
-    - kind: hebbian
-    - kind: rescorla_wagner
-    world.arena:
-    - bay
-    - corridor
-    - horseshoe
+      kind: asp
+  - name: asp table1_mirrored
+    rule:
+      kind: asp
+    sensitivity: table1_mirrored
+  - name: asp table1_shuffled
+    rule:
+      kind: asp
+    sensitivity: table1_shuffled
+  - name: asp_touch_target
+    rule:
+      kind: asp_touch_target
+  - name: rescorla_wagner
+    rule:
+      kind: rescorla_wagner
+    rates:
+    - 0.0
+    - 0.003
+    - 0.01
+    - 0.03
+    - 0.1
+  - name: rescorla_wagner_s
+    rule:
+      kind: rescorla_wagner_s
+  - name: rescorla_wagner_touch
+    rule:
+      kind: rescorla_wagner_touch
+  - name: hebbian
+    rule:
+      kind: hebbian
+    rates:
+    - 0.0
+    - 0.001
+    - 0.003
+    - 0.01
+    - 0.03
+  - name: ico
+    rule:
+      kind: ico
+  - name: three_factor
+    rule:
+      kind: three_factor
+  - name: oracle
+    rule:
+      kind: oracle
+    rates:
+    - 0.0
+    - 0.25
+    - 0.5
+    - 0.75
+    - 1.0
