@@ -277,7 +277,7 @@ RULES: dict[str, RuleKind] = {
     "asp": RuleKind(asp, "association rate alpha (Eq. 2)", {"dissociation_rate": (0.0, 0.0, 1.0)}),
     "none": RuleKind(no_plasticity, "ignored", {}),
     "oracle": RuleKind(oracle, "degree a of the fixed association w' + a (w'' - w')", {}),
-    "hebbian": RuleKind(hebbian, "learning rate eta of Oja's rule", {}),
+    "hebbian": RuleKind(hebbian, "learning rate eta of Oja's rule (h: the unit's whole activity, bias included)", {}),
     "rescorla_wagner": RuleKind(rescorla_wagner, "learning rate eta of the normalised delta rule", {}),
     "ico": RuleKind(ico, "learning rate mu of ICO learning", {}),
     "three_factor": RuleKind(three_factor, "learning rate eta of the touch-modulated Hebbian rule", {}),
