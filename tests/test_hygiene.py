@@ -2,6 +2,7 @@
 a dead run is taken over, and a warm compilation cache skips compiling."""
 
 import os
+import pathlib
 import re
 import signal
 import socket
@@ -21,6 +22,15 @@ def snapshot(folder):
     return {p.name: (p.stat().st_size, p.stat().st_mtime_ns) for p in sorted(folder.iterdir())}
 
 
+def wait_stopped(proc, seconds=30):
+    """Until ``proc`` is stopped (state T): a SIGSTOP takes effect at the process's next
+    return from the kernel, so a file it was writing may still change just after the signal."""
+    deadline = time.time() + seconds
+    while pathlib.Path(f"/proc/{proc.pid}/stat").read_text().rsplit(")", 1)[1].split()[0] not in ("T", "t"):
+        assert time.time() < deadline, "did not stop"
+        time.sleep(0.01)
+
+
 def wait_for(condition, proc, seconds=300):
     deadline = time.time() + seconds
     while not condition():
@@ -38,6 +48,7 @@ def test_busy_folder_is_refused_untouched_and_a_dead_holder_is_taken_over(tmp_pa
     wait_for(lambda: (out / "resolved.yaml").exists() and lock.exists() and lock.read_text().strip(), first)
     first.send_signal(signal.SIGSTOP)  # nothing changes in the folder but what the second run might do
     try:
+        wait_stopped(first)
         before = snapshot(out)
         second = subprocess.run(CLI + [str(cfg), "--out", str(out), "--quiet"], env=ENV, capture_output=True, text=True, timeout=300)
         assert snapshot(out) == before
