@@ -63,17 +63,9 @@ def ref_oja(w, h, c, eta):
 
 def ref_rescorla_wagner(w, w_us, u, c, eta):
     """The delta rule, loop by loop: each hidden unit's US drive y_i = sum_k w_ik u_k, its
-    prediction from the CS sum_l w_il c_l, dw_ij = eta c_j (y_i - prediction) / max(1, sum c^2)."""
-    H, q = w.shape
-    p = len(u)
-    power = max(1.0, sum(c[l] * c[l] for l in range(q)))
-    new = np.array(w, dtype=np.float64)
-    for i in range(H):
-        drive = sum(w_us[i, k] * u[k] for k in range(p))
-        prediction = sum(w[i, l] * c[l] for l in range(q))
-        for j in range(q):
-            new[i, j] = w[i, j] + eta * c[j] * (drive - prediction) / power
-    return new
+    prediction from the CS sum_l w_il c_l, dw_ij = eta c_j (y_i - prediction) / max(1, sum c^2)
+    (:func:`ref_rescorla_wagner_gated` with every CS's gate 1)."""
+    return ref_rescorla_wagner_gated(w, w_us, u, c, eta, [1.0] * w.shape[1])
 
 
 def ref_oracle(w1, w2, degree):

@@ -22,12 +22,8 @@ def main(argv: list[str] | None = None) -> int:
         return command_error("aspjax-calibrate", f"{folder} has no trials.csv (run aspjax-sweep configs/rules_calibration.yaml first)")
     from aspjax.reports.calibration import chosen_rates, write_calibration
 
-    written = write_calibration(folder)
-    print(f"wrote {folder}/: {' '.join(p.name for p in written)}")
-    import csv
-
-    with open(folder / "calibration.csv") as f:
-        rows = [{**r, "chosen": r["chosen"] == "1", "rate": float(r["rate"])} for r in csv.DictReader(f)]
+    rows = write_calibration(folder)
+    print(f"wrote {folder}/: calibration.csv calibration.md calibration.png")
     for rule, rate in chosen_rates(rows).items():
         print(f"  {rule}: rate {rate:g}")
     return 0

@@ -34,10 +34,14 @@ def contrast_lines(res, base: tuple[str, float], others: list[tuple[str, float]]
     from aspjax.reports import statistics as st
     from aspjax.reports.tables import unit_values
 
+    views = {}
+
     def arm(name, rate, metric):
         if name not in res.names:
             raise ValueError(f"no variant {name!r}; the study's: {', '.join(res.names)}")
-        view = res.variant(res.names.index(name))
+        if name not in views:  # one view (and its unit rows) per variant
+            views[name] = res.variant(res.names.index(name))
+        view = views[name]
         if not any(abs(r - rate) < 1e-12 for r in view.config.rates):
             raise ValueError(f"variant {name!r} has no rate {rate:g}; its rates: {', '.join(f'{r:g}' for r in view.config.rates)}")
         rate = min(view.config.rates, key=lambda r: abs(r - rate))

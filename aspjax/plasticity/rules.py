@@ -141,20 +141,18 @@ def rescorla_wagner(learning_rate: Array | float) -> PlasticityRule:
     step never overshoots w''. Starts at w'."""
 
     def update(state, u, c, h, synapses: Synapses):
-        c = jnp.asarray(c)
-        error = matvec(synapses.w_us, u) - matvec(state.w, c)  # (H,)
-        power = jnp.maximum(1.0, jnp.sum(c * c))
-        return WeightState(state.w + (jnp.asarray(learning_rate) / power) * error[:, None] * c[None, :])
+        return _delta_rule(state, u, c, synapses, learning_rate, None)
 
     return PlasticityRule(_start_at_w_init, update)
 
 
 def _delta_rule(state, u, c, synapses: Synapses, learning_rate, gate):
-    """The normalised delta rule's step with each CS's learning scaled by ``gate`` (q,) in [0, 1]."""
+    """The normalised delta rule's step, each CS's learning scaled by ``gate`` (q,) in
+    [0, 1] (``None``: the plain rule, no scaling)."""
     c = jnp.asarray(c)
     error = matvec(synapses.w_us, u) - matvec(state.w, c)  # (H,)
     power = jnp.maximum(1.0, jnp.sum(c * c))
-    return WeightState(state.w + (jnp.asarray(learning_rate) / power) * error[:, None] * (gate * c)[None, :])
+    return WeightState(state.w + (jnp.asarray(learning_rate) / power) * error[:, None] * (c if gate is None else gate * c)[None, :])
 
 
 def rescorla_wagner_touch(learning_rate: Array | float) -> PlasticityRule:

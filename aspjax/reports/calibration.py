@@ -48,11 +48,10 @@ def calibration_rows(trials: list[dict], base_seed: int = 0, n_resamples: int = 
         for rate in rates:
             at = [r for r in mine if float(r["rate"]) == rate]
             unit = np.array([unit_of[(r["variant"], r["start_pose"])] for r in at])
-            cost = np.array([float(r["collisions"]) + CONTACT_WEIGHT * float(r["contact_time_s"]) for r in at])
-            path = np.array([float(r["path_length_m"]) for r in at])
-            per_unit = np.stack([np.bincount(unit, weights=x, minlength=len(unit_names)) for x in (cost, path)])  # (2, units)
-            point = per_metre_fitness({"collisions": cost, "contact_time_s": np.zeros_like(cost), "path_length_m": path},
-                                      np.zeros(len(at), np.int64), 1)[0]
+            columns = {m: np.array([float(r[m]) for r in at]) for m in ("collisions", "contact_time_s", "path_length_m")}
+            cost = columns["collisions"] + CONTACT_WEIGHT * columns["contact_time_s"]
+            per_unit = np.stack([np.bincount(unit, weights=x, minlength=len(unit_names)) for x in (cost, columns["path_length_m"])])  # (2, units)
+            point = per_metre_fitness(columns, np.zeros(len(at), np.int64), 1)[0]
             draws = stream(base_seed, "calibration", rule, rate).integers(0, len(unit_names), (n_resamples, len(unit_names)))
             resampled = per_unit[:, draws].sum(axis=-1)  # (2, B)
             low, high = percentile_interval(resampled[0] / np.maximum(resampled[1], 1e-3), CONFIDENCE)
@@ -69,9 +68,9 @@ def chosen_rates(rows: list[dict]) -> dict[str, float]:
     return {row["rule"]: row["rate"] for row in rows if row["chosen"]}
 
 
-def write_calibration(folder: str | pathlib.Path, base_seed: int = 0) -> list[pathlib.Path]:
+def write_calibration(folder: str | pathlib.Path, base_seed: int = 0) -> list[dict]:
     """calibration.csv, calibration.md and calibration.png of a calibration study's folder,
-    from its trials.csv alone."""
+    from its trials.csv alone; returns the rows (:func:`calibration_rows`)."""
     from aspjax.figure import subplots
 
     folder = pathlib.Path(folder)
@@ -116,4 +115,4 @@ def write_calibration(folder: str | pathlib.Path, base_seed: int = 0) -> list[pa
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
     fig.savefig(folder / "calibration.png", dpi=110)
-    return [folder / n for n in ("calibration.csv", "calibration.md", "calibration.png")]
+    return rows
