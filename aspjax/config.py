@@ -195,10 +195,18 @@ def field_roles(cls, prefix: str = "") -> dict[str, str]:
     return roles
 
 
+#: A field added after results were committed (``dataclasses.field(metadata={OMIT_DEFAULT: True})``)
+#: is left out of :func:`to_plain` while it holds its default, so that the configs written
+#: before it (resolved.yaml) and their fingerprints stay the same bytes.
+OMIT_DEFAULT = "aspjax_omit_default"
+
+
 def to_plain(value):
-    """A config as plain YAML/JSON data: dataclasses -> dicts, tuples -> lists."""
+    """A config as plain YAML/JSON data: dataclasses -> dicts, tuples -> lists (a field
+    marked :data:`OMIT_DEFAULT` left out while it holds its default)."""
     if dataclasses.is_dataclass(value):
-        return {f.name: to_plain(getattr(value, f.name)) for f in dataclasses.fields(value)}
+        return {f.name: to_plain(getattr(value, f.name)) for f in dataclasses.fields(value)
+                if not (f.metadata.get(OMIT_DEFAULT) and getattr(value, f.name) == f.default)}
     if isinstance(value, (tuple, list)):
         return [to_plain(v) for v in value]
     return value

@@ -17,7 +17,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aspjax.config import require
+from aspjax.config import require, structure_field
 from aspjax.plasticity import TABLE_1_SENSITIVITY, table1_mirrored, table1_shuffled
 from aspjax.sim import robot
 from aspjax.train.network import N_SONAR, N_TOUCH, Params
@@ -88,6 +88,39 @@ class Distractors:
         return jax.random.bernoulli(key, self.probability, (self.count,)).astype(jnp.float32)
 
 
+#: The sonar groups a :class:`SonarPhases` names: interleaved halves, so each covers the whole ring.
+SONAR_GROUPS = {"all": tuple(range(N_SONAR)), "none": (), "even": tuple(range(0, N_SONAR, 2)), "odd": tuple(range(1, N_SONAR, 2))}
+
+
+@dataclasses.dataclass(frozen=True)
+class SonarPhases:
+    """The robot analogues of the conditioning paradigms (the ``phases:`` section;
+    docs/paradigms.md): a first phase of ``first_seconds`` in which only the sonars of
+    ``first_sonars`` read (the others read 0, to the network and the rule alike) and, with
+    ``first_touch_teaches`` false, the rule is given no touch (the reflex still is: a CS
+    pre-exposure); after it, every sonar reads and touch teaches. trials.csv's
+    ``degree_of_association`` is taken over the sonars of ``test_sonars`` (the test
+    stimulus). Each field changes the compiled program."""
+
+    first_seconds: float = structure_field(0.0)  # 0: no first phase
+    first_sonars: str = structure_field("all")
+    first_touch_teaches: bool = structure_field(True)
+    test_sonars: str = structure_field("all")
+
+    def __post_init__(self):
+        require(self.first_seconds >= 0, "first_seconds", f"must be >= 0 seconds, got {self.first_seconds!r}")
+        for key in ("first_sonars", "test_sonars"):
+            require(getattr(self, key) in SONAR_GROUPS, key, f"has unknown group {getattr(self, key)!r}; known: {', '.join(SONAR_GROUPS)}")
+        require(self.test_sonars != "none", "test_sonars", "must name some sonars (their association is the test)")
+
+    @property
+    def active(self) -> bool:
+        return self.first_seconds > 0 or self.test_sonars != "all"
+
+    def in_first(self, step: jax.Array, control_dt: float) -> jax.Array:
+        return step < int(round(self.first_seconds / control_dt))
+
+
 @dataclasses.dataclass(frozen=True)
 class Sonar:
     """The paper's CS: the 16 distance sensors, raw / 1024 (q = 16), conditioned from the
@@ -97,6 +130,7 @@ class Sonar:
 
     blind_after: float | None = None
     distractors: Distractors = Distractors()
+    phases: SonarPhases = SonarPhases()
 
     kind: ClassVar[str] = "sonar"
     takes_distractors: ClassVar[bool] = True
@@ -105,9 +139,9 @@ class Sonar:
 
     @classmethod
     def configured(cls, blind_after: float | None = None, bell: BellSchedule | None = None,
-                   distractors: Distractors | None = None) -> "Sonar":
+                   distractors: Distractors | None = None, phases: SonarPhases | None = None) -> "Sonar":
         """The stimulus a sweep config's keys describe (``bell`` is not the sonar's)."""
-        return cls(blind_after, distractors or Distractors())
+        return cls(blind_after, distractors or Distractors(), phases or SonarPhases())
 
     @property
     def n_inputs(self) -> int:
@@ -126,7 +160,7 @@ class Sonar:
     @property
     def is_paper_setup(self) -> bool:
         """The paper's own CS: the sonars, never blinded, nothing else."""
-        return self.blind_after is None and self.distractors.count == 0
+        return self.blind_after is None and self.distractors.count == 0 and not self.phases.active
 
     def initial_weights(self, net: Params) -> jax.Array:
         """w' (H, q): the trained network's distance weights (zero after touch training), and
@@ -142,9 +176,27 @@ class Sonar:
         c = sonar / robot.SONAR_MAX_RESPONSE
         if self.blind_after is not None:
             c = jnp.where(step >= int(round(self.blind_after / control_dt)), 0.0, c)
+        if self.phases.first_seconds > 0 and self.phases.first_sonars != "all":
+            seen = np.isin(np.arange(N_SONAR), SONAR_GROUPS[self.phases.first_sonars]).astype(np.float32)
+            c = jnp.where(self.phases.in_first(step, control_dt), c * seen, c)
         if self.distractors.count:
             c = jnp.concatenate([c, self.distractors.read(step, control_dt, key)])
         return c
+
+    def taught_touch(self, step: jax.Array, control_dt: float, touch: jax.Array) -> jax.Array:
+        """The touch the plasticity rule is given at ``step``: none in a first phase where
+        touch does not teach (:class:`SonarPhases`), else the bumpers as read."""
+        if self.phases.first_seconds > 0 and not self.phases.first_touch_teaches:
+            return jnp.where(self.phases.in_first(step, control_dt), 0.0, touch)
+        return touch
+
+    def measured_target(self, w_init: np.ndarray, w_target: np.ndarray) -> np.ndarray:
+        """w'' as ``degree_of_association`` reads it: equal to w' outside the test sonars
+        (:attr:`SonarPhases.test_sonars`), so that only they are measured."""
+        if self.phases.test_sonars == "all":
+            return w_target
+        tested = np.isin(np.arange(self.n_inputs), SONAR_GROUPS[self.phases.test_sonars])
+        return np.where(tested, np.asarray(w_target), np.asarray(w_init))
 
     def trace_sample(self, conditioned: jax.Array, weights: jax.Array) -> dict[str, jax.Array]:
         """What a sweep keeps of the distractors every ``record_every``-th step: whether any
@@ -179,9 +231,9 @@ class Bell:
 
     @classmethod
     def configured(cls, blind_after: float | None = None, bell: BellSchedule | None = None,
-                   distractors: Distractors | None = None) -> "Bell":
-        """The stimulus a sweep config's keys describe (``blind_after`` and ``distractors``
-        are the sonars')."""
+                   distractors: Distractors | None = None, phases: SonarPhases | None = None) -> "Bell":
+        """The stimulus a sweep config's keys describe (``blind_after``, ``distractors`` and
+        ``phases`` are the sonars')."""
         return cls(bell or BellSchedule())
 
     def named_matrix(self, name: str = "uniform") -> np.ndarray:
@@ -193,6 +245,12 @@ class Bell:
     def read(self, step: jax.Array, control_dt: float, touch: jax.Array, sonar: jax.Array, key: jax.Array) -> jax.Array:
         """c (1,): 1 while the key is pressed."""
         return self.schedule.bell(step * control_dt, jnp.any(touch > 0))[None]
+
+    def taught_touch(self, step: jax.Array, control_dt: float, touch: jax.Array) -> jax.Array:
+        return touch
+
+    def measured_target(self, w_init: np.ndarray, w_target: np.ndarray) -> np.ndarray:
+        return w_target
 
     def trace_sample(self, conditioned: jax.Array, weights: jax.Array) -> dict[str, jax.Array]:
         return {}
@@ -209,4 +267,4 @@ Stimulus = Sonar | Bell
 #: A config's ``conditioned`` value -> its stimulus class.
 STIMULI = {cls.kind: cls for cls in (Sonar, Bell)}
 
-__all__ = ["BELL_UNIFORM_SENSITIVITY", "STIMULI", "Bell", "BellSchedule", "Distractors", "Sonar", "Stimulus"]
+__all__ = ["BELL_UNIFORM_SENSITIVITY", "SONAR_GROUPS", "STIMULI", "Bell", "BellSchedule", "Distractors", "Sonar", "SonarPhases", "Stimulus"]

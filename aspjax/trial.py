@@ -187,7 +187,8 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus:
         hidden = hidden_activity(net_in)
         speeds = output(net, hidden)
         sim = env.step(state.sim, speeds, key_slip, p.world)
-        plasticity = kind.build(rate, **p.rule).update(state.plasticity, touch, c, hidden, synapses(p))  # ASP: Eq. 8
+        taught = stimulus.taught_touch(state.step, dt, touch)  # the touch itself but in a paradigm's pre-exposure
+        plasticity = kind.build(rate, **p.rule).update(state.plasticity, taught, c, hidden, synapses(p))  # ASP: Eq. 8
         t = state.step + 1
         record = StepRecord(step=t, pose=sim.pose, moved=distance(sim.pose[:2], state.sim.pose[:2]),
                             turned=jnp.abs(sim.pose[2] - state.sim.pose[2]), touch=touch,

@@ -305,7 +305,8 @@ def test_the_readmes_first_screen_says_what_how_and_the_result():
 
 #: What the reports may import: NumPy, SciPy, matplotlib, the standard library, and these
 #: JAX-free parts of aspjax (tests/test_one_path.py checks the import too, in a fresh process).
-REPORT_IMPORTS = {"aspjax.columns", "aspjax.figure", "aspjax.draw", "aspjax.draw.world", "aspjax.sim", "aspjax.sim.robot", "aspjax.sim.arenas", "aspjax.processor"}
+REPORT_IMPORTS = {"aspjax.columns", "aspjax.figure", "aspjax.draw", "aspjax.draw.world", "aspjax.sim", "aspjax.sim.robot", "aspjax.sim.arenas", "aspjax.processor",
+                  "aspjax.paradigms", "aspjax.paradigms.schedules"}
 
 
 def test_the_reports_import_no_jax():

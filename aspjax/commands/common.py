@@ -4,7 +4,7 @@ memory checks, the one-line error exit, and the run's uncommitted ``run.txt``.
 
 The commands themselves are the other modules of this package, one each: ``sweep``
 (aspjax-sweep), ``train`` (aspjax-train), ``replay`` (aspjax-replay), ``tune``
-(aspjax-tune), ``report`` (aspjax-report), ``closed_loop``, ``compare``, ``arenas``, ``calibrate`` and ``contrast``
+(aspjax-tune), ``report`` (aspjax-report), ``closed_loop``, ``compare``, ``arenas``, ``calibrate``, ``contrast`` and ``paradigms`` (aspjax-paradigms)
 (``python -m aspjax.commands.<name>``).
 """
 

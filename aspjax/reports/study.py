@@ -103,7 +103,8 @@ def study_files(res) -> dict:
     if baseline:
         files["baseline.csv"] = lambda p: _write_baseline_csv(p, baseline)
     bands = {spec.key: spec.band for spec in comparisons(res.config)} | {"starts_close": (0.0, CLOSE_BOUND)}
-    files["claims.png"] = lambda p: figures.plot_claims(p, res.names, claim_keys, table, bands)
+    if claim_keys:  # none in a study of one rate: the claims compare rates
+        files["claims.png"] = lambda p: figures.plot_claims(p, res.names, claim_keys, table, bands)
     if varies_rule(keys):
         files["rules.png"] = lambda p: _plot_rules(p, res, keys, stats)
     return files

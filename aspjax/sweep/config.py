@@ -23,11 +23,11 @@ import numpy as np
 import yaml
 
 from aspjax.columns import RANDOM_POSE_BASE
-from aspjax.config import DATA, ROLE, STRUCTURE, ConfigError, InvalidValue, data_field, decode, field_roles, read_yaml, require, to_plain
+from aspjax.config import DATA, OMIT_DEFAULT, ROLE, STRUCTURE, ConfigError, InvalidValue, data_field, decode, field_roles, read_yaml, require, to_plain
 from aspjax.plasticity.config import RuleConfig
 from aspjax.plasticity.rules import rule_code
 from aspjax.sim.env import EnvConfig
-from aspjax.stimulus import STIMULI, BellSchedule, Distractors, Stimulus
+from aspjax.stimulus import STIMULI, BellSchedule, Distractors, SonarPhases, Stimulus
 from aspjax.train.reflex import TrainConfig
 
 MAX_VARIANTS = 1000
@@ -52,6 +52,7 @@ class SweepConfig:
     bell: BellSchedule = BellSchedule()  # key schedule when conditioned is "bell"
     blind_after: float | None = None  # s: from then on the distance sensors read 0
     distractors: Distractors = Distractors()  # sonar: conditioned inputs unrelated to collisions, after the 16 sonars
+    phases: SonarPhases = dataclasses.field(default=SonarPhases(), metadata={OMIT_DEFAULT: True})  # sonar: a paradigm's robot analogue (docs/paradigms.md)
     rule: RuleConfig = RuleConfig()  # the plasticity rule (default: ASP, Eq. 8)
     clamp: bool = True  # Eq. 9
     network: str | None = data_field(None)  # parameter file from aspjax-train; None: train one with `train`
@@ -94,6 +95,8 @@ class SweepConfig:
         require(self.conditioned in STIMULI, "conditioned", f"has unknown value {self.conditioned!r}; valid: {', '.join(STIMULI)}")
         require(STIMULI[self.conditioned].takes_distractors or self.distractors.count == 0, "distractors",
                 f"are inputs added to the sonars; conditioned is {self.conditioned!r} (use count: 0)")
+        require(self.conditioned == "sonar" or not self.phases.active, "phases", f"are the sonars'; conditioned is {self.conditioned!r}")
+        require(self.phases.first_seconds <= self.duration, "phases", f"first_seconds must be at most duration = {self.duration:g} s")
         rows, named = self.stimulus.n_inputs, self.stimulus.named_sensitivities
         s = self.sensitivity
         if isinstance(s, str):
@@ -140,7 +143,7 @@ class SweepConfig:
     @property
     def stimulus(self) -> Stimulus:
         """The conditioned stimulus these keys describe (:mod:`aspjax.stimulus`)."""
-        return STIMULI[self.conditioned].configured(blind_after=self.blind_after, bell=self.bell, distractors=self.distractors)
+        return STIMULI[self.conditioned].configured(blind_after=self.blind_after, bell=self.bell, distractors=self.distractors, phases=self.phases)
 
     def sensitivity_matrix(self) -> np.ndarray:
         """S (q, 5) of Eq. 5: the stimulus's named matrix, or the one given."""

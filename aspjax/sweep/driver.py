@@ -308,7 +308,8 @@ def _finish_wave(params: TrialParams, config: SweepConfig, final, lo: int, rows:
     """Add a finished wave's trials.csv rows (from its final ``(state, metrics)`` and its
     trials' params on the host) to ``rows`` at ``lo``."""
     state, metrics = final
-    columns = trial_columns(metrics, state.w, params.w_init, params.w_target, params.hidden, config.control_dt, config.duration)
+    w_target = config.stimulus.measured_target(params.w_init, params.w_target)  # the test sonars' alone in a paradigm's analogue
+    columns = trial_columns(metrics, state.w, params.w_init, w_target, params.hidden, config.control_dt, config.duration)
     columns["failed_step"] = np.asarray(metrics.failed_step).astype(np.int64)
     for name, values in columns.items():
         rows.setdefault(name, np.zeros(n, values.dtype))[lo:lo + len(values)] = values

@@ -28,16 +28,17 @@ class Params(NamedTuple):
     b2: jax.Array  # (2,)
 
 
-def init_params(key: jax.Array, hidden: int, n_inputs: int = N_TOUCH) -> Params:
-    """Glorot-uniform weights, zero biases (deterministic from ``key``)."""
+def init_params(key: jax.Array, hidden: int, n_inputs: int = N_TOUCH, n_outputs: int = 2) -> Params:
+    """Glorot-uniform weights, zero biases (deterministic from ``key``); ``n_outputs`` 2:
+    the wheels (aspjax.paradigms' networks have one output, the response)."""
     k1, k2 = jax.random.split(key)
     lim1 = jnp.sqrt(6.0 / (n_inputs + hidden))
-    lim2 = jnp.sqrt(6.0 / (hidden + 2))
+    lim2 = jnp.sqrt(6.0 / (hidden + n_outputs))
     return Params(
         w1=jax.random.uniform(k1, (hidden, n_inputs), minval=-lim1, maxval=lim1),
         b1=jnp.zeros(hidden),
-        w2=jax.random.uniform(k2, (2, hidden), minval=-lim2, maxval=lim2),
-        b2=jnp.zeros(2),
+        w2=jax.random.uniform(k2, (n_outputs, hidden), minval=-lim2, maxval=lim2),
+        b2=jnp.zeros(n_outputs),
     )
 
 

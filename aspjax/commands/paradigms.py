@@ -1,0 +1,116 @@
+"""``aspjax-paradigms CONFIG``: the conditioning phenomena battery (docs/paradigms.md).
+
+    aspjax-paradigms configs/paradigms.yaml [--networks N] [--seeds S] [--out DIR] [--report-only] [--quiet]
+
+Every rule of the config (default: every registered rule) x every paradigm x its rates x
+the trained networks x the noise seeds runs as one jitted program (aspjax.paradigms);
+the folder (default sweeps/<name>/) gets resolved.yaml, results.csv (one row per rule,
+rate, paradigm, group, network and seed), curves.csv (the figure's mean curves),
+effects.csv, paradigms.md and paradigms.png (aspjax.reports.paradigms), and an
+uncommitted run.txt (processor and timings). Where the config's ``robot`` folder holds
+the robot analogues' study (``aspjax-sweep configs/paradigms_robot.yaml``), their
+effects are robot.csv and a column of paradigms.md. ``--report-only`` rewrites
+the report from results.csv and curves.csv. Exit 2 on bad input, also while another
+run holds the folder.
+"""
+
+from __future__ import annotations
+
+import pathlib
+import sys
+import time
+
+import numpy as np
+import yaml
+
+from aspjax.commands.common import CliParser, command_error, write_run_file
+
+PROG = "aspjax-paradigms"
+
+
+def _log(quiet: bool, message: str) -> None:
+    if not quiet:
+        print(message, file=sys.stderr, flush=True)
+
+
+def write_rows(out: pathlib.Path, config, rows) -> None:
+    """results.csv (every row's CR to its test stimulus after its last step) and curves.csv
+    (the figure rules' mean curves, at their reported rate, after each trial)."""
+    from aspjax.reports.paradigms import CURVE_COLUMNS, RESULT_COLUMNS, write_csv
+
+    c, final = rows.columns, rows.final
+    write_csv(out / "results.csv", RESULT_COLUMNS, zip(c["rule"], (f"{r:g}" for r in c["rate"]), c["paradigm"], c["group"], c["network"],
+                                                       c["seed"], (f"{v:.4f}" for v in final)))
+    curve_rows = []
+    for entry in config.entries:
+        if entry.name not in config.figure_rules:
+            continue
+        rate = sorted(entry.rates)[min(config.report_rate, len(entry.rates) - 1)]
+        for p in config.paradigms:
+            for group in ("experimental", "control"):
+                mask = (c["rule"] == entry.name) & (c["rate"] == rate) & (c["paradigm"] == p) & (c["group"] == group)
+                steps = int(rows.steps[mask][0])
+                mean = rows.curves[mask][:, 1:steps:2].mean(axis=0)  # after each trial's blank step
+                curve_rows += [(entry.name, f"{rate:g}", p, group, t + 1, f"{v:.3f}") for t, v in enumerate(mean)]
+    write_csv(out / "curves.csv", CURVE_COLUMNS, curve_rows)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = CliParser(prog=PROG, description="Every plasticity rule through the canonical Pavlovian paradigms, as one jitted program.")
+    parser.add_argument("config", help="battery YAML, e.g. configs/paradigms.yaml")
+    parser.add_argument("--networks", type=int, help="trained networks (the intervals' units)")
+    parser.add_argument("--seeds", type=int, help="noise seeds per network")
+    parser.add_argument("--out", help="output folder (default sweeps/<config name>/)")
+    parser.add_argument("--report-only", action="store_true", help="rewrite the report from the folder's results.csv and curves.csv")
+    parser.add_argument("--quiet", action="store_true", help="no progress lines")
+    args = parser.parse_args(argv)
+
+    from aspjax.config import ConfigError, to_plain, with_changes
+    from aspjax.paradigms.battery import load_battery_config
+
+    try:
+        config = load_battery_config(args.config)
+        changes = {k: v for k, v in (("networks", args.networks), ("seeds", args.seeds)) if v is not None}
+        config = with_changes(config, changes) if changes else config
+    except ConfigError as err:
+        return command_error(PROG, err)
+    out = pathlib.Path(args.out or f"sweeps/{config.name}")
+    resolved = yaml.safe_dump({**to_plain(config), "rules": to_plain(config.entries)}, sort_keys=False)
+
+    from aspjax.reports.paradigms import write_report
+    from aspjax.sweep.lock import FolderBusy, FolderLock
+
+    report = lambda: write_report(out, config.base_seed, config.margin, config.report_rate, config.networks, config.seeds, config.robot)
+    try:
+        with FolderLock(out, ".aspjax-paradigms.lock"):
+            if args.report_only:
+                if not (out / "results.csv").is_file() or not (out / "resolved.yaml").is_file() or (out / "resolved.yaml").read_text() != resolved:
+                    return command_error(PROG, f"{out} holds no finished run of this config (resolved.yaml differs or is missing)")
+                report()
+                print(f"{out}: rewrote effects.csv paradigms.md paradigms.png")
+                return 0
+            from aspjax import numerics
+            from aspjax.paradigms.battery import run_battery
+
+            n_rows = sum(len(e.rates) for e in config.entries) * len(config.paradigms) * 2 * config.networks * config.seeds
+            _log(args.quiet, f"{PROG}: {len(config.entries)} rules x {len(config.paradigms)} paradigms x 2 groups x their rates x "
+                             f"{config.networks} networks x {config.seeds} seeds = {n_rows} rows, one program")
+            t0 = time.perf_counter()
+            (out / "resolved.yaml").unlink(missing_ok=True)  # a finished run has one; an interrupted one none
+            rows = run_battery(config, on_stage=lambda stage: _log(args.quiet, f"  {stage} ({time.perf_counter() - t0:.1f} s)"))
+            write_rows(out, config, rows)
+            simulated = time.perf_counter() - t0
+            _log(args.quiet, f"  writing the report ({simulated:.1f} s)")
+            report()
+            (out / "resolved.yaml").write_text(resolved)
+            write_run_file(out, numerics.provenance(), f"battery in {simulated:.1f} s (training, compiling and running), report in "
+                                                       f"{time.perf_counter() - t0 - simulated:.1f} s")
+    except FolderBusy as err:
+        return command_error(PROG, err)
+    print(f"wrote {out}/: resolved.yaml results.csv curves.csv effects.csv paradigms.md paradigms.png"
+          + (" robot.csv" if (out / "robot.csv").is_file() else ""))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,243 @@
+"""The battery: every rule x paradigm x rate x network x seed as one jitted program.
+
+The network is of the engine's own kind (:mod:`aspjax.train.network`): one US input, a
+tanh hidden layer, one linear output (the response), trained by backprop on the US alone
+(US 0 -> 0, US 1 -> 1); the conditioned inputs A, B, X are then appended at w' = 0, their
+sensitivity to the US is 1 (S = ones(3, 1): each CS may take the US's drive, Eq. 5), and
+the net input is clamped to its trained range (Eq. 9). The conditioned response (CR) to a
+stimulus is the output with that stimulus alone minus the output with nothing, in % of the
+unconditioned response (the output to the US alone minus the output to nothing).
+
+Each rule runs every row (paradigm, group, rate, network, seed) under ``jax.vmap`` with a
+``lax.scan`` over the steps; the rules are traced one after the other inside one
+``jax.jit``, so the battery is one compiled program and one call.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import pathlib
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import optax
+
+from aspjax.config import ConfigError, decode, read_yaml, require
+from aspjax.numerics import jit_small, matvec
+from aspjax.paradigms.schedules import PARADIGMS, STIMULI, schedule, stimulus_vector
+from aspjax.plasticity import RULES, Synapses, clamp_net, net_bounds, target_weights
+from aspjax.plasticity.rules import resolve_parameters
+from aspjax.train.network import Params, extend_inputs, hidden_activity, init_params, output
+
+DEFAULT_RATES = (0.03, 0.1, 0.3)
+
+
+@dataclasses.dataclass(frozen=True)
+class RuleEntry:
+    """One rule of the battery (``rules:`` list): its kind, rate grid and parameters."""
+
+    kind: str
+    rates: tuple[float, ...] = DEFAULT_RATES
+    parameters: Any = None  # name -> value: the kind's parameters besides its rate
+    label: str = ""  # the name in the tables (default: the kind)
+
+    def __post_init__(self):
+        require(self.kind in RULES, "kind", f"has unknown rule {self.kind!r}; known: {', '.join(RULES)} (register_rule adds one)")
+        require(len(self.rates) > 0 and all(0.0 <= r <= 1.0 for r in self.rates), "rates", f"must be a non-empty list in [0, 1], got {list(self.rates)}")
+        try:
+            resolve_parameters(self.kind, self.parameters)
+        except (ValueError, TypeError) as err:
+            raise ConfigError(f"rule {self.kind!r}: {err}") from None
+
+    @property
+    def name(self) -> str:
+        return self.label or self.kind
+
+
+@dataclasses.dataclass(frozen=True)
+class BatteryConfig:
+    """``aspjax-paradigms`` config (configs/paradigms.yaml)."""
+
+    name: str = "paradigms"
+    rules: tuple[RuleEntry, ...] = ()  # empty: every registered rule at DEFAULT_RATES (``none``: 0, ``oracle``: 1)
+    paradigms: tuple[str, ...] = tuple(PARADIGMS)
+    networks: int = 8  # trained networks: the independent units of the intervals
+    seeds: int = 4  # noise seeds per network (trial order and intensities)
+    hidden: int = 6  # tanh units
+    train_steps: int = 1500  # full-batch Adam steps on the US alone
+    jitter: float = 0.2  # intensities vary in [1 - jitter, 1] x salience
+    margin: float = 5.0  # % of the unconditioned response: a smaller effect is "absent"
+    report_rate: int = 1  # which of each rule's rates the main table shows (0-based; clipped to the grid)
+    figure_rules: tuple[str, ...] = ("asp", "rescorla_wagner", "ico")
+    robot: str = ""  # the robot analogues' study folder (configs/paradigms_robot.yaml), reported beside the battery
+    base_seed: int = 0
+
+    def __post_init__(self):
+        for p in self.paradigms:
+            require(p in PARADIGMS, "paradigms", f"has unknown paradigm {p!r}; known: {', '.join(PARADIGMS)}")
+        require(len(set(self.paradigms)) == len(self.paradigms) > 0, "paradigms", "must be a non-empty list without repeats")
+        require(2 <= self.networks <= 1000, "networks", f"must be in 2..1000 (the intervals' units), got {self.networks!r}")
+        require(1 <= self.seeds <= 1000, "seeds", f"must be in 1..1000, got {self.seeds!r}")
+        require(1 <= self.hidden <= 256, "hidden", f"must be in 1..256, got {self.hidden!r}")
+        require(1 <= self.train_steps <= 10**6, "train_steps", f"must be in 1..1000000, got {self.train_steps!r}")
+        require(0.0 <= self.jitter < 1.0, "jitter", f"must be in [0, 1), got {self.jitter!r}")
+        require(0.0 <= self.margin <= 100.0, "margin", f"must be in [0, 100] %, got {self.margin!r}")
+        require(self.report_rate >= 0, "report_rate", f"must be >= 0, got {self.report_rate!r}")
+        names = [r.name for r in self.entries]
+        require(len(set(names)) == len(names), "rules", f"names a rule twice: {names} (give one a label)")
+
+    @property
+    def entries(self) -> tuple[RuleEntry, ...]:
+        """The rules run: the config's, or every registered rule."""
+        if self.rules:
+            return self.rules
+        special = {"none": (0.0,), "oracle": (1.0,)}
+        return tuple(RuleEntry(kind, special.get(kind, DEFAULT_RATES)) for kind in RULES)
+
+
+def load_battery_config(path: str | pathlib.Path) -> BatteryConfig:
+    """configs/paradigms.yaml -> :class:`BatteryConfig`; :class:`ConfigError` in one line."""
+    return decode(BatteryConfig, read_yaml(path), where=str(path))
+
+
+def train_response_network(key: jax.Array, hidden: int, steps: int) -> Params:
+    """The reflex: backprop (Adam, MSE) on US 0 -> 0 and US 1 -> 1, then the conditioned
+    inputs appended at w' = 0 (:func:`aspjax.train.network.extend_inputs`)."""
+    us, response = jnp.array([[0.0], [1.0]]), jnp.array([[0.0], [1.0]])
+    opt = optax.adam(optax.cosine_decay_schedule(0.05, steps, alpha=0.01))
+
+    def loss(p):
+        return jnp.mean((jax.vmap(lambda u: output(p, hidden_activity(matvec(p.w1, u) + p.b1)))(us) - response) ** 2)
+
+    def step(carry, _):
+        p, state = carry
+        updates, state = opt.update(jax.grad(loss)(p), state, p)
+        return (optax.apply_updates(p, updates), state), None
+
+    params = init_params(key, hidden, n_inputs=1, n_outputs=1)
+    (params, _), _ = jax.lax.scan(step, (params, opt.init(params)), None, length=steps)
+    return extend_inputs(params, len(STIMULI))
+
+
+def trained_networks(config: BatteryConfig) -> Params:
+    """The config's networks, stacked (leading axis: network)."""
+    keys = jax.vmap(lambda n: jax.random.fold_in(jax.random.key(config.base_seed), n))(jnp.arange(config.networks))
+    return jit_small(jax.vmap(lambda k: train_response_network(k, config.hidden, config.train_steps)))(keys)
+
+
+def response(net: Params, w: jax.Array, c: jax.Array, u: jax.Array, lo: jax.Array, hi: jax.Array) -> jax.Array:
+    """The output (a scalar) to US ``u`` (1,) and CS ``c`` (q,) with conditioned weights
+    ``w``, the net input clamped (Eq. 9)."""
+    net_in = clamp_net(matvec(net.w1[:, :1], u) + matvec(w, c) + net.b1, lo, hi)  # Eq. 1
+    return output(net, hidden_activity(net_in))[0]
+
+
+def run_row(kind: str, parameters: dict, net: Params, rate, cs, us, active, probe):
+    """One row: the rule ``kind`` at ``rate`` through one group's steps (``cs`` (T, q),
+    ``us`` (T,), ``active`` (T,): False for the padding after its last step). Returns the
+    CR to ``probe`` (q,) after each step (T,), in % of the unconditioned response."""
+    q = len(STIMULI)
+    sensitivity = jnp.ones((q, 1))
+    w_us, w_init = net.w1[:, :1], net.w1[:, 1:]
+    synapses = Synapses(w_us=w_us, w_init=w_init, w_target=target_weights(w_us, sensitivity), sensitivity=sensitivity)  # Eq. 5
+    lo, hi = net_bounds(net.w1, net.b1)  # Eq. 9, from the weights as trained
+    nothing, food = jnp.zeros(q), jnp.ones(1)
+    baseline = response(net, w_init, nothing, jnp.zeros(1), lo, hi)
+    unconditioned = response(net, w_init, nothing, food, lo, hi) - baseline
+    rule = RULES[kind].build(rate, **parameters)
+
+    def step(state, inputs):
+        c, u, on = inputs
+        u = u[None]
+        hidden = hidden_activity(clamp_net(matvec(w_us, u) + matvec(state.w, c) + net.b1, lo, hi))
+        new = rule.update(state, u, c, hidden, synapses)
+        state = jax.tree_util.tree_map(lambda a, b: jnp.where(on, a, b), new, state)
+        return state, 100.0 * (response(net, state.w, probe, jnp.zeros(1), lo, hi) - baseline) / unconditioned
+
+    _, curve = jax.lax.scan(step, rule.init(synapses), (cs, us, active))
+    return curve
+
+
+@dataclasses.dataclass(frozen=True)
+class BatteryRows:
+    """What the program runs, one row per (rule, rate, paradigm, group, network, seed)."""
+
+    columns: dict[str, np.ndarray]  # rule, rate, paradigm, group, network, seed: (rows,)
+    curves: np.ndarray  # (rows, T): the CR to the paradigm's test stimulus after each step
+    steps: np.ndarray  # (rows,): each row's own step count (the rest of its curve is padding)
+
+    @property
+    def final(self) -> np.ndarray:
+        """(rows,) each row's CR to its test stimulus after its last step."""
+        return self.curves[np.arange(len(self.steps)), self.steps - 1]
+
+    def results(self) -> list[dict]:
+        """results.csv's rows as dicts (what :func:`aspjax.reports.paradigms.effect_rows` reads)."""
+        names = list(self.columns)
+        return [{**dict(zip(names, values)), "response": float(v)} for *values, v in zip(*self.columns.values(), self.final)]
+
+
+def battery_rows(config: BatteryConfig) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """The rows' identities and their inputs (host arrays), rules in the config's order."""
+    groups, ids, inputs = ("experimental", "control"), [], []
+    schedules = {(p, g, n, s): schedule(PARADIGMS[p], g, n, s, config.base_seed, config.jitter)
+                 for p in config.paradigms for g in groups for n in range(config.networks) for s in range(config.seeds)}
+    length = max(len(u) for _, u in schedules.values())
+    for entry in config.entries:
+        for rate in entry.rates:
+            for p in config.paradigms:
+                paradigm = PARADIGMS[p]
+                for g in groups:
+                    for n in range(config.networks):
+                        for s in range(config.seeds):
+                            cs, us = schedules[p, g, n, s]
+                            pad = length - len(us)
+                            ids.append((entry.name, rate, p, g, n, s, len(us)))
+                            inputs.append((np.pad(cs, ((0, pad), (0, 0))), np.pad(us, (0, pad)), np.arange(length) < len(us),
+                                           stimulus_vector(paradigm.test, dict(paradigm.salience))))
+    names = ("rule", "rate", "paradigm", "group", "network", "seed", "steps")
+    columns = {name: np.array([row[i] for row in ids]) for i, name in enumerate(names)}
+    cs, us, active, probe = (np.stack([row[i] for row in inputs]) for i in range(4))
+    return columns, {"cs": cs, "us": us, "active": active, "probe": probe}
+
+
+def battery_program(config: BatteryConfig):
+    """``program(networks, rates, network_index, cs, us, active, probe) -> curves``: every
+    rule's rows (the arguments are tuples, one entry per rule) as one jitted program."""
+    kinds = [(entry.kind, resolve_parameters(entry.kind, entry.parameters)) for entry in config.entries]
+
+    def program(networks, rates, network_index, cs, us, active, probe):
+        curves = []
+        for (kind, parameters), *args in zip(kinds, rates, network_index, cs, us, active, probe):
+            rate, index, *rest = args
+            nets = jax.tree_util.tree_map(lambda x: x[index], networks)
+            curves.append(jax.vmap(lambda n, r, *a: run_row(kind, parameters, n, r, *a))(nets, rate, *rest))
+        return tuple(curves)
+
+    return jax.jit(program)
+
+
+def battery_inputs(config: BatteryConfig) -> tuple[dict[str, np.ndarray], tuple]:
+    """The rows' identity columns and the program's arguments (networks trained)."""
+    columns, inputs = battery_rows(config)
+    split = np.cumsum([len(entry.rates) * len(config.paradigms) * 2 * config.networks * config.seeds for entry in config.entries])[:-1]
+    per_rule = lambda x: tuple(jnp.asarray(part) for part in np.split(x, split))
+    args = (trained_networks(config), per_rule(columns["rate"].astype(np.float32)), per_rule(columns["network"].astype(np.int32)),
+            *(per_rule(inputs[k]) for k in ("cs", "us", "active", "probe")))
+    return columns, args
+
+
+def run_battery(config: BatteryConfig, on_stage=lambda stage: None) -> BatteryRows:
+    """Train the networks, run every row as one program, return the rows with their curves
+    (``on_stage(text)`` after each stage: the progress lines of ``aspjax-paradigms``)."""
+    columns, args = battery_inputs(config)
+    on_stage(f"trained {config.networks} networks")
+    compiled = battery_program(config).lower(*args).compile()
+    on_stage("compiled")
+    curves = compiled(*args)
+    steps = columns.pop("steps")
+    rows = BatteryRows(columns=columns, curves=np.concatenate([np.asarray(c) for c in curves]), steps=steps)
+    on_stage(f"ran {len(steps)} rows")
+    return rows

@@ -1,0 +1,265 @@
+"""The battery's report (docs/paradigms.md): results.csv, effects.csv, paradigms.md and
+paradigms.png of an ``aspjax-paradigms`` folder, from its results.csv and curves.csv
+alone (NumPy and matplotlib; the report is rewritten without running anything).
+
+A paradigm's effect is the conditioned response (CR) to its test stimulus in the
+experimental group minus the control group's, in % of the unconditioned response, with
+its 95 % interval over the trained networks (the independent units; two-stage bootstrap:
+networks, then the noise seeds of each, :func:`aspjax.reports.statistics.resample_arms`).
+The verdict reads the 99 % interval, as every verdict of the house does
+(:data:`~aspjax.reports.statistics.VERDICT_CONFIDENCE`):
+
+- shown: the interval lies on the literature's side of 0 and |effect| >= the margin;
+- opposite: it lies on the other side and |effect| >= the margin;
+- absent: the interval lies within +-margin;
+- unclear: anything else.
+"""
+
+from __future__ import annotations
+
+import csv
+import pathlib
+
+import numpy as np
+
+from aspjax.columns import rate_str
+from aspjax.figure import subplots
+from aspjax.paradigms.schedules import ABSENT, OPPOSITE, PARADIGMS, SHOWN, phase_bounds
+from aspjax.reports.statistics import (CONFIDENCE, NO_EFFECT_MARGIN, RESAMPLES, VERDICT_CONFIDENCE, percentile_interval, resample_arms,
+                                      stream)
+
+RESULT_COLUMNS = ("rule", "rate", "paradigm", "group", "network", "seed", "response")
+CURVE_COLUMNS = ("rule", "rate", "paradigm", "group", "trial", "response")
+EFFECT_COLUMNS = ("rule", "rate", "paradigm", "experimental", "control", "effect", "low", "high", "low99", "high99", "verdict")
+UNCLEAR = "unclear"
+SYMBOL = {SHOWN: "✓", ABSENT: "·", OPPOSITE: "✗", UNCLEAR: "?"}
+UNIT = "trained networks (two-stage bootstrap: networks, then seeds)"
+
+
+def write_csv(path: pathlib.Path, columns: tuple[str, ...], rows) -> None:
+    with open(path, "w", newline="") as f:
+        writer = csv.writer(f, lineterminator="\n")
+        writer.writerow(columns)
+        writer.writerows(rows)
+
+
+def read_csv(path: pathlib.Path) -> list[dict]:
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def paradigm_verdict(expected: int, point: float, low: float, high: float, margin: float) -> str:
+    """The verdict from the effect and its 99 % interval (the module's rule); ``expected``
+    0 (the placebo) counts a change of either sign as shown."""
+    if not (np.isfinite(low) and np.isfinite(high)):
+        return UNCLEAR
+    side = expected or (1 if point >= 0 else -1)
+    if abs(point) >= margin and (low > 0 if side > 0 else high < 0):
+        return SHOWN
+    if abs(point) >= margin and (high < 0 if side > 0 else low > 0):
+        return OPPOSITE
+    return ABSENT if -margin <= low and high <= margin else UNCLEAR
+
+
+def effect_rows(results: list[dict], base_seed: int, margin: float, n_resamples: int = RESAMPLES) -> list[dict]:
+    """One row per (rule, rate, paradigm) of results.csv's rows, in their order."""
+    groups: dict[tuple, dict[str, dict[int, list[float]]]] = {}
+    for r in results:
+        arms = groups.setdefault((r["rule"], float(r["rate"]), r["paradigm"]), {"experimental": {}, "control": {}})
+        arms[r["group"]].setdefault(int(r["network"]), []).append(float(r["response"]))
+    rows = []
+    for (rule, rate, paradigm), arms in groups.items():
+        networks = sorted(arms["experimental"])
+        values = [[np.asarray(arms[g][n]) for n in networks] for g in ("experimental", "control")]
+        means = [float(np.mean(np.concatenate(v))) for v in values]
+        point = means[0] - means[1]
+        replicates = resample_arms(values, stream(base_seed, "paradigms", rule, rate, paradigm), n_resamples)
+        effect = replicates[:, 0] - replicates[:, 1]
+        (low, high), (low99, high99) = percentile_interval(effect, CONFIDENCE), percentile_interval(effect, VERDICT_CONFIDENCE)
+        rows.append({"rule": rule, "rate": rate, "paradigm": paradigm, "experimental": means[0], "control": means[1], "effect": point,
+                     "low": low, "high": high, "low99": low99, "high99": high99,
+                     "verdict": paradigm_verdict(PARADIGMS[paradigm].expected, point, low99, high99, margin)})
+    return rows
+
+
+def robot_rows(trials: list[dict], base_seed: int, n_resamples: int = RESAMPLES) -> list[dict]:
+    """The robot analogues (a study whose variants are named "<rule> <paradigm> <group>",
+    configs/paradigms_robot.yaml): per rule and paradigm, the change of the test sonars'
+    mean degree of association, experimental against control, in % of the control's, with
+    its intervals over the start poses (the units; both groups have the same starts and
+    seeds, so the bootstrap draws the same starts for both). The verdict's margin is the
+    house's for a change in % (:data:`~aspjax.reports.statistics.NO_EFFECT_MARGIN`)."""
+    values: dict[tuple[str, str], dict[str, dict[str, list[float]]]] = {}
+    for r in trials:
+        rule, paradigm, group = r["variant"].rsplit(" ", 2)
+        arms = values.setdefault((rule, paradigm), {"experimental": {}, "control": {}})
+        arms[group].setdefault(r["start_pose"], []).append(float(r["degree_of_association"]))
+    rows = []
+    for (rule, paradigm), arms in values.items():
+        starts = sorted(arms["experimental"])
+        data = [[np.asarray(arms[g][u]) for u in starts] for g in ("experimental", "control")]
+        means = [float(np.mean(np.concatenate(d))) for d in data]
+        change = lambda e, c: np.where(c > 0, 100.0 * (e / np.where(c > 0, c, 1.0) - 1.0), np.where(e > 0, np.inf, 0.0))
+        point = float(change(np.float64(means[0]), np.float64(means[1])))
+        replicates = resample_arms(data, stream(base_seed, "paradigms robot", rule, paradigm), n_resamples)
+        effect = change(replicates[:, 0], replicates[:, 1])
+        (low, high), (low99, high99) = percentile_interval(effect, CONFIDENCE), percentile_interval(effect, VERDICT_CONFIDENCE)
+        rows.append({"rule": rule, "paradigm": paradigm, "experimental": means[0], "control": means[1], "effect": point, "low": low,
+                     "high": high, "units": len(starts),
+                     "verdict": paradigm_verdict(PARADIGMS[paradigm].expected, point, low99, high99, NO_EFFECT_MARGIN)})
+    return rows
+
+
+def robot_lines(rows: list[dict], folder: str) -> list[str]:
+    """paradigms.md's section on the robot analogues."""
+    out = ["## The robot analogues", "",
+           f"Two paradigms in the arena, through aspjax.sweep ({folder}, configs/paradigms_robot.yaml; docs/paradigms.md): each rule at its "
+           "calibrated rate, the change of the test sonars' mean degree of association at the end of the trial, experimental group "
+           f"against control, in % of the control's, with its 95 % interval over {rows[0]['units'] if rows else 0} start poses (two-stage "
+           f"bootstrap: starts, then seeds); the verdict reads the 99 % interval with the margin {NO_EFFECT_MARGIN:g} %.", "",
+           "| paradigm | rule | experimental | control | change [95 %] | verdict |", "|---|---|---|---|---|---|"]
+    for r in rows:
+        out.append(f"| {PARADIGMS[r['paradigm']].title} | {r['rule']} | {r['experimental']:.3g} | {r['control']:.3g} | "
+                   f"{r['effect']:+.0f} % [{r['low']:+.0f}, {r['high']:+.0f}] | {SYMBOL[r['verdict']]} {r['verdict']} |")
+    return out
+
+
+def _reported(rows: list[dict], report_rate: int) -> dict[tuple[str, str], dict]:
+    """(rule, paradigm) -> the row at the rule's ``report_rate``-th rate (clipped)."""
+    rates: dict[str, set[float]] = {}
+    for r in rows:
+        rates.setdefault(r["rule"], set()).add(r["rate"])
+    chosen = {rule: sorted(rs)[min(report_rate, len(rs) - 1)] for rule, rs in rates.items()}
+    return {(r["rule"], r["paradigm"]): r for r in rows if r["rate"] == chosen[r["rule"]]}
+
+
+def _cell(r: dict) -> str:
+    return f"{SYMBOL[r['verdict']]} {r['effect']:+.0f} [{r['low']:+.0f}, {r['high']:+.0f}]"
+
+
+def glance_table(rows: list[dict], report_rate: int) -> list[str]:
+    """A rule x paradigm table of verdict symbols (the README's), at each rule's reported rate."""
+    reported = _reported(rows, report_rate)
+    rules = list(dict.fromkeys(r["rule"] for r in rows))
+    paradigms = [p for p in dict.fromkeys(r["paradigm"] for r in rows)]
+    lines = ["| rule (rate) | " + " | ".join(p.replace("_", " ") for p in paradigms) + " |", "|---|" + "---|" * len(paradigms)]
+    expected = lambda p: {1: "↑", -1: "↓", 0: "none"}[PARADIGMS[p].expected]
+    lines.append("| *animals* | " + " | ".join(expected(p) for p in paradigms) + " |")
+    lines.append("| *Rescorla-Wagner (literature)* | " + " | ".join(SYMBOL[PARADIGMS[p].rescorla_wagner] for p in paradigms) + " |")
+    for rule in rules:
+        rate = reported[rule, paradigms[0]]["rate"]
+        lines.append(f"| {rule} ({rate_str(rate)}) | " + " | ".join(SYMBOL[reported[rule, p]["verdict"]] for p in paradigms) + " |")
+    return lines
+
+
+def _phases(phases) -> str:
+    return " → ".join(" / ".join(f"{n} {token}" for n, token in phase) for phase in phases)
+
+
+def definition_lines(paradigms: list[str]) -> list[str]:
+    """The paradigms as run (aspjax/paradigms/schedules.py), with their sources (docs/paradigms.md)."""
+    out = ["## The paradigms", "", "Phases in order (→), the trial types of a phase intermixed (/); each trial one presentation step and one "
+           "blank step.", "", "| paradigm | experimental | control | test | animals | Rescorla-Wagner | source |", "|---|---|---|---|---|---|---|"]
+    for name in paradigms:
+        d = PARADIGMS[name]
+        extra = "".join([f"; salience {', '.join(f'{k} {v:g}' for k, v in d.salience)}" if d.salience else "",
+                         f"; {d.context} on every trial (the context)" if d.context else ""])
+        animals = {1: "CR up", -1: "CR down", 0: "none"}[d.expected]
+        out.append(f"| {d.title} | {_phases(d.experimental)} | {_phases(d.control)} | {d.test}{extra} | {animals} | {d.rescorla_wagner} | {d.source} |")
+    return out + [""]
+
+
+def report_lines(rows: list[dict], margin: float, report_rate: int, networks: int, seeds: int, robot: list[dict] | None = None,
+                 robot_folder: str = "") -> list[str]:
+    """paradigms.md."""
+    reported = _reported(rows, report_rate)
+    rules = list(dict.fromkeys(r["rule"] for r in rows))
+    paradigms = list(dict.fromkeys(r["paradigm"] for r in rows))
+    out = ["# The conditioning phenomena battery", "",
+           f"Every rule through every paradigm (docs/paradigms.md), {networks} trained networks x {seeds} noise seeds per group. "
+           "A cell is the verdict, then the effect: the conditioned response (CR) to the test stimulus, experimental group minus "
+           f"control, in % of the unconditioned response, with its 95 % interval over the {UNIT}. "
+           f"{SYMBOL[SHOWN]} shown (the 99 % interval on the animals' side of 0, |effect| >= {margin:g}), {SYMBOL[OPPOSITE]} opposite, "
+           f"{SYMBOL[ABSENT]} absent (the 99 % interval within +-{margin:g}), {SYMBOL[UNCLEAR]} unclear. "
+           "Each rule at its reported rate (the middle of its grid); every rate: effects.csv and the last table.", "",
+           "## At a glance", "", *glance_table(rows, report_rate), "", *definition_lines(paradigms)]
+    robot_rules = list(dict.fromkeys(r["rule"] for r in robot or []))
+    in_robot = {(r["rule"], r["paradigm"]): r for r in robot or []}
+    robot_cell = lambda rule, p: (f"{SYMBOL[in_robot[rule, p]['verdict']]} {in_robot[rule, p]['effect']:+.0f} % "
+                                  f"[{in_robot[rule, p]['low']:+.0f}, {in_robot[rule, p]['high']:+.0f}]") if (rule, p) in in_robot else "—"
+    head = rules + [f"robot: {rule}" for rule in robot_rules]
+    out += ["## Effects", "", "| paradigm | test | animals | RW (literature) | " + " | ".join(head) + " |", "|---|---|---|---|" + "---|" * len(head)]
+    for p in paradigms:
+        d = PARADIGMS[p]
+        animals = {1: "CR up", -1: "CR down", 0: "none"}[d.expected]
+        out.append(f"| {d.title} | {d.test} | {animals} | {d.rescorla_wagner} | " + " | ".join(
+            [_cell(reported[r, p]) for r in rules] + [robot_cell(rule, p) for rule in robot_rules]) + " |")
+    if robot:
+        out += ["", f"The robot columns: the change of the test sonars' degree of association in the arena, in % (next section)."]
+    placebo = [r for r in rows if r["paradigm"] == "placebo"]
+    if placebo:
+        alarms = sum(r["verdict"] in (SHOWN, OPPOSITE) for r in placebo)
+        out += ["", f"**False alarms.** The placebo's two groups are given the same schedule (only their noise differs): "
+                f"{alarms} of its {len(placebo)} verdicts (every rule at every rate) say a change, a false-alarm rate of "
+                f"{100 * alarms / len(placebo):.1f} %. Without the margin (a 99 % interval clear of 0 alone): "
+                f"{sum(r['low99'] > 0 or r['high99'] < 0 for r in placebo)} of {len(placebo)}."]
+    out += ["", f"**The margin.** How many of the {len(rows)} verdicts (every rule, rate and paradigm) change when the margin changes:"]
+    for other in (margin / 2, margin * 2):
+        changed = sum(paradigm_verdict(PARADIGMS[r["paradigm"]].expected, r["effect"], r["low99"], r["high99"], other) != r["verdict"] for r in rows)
+        out.append(f"- margin {other:g} instead of {margin:g}: {changed} change.")
+    if robot:
+        out += ["", *robot_lines(robot, robot_folder)]
+    out += ["", "## Every rate", "", "| rule | rate | " + " | ".join(p.replace("_", " ") for p in paradigms) + " |", "|---|---|" + "---|" * len(paradigms)]
+    by_key = {(r["rule"], r["rate"], r["paradigm"]): r for r in rows}
+    for rule in rules:
+        for rate in sorted({r["rate"] for r in rows if r["rule"] == rule}):
+            out.append(f"| {rule} | {rate_str(rate)} | " + " | ".join(f"{SYMBOL[by_key[rule, rate, p]['verdict']]} {by_key[rule, rate, p]['effect']:+.0f}" for p in paradigms) + " |")
+    return out + [""]
+
+
+def plot_curves(curves: list[dict], path: pathlib.Path) -> None:
+    """paradigms.png: the mean CR to the test stimulus after each trial, one panel per
+    paradigm, the experimental group solid and the control dashed, a colour per rule."""
+    paradigms = list(dict.fromkeys(r["paradigm"] for r in curves))
+    rules = list(dict.fromkeys(r["rule"] for r in curves))
+    cols = 4
+    fig, axes = subplots(-(-len(paradigms) // cols), cols, figsize=(4 * cols, 3 * -(-len(paradigms) // cols)), squeeze=False)
+    series: dict[tuple, list[tuple[int, float]]] = {}
+    for r in curves:
+        series.setdefault((r["rule"], r["paradigm"], r["group"]), []).append((int(r["trial"]), float(r["response"])))
+    for ax, p in zip(axes.flat, paradigms):
+        for i, rule in enumerate(rules):
+            for group, style in (("experimental", "-"), ("control", "--")):
+                points = sorted(series.get((rule, p, group), []))
+                if points:
+                    t, y = zip(*points)
+                    ax.plot(t, y, style, color=f"C{i}", lw=1.2, label=f"{rule}, {group}" if ax is axes.flat[0] else None)
+        for bound in phase_bounds(PARADIGMS[p].experimental):
+            ax.axvline(bound + 0.5, color="grey", lw=0.6, ls=":")
+        ax.set_title(f"{PARADIGMS[p].title}\ntest: {PARADIGMS[p].test}", fontsize=8)
+        ax.set_xlabel("trial", fontsize=8)
+        ax.set_ylabel("CR (% of the UR)", fontsize=8)
+        ax.tick_params(labelsize=7)
+    for ax in list(axes.flat)[len(paradigms):]:
+        ax.axis("off")
+    fig.legend(loc="lower center", fontsize=8, ncol=min(len(rules), 5))
+    fig.tight_layout(rect=(0, 0.03 + 0.025 * -(-len(rules) // 5), 1, 1))
+    fig.savefig(path, dpi=110)
+
+
+def write_report(folder: str | pathlib.Path, base_seed: int, margin: float, report_rate: int, networks: int, seeds: int,
+                 robot_folder: str = "") -> list[dict]:
+    """effects.csv, paradigms.md and paradigms.png of ``folder`` from its results.csv and
+    curves.csv, and robot.csv from the robot analogues' trials.csv in ``robot_folder``
+    (where given and present); returns the effect rows."""
+    folder = pathlib.Path(folder)
+    rows = effect_rows(read_csv(folder / "results.csv"), base_seed, margin)
+    write_csv(folder / "effects.csv", EFFECT_COLUMNS, ([r[c] if isinstance(r[c], str) else f"{r[c]:.4g}" for c in EFFECT_COLUMNS] for r in rows))
+    robot = None
+    if robot_folder and (pathlib.Path(robot_folder) / "trials.csv").is_file():
+        robot = robot_rows(read_csv(pathlib.Path(robot_folder) / "trials.csv"), base_seed)
+        columns = ("rule", "paradigm", "experimental", "control", "effect", "low", "high", "units", "verdict")
+        write_csv(folder / "robot.csv", columns, ([r[c] if isinstance(r[c], (str, int)) else f"{r[c]:.4g}" for c in columns] for r in robot))
+    (folder / "paradigms.md").write_text("\n".join(report_lines(rows, margin, report_rate, networks, seeds, robot, robot_folder)))
+    plot_curves(read_csv(folder / "curves.csv"), folder / "paradigms.png")
+    return rows

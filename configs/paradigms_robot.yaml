@@ -1,0 +1,33 @@
+# The robot analogues of two paradigms (docs/paradigms.md), through aspjax.sweep: blocking
+# (the even sonars alone for the first 150 s, then all 16; the test: the odd sonars'
+# degree of association at the end; control: no sonar in the first 150 s) and latent
+# inhibition (every sonar reads in the first 150 s but the rule is given no touch, a CS
+# pre-exposure; the test: every sonar's degree of association; control: no sonar in the
+# first 150 s, and no touch to the rule either). ASP and the touch-gated delta rule (the
+# rule of the battery that shows blocking), each at its calibrated rate
+# (sweeps/rules_calibration: 1 for both), on the rules study's held-out bay from 60 seeded
+# random starts (the independent units) x 2 seeds x 300 s. Chosen before it was run.
+# aspjax-sweep configs/paradigms_robot.yaml, then aspjax-paradigms configs/paradigms.yaml
+# puts its effects into sweeps/paradigms/paradigms.md.
+start_poses: []
+random_starts: 60
+rates: [1.0]
+seeds: 2
+duration: 300.0
+sensitivity: table1
+train: {hidden: 10, seed: 0, steps: 4000}
+world: {arena: bay, corridor_width: 0.9, dead_end_depth: 0.3, slip_noise: 0.1, sonar_noise: 0.1}
+base_seed: 0
+chunk_seconds: 60.0
+record_every: 375
+phases: {first_seconds: 150.0}
+variants:
+  named:
+    - {name: asp blocking experimental, rule: {kind: asp}, phases.first_sonars: even, phases.test_sonars: odd}
+    - {name: asp blocking control, rule: {kind: asp}, phases.first_sonars: none, phases.test_sonars: odd}
+    - {name: asp latent_inhibition experimental, rule: {kind: asp}, phases.first_touch_teaches: false}
+    - {name: asp latent_inhibition control, rule: {kind: asp}, phases.first_sonars: none, phases.first_touch_teaches: false}
+    - {name: rescorla_wagner_touch blocking experimental, rule: {kind: rescorla_wagner_touch}, phases.first_sonars: even, phases.test_sonars: odd}
+    - {name: rescorla_wagner_touch blocking control, rule: {kind: rescorla_wagner_touch}, phases.first_sonars: none, phases.test_sonars: odd}
+    - {name: rescorla_wagner_touch latent_inhibition experimental, rule: {kind: rescorla_wagner_touch}, phases.first_touch_teaches: false}
+    - {name: rescorla_wagner_touch latent_inhibition control, rule: {kind: rescorla_wagner_touch}, phases.first_sonars: none, phases.first_touch_teaches: false}

@@ -1,0 +1,104 @@
+name: paradigms
+rules:
+- kind: asp
+  rates:
+  - 0.03
+  - 0.1
+  - 0.3
+  parameters: null
+  label: ''
+- kind: asp
+  rates:
+  - 0.03
+  - 0.1
+  - 0.3
+  parameters:
+    dissociation_rate: 0.1
+  label: asp_dissociation
+- kind: none
+  rates:
+  - 0.0
+  parameters: null
+  label: ''
+- kind: oracle
+  rates:
+  - 1.0
+  parameters: null
+  label: ''
+- kind: hebbian
+  rates:
+  - 0.03
+  - 0.1
+  - 0.3
+  parameters: null
+  label: ''
+- kind: rescorla_wagner
+  rates:
+  - 0.03
+  - 0.1
+  - 0.3
+  parameters: null
+  label: ''
+- kind: ico
+  rates:
+  - 0.03
+  - 0.1
+  - 0.3
+  parameters: null
+  label: ''
+- kind: three_factor
+  rates:
+  - 0.03
+  - 0.1
+  - 0.3
+  parameters: null
+  label: ''
+- kind: rescorla_wagner_touch
+  rates:
+  - 0.03
+  - 0.1
+  - 0.3
+  parameters: null
+  label: ''
+- kind: rescorla_wagner_s
+  rates:
+  - 0.03
+  - 0.1
+  - 0.3
+  parameters: null
+  label: ''
+- kind: asp_touch_target
+  rates:
+  - 0.03
+  - 0.1
+  - 0.3
+  parameters: null
+  label: ''
+paradigms:
+- acquisition
+- extinction
+- savings
+- blocking
+- overshadowing
+- latent_inhibition
+- conditioned_inhibition
+- contingency_degradation
+- second_order
+- overexpectation
+- partial_reinforcement
+- placebo
+networks: 8
+seeds: 4
+hidden: 6
+train_steps: 1500
+jitter: 0.2
+margin: 5.0
+report_rate: 1
+figure_rules:
+- asp
+- asp_dissociation
+- rescorla_wagner
+- ico
+- hebbian
+robot: sweeps/paradigms_robot
+base_seed: 0
