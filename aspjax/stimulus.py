@@ -134,6 +134,7 @@ class Sonar:
 
     kind: ClassVar[str] = "sonar"
     takes_distractors: ClassVar[bool] = True
+    takes_phases: ClassVar[bool] = True
     # the paper's Table 1; every CS to every US; Table 1's rows mirrored or shuffled across the sonars (ablations)
     named_sensitivities: ClassVar[tuple[str, ...]] = ("table1", "uniform", "table1_mirrored", "table1_shuffled")
 
@@ -224,6 +225,7 @@ class Bell:
 
     kind: ClassVar[str] = "bell"
     takes_distractors: ClassVar[bool] = False
+    takes_phases: ClassVar[bool] = False
     n_inputs: ClassVar[int] = 1
     named_sensitivities: ClassVar[tuple[str, ...]] = ("uniform",)  # BELL_UNIFORM_SENSITIVITY
     is_paper_setup: ClassVar[bool] = False  # the paper's Section 4 conditions the sonars

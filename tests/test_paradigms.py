@@ -126,7 +126,12 @@ def test_a_rule_of_ones_own_runs_through_the_battery_from_the_readme(capsys):
     text = (ROOT / "README.md").read_text()
     section = text[text.index("## The conditioning phenomena battery"):]
     code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
-    exec(compile(code, "README.md", "exec"), {})
+    from aspjax.plasticity import RULES
+
+    try:
+        exec(compile(code, "README.md", "exec"), {})
+    finally:
+        RULES.pop("delta_summed", None)  # the registry is the process's: leave it as the other tests expect it
     printed = capsys.readouterr().out
     assert re.search(r"delta_summed\s+blocking\s+shown", printed), printed
     assert re.search(r"delta_summed\s+latent_inhibition\s+absent", printed), printed
@@ -141,6 +146,16 @@ def test_the_committed_battery_reruns_byte_for_byte(tmp_path):
     for name in ("results.csv", "curves.csv", "paradigms.md", "effects.csv"):
         mine = (tmp_path / "out" / name).read_text().replace(str(ROOT) + "/", "")
         assert mine == (ROOT / "sweeps" / "paradigms" / name).read_text(), name
+
+
+def test_the_battery_config_round_trips_through_its_resolved_yaml(tmp_path):
+    from aspjax.config import to_plain
+    from aspjax.paradigms.battery import load_battery_config
+
+    config = load_battery_config(ROOT / "configs" / "paradigms.yaml")
+    (tmp_path / "r.yaml").write_text(yaml.safe_dump(to_plain(config), sort_keys=False))
+    assert load_battery_config(tmp_path / "r.yaml") == config
+    assert yaml.safe_load((ROOT / "sweeps" / "paradigms" / "resolved.yaml").read_text()) == {**to_plain(config), "rules": to_plain(config.entries)}
 
 
 def test_every_paradigms_source_is_in_the_references_of_docs_paradigms():

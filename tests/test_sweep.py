@@ -260,7 +260,7 @@ def test_resolved_config_round_trips(root, tmp_path):
     from aspjax.sweep import dump_config
 
     for path in sorted((root / "configs").glob("*.yaml")):
-        if path.name.startswith("tune_"):  # aspjax-tune's (tests/test_tune.py)
+        if path.name.startswith("tune_") or path.name == "paradigms.yaml":  # aspjax-tune's (tests/test_tune.py), aspjax-paradigms' (tests/test_paradigms.py)
             continue
         config = load_config(path)
         (tmp_path / "r.yaml").write_text(dump_config(config))

@@ -62,6 +62,8 @@ PARADIGMS: dict[str, Paradigm] = {p.name: p for p in (
              "Kamin 1969; Rescorla & Wagner 1972"),
     Paradigm("overshadowing", "Overshadowing (AB+, B weak, test B)", (((N, "AB+"),),), (((N, "B+"),),), "B", -1, SHOWN,
              "Pavlov 1927; Mackintosh 1976; Rescorla & Wagner 1972", salience=(("B", 0.4),)),
+    Paradigm("overshadowing_salient", "Overshadowing, the salient one (AB+, test A)", (((N, "AB+"),),), (((N, "A+"),),), "A", -1, SHOWN,
+             "reciprocal overshadowing, smaller for the salient stimulus: Mackintosh 1976; Rescorla & Wagner 1972", salience=(("B", 0.4),)),
     Paradigm("latent_inhibition", "Latent inhibition (A- pre-exposure)", (((N, "A-"),), ((SHORT, "A+"),)),
              (((N, "-"),), ((SHORT, "A+"),)), "A", -1, ABSENT, "Lubow & Moore 1959; RW's failure: Miller, Barnet & Grahame 1995"),
     Paradigm("conditioned_inhibition", "Conditioned inhibition (A+/AX-, test BX)", (((N, "A+"), (N, "AX-"), (N, "B+")),),

@@ -95,7 +95,7 @@ class SweepConfig:
         require(self.conditioned in STIMULI, "conditioned", f"has unknown value {self.conditioned!r}; valid: {', '.join(STIMULI)}")
         require(STIMULI[self.conditioned].takes_distractors or self.distractors.count == 0, "distractors",
                 f"are inputs added to the sonars; conditioned is {self.conditioned!r} (use count: 0)")
-        require(self.conditioned == "sonar" or not self.phases.active, "phases", f"are the sonars'; conditioned is {self.conditioned!r}")
+        require(STIMULI[self.conditioned].takes_phases or not self.phases.active, "phases", f"are the sonars'; conditioned is {self.conditioned!r}")
         require(self.phases.first_seconds <= self.duration, "phases", f"first_seconds must be at most duration = {self.duration:g} s")
         rows, named = self.stimulus.n_inputs, self.stimulus.named_sensitivities
         s = self.sensitivity

@@ -80,6 +80,7 @@ paradigms:
 - savings
 - blocking
 - overshadowing
+- overshadowing_salient
 - latent_inhibition
 - conditioned_inhibition
 - contingency_degradation
