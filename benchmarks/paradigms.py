@@ -3,8 +3,9 @@
     python benchmarks/paradigms.py [--config configs/paradigms.yaml] [--runs 3]
 
 Prints the time to build the schedules and train the networks, to trace and lower, to
-compile (apart), each of ``--runs`` runs of the compiled program, and the report's
-bootstrap, and the whole against the issue's target of 2 minutes. The persistent
+compile (apart), each of ``--runs`` runs of the compiled program, the report's bootstrap,
+each sensitivity run of the config (a battery of its own), and the whole against the
+issue's target of 2 minutes. The persistent
 compilation cache is off, so the compile time is a fresh compile's.
 """
 
@@ -54,13 +55,23 @@ def main() -> None:
     effects = effect_rows(rows.results(), config.base_seed, config.margin)
     t_report = time.perf_counter() - t0
     n_steps = int(steps.sum())
-    total = t_inputs + t_lower + t_compile + min(runs) + t_report
+    from aspjax.paradigms.battery import change_label, run_battery, varied
+
+    sensitivity = []
+    for changes in config.sensitivity or []:
+        t0 = time.perf_counter()
+        run = varied(config, changes)
+        effect_rows(run_battery(run).results(), run.base_seed, run.margin)
+        sensitivity.append((change_label(changes), time.perf_counter() - t0))
+    total = t_inputs + t_lower + t_compile + min(runs) + t_report + sum(t for _, t in sensitivity)
     print(f"{processor()}; {len(steps)} rows, {n_steps:,} rule steps, {len(effects)} effects")
     print(f"  schedules and {config.networks} networks trained: {t_inputs:6.2f} s")
     print(f"  trace and lower:                  {t_lower:6.2f} s")
     print(f"  compile (apart):                  {t_compile:6.2f} s")
     print(f"  run, {args.runs} times:                   " + ", ".join(f"{r:.2f}" for r in runs) + f" s ({n_steps / min(runs):,.0f} rule steps/s)")
     print(f"  report's bootstrap:               {t_report:6.2f} s")
+    for label, t in sensitivity:
+        print(f"  sensitivity run {label + ':':18s} {t:6.2f} s (its training, compile, run and bootstrap)")
     print(f"  the whole battery:                {total:6.2f} s (target: at most 120 s)")
 
 

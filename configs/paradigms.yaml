@@ -24,3 +24,10 @@ rules:
   - {kind: rescorla_wagner_s}
   - {kind: asp_touch_target}
 robot: sweeps/paradigms_robot  # the robot analogues (aspjax-sweep configs/paradigms_robot.yaml first)
+sensitivity:       # the details the literature leaves open, each changed alone (chosen with the defaults)
+  - {phase_length: 0.5}
+  - {phase_length: 2.0}
+  - {jitter: 0.0}
+  - {jitter: 0.4}
+  - {blank_steps: false}
+  - {hidden: 12}

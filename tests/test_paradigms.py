@@ -16,7 +16,8 @@ from aspjax.reports.paradigms import read_csv, report_lines, effect_rows
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SMALL = {"name": "small", "networks": 3, "seeds": 2, "train_steps": 600,
-         "rules": [{"kind": "rescorla_wagner"}, {"kind": "none", "rates": [0.0]}, {"kind": "asp", "rates": [0.1]}]}
+         "rules": [{"kind": "rescorla_wagner"}, {"kind": "none", "rates": [0.0]}, {"kind": "asp", "rates": [0.1]}],
+         "sensitivity": [{"jitter": 0.0}]}
 
 
 @pytest.fixture(scope="module")
@@ -88,13 +89,16 @@ def test_the_table_is_the_configs_output_and_bad_input_is_one_line(small_battery
 
     config, out = small_battery
     rows = effect_rows(read_csv(out / "results.csv"), 0, 5.0)
-    assert (out / "paradigms.md").read_text() == "\n".join(report_lines(rows, 5.0, 1, 3, 2))
+    varied = read_csv(out / "sensitivity.csv")
+    assert {r["changes"] for r in varied} == {"jitter 0"} and len(varied) == len(rows)  # the sensitivity run: every verdict again
+    assert (out / "paradigms.md").read_text() == "\n".join(report_lines(rows, 5.0, 1, 3, 2, varied=varied))
+    assert "| jitter 0 | " in (out / "paradigms.md").read_text()
     written = {f: (out / f).read_bytes() for f in ("paradigms.md", "effects.csv", "results.csv")}
     assert main([str(config), "--out", str(out), "--report-only", "--quiet"]) == 0
     assert {f: (out / f).read_bytes() for f in written} == written
     assert {"resolved.yaml", "results.csv", "curves.csv", "effects.csv", "paradigms.md", "paradigms.png"} <= {p.name for p in out.iterdir()}
     for bad, message in (({"rules": [{"kind": "nope"}]}, "unknown rule 'nope'"), ({"paradigms": ["blockin"]}, "unknown paradigm 'blockin'"),
-                         ({"networks": 1}, "networks")):
+                         ({"networks": 1}, "networks"), ({"sensitivity": [{"rules": []}]}, "key 'sensitivity' may change")):
         path = tmp_path / "bad.yaml"
         path.write_text(yaml.safe_dump({**SMALL, **bad}))
         capsys.readouterr()
@@ -111,7 +115,7 @@ def test_the_committed_report_is_its_results_output(tmp_path):
 
     committed = ROOT / "sweeps" / "paradigms"
     config = yaml.safe_load((committed / "resolved.yaml").read_text())
-    for name in ("results.csv", "curves.csv"):
+    for name in ("results.csv", "curves.csv", "sensitivity.csv"):
         shutil.copy(committed / name, tmp_path / name)
     write_report(tmp_path, config["base_seed"], config["margin"], config["report_rate"], config["networks"], config["seeds"],
                  str(ROOT / config["robot"]))
@@ -143,7 +147,7 @@ def test_the_committed_battery_reruns_byte_for_byte(tmp_path):
     from aspjax.commands.paradigms import main
 
     assert main([str(ROOT / "configs" / "paradigms.yaml"), "--out", str(tmp_path / "out"), "--quiet"]) == 0
-    for name in ("results.csv", "curves.csv", "paradigms.md", "effects.csv"):
+    for name in ("results.csv", "curves.csv", "sensitivity.csv", "paradigms.md", "effects.csv"):
         mine = (tmp_path / "out" / name).read_text().replace(str(ROOT) + "/", "")
         assert mine == (ROOT / "sweeps" / "paradigms" / name).read_text(), name
 

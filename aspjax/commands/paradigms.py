@@ -1,6 +1,7 @@
 """``aspjax-paradigms CONFIG``: the conditioning phenomena battery (docs/paradigms.md).
 
     aspjax-paradigms configs/paradigms.yaml [--networks N] [--seeds S] [--out DIR] [--report-only] [--quiet]
+        [--compile-cache DIR | --no-compile-cache] [--native-math]
 
 Every rule of the config (default: every registered rule) x every paradigm x its rates x
 the trained networks x the noise seeds runs as one jitted program (aspjax.paradigms);
@@ -9,9 +10,10 @@ rate, paradigm, group, network and seed), curves.csv (the figure's mean curves),
 effects.csv, paradigms.md and paradigms.png (aspjax.reports.paradigms), and an
 uncommitted run.txt (processor and timings). Where the config's ``robot`` folder holds
 the robot analogues' study (``aspjax-sweep configs/paradigms_robot.yaml``), their
-effects are robot.csv and a column of paradigms.md. ``--report-only`` rewrites
-the report from results.csv and curves.csv. Exit 2 on bad input, also while another
-run holds the folder.
+effects are robot.csv and a column of paradigms.md. The config's ``sensitivity`` runs
+(each a battery with one detail changed) go to sensitivity.csv and a section of
+paradigms.md. ``--report-only`` rewrites the report from results.csv, curves.csv and
+sensitivity.csv. Exit 2 on bad input, also while another run holds the folder.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ import time
 import numpy as np
 import yaml
 
-from aspjax.commands.common import CliParser, command_error, write_run_file
+from aspjax.commands.common import CliParser, add_compile_arguments, command_error, from_compile_arguments, write_run_file
 
 PROG = "aspjax-paradigms"
 
@@ -55,6 +57,24 @@ def write_rows(out: pathlib.Path, config, rows) -> None:
     write_csv(out / "curves.csv", CURVE_COLUMNS, curve_rows)
 
 
+def write_sensitivity(out: pathlib.Path, config, log) -> None:
+    """sensitivity.csv: each of the config's ``sensitivity`` runs, a battery of its own with
+    one detail changed, and its verdicts (aspjax.reports.paradigms.sensitivity_lines)."""
+    from aspjax.paradigms.battery import change_label, run_battery, varied
+    from aspjax.reports.paradigms import SENSITIVITY_COLUMNS, effect_rows, write_csv
+
+    (out / "sensitivity.csv").unlink(missing_ok=True)
+    rows = []
+    for changes in config.sensitivity or []:
+        run = varied(config, changes)
+        effects = effect_rows(run_battery(run).results(), run.base_seed, run.margin)
+        rows += [(change_label(changes), r["rule"], f"{r['rate']:g}", r["paradigm"], f"{r['effect']:.4g}", f"{r['low99']:.4g}",
+                  f"{r['high99']:.4g}", r["verdict"]) for r in effects]
+        log(f"sensitivity: {change_label(changes)}")
+    if rows:
+        write_csv(out / "sensitivity.csv", SENSITIVITY_COLUMNS, rows)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = CliParser(prog=PROG, description="Every plasticity rule through the canonical Pavlovian paradigms, as one jitted program.")
     parser.add_argument("config", help="battery YAML, e.g. configs/paradigms.yaml")
@@ -63,6 +83,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", help="output folder (default sweeps/<config name>/)")
     parser.add_argument("--report-only", action="store_true", help="rewrite the report from the folder's results.csv and curves.csv")
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
+    add_compile_arguments(parser)
     args = parser.parse_args(argv)
 
     from aspjax.config import ConfigError, to_plain, with_changes
@@ -92,6 +113,8 @@ def main(argv: list[str] | None = None) -> int:
             from aspjax import numerics
             from aspjax.paradigms.battery import run_battery
 
+            from_compile_arguments(args)
+
             n_rows = sum(len(e.rates) for e in config.entries) * len(config.paradigms) * 2 * config.networks * config.seeds
             _log(args.quiet, f"{PROG}: {len(config.entries)} rules x {len(config.paradigms)} paradigms x 2 groups x their rates x "
                              f"{config.networks} networks x {config.seeds} seeds = {n_rows} rows, one program")
@@ -99,6 +122,7 @@ def main(argv: list[str] | None = None) -> int:
             (out / "resolved.yaml").unlink(missing_ok=True)  # a finished run has one; an interrupted one none
             rows = run_battery(config, on_stage=lambda stage: _log(args.quiet, f"  {stage} ({time.perf_counter() - t0:.1f} s)"))
             write_rows(out, config, rows)
+            write_sensitivity(out, config, lambda text: _log(args.quiet, f"  {text} ({time.perf_counter() - t0:.1f} s)"))
             simulated = time.perf_counter() - t0
             _log(args.quiet, f"  writing the report ({simulated:.1f} s)")
             report()
@@ -108,7 +132,7 @@ def main(argv: list[str] | None = None) -> int:
     except FolderBusy as err:
         return command_error(PROG, err)
     print(f"wrote {out}/: resolved.yaml results.csv curves.csv effects.csv paradigms.md paradigms.png"
-          + (" robot.csv" if (out / "robot.csv").is_file() else ""))
+          + "".join(f" {f}" for f in ("sensitivity.csv", "robot.csv") if (out / f).is_file()))
     return 0
 
 

@@ -68,10 +68,13 @@ class BatteryConfig:
     hidden: int = 6  # tanh units
     train_steps: int = 1500  # full-batch Adam steps on the US alone
     jitter: float = 0.2  # intensities vary in [1 - jitter, 1] x salience
+    phase_length: float = 1.0  # every phase's trial counts x this (aspjax/paradigms/schedules.py: 30 and 5)
+    blank_steps: bool = True  # each trial's presentation step followed by a blank one (the inter-trial interval)
     margin: float = 5.0  # % of the unconditioned response: a smaller effect is "absent"
     report_rate: int = 1  # which of each rule's rates the main table shows (0-based; clipped to the grid)
     figure_rules: tuple[str, ...] = ("asp", "rescorla_wagner", "ico")
     robot: str = ""  # the robot analogues' study folder (configs/paradigms_robot.yaml), reported beside the battery
+    sensitivity: Any = None  # a list of mappings of changes (e.g. {jitter: 0.0}): each a battery of its own, its verdicts compared
     base_seed: int = 0
 
     def __post_init__(self):
@@ -85,6 +88,9 @@ class BatteryConfig:
         require(0.0 <= self.jitter < 1.0, "jitter", f"must be in [0, 1), got {self.jitter!r}")
         require(0.0 <= self.margin <= 100.0, "margin", f"must be in [0, 100] %, got {self.margin!r}")
         require(self.report_rate >= 0, "report_rate", f"must be >= 0, got {self.report_rate!r}")
+        require(0.1 <= self.phase_length <= 10.0, "phase_length", f"must be in [0.1, 10], got {self.phase_length!r}")
+        require(self.sensitivity is None or (isinstance(self.sensitivity, list) and all(isinstance(c, dict) and c for c in self.sensitivity)),
+                "sensitivity", "must be a list of mappings of keys to change, e.g. [{jitter: 0.0}]")
         names = [r.name for r in self.entries]
         require(len(set(names)) == len(names), "rules", f"names a rule twice: {names} (give one a label)")
 
@@ -98,8 +104,30 @@ class BatteryConfig:
 
 
 def load_battery_config(path: str | pathlib.Path) -> BatteryConfig:
-    """configs/paradigms.yaml -> :class:`BatteryConfig`; :class:`ConfigError` in one line."""
-    return decode(BatteryConfig, read_yaml(path), where=str(path))
+    """configs/paradigms.yaml -> :class:`BatteryConfig`; :class:`ConfigError` in one line
+    (a sensitivity run's changes are checked too)."""
+    config = decode(BatteryConfig, read_yaml(path), where=str(path))
+    for changes in config.sensitivity or []:
+        varied(config, changes, where=str(path))
+    return config
+
+
+#: What a sensitivity run may change: the details of the battery, not what it compares.
+SENSITIVITY_KEYS = ("phase_length", "blank_steps", "jitter", "hidden", "train_steps")
+
+
+def varied(config: BatteryConfig, changes: dict, where: str = "config") -> BatteryConfig:
+    """``config`` with one sensitivity run's ``changes`` (keys of :data:`SENSITIVITY_KEYS`)."""
+    bad = set(changes) - set(SENSITIVITY_KEYS)
+    if bad:
+        raise ConfigError(f"{where}: key 'sensitivity' may change {', '.join(SENSITIVITY_KEYS)}, not {sorted(bad)}")
+    raw = {k: v for k, v in dataclasses.asdict(config).items() if k not in ("rules", "sensitivity")}
+    return decode(BatteryConfig, {**raw, "rules": [dataclasses.asdict(r) for r in config.rules], **changes}, where=f"{where} (sensitivity {changes})")
+
+
+def change_label(changes: dict) -> str:
+    """``{jitter: 0.0}`` -> ``jitter 0``."""
+    return ", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {str(v).lower()}" for k, v in changes.items())
 
 
 def train_response_network(key: jax.Array, hidden: int, steps: int) -> Params:
@@ -182,7 +210,7 @@ class BatteryRows:
 def battery_rows(config: BatteryConfig) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
     """The rows' identities and their inputs (host arrays), rules in the config's order."""
     groups, ids, inputs = ("experimental", "control"), [], []
-    schedules = {(p, g, n, s): schedule(PARADIGMS[p], g, n, s, config.base_seed, config.jitter)
+    schedules = {(p, g, n, s): schedule(PARADIGMS[p], g, n, s, config.base_seed, config.jitter, config.phase_length, config.blank_steps)
                  for p in config.paradigms for g in groups for n in range(config.networks) for s in range(config.seeds)}
     length = max(len(u) for _, u in schedules.values())
     for entry in config.entries:

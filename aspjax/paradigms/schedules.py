@@ -108,9 +108,11 @@ def phase_bounds(phases: tuple[Phase, ...]) -> list[int]:
     return list(np.cumsum([sum(n for n, _ in phase) for phase in phases])[:-1])
 
 
-def schedule(paradigm: Paradigm, group: str, network: int, seed: int, base_seed: int = 0, jitter: float = 0.2) -> tuple[np.ndarray, np.ndarray]:
+def schedule(paradigm: Paradigm, group: str, network: int, seed: int, base_seed: int = 0, jitter: float = 0.2,
+             phase_length: float = 1.0, blank_steps: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """One group's steps for one network and noise seed: conditioned inputs (T, q) and the
-    US (T,), T = 2 x its trials.
+    US (T,), T = 2 x its trials (its trials without ``blank_steps``). ``phase_length``
+    scales every trial count (at least 1 each): the sensitivity runs' other phase lengths.
 
     A phase's draws (trial order, intensities) come from (``base_seed``, paradigm,
     ``network``, ``seed``, phase) alone, and the group too where the groups differ
@@ -124,10 +126,10 @@ def schedule(paradigm: Paradigm, group: str, network: int, seed: int, base_seed:
     for index, phase in enumerate(paradigm.groups()[group]):
         own = zlib.crc32(group.encode()) if index in paradigm.differs else 0
         rng = np.random.default_rng([int(base_seed), zlib.crc32(paradigm.name.encode()), int(network), int(seed), index, own])
-        tokens = [token for n, token in phase for _ in range(n)]
+        tokens = [token for n, token in phase for _ in range(max(1, round(n * phase_length)))]
         for i in rng.permutation(len(tokens)):
             stimuli, us = parse_trial(tokens[i])
             c = np.maximum(stimulus_vector(stimuli, salience), context)
-            steps_c += [c * rng.uniform(1.0 - jitter, 1.0, len(STIMULI)).astype(np.float32), np.zeros(len(STIMULI), np.float32)]
-            steps_u += [np.float32(rng.uniform(1.0 - jitter, 1.0)) if us else np.float32(0.0), np.float32(0.0)]
+            steps_c += [c * rng.uniform(1.0 - jitter, 1.0, len(STIMULI)).astype(np.float32)] + [np.zeros(len(STIMULI), np.float32)] * blank_steps
+            steps_u += [np.float32(rng.uniform(1.0 - jitter, 1.0)) if us else np.float32(0.0)] + [np.float32(0.0)] * blank_steps
     return np.stack(steps_c), np.asarray(steps_u, np.float32)

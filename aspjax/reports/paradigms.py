@@ -124,6 +124,27 @@ def robot_lines(rows: list[dict], folder: str) -> list[str]:
     return out
 
 
+SENSITIVITY_COLUMNS = ("changes", "rule", "rate", "paradigm", "effect", "low99", "high99", "verdict")
+
+
+def sensitivity_lines(rows: list[dict], varied: list[dict]) -> list[str]:
+    """paradigms.md's section on the details: per sensitivity run (sensitivity.csv's rows),
+    how many verdicts differ from the battery's, and which."""
+    base = {(r["rule"], float(r["rate"]), r["paradigm"]): r["verdict"] for r in rows}
+    runs: dict[str, list[dict]] = {}
+    for r in varied:
+        runs.setdefault(r["changes"], []).append(r)
+    out = ["## How the verdicts move with the details", "",
+           "Each detail the literature leaves open, changed one at a time (the config's `sensitivity:` runs; sensitivity.csv): "
+           "how many of the verdicts (every rule, rate and paradigm) differ from the table's, and which.", "",
+           "| changed | verdicts that differ | which (rule @ rate, paradigm: from -> to) |", "|---|---|---|"]
+    for changes, these in runs.items():
+        moved = [f"{r['rule']} @ {rate_str(r['rate'])}, {r['paradigm'].replace('_', ' ')}: {base[r['rule'], float(r['rate']), r['paradigm']]} -> {r['verdict']}"
+                 for r in these if base.get((r["rule"], float(r["rate"]), r["paradigm"])) != r["verdict"]]
+        out.append(f"| {changes} | {len(moved)} of {len(these)} | {'; '.join(moved) or '-'} |")
+    return out + [""]
+
+
 def _reported(rows: list[dict], report_rate: int) -> dict[tuple[str, str], dict]:
     """(rule, paradigm) -> the row at the rule's ``report_rate``-th rate (clipped)."""
     rates: dict[str, set[float]] = {}
@@ -170,7 +191,7 @@ def definition_lines(paradigms: list[str]) -> list[str]:
 
 
 def report_lines(rows: list[dict], margin: float, report_rate: int, networks: int, seeds: int, robot: list[dict] | None = None,
-                 robot_folder: str = "") -> list[str]:
+                 robot_folder: str = "", varied: list[dict] | None = None) -> list[str]:
     """paradigms.md."""
     reported = _reported(rows, report_rate)
     rules = list(dict.fromkeys(r["rule"] for r in rows))
@@ -207,6 +228,8 @@ def report_lines(rows: list[dict], margin: float, report_rate: int, networks: in
     for other in (margin / 2, margin * 2):
         changed = sum(paradigm_verdict(PARADIGMS[r["paradigm"]].expected, r["effect"], r["low99"], r["high99"], other) != r["verdict"] for r in rows)
         out.append(f"- margin {other:g} instead of {margin:g}: {changed} change.")
+    if varied:
+        out += ["", *sensitivity_lines(rows, varied)]
     if robot:
         out += ["", *robot_lines(robot, robot_folder)]
     out += ["", "## Every rate", "", "| rule | rate | " + " | ".join(p.replace("_", " ") for p in paradigms) + " |", "|---|---|" + "---|" * len(paradigms)]
@@ -249,9 +272,9 @@ def plot_curves(curves: list[dict], path: pathlib.Path) -> None:
 
 def write_report(folder: str | pathlib.Path, base_seed: int, margin: float, report_rate: int, networks: int, seeds: int,
                  robot_folder: str = "") -> list[dict]:
-    """effects.csv, paradigms.md and paradigms.png of ``folder`` from its results.csv and
-    curves.csv, and robot.csv from the robot analogues' trials.csv in ``robot_folder``
-    (where given and present); returns the effect rows."""
+    """effects.csv, paradigms.md and paradigms.png of ``folder`` from its results.csv,
+    curves.csv and (where present) sensitivity.csv, and robot.csv from the robot analogues'
+    trials.csv in ``robot_folder`` (where given and present); returns the effect rows."""
     folder = pathlib.Path(folder)
     rows = effect_rows(read_csv(folder / "results.csv"), base_seed, margin)
     write_csv(folder / "effects.csv", EFFECT_COLUMNS, ([r[c] if isinstance(r[c], str) else f"{r[c]:.4g}" for c in EFFECT_COLUMNS] for r in rows))
@@ -260,6 +283,7 @@ def write_report(folder: str | pathlib.Path, base_seed: int, margin: float, repo
         robot = robot_rows(read_csv(pathlib.Path(robot_folder) / "trials.csv"), base_seed)
         columns = ("rule", "paradigm", "experimental", "control", "effect", "low", "high", "units", "verdict")
         write_csv(folder / "robot.csv", columns, ([r[c] if isinstance(r[c], (str, int)) else f"{r[c]:.4g}" for c in columns] for r in robot))
-    (folder / "paradigms.md").write_text("\n".join(report_lines(rows, margin, report_rate, networks, seeds, robot, robot_folder)))
+    varied = read_csv(folder / "sensitivity.csv") if (folder / "sensitivity.csv").is_file() else None
+    (folder / "paradigms.md").write_text("\n".join(report_lines(rows, margin, report_rate, networks, seeds, robot, robot_folder, varied)))
     plot_curves(read_csv(folder / "curves.csv"), folder / "paradigms.png")
     return rows

@@ -93,6 +93,8 @@ seeds: 4
 hidden: 6
 train_steps: 1500
 jitter: 0.2
+phase_length: 1.0
+blank_steps: true
 margin: 5.0
 report_rate: 1
 figure_rules:
@@ -102,4 +104,11 @@ figure_rules:
 - ico
 - hebbian
 robot: sweeps/paradigms_robot
+sensitivity:
+- phase_length: 0.5
+- phase_length: 2.0
+- jitter: 0.0
+- jitter: 0.4
+- blank_steps: false
+- hidden: 12
 base_seed: 0
