@@ -97,6 +97,13 @@ def test_the_table_is_the_configs_output_and_bad_input_is_one_line(small_battery
     assert main([str(config), "--out", str(out), "--report-only", "--quiet"]) == 0
     assert {f: (out / f).read_bytes() for f in written} == written
     assert {"resolved.yaml", "results.csv", "curves.csv", "effects.csv", "paradigms.md", "paradigms.png"} <= {p.name for p in out.iterdir()}
+    from aspjax.sweep.lock import FolderLock
+
+    with FolderLock(out, ".aspjax-paradigms.lock"):  # another run holds the folder: refused, nothing touched
+        capsys.readouterr()
+        assert main([str(config), "--out", str(out), "--quiet"]) == 2
+        assert "in use by a running aspjax-paradigms" in capsys.readouterr().err
+    assert {f: (out / f).read_bytes() for f in written} == written
     for bad, message in (({"rules": [{"kind": "nope"}]}, "unknown rule 'nope'"), ({"paradigms": ["blockin"]}, "unknown paradigm 'blockin'"),
                          ({"networks": 1}, "networks"), ({"sensitivity": [{"rules": []}]}, "key 'sensitivity' may change")):
         path = tmp_path / "bad.yaml"

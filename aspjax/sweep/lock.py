@@ -43,7 +43,8 @@ class FolderLock:
             os.close(fd)
             who = f"pid {holder.get('pid', '?')} on {holder.get('host', '?')}" if holder else "another process"
             since = f" since {holder['started']}" if holder and "started" in holder else ""
-            raise FolderBusy(f"{self.path.parent} is in use by a running aspjax-sweep ({who}{since}); wait for it or choose another --out") from None
+            tool = self.path.name.lstrip(".").split(".")[0].split("-of-")[0].rstrip("-0123456789")  # .aspjax-tune.lock -> aspjax-tune
+            raise FolderBusy(f"{self.path.parent} is in use by a running {tool} ({who}{since}); wait for it or choose another --out") from None
         self.previous = _read(fd)  # non-empty only if its holder died without releasing
         record = {"pid": os.getpid(), "host": socket.gethostname(), "started": time.strftime("%Y-%m-%d %H:%M:%S")}
         os.ftruncate(fd, 0)
