@@ -24,7 +24,7 @@ import jax.numpy as jnp
 import numpy as np
 import optax
 
-from aspjax.config import ConfigError, decode, read_yaml, require
+from aspjax.config import ConfigError, decode, read_yaml, require, to_plain
 from aspjax.numerics import jit_small, matvec
 from aspjax.paradigms.schedules import PARADIGMS, STIMULI, schedule, stimulus_vector
 from aspjax.plasticity import RULES, Synapses, clamp_net, net_bounds, target_weights
@@ -121,8 +121,8 @@ def varied(config: BatteryConfig, changes: dict, where: str = "config") -> Batte
     bad = set(changes) - set(SENSITIVITY_KEYS)
     if bad:
         raise ConfigError(f"{where}: key 'sensitivity' may change {', '.join(SENSITIVITY_KEYS)}, not {sorted(bad)}")
-    raw = {k: v for k, v in dataclasses.asdict(config).items() if k not in ("rules", "sensitivity")}
-    return decode(BatteryConfig, {**raw, "rules": [dataclasses.asdict(r) for r in config.rules], **changes}, where=f"{where} (sensitivity {changes})")
+    raw = {k: v for k, v in to_plain(config).items() if k != "sensitivity"}
+    return decode(BatteryConfig, {**raw, **changes}, where=f"{where} (sensitivity {changes})")
 
 
 def change_label(changes: dict) -> str:
@@ -155,11 +155,15 @@ def trained_networks(config: BatteryConfig) -> Params:
     return jit_small(jax.vmap(lambda k: train_response_network(k, config.hidden, config.train_steps)))(keys)
 
 
+def hidden_response(net: Params, w: jax.Array, c: jax.Array, u: jax.Array, lo: jax.Array, hi: jax.Array) -> jax.Array:
+    """The hidden activity (H,) to US ``u`` (1,) and CS ``c`` (q,) with conditioned weights
+    ``w``: Eq. 1's net input clamped (Eq. 9), through tanh."""
+    return hidden_activity(clamp_net(matvec(net.w1[:, :1], u) + matvec(w, c) + net.b1, lo, hi))
+
+
 def response(net: Params, w: jax.Array, c: jax.Array, u: jax.Array, lo: jax.Array, hi: jax.Array) -> jax.Array:
-    """The output (a scalar) to US ``u`` (1,) and CS ``c`` (q,) with conditioned weights
-    ``w``, the net input clamped (Eq. 9)."""
-    net_in = clamp_net(matvec(net.w1[:, :1], u) + matvec(w, c) + net.b1, lo, hi)  # Eq. 1
-    return output(net, hidden_activity(net_in))[0]
+    """The output (a scalar) to ``u`` and ``c`` with conditioned weights ``w`` (:func:`hidden_response`)."""
+    return output(net, hidden_response(net, w, c, u, lo, hi))[0]
 
 
 def run_row(kind: str, parameters: dict, net: Params, rate, cs, us, active, probe):
@@ -179,8 +183,7 @@ def run_row(kind: str, parameters: dict, net: Params, rate, cs, us, active, prob
     def step(state, inputs):
         c, u, on = inputs
         u = u[None]
-        hidden = hidden_activity(clamp_net(matvec(w_us, u) + matvec(state.w, c) + net.b1, lo, hi))
-        new = rule.update(state, u, c, hidden, synapses)
+        new = rule.update(state, u, c, hidden_response(net, state.w, c, u, lo, hi), synapses)
         state = jax.tree_util.tree_map(lambda a, b: jnp.where(on, a, b), new, state)
         return state, 100.0 * (response(net, state.w, probe, jnp.zeros(1), lo, hi) - baseline) / unconditioned
 
@@ -207,41 +210,37 @@ class BatteryRows:
         return [{**dict(zip(names, values)), "response": float(v)} for *values, v in zip(*self.columns.values(), self.final)]
 
 
-def battery_rows(config: BatteryConfig) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
-    """The rows' identities and their inputs (host arrays), rules in the config's order."""
-    groups, ids, inputs = ("experimental", "control"), [], []
-    schedules = {(p, g, n, s): schedule(PARADIGMS[p], g, n, s, config.base_seed, config.jitter, config.phase_length, config.blank_steps)
-                 for p in config.paradigms for g in groups for n in range(config.networks) for s in range(config.seeds)}
-    length = max(len(u) for _, u in schedules.values())
-    for entry in config.entries:
-        for rate in entry.rates:
-            for p in config.paradigms:
-                paradigm = PARADIGMS[p]
-                for g in groups:
-                    for n in range(config.networks):
-                        for s in range(config.seeds):
-                            cs, us = schedules[p, g, n, s]
-                            pad = length - len(us)
-                            ids.append((entry.name, rate, p, g, n, s, len(us)))
-                            inputs.append((np.pad(cs, ((0, pad), (0, 0))), np.pad(us, (0, pad)), np.arange(length) < len(us),
-                                           stimulus_vector(paradigm.test, dict(paradigm.salience))))
-    names = ("rule", "rate", "paradigm", "group", "network", "seed", "steps")
-    columns = {name: np.array([row[i] for row in ids]) for i, name in enumerate(names)}
-    cs, us, active, probe = (np.stack([row[i] for row in inputs]) for i in range(4))
-    return columns, {"cs": cs, "us": us, "active": active, "probe": probe}
+def battery_rows(config: BatteryConfig) -> tuple[dict[str, np.ndarray], np.ndarray, dict[str, np.ndarray]]:
+    """The rows' identity columns (rules in the config's order), each row's index into the
+    schedule table, and the table: every (paradigm, group, network, seed)'s steps, padded
+    to the longest, once (``cs``, ``us``, ``active``, and ``probe``, its test stimulus)."""
+    groups = ("experimental", "control")
+    keys = [(p, g, n, s) for p in config.paradigms for g in groups for n in range(config.networks) for s in range(config.seeds)]
+    steps = [schedule(PARADIGMS[p], g, n, s, config.base_seed, config.jitter, config.phase_length, config.blank_steps) for p, g, n, s in keys]
+    length = max(len(u) for _, u in steps)
+    table = {"cs": np.stack([np.pad(cs, ((0, length - len(us)), (0, 0))) for cs, us in steps]),
+             "us": np.stack([np.pad(us, (0, length - len(us))) for _, us in steps]),
+             "active": np.stack([np.arange(length) < len(us) for _, us in steps]),
+             "probe": np.stack([stimulus_vector(PARADIGMS[p].test, dict(PARADIGMS[p].salience)) for p, *_ in keys])}
+    rows = [(entry.name, rate, k, i) for entry in config.entries for rate in entry.rates for i, k in enumerate(keys)]
+    columns = {"rule": np.array([r[0] for r in rows]), "rate": np.array([r[1] for r in rows]),
+               **{name: np.array([r[2][j] for r in rows]) for j, name in enumerate(("paradigm", "group", "network", "seed"))},
+               "steps": np.array([len(steps[r[3]][1]) for r in rows])}
+    return columns, np.array([r[3] for r in rows], np.int32), table
 
 
 def battery_program(config: BatteryConfig):
-    """``program(networks, rates, network_index, cs, us, active, probe) -> curves``: every
-    rule's rows (the arguments are tuples, one entry per rule) as one jitted program."""
+    """``program(networks, table, rates, network_index, schedule_index) -> curves``: every
+    rule's rows (the last three arguments are tuples, one entry per rule; a row's network
+    and schedule are gathered from ``networks`` and ``table`` by index) as one jitted program."""
     kinds = [(entry.kind, resolve_parameters(entry.kind, entry.parameters)) for entry in config.entries]
 
-    def program(networks, rates, network_index, cs, us, active, probe):
+    def program(networks, table, rates, network_index, schedule_index):
         curves = []
-        for (kind, parameters), *args in zip(kinds, rates, network_index, cs, us, active, probe):
-            rate, index, *rest = args
-            nets = jax.tree_util.tree_map(lambda x: x[index], networks)
-            curves.append(jax.vmap(lambda n, r, *a: run_row(kind, parameters, n, r, *a))(nets, rate, *rest))
+        for (kind, parameters), rate, net_index, index in zip(kinds, rates, network_index, schedule_index):
+            nets = jax.tree_util.tree_map(lambda x: x[net_index], networks)
+            rows = [table[k][index] for k in ("cs", "us", "active", "probe")]
+            curves.append(jax.vmap(lambda n, r, *a: run_row(kind, parameters, n, r, *a))(nets, rate, *rows))
         return tuple(curves)
 
     return jax.jit(program)
@@ -249,11 +248,10 @@ def battery_program(config: BatteryConfig):
 
 def battery_inputs(config: BatteryConfig) -> tuple[dict[str, np.ndarray], tuple]:
     """The rows' identity columns and the program's arguments (networks trained)."""
-    columns, inputs = battery_rows(config)
-    split = np.cumsum([len(entry.rates) * len(config.paradigms) * 2 * config.networks * config.seeds for entry in config.entries])[:-1]
-    per_rule = lambda x: tuple(jnp.asarray(part) for part in np.split(x, split))
-    args = (trained_networks(config), per_rule(columns["rate"].astype(np.float32)), per_rule(columns["network"].astype(np.int32)),
-            *(per_rule(inputs[k]) for k in ("cs", "us", "active", "probe")))
+    columns, schedule_index, table = battery_rows(config)
+    per_rule = lambda x: tuple(jnp.asarray(x[columns["rule"] == entry.name]) for entry in config.entries)
+    args = (trained_networks(config), {k: jnp.asarray(v) for k, v in table.items()}, per_rule(columns["rate"].astype(np.float32)),
+            per_rule(columns["network"].astype(np.int32)), per_rule(schedule_index))
     return columns, args
 
 

@@ -25,8 +25,8 @@ import numpy as np
 from aspjax.columns import rate_str
 from aspjax.figure import subplots
 from aspjax.paradigms.schedules import ABSENT, OPPOSITE, PARADIGMS, SHOWN, phase_bounds
-from aspjax.reports.statistics import (CONFIDENCE, NO_EFFECT_MARGIN, RESAMPLES, VERDICT_CONFIDENCE, percentile_interval, resample_arms,
-                                      stream)
+from aspjax.reports.statistics import (CONFIDENCE, NO_EFFECT_MARGIN, RESAMPLES, VERDICT_CONFIDENCE, percentile_interval,
+                                      pooled_statistic, resample_arms, stream)
 
 RESULT_COLUMNS = ("rule", "rate", "paradigm", "group", "network", "seed", "response")
 CURVE_COLUMNS = ("rule", "rate", "paradigm", "group", "trial", "response")
@@ -71,7 +71,7 @@ def effect_rows(results: list[dict], base_seed: int, margin: float, n_resamples:
     for (rule, rate, paradigm), arms in groups.items():
         networks = sorted(arms["experimental"])
         values = [[np.asarray(arms[g][n]) for n in networks] for g in ("experimental", "control")]
-        means = [float(np.mean(np.concatenate(v))) for v in values]
+        means = [float(m) for m in pooled_statistic(values)]
         point = means[0] - means[1]
         replicates = resample_arms(values, stream(base_seed, "paradigms", rule, rate, paradigm), n_resamples)
         effect = replicates[:, 0] - replicates[:, 1]
@@ -98,7 +98,7 @@ def robot_rows(trials: list[dict], base_seed: int, n_resamples: int = RESAMPLES)
     for (rule, paradigm), arms in values.items():
         starts = sorted(arms["experimental"])
         data = [[np.asarray(arms[g][u]) for u in starts] for g in ("experimental", "control")]
-        means = [float(np.mean(np.concatenate(d))) for d in data]
+        means = [float(m) for m in pooled_statistic(data)]
         change = lambda e, c: np.where(c > 0, 100.0 * (e / np.where(c > 0, c, 1.0) - 1.0), np.where(e > 0, np.inf, 0.0))
         point = float(change(np.float64(means[0]), np.float64(means[1])))
         replicates = resample_arms(data, stream(base_seed, "paradigms robot", rule, paradigm), n_resamples)

@@ -13,6 +13,7 @@ import fcntl
 import json
 import os
 import pathlib
+import re
 import socket
 import time
 
@@ -43,7 +44,7 @@ class FolderLock:
             os.close(fd)
             who = f"pid {holder.get('pid', '?')} on {holder.get('host', '?')}" if holder else "another process"
             since = f" since {holder['started']}" if holder and "started" in holder else ""
-            tool = self.path.name.lstrip(".").split(".")[0].split("-of-")[0].rstrip("-0123456789")  # .aspjax-tune.lock -> aspjax-tune
+            tool = re.match(r"\.?(aspjax-[a-z]+)", self.path.name).group(1)  # .aspjax-sweep-0-of-2.lock -> aspjax-sweep
             raise FolderBusy(f"{self.path.parent} is in use by a running {tool} ({who}{since}); wait for it or choose another --out") from None
         self.previous = _read(fd)  # non-empty only if its holder died without releasing
         record = {"pid": os.getpid(), "host": socket.gethostname(), "started": time.strftime("%Y-%m-%d %H:%M:%S")}
