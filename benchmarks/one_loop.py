@@ -60,6 +60,8 @@ def make_one_loop_chunk_fn(trial, record_every: int, block: int, sharding):
                     return jax.tree_util.tree_map(lambda t, x: jax.lax.dynamic_update_index_in_dim(t, x, i // record_every, 0),
                                                   traces, sample_of(last, c[1]))
 
+                if not records:  # a chunk of tail steps only (the tune's training runs)
+                    return (c, traces), None
                 ends_record = (i % record_every == record_every - 1) & (i < records * record_every)
                 return (c, jax.lax.cond(ends_record, write, lambda t: t, traces)), None
 
