@@ -12,8 +12,9 @@ Use these on the small axes of the per-step code.
 training the touch reflex, trial params and keys, the association columns of trials.csv).
 
 **Portable math** (docs/metrics.md, Reproducibility): the same config gives the same bytes
-on the project's AVX-512 (Intel Skylake-SP) and AVX2 (AMD EPYC) processors. Two things
-differed, measured by compiling for each instruction set on one AVX-512 machine:
+on the project's AVX-512 (Intel Xeons, an AMD EPYC) and AVX2 (an AMD EPYC) processors.
+Three things differed, the first two measured by compiling for each instruction set on
+one AVX-512 machine, the third by capping oneDNN on one:
 
 - the optimised machine code of the small programs (XLA always lets LLVM contract
   ``a * b + c`` into one FMA, and vectorises differently per instruction set), which
@@ -21,7 +22,11 @@ differed, measured by compiling for each instruction set on one AVX-512 machine:
 - the dynamic drive's rollout (38 of 450 paper_dynamic rows; the kinematic drive's
   rollouts agreed): XLA is capped at the AVX2 instruction set for the whole process
   (:func:`configure_process`, ``--xla_cpu_max_isa=AVX2``, which XLA reads once, when its
-  CPU backend starts; passed per computation it is accepted and ignored).
+  CPU backend starts; passed per computation it is accepted and ignored);
+- the target weights w'' of dense sensitivity matrices (the tune's; 449 of its 2,700
+  held-out trials): XLA hands that dot to oneDNN, which picks its kernel by the
+  processor past XLA's cap, so oneDNN is capped at AVX2 too (``ONEDNN_MAX_CPU_ISA``, set
+  by :func:`configure_process` with XLA's cap).
 
 ``ASPJAX_NATIVE_MATH=1`` in the environment (or ``aspjax-sweep --native-math``) leaves
 the instruction set to XLA: a faster or slower program per processor, and outputs that say

@@ -48,14 +48,21 @@ def processor() -> str:
 #: The instruction set every processor of the project has (x86-64 with AVX2 and FMA).
 PORTABLE_ISA = "AVX2"
 _ISA_FLAG = "--xla_cpu_max_isa="
+#: The oneDNN library, to which XLA's CPU backend hands some dots (the target weights of
+#: Eq. 5 at 32 hidden units: ``trial._network_arrays``), picks its kernels by the processor
+#: at run time, past XLA's cap; its own cap is this variable, read when it first runs.
+#: Without it the AVX-512 and the AVX2 kernels sum those dots in other orders
+#: (docs/metrics.md, Reproducibility: 449 of the tune's 2,700 held-out trials).
+_ONEDNN_ISA_VARIABLE = "ONEDNN_MAX_CPU_ISA"
 
 
 def configure_process(native: bool | None = None) -> bool:
     """Cap XLA's CPU instruction set at :data:`PORTABLE_ISA` for this process (append it to
-    ``XLA_FLAGS``, where the last value wins over a user's), or with ``native`` remove that
-    cap again; ``native=None`` reads ``ASPJAX_NATIVE_MATH``. Effective only before JAX
-    starts its CPU backend (the first computation); called when ``aspjax.sim`` is imported
-    and by the CLIs' ``--native-math``. Returns whether it could still act."""
+    ``XLA_FLAGS``, where the last value wins over a user's, and set oneDNN's own cap,
+    ``ONEDNN_MAX_CPU_ISA``, over a user's), or with ``native`` remove both caps again;
+    ``native=None`` reads ``ASPJAX_NATIVE_MATH``. Effective only before JAX starts its CPU
+    backend (the first computation); called when ``aspjax.sim`` is imported and by the
+    CLIs' ``--native-math``. Returns whether it could still act."""
     import os
 
     if native is None:
@@ -70,6 +77,9 @@ def configure_process(native: bool | None = None) -> bool:
         flags.pop()
     if not native:
         flags.append(ours)
+        os.environ[_ONEDNN_ISA_VARIABLE] = PORTABLE_ISA
+    elif os.environ.get(_ONEDNN_ISA_VARIABLE) == PORTABLE_ISA:
+        del os.environ[_ONEDNN_ISA_VARIABLE]
     os.environ["XLA_FLAGS"] = " ".join(flags)
     return True
 

@@ -16,6 +16,7 @@ here, two CPU devices, reproduced all 450 rows and every file byte for byte). So
 """
 
 import csv
+import os
 import pathlib
 import subprocess
 import sys
@@ -53,6 +54,53 @@ def _check(name: str, fresh: dict, committed: dict) -> None:
     report = "\n".join(f"  {key}: ours {row}\n  {' ' * len(str(key))}  committed {old}" for key, row, old in differing[:6])
     assert not differing, (f"{len(differing)} of {len(fresh)} rows of sweeps/{name}/trials.csv differ on this processor "
                            f"(model name {processor[0]!r}, model {processor[1]}):\n{report}")
+
+
+#: sha256 of w'' = w_us S^T (Eq. 5) for :func:`_dense_cases`, as the engine computes it in
+#: portable math (oneDNN capped at AVX2: aspjax.processor); uncapped, an AVX-512 processor
+#: gets 6cfc3b53... (AMD EPYC family 26 model 2, 2026-12-20).
+DENSE_TARGET_WEIGHTS_SHA256 = "9d8fa0b0f60ea7964c8dfe4ee2eafe01ad3913405a762f6e3f81905f29333635"
+
+
+def _dense_cases():
+    """20 pairs of (32 hidden x 5 touch) weights and dense (16 x 5) sensitivities: the
+    trial's padded hidden size, where the library dot's summation order shows."""
+    import numpy as np
+
+    rng = np.random.default_rng(0)
+    return [(rng.normal(size=(32, 5)).astype(np.float32), rng.uniform(0.01, 1.0, size=(16, 5)).astype(np.float32)) for _ in range(20)]
+
+
+def test_a_dense_matrix_has_the_committed_target_weights_on_this_processor():
+    """The dot that parted the AVX-512 from the AVX2 processors on the tune's dense matrices
+    (XLA hands it to oneDNN, which chose its kernel by the processor past XLA's cap): under
+    portable math every processor computes the same bytes."""
+    import hashlib
+    import os
+
+    import numpy as np
+
+    from aspjax import numerics
+    from aspjax.plasticity import target_weights
+
+    assert numerics.math_mode() == "portable" and os.environ.get("ONEDNN_MAX_CPU_ISA") == "AVX2"
+    program = numerics.jit_small(target_weights)  # as trial._network_arrays compiles it
+    digest = hashlib.sha256(b"".join(np.asarray(program(w, s)).tobytes() for w, s in _dense_cases())).hexdigest()
+    processor = _processor()
+    assert digest == DENSE_TARGET_WEIGHTS_SHA256, (f"w'' of a dense matrix differs on this processor (model name {processor[0]!r}, "
+                                                   f"model {processor[1]}): {digest}")
+
+
+def test_native_math_lifts_the_onednn_cap_it_set(monkeypatch):
+    from aspjax import processor
+
+    monkeypatch.delenv("ONEDNN_MAX_CPU_ISA", raising=False)
+    monkeypatch.setenv("XLA_FLAGS", os.environ.get("XLA_FLAGS", ""))  # restored after the test
+    monkeypatch.setattr(processor, "_backend_started", lambda: False)  # as before JAX starts
+    processor.configure_process(native=False)
+    assert os.environ["ONEDNN_MAX_CPU_ISA"] == "AVX2" and os.environ["XLA_FLAGS"].endswith("--xla_cpu_max_isa=AVX2")
+    processor.configure_process(native=True)
+    assert "ONEDNN_MAX_CPU_ISA" not in os.environ and "--xla_cpu_max_isa=AVX2" not in os.environ["XLA_FLAGS"]
 
 
 def test_the_paper_sweeps_first_seeds_are_the_committed_rows_on_this_processor(tmp_path):
