@@ -6,7 +6,8 @@ Compiles one block-step of the paper sweep (``vmap`` of ``aspjax.trial.measured_
 ``--block`` trials, as the chunk program runs it, with the engine's compiler options and
 its unrolled small Cholesky), and the physics alone (``Env.step``) and ``mjx.step`` alone
 the same way, and prints XLA's own cost analysis of each optimized program per env-step:
-floating-point operations, transcendental functions and bytes read and written. Beside the
+floating-point operations, transcendental functions and bytes read and written; and the
+sensors alone (``Env.sense``). Beside the
 measured cost of a step (core-microseconds, benchmarks/profile_step.py and the sweep's
 ``done:`` line) this says how far the engine is from its arithmetic: at a few GFLOP/s per
 core, one microsecond holds thousands of flops.
@@ -68,6 +69,7 @@ def main() -> None:
         "whole measured step (trial.step + metrics)": (lambda c: jax.vmap(lambda c, r, k: measured_step(trial, c, r, k)[0])(c, rates, keys), carry),
         "Env.step (drive, slip noise, mjx.step)": (lambda s: jax.vmap(lambda s, k: env.step(s, jnp.full(2, 3.0), k))(s, keys), state.sim),
         "mjx.step alone": (lambda d: jax.vmap(lambda d: mjx.step(env.mjx_model, d))(d), state.sim.data),
+        "Env.sense (16 sonar rays, 5 bumpers, noise)": (lambda s: jax.vmap(env.sense)(s, keys), state.sim),
     }
     print(f"{args.config}, blocks of {n} trials, on {processor()} (model {model_number()}); per env-step, XLA's cost analysis:")
     for name, (fn, arg) in programs.items():
