@@ -34,10 +34,8 @@ import numpy as np
 
 from aspjax import numerics
 
-#: chain lengths timed
-CHAIN = (1, 8, 32, 99, 128)  # 99: 298 kernels, the paper sweep's block-step launches 297
-
-
+#: chain lengths timed (99: 298 kernels, the nearest to the engine's 297)
+CHAIN = (1, 8, 32, 99, 128)
 #: kernels per block-step of the paper sweep's chunk program (benchmarks/profile_kernels.py)
 ENGINE_KERNELS = 297
 

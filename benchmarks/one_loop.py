@@ -111,9 +111,9 @@ def main() -> None:
         for name, fn in engines.items():
             timing, res = timed(config, fn)
             seen[name].append(timing)
-            path = pathlib.Path(tempfile.mkdtemp()) / "trials.csv"
-            write_trials_csv(path, res)
-            tables[name] = path.read_text().splitlines()
+            with tempfile.TemporaryDirectory() as tmp:
+                write_trials_csv(pathlib.Path(tmp) / "trials.csv", res)
+                tables[name] = (pathlib.Path(tmp) / "trials.csv").read_text().splitlines()
             print(f"  round {r + 1} {name:>8}: trace {timing['trace_s']:.1f} s, compile {timing['compile_s']:.1f} s, "
                   f"simulate {timing['compute_s']:.1f} s at {timing['env_steps_per_s']:,.0f} env-steps/s")
     median = lambda name, field: statistics.median(t[field] for t in seen[name])

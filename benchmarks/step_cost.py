@@ -48,20 +48,18 @@ def main() -> None:
     from aspjax import numerics
     from aspjax.processor import model_number, processor
     from aspjax.sweep import build, load_config
-    from aspjax.sweep.identity import rate_code, trial_identities, trial_key
+    from aspjax.sweep.identity import trial_identities
     from aspjax.trial import measured_step
 
     numerics.configure_process()
     config = load_config(args.config)
     built = build(config)
     env, trial = built.env, built.trial
-    ids = trial_identities(config)
     n = args.block
-    keys = jax.vmap(lambda p, r, s: trial_key(config.base_seed, p, r, s))(
-        jnp.asarray(ids.pose_number[:n], jnp.uint32), jnp.asarray([rate_code(r) for r in ids.rate[:n]], jnp.uint32),
-        jnp.asarray(ids.seed[:n], jnp.uint32))
-    rates = jnp.asarray(ids.rate[:n])
-    poses = jnp.asarray(built.start_poses[np.searchsorted(np.asarray(config.pose_numbers), ids.pose_number[:n])], jnp.float32)
+    ids = trial_identities(config).take(slice(0, n))
+    keys = jax.vmap(jax.random.wrap_key_data)(jnp.asarray(ids.key_data(config.base_seed)))  # as the chunk program
+    rates = jnp.asarray(ids.rate)
+    poses = jnp.asarray(built.start_poses[np.searchsorted(np.asarray(config.pose_numbers), ids.pose_number)], jnp.float32)
     params = trial.params
     carry = jax.vmap(lambda p, r: (trial.init(p, r, params), trial.init_metrics(p)))(poses, rates)
     state = carry[0]

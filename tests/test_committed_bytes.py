@@ -76,7 +76,6 @@ def test_a_dense_matrix_has_the_committed_target_weights_on_this_processor():
     (XLA hands it to oneDNN, which chose its kernel by the processor past XLA's cap): under
     portable math every processor computes the same bytes."""
     import hashlib
-    import os
 
     import numpy as np
 
