@@ -70,7 +70,7 @@ class TrialParams:
 #: Networks are padded to a multiple of this many hidden units, alone or in a study: XLA
 #: vectorises a 10-wide and a 20-wide layer differently (last-bit differences), so a network
 #: computes bit for bit the same whatever it shares a program with only at a common width.
-HIDDEN_PAD = 32
+HIDDEN_PAD = 16
 
 
 def padded_hidden(hidden: int) -> int:

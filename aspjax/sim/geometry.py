@@ -53,11 +53,14 @@ def ray_stadium_distance(origin, direction, walls, radius, xp=jnp):
 
     inside = (xp.abs(o_ac) < radius) & (o_al >= 0) & (o_al <= length)
 
-    # round ends at along = 0 and along = length
+    # round ends, in the world frame (the same quadratic; ~2x faster than in the wall's
+    # frame when the walls are per-trial data: docs/metrics.md, Speed)
     r2 = radius * radius
-    for offset in (0.0, length):
-        half_b = (o_al - offset) * d_al + o_ac * d_ac
-        c = (o_al - offset) ** 2 + o_ac * o_ac - r2
+    for end in (walls[:, :2], walls[:, 2:]):
+        ex = origin[..., :, None, 0] - end[:, 0]  # (..., R, N)
+        ey = origin[..., :, None, 1] - end[:, 1]
+        half_b = ex * dx + ey * dy
+        c = ex * ex + ey * ey - r2
         disc = half_b * half_b - c
         root = -half_b - xp.sqrt(xp.maximum(disc, 0.0))
         best = xp.minimum(best, xp.where((disc >= 0) & (root >= 0), root, _NO_HIT))
