@@ -70,6 +70,9 @@ class TrialParams:
 #: Networks are padded to a multiple of this many hidden units, alone or in a study: XLA
 #: vectorises a 10-wide and a 20-wide layer differently (last-bit differences), so a network
 #: computes bit for bit the same whatever it shares a program with only at a common width.
+#: 16 holds the paper's 10 units (and every network of up to 16) at 0.8x the step's cost of
+#: 32 (docs/metrics.md, Speed); a study with a wider network pads all of its networks to 32,
+#: and its variants are then not bit for bit their own sweeps (docs/robustness.md).
 HIDDEN_PAD = 16
 
 

@@ -58,10 +58,10 @@ BASE = dict(world={"arena": "corridor"}, start_poses=[], random_starts=1, rates=
 
 @pytest.mark.xdist_group("short")  # tests/shapes.py
 def test_a_variant_computes_the_same_alone_and_beside_another_arena_and_network():
-    """Padding walls (25 -> 41), zones and hidden units (10 and 20 -> 32) is exactly neutral,
+    """Padding walls (25 -> 41), zones and hidden units (10 and 14 -> 16) is exactly neutral,
     and each variant's trials are bit for bit those of its own sweep."""
     both = run(from_dict(SMALL_STUDY))
-    # the corridor variant is the padded one in both ways (walls 25 -> 41, hidden 10 -> 32)
+    # the corridor variant is the padded one in walls (25 -> 41); both networks pad to 16 units
     alone = run(from_dict(STUDY_BASE))  # the short shape: its program is compiled by other tests too
     assert both.metrics["collisions"][both.ids.variant == 0].sum() > 0  # the padded walls are touched
     for name, values in alone.metrics.items():
@@ -102,7 +102,7 @@ def test_bad_variants_are_one_line_errors(tmp_path, capsys, variants, words):
     assert not (tmp_path / "out").exists()
 
 
-def test_the_study_config_declares_at_least_24_variants_per_drive_in_four_programs():
+def test_the_study_config_declares_at_least_24_variants_per_drive_in_five_programs():
     config = load_config(ROOT / "configs" / "robustness.yaml")
     named = variant_configs(config)
     assert config.n_trials == 450
@@ -114,14 +114,24 @@ def test_the_study_config_declares_at_least_24_variants_per_drive_in_four_progra
     grid = {geometry(c) for c in by_drive["dynamic"] if c.world.corridor_width is not None}
     assert len(grid) == 18 and grid <= {geometry(c) for c in by_drive["kinematic"]}
     programs = programs_of([c for _, c in named])
-    assert len(programs) == 4  # everything is data but the drive and the bumper colliders
+    # everything is data but the drive, the bumper colliders and the padded hidden width (hidden20's 32)
+    assert len(programs) == 5
+
+
+def test_networks_of_another_padded_width_run_in_a_program_of_their_own():
+    """10 and 14 hidden units both pad to 16 and share a program; 20 pads to 32, which rounds
+    differently, so it gets its own, and one program refuses the mix."""
+    configs = [from_dict(dict(BASE, train={"hidden": h})) for h in (10, 14, 20)]
+    assert programs_of(configs) == [[0, 1], [2]]
+    with pytest.raises(ValueError, match="padded width"):
+        build_program([configs[0], configs[2]])
 
 
 #: The base of the small study: the short shape (tests/shapes.py) for 9.6 s, long enough for collisions.
 STUDY_BASE = short(start_poses=[], random_starts=3, duration=9.6)  # the horseshoe has no named starts
 #: A two-variant study of one program: the same program as the test above runs (compiled once).
 SMALL_STUDY = dict(STUDY_BASE, variants={"named": [{"name": "corridor"}, {"name": "other", "world.arena": "horseshoe", "world.corridor_width": 0.55,
-                                                                   "train.hidden": 20, "world.slip_noise": 0.2}]})
+                                                                   "train.hidden": 14, "world.slip_noise": 0.2}]})
 
 
 @pytest.mark.xdist_group("short")  # tests/shapes.py

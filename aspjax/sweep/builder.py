@@ -22,7 +22,7 @@ from aspjax.sweep.identity import Identities
 from aspjax.train.io import load_params
 from aspjax.train.network import Params
 from aspjax.train.reflex import train_touch_network
-from aspjax.trial import Trial, TrialParams, make_trial
+from aspjax.trial import Trial, TrialParams, make_trial, padded_hidden
 
 
 def load_network(config: SweepConfig) -> Params:
@@ -94,11 +94,21 @@ def build(config: SweepConfig, n_walls: int | None = None, n_zones: int | None =
     return Built(config, env, net, bind_trial(config, env, net, hidden), poses)
 
 
+def hidden_width(config: SweepConfig) -> int:
+    """The hidden units ``config``'s network runs with: its own, padded to a multiple of
+    :data:`aspjax.trial.HIDDEN_PAD`."""
+    own = config.train.hidden if config.network is None else int(load_network(config).w1.shape[0])
+    return padded_hidden(own)
+
+
 def programs_of(configs: list[SweepConfig]) -> list[list[int]]:
-    """Variant indices grouped by structure, in order of first appearance: one compiled program each."""
-    groups: dict[str, list[int]] = {}
+    """Variant indices grouped by structure and padded hidden width, in order of first
+    appearance: one compiled program each. The width too, because a layer of 16 and one of
+    32 round differently (:data:`aspjax.trial.HIDDEN_PAD`): so every variant computes bit
+    for bit what it computes alone."""
+    groups: dict[tuple[str, int], list[int]] = {}
     for i, c in enumerate(configs):
-        groups.setdefault(structure(c), []).append(i)
+        groups.setdefault((structure(c), hidden_width(c)), []).append(i)
     return list(groups.values())
 
 
@@ -137,6 +147,9 @@ def build_program(configs: list[SweepConfig], members: tuple[int, ...] | None = 
         if structure(c) != structure(first):
             raise ValueError(f"variant {c.name!r} differs from {first.name!r} in more than data (aspjax.sweep.config.DATA_KEYS): "
                              "start poses, rates, seeds, duration, bumpers, ...; variants of one program share them")
+        if hidden_width(c) != hidden_width(first):
+            raise ValueError(f"variant {c.name!r} runs {hidden_width(c)} hidden units (padded), {first.name!r} {hidden_width(first)}: "
+                             "variants of one program share the padded width (aspjax.sweep.builder.programs_of)")
     arenas = [c.world.arena_geometry() for c in configs]
     n_walls = max(len(a.walls) for a in arenas)
     n_zones = max(max(1, len(a.dead_end_zones)) for a in arenas)
