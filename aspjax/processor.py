@@ -49,7 +49,7 @@ def processor() -> str:
 PORTABLE_ISA = "AVX2"
 _ISA_FLAG = "--xla_cpu_max_isa="
 #: The oneDNN library, to which XLA's CPU backend hands some dots (the target weights of
-#: Eq. 5 at 32 hidden units: ``trial._network_arrays``), picks its kernels by the processor
+#: Eq. 5 of a network padded to 32 hidden units: ``trial._network_arrays``), picks its kernels by the processor
 #: at run time, past XLA's cap; its own cap is this variable, read when it first runs.
 #: Without it the AVX-512 and the AVX2 kernels sum those dots in other orders
 #: (docs/metrics.md, Reproducibility: 449 of the tune's 2,700 held-out trials).

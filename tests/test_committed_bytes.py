@@ -64,7 +64,8 @@ DENSE_TARGET_WEIGHTS_SHA256 = "9d8fa0b0f60ea7964c8dfe4ee2eafe01ad3913405a762f6e3
 
 def _dense_cases():
     """20 pairs of (32 hidden x 5 touch) weights and dense (16 x 5) sensitivities: the
-    trial's padded hidden size, where the library dot's summation order shows."""
+    padded size of a network of 17-32 units, where the library dot's summation order shows
+    (at 16, the paper network's padded size, it does not)."""
     import numpy as np
 
     rng = np.random.default_rng(0)
