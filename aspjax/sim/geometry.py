@@ -34,14 +34,10 @@ def ray_stadium_distance(origin, direction, walls, radius, xp=jnp):
     a = walls[:, :2]
     seg = walls[:, 2:] - a
     length = xp.sqrt(seg[:, 0] * seg[:, 0] + seg[:, 1] * seg[:, 1])  # (N,)
-    # (N, 1) against (..., 1, R): the walls on the major axis, the rays on the minor one, so
-    # the nearest wall is a reduction XLA vectorises over the rays (docs/metrics.md, Speed)
     ux, uy = seg[:, 0] / length, seg[:, 1] / length  # along; across is (-uy, ux)
-    length, ux, uy = length[:, None], ux[:, None], uy[:, None]  # (N, 1)
-    ox, oy = origin[..., None, :, 0], origin[..., None, :, 1]  # (..., 1, R)
-    rel_x = ox - a[:, 0, None]  # (..., N, R)
-    rel_y = oy - a[:, 1, None]
-    dx, dy = direction[..., None, :, 0], direction[..., None, :, 1]
+    rel_x = origin[..., :, None, 0] - a[:, 0]  # (..., R, N)
+    rel_y = origin[..., :, None, 1] - a[:, 1]
+    dx, dy = direction[..., :, None, 0], direction[..., :, None, 1]
     o_al = rel_x * ux + rel_y * uy
     o_ac = rel_y * ux - rel_x * uy
     d_al = dx * ux + dy * uy
@@ -61,15 +57,15 @@ def ray_stadium_distance(origin, direction, walls, radius, xp=jnp):
     # frame when the walls are per-trial data: docs/metrics.md, Speed)
     r2 = radius * radius
     for end in (walls[:, :2], walls[:, 2:]):
-        ex = ox - end[:, 0, None]  # (..., N, R)
-        ey = oy - end[:, 1, None]
+        ex = origin[..., :, None, 0] - end[:, 0]  # (..., R, N)
+        ey = origin[..., :, None, 1] - end[:, 1]
         half_b = ex * dx + ey * dy
         c = ex * ex + ey * ey - r2
         disc = half_b * half_b - c
         root = -half_b - xp.sqrt(xp.maximum(disc, 0.0))
         best = xp.minimum(best, xp.where((disc >= 0) & (root >= 0), root, _NO_HIT))
         inside = inside | (c < 0)
-    return xp.min(xp.where(inside, 0.0, best), axis=-2)
+    return xp.min(xp.where(inside, 0.0, best), axis=-1)
 
 
 def point_segment_distance(points, walls, xp=jnp):
