@@ -128,8 +128,7 @@ def accumulate(m: Metrics, record, dead_end_zones: jax.Array, control_dt: float)
         path_length=m.path_length + jnp.where(jnp.isfinite(moved), moved, 0.0),
         dead_end_steps=m.dead_end_steps + in_zone.astype(jnp.int32),
         dead_end_turn_steps=m.dead_end_turn_steps + (in_zone & turning).astype(jnp.int32),
-        # a comparison with every cell, not a scatter: XLA:CPU's batched scatter cost ~15 % of a step
-        visited=m.visited | (jnp.arange(GRID_N * GRID_N) == grid_index(body_centre(pose))),
+        visited=m.visited.at[grid_index(body_centre(pose))].set(True),
         trap_anchor=jnp.where(far, pose[:2], m.trap_anchor),
         trap_since=since,
         confined_step=jnp.where(confined_now, t, m.confined_step),
