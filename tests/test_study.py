@@ -160,15 +160,15 @@ def test_a_small_study_writes_every_output_and_a_rerun_rewrites_them(tmp_path, c
     assert "already done" not in capsys.readouterr().out and (out / "variants.csv").read_bytes() == before
 
 
-@pytest.mark.slow  # its 4 programs compile for minutes; the small study above runs by default
+@pytest.mark.slow  # its 5 programs compile for minutes; the small study above runs by default
 def test_a_short_run_of_the_study_config_writes_every_output(tmp_path, capsys, read_csv):
     out = tmp_path / "study"
-    # the shortest run the config allows (record_every 375 = 12 s), one seed: its four
-    # programs' compilation is most of the time
+    # the shortest run the config allows (record_every 375 = 12 s), one seed: its five
+    # programs' compilation is most of the time (drive, bumpers, padded hidden width)
     argv = [str(ROOT / "configs" / "robustness.yaml"), "--seeds", "1", "--duration", "12", "--out", str(out), "--quiet"]
     assert sweep_main(argv) == 0
     printed = capsys.readouterr().out
-    assert "variants in 4 program(s)" in printed
+    assert "variants in 5 program(s)" in printed
     names = [n for n, _ in variant_configs(load_config(ROOT / "configs" / "robustness.yaml"))]
     rows = read_csv(out / "variants.csv")
     assert {r["variant"] for r in rows} == set(names) and "world.arena" in rows[0] and "world.corridor_width" in rows[0]
