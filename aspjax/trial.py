@@ -71,8 +71,8 @@ class TrialParams:
 #: vectorises a 10-wide and a 20-wide layer differently (last-bit differences), so a network
 #: computes bit for bit the same whatever it shares a program with only at a common width.
 #: 16 holds the paper's 10 units (and every network of up to 16) at 0.8x the step's cost of
-#: 32 (docs/metrics.md, Speed); a study with a wider network pads all of its networks to 32,
-#: and its variants are then not bit for bit their own sweeps (docs/robustness.md).
+#: 32 (docs/metrics.md, Speed); a 16-wide and a 32-wide layer round differently too, so a
+#: study runs each padded width as a program of its own (``builder.programs_of``).
 HIDDEN_PAD = 16
 
 

@@ -56,9 +56,9 @@ def ray_stadium_distance(origin, direction, walls, radius, xp=jnp):
     # round ends, in the world frame (the same quadratic; ~2x faster than in the wall's
     # frame when the walls are per-trial data: docs/metrics.md, Speed)
     r2 = radius * radius
-    for end in (walls[:, :2], walls[:, 2:]):
-        ex = origin[..., :, None, 0] - end[:, 0]  # (..., R, N)
-        ey = origin[..., :, None, 1] - end[:, 1]
+    far_x = origin[..., :, None, 0] - walls[:, 2]  # (..., R, N): from the end at along = length
+    far_y = origin[..., :, None, 1] - walls[:, 3]
+    for ex, ey in ((rel_x, rel_y), (far_x, far_y)):  # rel_*: from the end at along = 0
         half_b = ex * dx + ey * dy
         c = ex * ex + ey * ey - r2
         disc = half_b * half_b - c
