@@ -1,7 +1,7 @@
 """This machine's processor, as the engine names it (model name, model number and
 instruction-set flags, from ``/proc/cpuinfo``, which ``lscpu`` reads), and the math mode:
-the cap of XLA's instruction set at the AVX2 every processor of the project has
-(portable math; why: :mod:`aspjax.numerics`, docs/metrics.md, Reproducibility). The bottom
+the cap of XLA's instruction set at AVX, below every processor of the project, which
+leaves out FMA (portable math; why: :mod:`aspjax.numerics`, docs/metrics.md, Reproducibility). The bottom
 of the package, importing neither JAX nor anything of aspjax: the math mode is set before
 JAX starts (importing ``aspjax.sim`` does it), the compilation cache's folder per
 processor (:mod:`aspjax.compile_cache`) and the tests ask it, and the reports read the
@@ -45,8 +45,15 @@ def processor() -> str:
     return f"{model} ({isa})"
 
 
-#: The instruction set every processor of the project has (x86-64 with AVX2 and FMA).
-PORTABLE_ISA = "AVX2"
+#: XLA's cap for every program: AVX, the vector instruction set without FMA. With FMA
+#: (AVX2 and later), LLVM contracts ``a * b + c`` into one rounding where it finds the
+#: pattern, and it finds other patterns once XLA has folded a constant (``1 * x`` to
+#: ``x``), so a step with the world as constants rounded differently from the same step
+#: with the world as data (docs/metrics.md, Speed: 1,471 of 95,760 sonar distances
+#: in 400 steps of the tests' short shape; none without FMA).
+PORTABLE_ISA = "AVX"
+#: oneDNN's cap (below): its AVX2 kernels, as on every processor of the project.
+ONEDNN_ISA = "AVX2"
 _ISA_FLAG = "--xla_cpu_max_isa="
 #: The oneDNN library, to which XLA's CPU backend hands some dots (the target weights of
 #: Eq. 5 of a network padded to 32 hidden units: ``trial._network_arrays``), picks its kernels by the processor
@@ -77,8 +84,8 @@ def configure_process(native: bool | None = None) -> bool:
         flags.pop()
     if not native:
         flags.append(ours)
-        os.environ[_ONEDNN_ISA_VARIABLE] = PORTABLE_ISA
-    elif os.environ.get(_ONEDNN_ISA_VARIABLE) == PORTABLE_ISA:
+        os.environ[_ONEDNN_ISA_VARIABLE] = ONEDNN_ISA
+    elif os.environ.get(_ONEDNN_ISA_VARIABLE) == ONEDNN_ISA:
         del os.environ[_ONEDNN_ISA_VARIABLE]
     os.environ["XLA_FLAGS"] = " ".join(flags)
     return True

@@ -98,9 +98,9 @@ def test_native_math_lifts_the_onednn_cap_it_set(monkeypatch):
     monkeypatch.setenv("XLA_FLAGS", os.environ.get("XLA_FLAGS", ""))  # restored after the test
     monkeypatch.setattr(processor, "_backend_started", lambda: False)  # as before JAX starts
     processor.configure_process(native=False)
-    assert os.environ["ONEDNN_MAX_CPU_ISA"] == "AVX2" and os.environ["XLA_FLAGS"].endswith("--xla_cpu_max_isa=AVX2")
+    assert os.environ["ONEDNN_MAX_CPU_ISA"] == "AVX2" and os.environ["XLA_FLAGS"].endswith("--xla_cpu_max_isa=AVX")
     processor.configure_process(native=True)
-    assert "ONEDNN_MAX_CPU_ISA" not in os.environ and "--xla_cpu_max_isa=AVX2" not in os.environ["XLA_FLAGS"]
+    assert "ONEDNN_MAX_CPU_ISA" not in os.environ and "--xla_cpu_max_isa=AVX" not in os.environ["XLA_FLAGS"].split()
 
 
 def test_the_paper_sweeps_first_seeds_are_the_committed_rows_on_this_processor(tmp_path):

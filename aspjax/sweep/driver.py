@@ -158,7 +158,7 @@ class _Waves:
         self.count = -(-len(ids) // self.size)
         self.key_data = ids.key_data(config.base_seed)
         self.start_poses = program.trial_starts(config, ids)
-        self.init, self.chunk = program_functions(program.trial, config, sharding)
+        self.init, self.chunk = program_functions(program.trial, config, sharding, program.params)
         self.init_programs, self.trace_s, self.compile_s = {}, 0.0, 0.0
 
     def params(self, lo: int, hi: int) -> TrialParams:

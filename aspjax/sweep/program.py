@@ -14,6 +14,7 @@ from typing import Callable
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from aspjax.metrics import Metrics, degree_of_association
 from aspjax.plasticity.rules import rule_code
@@ -80,10 +81,18 @@ def blockwise(fn: Callable, block: int, sharding: jax.sharding.NamedSharding) ->
     return jax.shard_map(local, mesh=sharding.mesh, in_specs=spec, out_specs=spec, check_vma=False)
 
 
-def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding) -> Callable:
+def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding, shared_params: TrialParams | None = None) -> Callable:
     """``chunk(carry, rates, raw_keys, params, records, tail) -> (carry, traces)``: every
     trial runs ``records * record_every + tail`` steps with its own :class:`TrialParams`;
     ``carry`` is (TrialState, Metrics) per trial.
+
+    ``shared_params``: the one :class:`TrialParams` every trial of the program has (one
+    world, one network: :func:`shared_params`). The step then reads it as constants of the
+    program instead of per-trial data, and XLA folds what depends on it alone
+    (docs/metrics.md, Speed). The bits are those of the params as data: the rollouts
+    compile without FMA (:data:`aspjax.processor.PORTABLE_ISA`), so that folding ``1 * x``
+    to ``x`` does not move a rounding (tests/test_sweep.py). ``params`` is still passed,
+    and read only by the trace samples.
 
     The time loops run over the block's vmapped step (scan of vmap), not over one trial's
     step under vmap: the same program after batching, but vmap of a scan batches the
@@ -92,7 +101,10 @@ def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding) -> Call
     def chunk(carry, rates, raw_keys, params, records: int, tail: int):
         def run_block(c, r, k, p):
             keys = jax.vmap(jax.random.wrap_key_data)(k)
-            step_block = jax.vmap(lambda c, r, k, p: measured_step(trial, c, r, k, p))
+            if shared_params is None:
+                step_block = jax.vmap(lambda c, r, k, p: measured_step(trial, c, r, k, p))
+            else:
+                step_block = lambda c, r, k, _: jax.vmap(lambda c, r, k: measured_step(trial, c, r, k, shared_params))(c, r, k)
             advance = lambda c, _: (step_block(c, r, keys, p)[0], None)
 
             def sample(c, _):
@@ -139,12 +151,24 @@ def program_description(program, configs: list[SweepConfig]) -> dict:
     the per-trial data) and the digest of the arrays the trial closes over (its first
     variant's MJX model and trial params: ``Trial.description``) and the code of a rule of one's own
     (:func:`aspjax.plasticity.rules.rule_code`), so that a stored trace is never used for
-    a program that would trace differently."""
+    a program that would trace differently; and whether its variants share one
+    :class:`TrialParams`, which its chunk then holds as constants (:func:`shared_params`:
+    the digest is of the first variant's)."""
     return {"structures": [structure(c) for c in configs], "constants": program.trial.description["constants"], "record_every": configs[0].record_every,
-            "block": configs[0].trials_per_block, "rule_code": rule_code(configs[0].rule.kind)}
+            "block": configs[0].trials_per_block, "rule_code": rule_code(configs[0].rule.kind),
+            "shared_params": shared_params(program.params) is not None}
 
 
-def program_functions(trial: Trial, config: SweepConfig, sharding) -> tuple[Callable, Callable]:
+def shared_params(params: TrialParams) -> TrialParams | None:
+    """The one :class:`TrialParams` of a program whose variants' stacked params (host
+    arrays, variant axis first) are all equal, else None (:func:`make_chunk_fn`)."""
+    leaves = jax.tree_util.tree_leaves(params)
+    if not all(np.array_equal(x, np.broadcast_to(x[:1], x.shape)) for x in leaves):
+        return None
+    return jax.tree_util.tree_map(lambda x: x[0], params)
+
+
+def program_functions(trial: Trial, config: SweepConfig, sharding, params: TrialParams | None = None) -> tuple[Callable, Callable]:
     """The ``init(poses, rates, params) -> carry`` and chunk (:func:`make_chunk_fn`) functions of a
     run, as plain Python functions: :func:`aspjax.compile_cache.compile_traced` traces (or
     reads the stored trace of) and compiles them, with every result leaf (zero-size ones
@@ -152,4 +176,4 @@ def program_functions(trial: Trial, config: SweepConfig, sharding) -> tuple[Call
     compiled for."""
     block = config.trials_per_block
     init = blockwise(jax.vmap(lambda pose, rate, p: (trial.init(pose, rate, p), trial.init_metrics(pose))), block, sharding)
-    return init, make_chunk_fn(trial, config.record_every, block, sharding)
+    return init, make_chunk_fn(trial, config.record_every, block, sharding, None if params is None else shared_params(params))
