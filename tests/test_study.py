@@ -59,7 +59,8 @@ BASE = dict(world={"arena": "corridor"}, start_poses=[], random_starts=1, rates=
 @pytest.mark.xdist_group("short")  # tests/shapes.py
 def test_a_variant_computes_the_same_alone_and_beside_another_arena_and_network():
     """Padding walls (25 -> 41), zones and hidden units (10 and 14 -> 16) is exactly neutral,
-    and each variant's trials are bit for bit those of its own sweep."""
+    and each variant's trials are bit for bit those of its own sweep, whose program holds
+    its world and network as constants where the study's reads them as data."""
     both = run(from_dict(SMALL_STUDY))
     # the corridor variant is the padded one in walls (25 -> 41); both networks pad to 16 units
     alone = run(from_dict(STUDY_BASE))  # the short shape: its program is compiled by other tests too
@@ -67,6 +68,17 @@ def test_a_variant_computes_the_same_alone_and_beside_another_arena_and_network(
     for name, values in alone.metrics.items():
         np.testing.assert_array_equal(values, both.metrics[name][both.ids.variant == 0], err_msg=name)
     assert not np.array_equal(both.metrics["path_length_m"][both.ids.variant == 0], both.metrics["path_length_m"][both.ids.variant == 1])
+
+
+def test_a_program_holds_its_params_as_constants_only_where_every_variant_has_the_same():
+    from aspjax.sweep.program import shared_params
+
+    alone = build_program([from_dict(STUDY_BASE)])
+    shared = shared_params(alone.params)
+    assert shared is not None and np.array_equal(shared.world.walls, alone.built[0].trial.params.world.walls)
+    twice = build_program([c for _, c in variant_configs(from_dict(dict(STUDY_BASE, variants={"named": [{"name": "a"}, {"name": "b"}]})))])
+    assert shared_params(twice.params) is not None  # two variants, one world and network: still constants
+    assert shared_params(build_program([c for _, c in variant_configs(from_dict(SMALL_STUDY))]).params) is None
 
 
 def test_variants_must_share_starts_rates_and_seeds():
