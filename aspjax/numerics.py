@@ -20,12 +20,15 @@ one AVX-512 machine, the third by capping oneDNN on one:
   ``a * b + c`` into one FMA, and vectorises differently per instruction set), which
   changed the trained network's last bits: they are compiled unoptimised;
 - the dynamic drive's rollout (38 of 450 paper_dynamic rows; the kinematic drive's
-  rollouts agreed): XLA is capped at the AVX2 instruction set for the whole process
-  (:func:`configure_process`, ``--xla_cpu_max_isa=AVX2``, which XLA reads once, when its
-  CPU backend starts; passed per computation it is accepted and ignored);
+  rollouts agreed): XLA is capped at one instruction set for the whole process
+  (:func:`configure_process`, ``--xla_cpu_max_isa``, which XLA reads once, when its CPU
+  backend starts; passed per computation it is accepted and ignored). Since 2026-12-22
+  the cap is AVX, without FMA (:data:`aspjax.processor.PORTABLE_ISA`): with FMA, a
+  program holding a world as constants (aspjax.sweep.program.shared_params) rounded
+  differently from one reading it as data; before, it was AVX2;
 - the target weights w'' of dense sensitivity matrices (the tune's; 449 of its 2,700
   held-out trials): XLA hands that dot to oneDNN, which picks its kernel by the
-  processor past XLA's cap, so oneDNN is capped at AVX2 too (``ONEDNN_MAX_CPU_ISA``, set
+  processor past XLA's cap, so oneDNN is capped at AVX2 (``ONEDNN_MAX_CPU_ISA``, set
   by :func:`configure_process` with XLA's cap).
 
 ``ASPJAX_NATIVE_MATH=1`` in the environment (or ``aspjax-sweep --native-math``) leaves

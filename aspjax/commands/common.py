@@ -107,7 +107,7 @@ def add_compile_arguments(parser) -> None:
     group.add_argument("--compile-cache", metavar="DIR", help=f"persistent compilation cache (default: $JAX_COMPILATION_CACHE_DIR, else {compile_cache.default_cache_dir()})")
     group.add_argument("--no-compile-cache", action="store_true", help="compile everything afresh, write no cache")
     parser.add_argument("--native-math", action="store_true",
-                        help="let XLA compile for this processor's full instruction set instead of AVX2: results then differ between "
+                        help="let XLA compile for this processor's full instruction set instead of AVX: results then differ between "
                              "processors (the outputs say 'math: native'; docs/metrics.md, Reproducibility)")
 
 

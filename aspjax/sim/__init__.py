@@ -1,6 +1,6 @@
 """The robot world (Pioneer 2, its sensors, the paper's arenas) in MuJoCo MJX.
 
-Importing it caps XLA's CPU instruction set at AVX2 for the process, unless JAX already
+Importing it caps XLA's CPU instruction set at AVX (no FMA) for the process, unless JAX already
 runs or ``ASPJAX_NATIVE_MATH=1`` (portable math: :func:`aspjax.processor.configure_process`).
 The simulator's names are imported on first use, so the JAX-free parts (``arenas``,
 ``robot``) load without JAX, for drawings and reports.
