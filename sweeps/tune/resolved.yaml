@@ -1,4 +1,4 @@
-# math: portable (XLA capped at AVX2; aspjax.numerics)
+# math: portable (XLA capped at AVX; aspjax.numerics)
 name: tune
 experiment:
   start_poses: []
