@@ -91,7 +91,7 @@ def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding, shared_
     program instead of per-trial data, and XLA folds what depends on it alone
     (docs/metrics.md, Speed). The bits are those of the params as data: the rollouts
     compile without FMA (:data:`aspjax.processor.PORTABLE_ISA`), so that folding ``1 * x``
-    to ``x`` does not move a rounding (tests/test_sweep.py). ``params`` is still passed,
+    to ``x`` does not move a rounding (tests/test_replay.py, tests/test_study.py). ``params`` is still passed,
     and read only by the trace samples.
 
     The time loops run over the block's vmapped step (scan of vmap), not over one trial's
