@@ -60,6 +60,19 @@ COMPILER_OPTIONS = {"xla_cpu_experimental_ynn_fusion_type": "", "xla_cpu_enable_
 #: faster (1.0-1.3 s against 1.6-3.8 s) and runs its 4,000 steps in well under a second.
 SMALL_PROGRAM_OPTIONS = {**COMPILER_OPTIONS, "xla_backend_optimization_level": 0}
 
+
+def rollout_options(sharding) -> dict:
+    """:data:`COMPILER_OPTIONS` for a rollout over ``sharding``'s mesh, with XLA's intra-op
+    split (the ``cpu-parallel-task-assigner`` pass, which cuts a large kernel into tasks for
+    the process's thread pool) off where the mesh has several devices: there each device
+    already keeps a core busy, and the split's tasks only queue behind the other devices'
+    kernels (docs/metrics.md, Speed). On one device the split is what uses the other cores.
+    The split does not change what an element computes, so the bits are the same."""
+    if sharding.mesh.size > 1:
+        return {**COMPILER_OPTIONS, "xla_disable_hlo_passes": "cpu-parallel-task-assigner"}
+    return COMPILER_OPTIONS
+
+
 def jit(fn, **jit_kwargs):
     """``jax.jit(fn, **jit_kwargs)`` with :data:`COMPILER_OPTIONS` (for the top-level rollouts)."""
     return jax.jit(fn, compiler_options=COMPILER_OPTIONS, **jit_kwargs)

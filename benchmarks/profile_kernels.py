@@ -157,17 +157,17 @@ def main() -> None:
     sources = kernel_sources(work / "dump")
     events = kernel_events(work / "trace", set(sources))
     steps, trials = config.total_steps, len(results.metrics["collisions"])
-    env_steps, blocks = trials * steps, -(-trials // config.trials_per_block)
+    env_steps, devices = trials * steps, plain.timing["devices"]  # a device's share is one batch (program.blockwise)
     total = sum(sum(d) for d in events.values())
     kernels = {n: d for n, d in events.items() if not control_flow(n)}
     launches = sum(len(d) for d in kernels.values())
     dispatch = sum(sum(d) for n, d in events.items() if control_flow(n))
     simulate = plain.timing["compute_s"]
-    print(f"{processor()}; {args.config}: {trials} trials x {steps} steps in blocks of {config.trials_per_block} "
-          f"({blocks} blocks), one chunk, one device")
+    print(f"{processor()}; {args.config}: {trials} trials x {steps} steps in blocks of {config.trials_per_block}, "
+          f"one chunk, {devices} device(s), each running its share as one batch")
     print(f"unprofiled: simulate {simulate:.3f} s = {simulate * 1e6 / env_steps:.2f} core-us per env-step; "
           f"under the profiler: {wall:.2f} s wall, {total / env_steps:.2f} core-us of thunks per env-step")
-    print(f"{launches:,} kernel launches = {launches / env_steps:.2f} per env-step, {launches / (steps * blocks):.0f} per block-step "
+    print(f"{launches:,} kernel launches = {launches / env_steps:.2f} per env-step, {launches / (steps * devices):.0f} per batch-step "
           f"({len(kernels)} distinct kernels); the loops' own time (dispatch between kernels) {dispatch / env_steps:.2f} core-us "
           f"per env-step = {dispatch / max(launches, 1):.2f} us per launch (the dispatch floor)")
     by_stage = collections.defaultdict(float)

@@ -3,10 +3,11 @@
     python benchmarks/sweep_blocks.py [--config configs/paper.yaml] [--blocks 45 75 150 225 450]
                                       [--duration 60] [--repeats 2] [--devices 1]
 
-Each device runs its share of the trials as ``lax.map`` over blocks of ``block_trials``
-(aspjax/sweep/program.py: ``blockwise``), which makes the results independent of the device
-count. A block of all the trials is the plain ``vmap`` over the whole batch on one device:
-the ratios against it are what the blocking costs. Compile time is reported apart.
+Each device's share of the trials is a whole number of blocks of ``block_trials``, run as
+one batch (aspjax/sweep/program.py: ``blockwise``; until 2026-12-22 as ``lax.map`` over the
+blocks). The block size now sets only the padding and the waves: on one device every row
+runs the whole batch, so the rows should agree within the machine's noise. Compile time
+is reported apart.
 """
 
 from __future__ import annotations

@@ -54,10 +54,22 @@ def test_one_and_two_devices_give_identical_trials(tmp_path, write_config):
     assert one.read_text() == two.read_text()
 
 
-# The paper's 450 trials for 12 s on 1 and on 2 devices in one process. Without the
-# fixed-size blocks (program.blockwise) XLA's CPU backend rounds some vectorised operations
-# differently for a batch of 450 than for 2 x 225, and this check fails within these 12 s:
-# the traces of 2 trials differ in the last bits (measured on the previous engine).
+@pytest.mark.xdist_group("short")
+def test_a_trials_bits_do_not_depend_on_how_many_share_its_batch(tmp_path, write_config):
+    # each device runs its whole share as one batch (program.blockwise): 15 trials on one
+    # device are one batch of 15; in blocks of 5 on two devices (one padding block) two
+    # batches of 10. The other test's layouts both run batches of 15.
+    cfg = write_config(**SHORT)
+    sweep(cfg, "--out", tmp_path / "one", "--cpu-devices", "1")
+    sweep(cfg, "--out", tmp_path / "two", "--cpu-devices", "2", "--block-trials", "5")
+    one, two = (tmp_path / d / "trials.csv" for d in ("one", "two"))
+    assert one.read_text() == two.read_text()
+
+
+# The paper's 450 trials for 12 s on 1 and on 2 devices in one process: batches of 450
+# against 2 x 225 (program.blockwise). Before the portable math and the fixed-order sums,
+# XLA's CPU backend rounded some vectorised operations differently for the two, and this
+# check failed within these 12 s: the traces of 2 trials differed in the last bits.
 LAYOUTS = """
 import dataclasses, jax
 jax.config.update("jax_num_cpu_devices", 2)

@@ -73,7 +73,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("config", help="sweep YAML, e.g. configs/paper.yaml")
     parser.add_argument("--seeds", type=int, help="runs per (start pose, rate)")
     parser.add_argument("--duration", type=float, help="seconds of simulated time per trial")
-    parser.add_argument("--block-trials", type=int, help="trials per block on a device (config key block_trials); e.g. the trial count on a GPU")
+    parser.add_argument("--block-trials", type=int, help="trials per block (config key block_trials): the unit of padding and waves; a device runs its whole share as one batch")
     parser.add_argument("--out", help="output folder (default sweeps/<config name>/)")
     parser.add_argument("--fresh", action="store_true", help="discard a checkpoint or results of another config in --out")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")

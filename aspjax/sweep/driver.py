@@ -186,7 +186,7 @@ def _compile_chunks(waves: _Waves, wave: _Wave, shapes) -> tuple[dict, float, fl
     for shape in shapes:
         compiled[shape], t_trace, t_compile = compile_cache.compile_traced(
             waves.chunk, (wave.carry, wave.rates, wave.keys, wave.params), {"records": shape[0], "tail": shape[1]}, name="chunk",
-            description=waves.description, out_shardings=waves.sharding, compiler_options=numerics.COMPILER_OPTIONS)
+            description=waves.description, out_shardings=waves.sharding, compiler_options=numerics.rollout_options(waves.sharding))
         trace_s, compile_s = trace_s + t_trace, compile_s + t_compile
     return compiled, trace_s, compile_s
 
@@ -220,9 +220,10 @@ def run_program(
     poses, rates and seeds), wave by wave, as one batched rollout.
 
     The trial axis is sharded over ``devices`` local devices per process (all when None;
-    see :func:`aspjax.sweep.processes.trial_sharding`), each device running its share in
-    blocks of ``trials_per_block`` trials (:func:`aspjax.sweep.program.blockwise`), so the
-    results are the same whatever the device or process count; padding trials are dropped.
+    see :func:`aspjax.sweep.processes.trial_sharding`), each device running its share, a
+    whole number of blocks of ``trials_per_block`` trials, as one batch
+    (:func:`aspjax.sweep.program.blockwise`); the results are the same whatever the device
+    or process count; padding trials are dropped.
     Programs of more than ``wave_trials`` trials run in waves of whole blocks
     (:func:`aspjax.sweep.program.wave_blocks`): a wave's per-trial rows are kept before the
     next starts, and each chunk's traces are written into their slice of the

@@ -1,11 +1,12 @@
 """The blocked chunk program: every trial of a program as ONE batched rollout,
-``jit(shard_map(lax.map(vmap(scan(step + accumulate)))))``.
+``jit(shard_map(vmap(scan(step + accumulate))))``.
 
 The trial axis is sharded over the devices (:mod:`aspjax.sweep.processes`), each device's
-share runs in fixed-size blocks (:func:`blockwise`), and a trial's time is cut into chunks
-(:func:`chunk_plan`) between which the driver checkpoints. The blocks make each trial's
-arithmetic independent of the device layout, so results do not depend on the number of
-devices or processes, the chunking or resumes.
+share, a whole number of fixed-size blocks, runs as one batch (:func:`blockwise`), and a
+trial's time is cut into chunks (:func:`chunk_plan`) between which the driver checkpoints.
+A trial's arithmetic does not depend on how many trials share its batch (portable math:
+no FMA; fixed-order sums, :mod:`aspjax.numerics`), so results do not depend on the number
+of devices or processes, the chunking or resumes (tests/test_distributed.py).
 """
 
 from __future__ import annotations
@@ -61,20 +62,27 @@ def trace_sample(params: TrialParams, record: StepRecord, metrics: Metrics, stim
 
 def blockwise(fn: Callable, block: int, sharding: jax.sharding.NamedSharding) -> Callable:
     """``fn`` (a batched function of ``block`` trials) over a trial axis sharded on ``sharding``'s
-    mesh: each device runs its share as ``lax.map`` over blocks of ``block`` trials.
+    mesh: each device runs its share, a whole number of blocks, as ``vmap`` over its blocks,
+    so that each of XLA's kernels works on the device's whole share at once.
 
-    Every device therefore executes the same compiled block, whatever the number of devices
-    or processes, and a trial sits at the same place in its block: its arithmetic, rounding
-    included, does not depend on the layout. (XLA's CPU backend rounds some vectorised
-    operations differently for another batch size.) Each device's share must be a multiple
-    of ``block``; every argument and result has the trial axis first.
+    The block is the unit of the layout (padding, waves); the batch a kernel sees is the
+    device's share, so it changes with the device count. A trial's rounding does not: the
+    rollouts compile without FMA (:data:`aspjax.processor.PORTABLE_ISA`) and sum the small
+    axes in a fixed order (:mod:`aspjax.numerics`), so every element is the same sequence
+    of IEEE operations in a vector lane or in a loop's remainder. Checked on every test run
+    (tests/test_distributed.py: batches of 15 and 10), for the paper batch over 12 s (its
+    slow test: 450 and 225) and for every committed sweep (docs/metrics.md). Until 2026-12-22 the
+    devices ran their blocks one at a time (``lax.map``), when the rounding did depend on
+    the batch; that cost launching every kernel once per block (docs/metrics.md, Speed).
+    Each device's share must be a multiple of ``block``; every argument and result has the
+    trial axis first.
     """
     spec = jax.sharding.PartitionSpec(sharding.spec[0])
 
     def local(*args):
         n = jax.tree_util.tree_leaves(args)[0].shape[0]
         split = lambda x: x.reshape((n // block, block) + x.shape[1:])
-        out = jax.lax.map(lambda blk: fn(*blk), jax.tree_util.tree_map(split, args))
+        out = jax.vmap(fn)(*jax.tree_util.tree_map(split, args))
         return jax.tree_util.tree_map(lambda x: x.reshape((n,) + x.shape[2:]), out)
 
     # check_vma off: MJX's solver has lax.cond branches the varying-axis check rejects

@@ -111,7 +111,7 @@ class Evaluator:
         carry = compile_init(poses, rates, params)
         compile_chunk, t2, c2 = compile_cache.compile_traced(chunk, (carry, rates, keys, params), {"records": 0, "tail": self.steps},
                                                              name="tune-chunk", description=description, out_shardings=self.sharding,
-                                                             compiler_options=numerics.COMPILER_OPTIONS)
+                                                             compiler_options=numerics.rollout_options(self.sharding))
         self.compiled = (layout, compile_init, compile_chunk)
         self.trace_s, self.compile_s = t1 + t2, c1 + c2
 
