@@ -151,6 +151,8 @@ def sonar_distances(arena: Arena | None, pose, xp=jnp, walls=None):
     walls = arena.walls if walls is None else walls
     origins = geometry.to_world(pose, xp.asarray(robot.SONAR_XY, dtype), xp=xp)
     dirs = geometry.directions(pose, xp.asarray(robot.SONAR_ANGLE, dtype), xp=xp)
+    if xp is jnp:  # computed once per ray: fused into the ray-wall kernels, XLA redoes their sines for every wall
+        origins, dirs = jax.lax.optimization_barrier((origins, dirs))
     return geometry.ray_stadium_distance(origins, dirs, xp.asarray(walls, dtype), WALL_RADIUS, xp=xp)
 
 
@@ -235,7 +237,7 @@ class Env:
         """(5,) gap between each bumper sphere and the nearest wall (negative = overlap)."""
         dtype = pose.dtype
         walls = (self.world if world is None else world).walls
-        centres = geometry.to_world(pose, jnp.asarray(robot.BUMPER_XY, dtype))
+        centres = jax.lax.optimization_barrier(geometry.to_world(pose, jnp.asarray(robot.BUMPER_XY, dtype)))  # as the sonar's
         dist = geometry.point_segment_distance(centres, jnp.asarray(walls, dtype))
         return dist.min(axis=-1) - WALL_RADIUS - robot.BUMPER_RADIUS
 
