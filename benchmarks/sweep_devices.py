@@ -3,9 +3,11 @@
     python benchmarks/sweep_devices.py [--config configs/paper.yaml] [--repeats 2] [--duration S]
 
 Times the config's block size on 1 and on 2 devices (the speed-up) and, as the baseline,
-one device running all trials as a single block (the plain ``vmap`` over the whole batch,
-fastest on one device but another rounding). Compile time is reported apart. Checks that
-1 and 2 devices give bit-identical per-trial metrics and traces.
+one device running all trials as a single block. Since 2026-12-22 every device runs its
+whole share as one batch whatever the block size (aspjax/sweep/program.py: ``blockwise``),
+so on one device the two rows run the same program and should agree within the noise.
+Compile time is reported apart. Checks that 1 and 2 devices give bit-identical per-trial
+metrics and traces.
 """
 
 from __future__ import annotations
