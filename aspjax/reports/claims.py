@@ -154,7 +154,7 @@ def _fmt(point, lo, hi, unit):
     return st.format_interval(point, lo, hi, unit=u)
 
 
-def _per_start(res, spec: Comparison, base_seed: int, name: str) -> list[tuple[int, float, float, float, str]]:
+def _per_start(res, spec: Comparison, base_seed: int, key: str) -> list[tuple[int, float, float, float, str]]:
     """Per start: (pose, effect, low, high, verdict), the interval over that start's seeds (BCa)."""
     out = []
     for u, pose in enumerate(res.config.pose_numbers):
@@ -163,7 +163,7 @@ def _per_start(res, spec: Comparison, base_seed: int, name: str) -> list[tuple[i
             continue
         with np.errstate(all="ignore"):
             point = float(np.min(spec.effect(np.array([s.mean() for s in samples]))))
-        rng = st.stream(base_seed, name, spec.key, "start", pose)
+        rng = st.stream(base_seed, key, spec.key, "start", pose)
         if spec.simultaneous:  # each contrast at the Bonferroni level, as in judge()
             m = len(samples) - 1
             ends = [st.seed_contrast_interval(lambda *x, j=j: spec.effect(np.stack(x, axis=-1))[..., j], samples, rng,
@@ -182,8 +182,9 @@ def _per_start_text(per_start, unit) -> str:
     return f"{len(per_start)} starts: " + ", ".join(f"{n} {v}" for v, n in counts.items() if n)
 
 
-def _comparison_claim(res, spec: Comparison, name: str, reason: str) -> Claim:
+def _comparison_claim(res, spec: Comparison, reason: str) -> Claim:
     cfg = res.config
+    name = cfg.statistics_key()
     arms = [unit_values(res, spec.metric, r) for r in spec.rates]
     point, lo, hi, verdict = judge(spec, arms, st.stream(cfg.base_seed, name, spec.key, "pooled"))
     means = ", ".join(f"{np.concatenate(a).mean():.3g}" for a in arms)
@@ -195,7 +196,7 @@ def _comparison_claim(res, spec: Comparison, name: str, reason: str) -> Claim:
     return Claim(spec.key, spec.paper, text, verdict, reason, point, lo, hi)
 
 
-def _starts_close(res, rates, name) -> Claim | None:
+def _starts_close(res, rates) -> Claim | None:
     """"For AR 0.01-1 the counts are about the same from every start, with low std": the
     between-start and within-start coefficients of variation (%), the larger of them at the
     worst AR, with its interval over the seeds of these starts (units fixed); the intraclass
@@ -206,6 +207,7 @@ def _starts_close(res, rates, name) -> Claim | None:
     arms = [unit_values(res, "collisions", r) for r in rates]
     if any(len(u) < 2 for arm in arms for u in arm):
         return None
+    name = cfg.statistics_key()
     rng = st.stream(cfg.base_seed, name, "starts_close")
 
     def cv(means, stds):  # (..., arms, units) -> (...,): the worst arm's larger CV, in %
@@ -236,12 +238,12 @@ def _starts_close(res, rates, name) -> Claim | None:
                  "trials that bump repeatedly in a dead-end corner before the association is strong enough (see trials.csv).", point, lo, hi)
 
 
-def claims(res, rows: list[dict] | None = None, name: str | None = None) -> list[Claim]:
+def claims(res, rows: list[dict] | None = None) -> list[Claim]:
     """Every claim whose rates the variant ``res`` has, point by point, with its interval
     over the start poses and its verdict; ``rows``: its :func:`group_stats` (computed when
-    not given), for the words; ``name``: the variant's name (seeds the bootstrap)."""
+    not given), for the words. The bootstrap is seeded from the variant's config
+    (:meth:`aspjax.sweep.config.SweepConfig.statistics_key`), not its name."""
     cfg = res.config
-    name = name or cfg.name
     rows = rows if rows is not None else group_stats(res, intervals=False)
     get = lambda rate, pose="all": find_row(rows, rate, pose)
     base = get(0.0)
@@ -277,20 +279,20 @@ def claims(res, rows: list[dict] | None = None, name: str | None = None) -> list
     reasons["dead_end_turning"] = ("Turning = the commanded wheel speeds turn more than they drive (|wr - wl| > |wr + wl|) with the axle in a "
                                    "dead-end zone. Trapped AR-0 robots also spend long in the dead ends, which blurs the trend.")
     order = [s for s in specs if s.metric == "collisions" or not s.key.startswith("reduction")]
-    out = [_comparison_claim(res, s, name, reasons[s.key]) for s in order]
-    close = _starts_close(res, [x for x in cfg.rates if x >= 0.01], name)
+    out = [_comparison_claim(res, s, reasons[s.key]) for s in order]
+    close = _starts_close(res, [x for x in cfg.rates if x >= 0.01])
     if close is not None:
         out.append(close)
-    out += [_comparison_claim(res, s, name, reasons[s.key]) for s in specs if s not in order]
+    out += [_comparison_claim(res, s, reasons[s.key]) for s in specs if s not in order]
     return out
 
 
-def placebo_verdicts(res, splits: int = PLACEBO_SPLITS, name: str | None = None) -> dict[str, list["Placebo"]]:
+def placebo_verdicts(res, splits: int = PLACEBO_SPLITS) -> dict[str, list["Placebo"]]:
     """Claim key -> its verdicts (and interval widths) on ``splits`` placebo comparisons: the rate-0 trials of
     each start dealt into the claim's arms, in seed order (by seed parity for two arms),
     then after random permutations within each start (docs/metrics.md)."""
     cfg = res.config
-    name = name or cfg.name
+    name = cfg.statistics_key()
     if 0.0 not in cfg.rates:
         return {}
     rate0 = {}

@@ -92,14 +92,14 @@ def group_stats(res, intervals: bool = True) -> list[dict]:
         for m in SUMMARY_METRICS:
             per_start = [r for r in rows if r["start_pose"] != "all"]
             ci = st.seed_intervals([unit_values(res, m, r["rate"])[poses.index(r["start_pose"])] for r in per_start],
-                                   st.stream(cfg.base_seed, cfg.name, "summary", m))
+                                   st.stream(cfg.base_seed, cfg.statistics_key(), "summary", m))
             for r, (lo, hi) in zip(per_start, ci):
                 r[f"{m}_ci_low"], r[f"{m}_ci_high"] = float(lo), float(hi)
         for r in rows:  # pooled: every metric's mean from the same two-stage resamples
             if r["start_pose"] == "all":
                 units = [np.stack([unit_values(res, m, r["rate"])[u] for m in SUMMARY_METRICS], axis=-1) for u in range(len(poses))]
                 with np.errstate(all="ignore"):
-                    reps = st.resample_arms([units], st.stream(cfg.base_seed, cfg.name, "summary", r["rate"]))[:, 0]
+                    reps = st.resample_arms([units], st.stream(cfg.base_seed, cfg.statistics_key(), "summary", r["rate"]))[:, 0]
                 for j, m in enumerate(SUMMARY_METRICS):
                     r[f"{m}_ci_low"], r[f"{m}_ci_high"] = st.percentile_interval(reps[:, j])
     base = {r["start_pose"]: r["collisions_mean"] for r in rows if r["rate"] == 0.0}
@@ -112,7 +112,7 @@ def group_stats(res, intervals: bool = True) -> list[dict]:
         lo = hi = np.nan
         if row["rate"] != 0.0 and np.isfinite(row["collisions_change_pct"]):
             at = [unit_values(res, "collisions", r) for r in (0.0, row["rate"])]
-            seed = st.stream(cfg.base_seed, cfg.name, "summary change", row["rate"], row["start_pose"])
+            seed = st.stream(cfg.base_seed, cfg.statistics_key(), "summary change", row["rate"], row["start_pose"])
             if row["start_pose"] == "all":
                 _, lo, hi = st.cluster_bootstrap(at, reduction, seed)
             else:

@@ -151,16 +151,26 @@ class SweepConfig:
             return self.stimulus.named_matrix(self.sensitivity)
         return np.asarray(self.sensitivity, np.float32)
 
+    def _content(self) -> dict:
+        """The config as plain data without its name, with a rule of one's own's code (a
+        built-in's is the version's)."""
+        d = to_plain(self)
+        d.pop("name")
+        if rule_code(self.rule.kind):
+            d["rule_code"] = rule_code(self.rule.kind)
+        return d
+
     def fingerprint(self) -> str:
         """Hash of all that changes the trials' results (not the name) and the aspjax version."""
         from aspjax import __version__
 
-        d = to_plain(self)
-        d.pop("name")
-        d["aspjax_version"] = __version__
-        if rule_code(self.rule.kind):  # a rule of one's own: its code (a built-in's is the version's)
-            d["rule_code"] = rule_code(self.rule.kind)
-        return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()
+        return hashlib.sha256(json.dumps({**self._content(), "aspjax_version": __version__}, sort_keys=True).encode()).hexdigest()
+
+    def statistics_key(self) -> str:
+        """What seeds a report's bootstrap (:func:`aspjax.reports.statistics.stream`): the
+        fingerprint without the aspjax version, so that a renamed config, or a version whose
+        trials are the same bytes, gives the same intervals."""
+        return hashlib.sha256(json.dumps(self._content(), sort_keys=True).encode()).hexdigest()
 
 
 def default_block(n_trials: int) -> int:

@@ -1,0 +1,54 @@
+# Every committed result folder under sweeps/ and the commands that make it, in the order
+# they run: a folder comes after every folder its commands read (rules_calibration before
+# rules, paradigms_robot before paradigms). `aspjax-regenerate` runs them, each command as
+# written, from a workspace whose configs/ is the repository's and whose sweeps/ starts
+# empty, so that a command's relative paths (sweeps/rules, the battery's
+# robot: sweeps/paradigms_robot) read the folders made before it in the same regeneration.
+# `--check` compares the workspace with the committed folders, `--apply` also replaces them
+# (docs/regenerate.md).
+folders:
+  paper:
+    - aspjax-sweep configs/paper.yaml
+  paper_corridor:
+    - aspjax-sweep configs/paper_corridor.yaml
+  paper_dynamic:
+    - aspjax-sweep configs/paper_dynamic.yaml
+  paper_unpaired:
+    - aspjax-sweep configs/paper_unpaired.yaml
+  dissociation:
+    - aspjax-sweep configs/dissociation.yaml
+  bell:
+    - aspjax-sweep configs/bell.yaml
+  bell_unpaired:
+    - aspjax-sweep configs/bell_unpaired.yaml
+  paper_starts:
+    - aspjax-sweep configs/paper_starts.yaml
+  rules_calibration:
+    - aspjax-sweep configs/rules_calibration.yaml
+    - python -m aspjax.commands.calibrate sweeps/rules_calibration
+  rules:
+    - aspjax-sweep configs/rules.yaml
+    - >-
+      python -m aspjax.commands.contrast sweeps/rules asp@1 asp_touch_target@1 "asp table1_mirrored@0.3"
+      "asp table1_shuffled@1" ico@1 three_factor@0.3 rescorla_wagner_touch@1 rescorla_wagner_s@1
+      rescorla_wagner@0.03 hebbian@0.01 --metrics contact_time_s collisions path_length_m --out sweeps/rules/contrasts_vs_asp.md
+    - >-
+      python -m aspjax.commands.contrast sweeps/rules rescorla_wagner@0.03 rescorla_wagner_touch@1 rescorla_wagner_s@1
+      --metrics contact_time_s collisions path_length_m --out sweeps/rules/contrasts_gating.md
+    - >-
+      python -m aspjax.commands.contrast sweeps/rules rescorla_wagner_touch@1 rescorla_wagner_s@1
+      --metrics contact_time_s collisions path_length_m --out sweeps/rules/contrasts_s_mask.md
+  paradigms_robot:
+    - aspjax-sweep configs/paradigms_robot.yaml
+  paradigms:
+    - aspjax-paradigms configs/paradigms.yaml
+  tune:
+    - aspjax-tune configs/tune_sensitivity.yaml
+  tune_long:
+    - aspjax-tune configs/tune_sensitivity.yaml --generations 120 --out sweeps/tune_long
+  tune_no_distractors:
+    - aspjax-tune configs/tune_no_distractors.yaml
+  tune_seed1:
+    - aspjax-tune configs/tune_seed1.yaml
+  robustness:
+    - aspjax-sweep configs/robustness.yaml
