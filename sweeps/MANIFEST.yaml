@@ -41,7 +41,9 @@ folders:
   paradigms_robot:
     - aspjax-sweep configs/paradigms_robot.yaml
   paradigms:
-    - aspjax-paradigms configs/paradigms.yaml
+    reads: [paradigms_robot]  # configs/paradigms.yaml's robot: sweeps/paradigms_robot
+    commands:
+      - aspjax-paradigms configs/paradigms.yaml
   tune:
     - aspjax-tune configs/tune_sensitivity.yaml
   tune_long:

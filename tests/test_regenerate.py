@@ -1,0 +1,92 @@
+"""aspjax-regenerate on a repository of one small folder: --apply makes and records it,
+--check then finds it unchanged without running it again, and finds the rows, verdicts and
+files that moved when the committed copy differs; the committed manifest names every
+committed folder, in an order in which each reads only folders made before it."""
+
+import pathlib
+
+import pytest
+import yaml
+
+from aspjax.commands import regenerate as rg
+from aspjax.commands.changes import committed_files, folder_changes
+from shapes import ROOT, short
+
+
+@pytest.fixture
+def repo(tmp_path):
+    (tmp_path / "configs").mkdir()
+    (tmp_path / "configs" / "short.yaml").write_text(yaml.safe_dump(short(name="short")))
+    (tmp_path / "sweeps").mkdir()
+    (tmp_path / "sweeps" / "MANIFEST.yaml").write_text(yaml.safe_dump({"folders": {"short": ["aspjax-sweep configs/short.yaml --quiet"]}}))
+    return tmp_path
+
+
+@pytest.mark.xdist_group("short")  # tests/shapes.py
+def test_apply_then_check_then_a_moved_row_and_verdict(repo, tmp_path):
+    lines = []
+    ws = tmp_path / "ws"
+    assert rg.regenerate(repo, [], True, ws, "2026-01-02", say=lines.append) == 0
+    committed = repo / "sweeps" / "short"
+    assert {"trials.csv", "summary.md", "resolved.yaml", "fig2.png"} <= set(committed_files(committed))
+    assert "run.txt" not in committed_files(committed) and (ws / "sweeps" / "short" / "run.txt").is_file()
+    record = (repo / "docs" / "regenerations" / "2026-01-02.md").read_text()
+    assert "| `short` |" in record and "`trials.csv`" in record
+
+    lines.clear()
+    assert rg.regenerate(repo, ["short"], False, ws, "2026-01-03", say=lines.append) == 0
+    assert any("not run again" in line for line in lines) and any("short: " in line and "unchanged (15 table rows" in line for line in lines)
+
+    trials = (committed / "trials.csv").read_text().splitlines()
+    header = trials[0].split(",")
+    cells = trials[1].split(",")
+    cells[header.index("collisions")] = str(int(cells[header.index("collisions")]) + 1)
+    (committed / "trials.csv").write_text("\n".join([trials[0], ",".join(cells), *trials[2:]]) + "\n")
+    summary = (committed / "summary.md").read_text()
+    verdict_line = next(line for line in summary.splitlines() if line.startswith("| AR 1: about 96% fewer collisions than AR 0 |"))
+    old = verdict_line.split("|")[3].strip().strip("*")
+    new = "agrees" if old != "agrees" else "opposite"
+    (committed / "summary.md").write_text(summary.replace(verdict_line, verdict_line.replace(f"**{old}**", f"**{new}**")))
+    lines.clear()
+    assert rg.regenerate(repo, ["short"], False, ws, "2026-01-03", say=lines.append) == 1
+    line = next(line for line in lines if line.startswith("[1/1] short:") and "moved" in line)
+    assert "trials.csv: 1 of 15 rows differ" in line and "verdicts: 1 of" in line
+    change = folder_changes("short", committed, ws / "sweeps" / "short")
+    assert change.moved == ((("summary.md", "AR 1: about 96% fewer collisions than AR 0"), new, old),)
+    assert set(change.differing_files) == {"trials.csv", "summary.md"}
+
+
+def test_bad_manifests_and_folders_are_one_line(repo, tmp_path, capsys):
+    manifest = repo / "sweeps" / "MANIFEST.yaml"
+    for text, words in (("folders: 3\n", "needs a 'folders:' mapping"), ("folders: {a: {commands: [x], reads: [b]}}\n", "reads ['b']"),
+                        ("folders: {a: [ls -l]}\n", "neither an aspjax-* command nor python")):
+        manifest.write_text(text)
+        assert rg.main(["--check", "--root", str(repo), "--workspace", str(tmp_path / "ws")]) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and words in err, err
+    assert rg.main(["--check", "--root", str(tmp_path / "nowhere")]) == 2
+    assert "no sweeps/MANIFEST.yaml" in capsys.readouterr().err
+    manifest.write_text("folders: {short: [aspjax-sweep configs/short.yaml]}\n")
+    assert rg.main(["--check", "nosuch", "--root", str(repo), "--workspace", str(tmp_path / "ws")]) == 2
+    assert "no folder ['nosuch']" in capsys.readouterr().err
+
+
+def test_the_manifest_makes_every_committed_folder_in_an_order_that_reads_only_earlier_ones():
+    entries = rg.load_manifest(ROOT / rg.MANIFEST)
+    names = [e.name for e in entries]
+    committed = sorted(p.name for p in (ROOT / "sweeps").iterdir() if p.is_dir())
+    assert sorted(names) == committed
+    for entry in entries:
+        for command in entry.commands:
+            argv = rg.command_argv(command)
+            assert argv[1] == "-m" and argv[2].startswith("aspjax.commands."), command
+            for word in argv[3:]:
+                if word.startswith("sweeps/"):  # a folder a command reads or writes: its own, or one made before it
+                    folder = word.split("/")[1]
+                    assert folder == entry.name or names.index(folder) < names.index(entry.name), (entry.name, word)
+                if word.startswith("configs/"):
+                    assert (ROOT / word).is_file(), word
+    paradigms = yaml.safe_load((ROOT / "configs" / "paradigms.yaml").read_text())
+    entry = entries[names.index("paradigms")]
+    assert paradigms["robot"] == "sweeps/paradigms_robot" and "paradigms_robot" in entry.reads
+    assert names.index("rules_calibration") < names.index("rules")
