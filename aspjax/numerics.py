@@ -24,7 +24,7 @@ one AVX-512 machine, the third by capping oneDNN on one:
   (:func:`configure_process`, ``--xla_cpu_max_isa``, which XLA reads once, when its CPU
   backend starts; passed per computation it is accepted and ignored). Since 2026-12-22
   the cap is AVX, without FMA (:data:`aspjax.processor.PORTABLE_ISA`): with FMA, a
-  program holding a world as constants (aspjax.sweep.program.shared_params) rounded
+  program holding a world as constants (aspjax.rollout.shared_params) rounded
   differently from one reading it as data; before, it was AVX2;
 - the target weights w'' of dense sensitivity matrices (the tune's; 449 of its 2,700
   held-out trials): XLA hands that dot to oneDNN, which picks its kernel by the

@@ -8,7 +8,8 @@ network, the rule's parameters) as arguments, so a sweep is ``jit(vmap(scan(step
 What is measured is added up outside the step, by ``Trial.accumulate``
 (:func:`aspjax.metrics.accumulate`) from the step's record. Each step's randomness is
 ``fold_in(trial_key, step)``: a trial's result depends only on its own key, never on what
-shares its batch, and a resumed run draws the same numbers.
+shares its batch, and a resumed run draws the same numbers. Batches of trials, one trial
+alone included, run through the one program factory, :mod:`aspjax.rollout`.
 """
 
 from __future__ import annotations
@@ -21,8 +22,7 @@ import jax
 import jax.numpy as jnp
 
 from aspjax.metrics import Metrics, accumulate, distance, init_metrics
-from aspjax import compile_cache
-from aspjax.numerics import COMPILER_OPTIONS, jit, jit_small, matvec
+from aspjax.numerics import jit_small, matvec
 from aspjax.plasticity import RULES, Synapses, clamp_net, target_weights
 from aspjax.plasticity.rules import resolve_parameters
 from aspjax.sim.env import Env, State, World, slip_uniforms, sonar_normals
@@ -138,7 +138,7 @@ class Trial(NamedTuple):
     which ``step`` draws itself unless given them; ``params``: the :class:`TrialParams` of
     the env and network it was made with; ``stimulus``: its conditioned stimulus;
     ``description``: what its functions trace to
-    (:func:`make_trial`'s arguments, the arrays as a digest), so that :func:`rollout_trial`
+    (:func:`make_trial`'s arguments, the arrays as a digest), so that :func:`aspjax.rollout.rollout_trial`
     may store and reuse its trace; ``None`` for a trial built otherwise (traced every time)."""
 
     init: Callable[[jax.Array, jax.Array, TrialParams], TrialState]
@@ -155,7 +155,7 @@ class StepDraws(NamedTuple):
     """The random numbers of one control step, a function of the trial's key and the step
     alone (:func:`make_trial`'s ``draw``): the sonar noise's standard normals (16,) and the
     wheels' slip (2,). ``Trial.step`` draws them itself unless given; a chunk draws a whole
-    chunk's ahead in one batch (:func:`aspjax.sweep.program.make_chunk_fn`), the same bits."""
+    chunk's ahead in one batch (:func:`aspjax.rollout.make_chunk_fn`), the same bits."""
 
     sonar_normals: jax.Array
     slip: jax.Array
@@ -250,27 +250,3 @@ def measured_step(trial: Trial, carry: tuple[TrialState, Metrics], rate: jax.Arr
     state, metrics = carry
     state, record = trial.step(state, rate, key, params, draws)
     return (state, trial.accumulate(metrics, record, params)), record
-
-
-def rollout_trial(trial: Trial, pose, rate: float, key: jax.Array, steps: int):
-    """One trial of ``trial`` (its own :class:`TrialParams`) with its full per-step record:
-    ``(final TrialState, final Metrics, StepRecord of (steps, ...))``."""
-
-    def go(pose, rate, raw_key):
-        key = jax.random.wrap_key_data(raw_key)
-        (state, metrics), records = jax.lax.scan(lambda c, _: measured_step(trial, c, rate, key), (trial.init(pose, rate, trial.params), trial.init_metrics(pose)),
-                                                 None, length=steps)
-        return state, metrics, records
-
-    args = (jnp.asarray(pose, jnp.float32), jnp.float32(rate), jax.random.key_data(key))
-    if trial.description is None:
-        return jit(go)(*args)
-    # the trace stored and reused as the sweep's are (a cache on: aspjax.compile_cache.enable)
-    return compile_cache.compile_traced(go, args, name="rollout", description={**trial.description, "steps": steps},
-                                        compiler_options=COMPILER_OPTIONS)[0](*args)
-
-
-def run_single(env: Env, net: Params, sensitivity, pose, rate: float, key: jax.Array, steps: int, clamp: bool = True, **trial_options):
-    """:func:`rollout_trial` of the trial that ``make_trial(env, net, sensitivity, clamp,
-    **trial_options)`` binds."""
-    return rollout_trial(make_trial(env, net, sensitivity, clamp, **trial_options), pose, rate, key, steps)

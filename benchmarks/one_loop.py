@@ -114,8 +114,8 @@ def main() -> None:
             with tempfile.TemporaryDirectory() as tmp:
                 write_trials_csv(pathlib.Path(tmp) / "trials.csv", res)
                 tables[name] = (pathlib.Path(tmp) / "trials.csv").read_text().splitlines()
-            print(f"  round {r + 1} {name:>8}: trace {timing['trace_s']:.1f} s, compile {timing['compile_s']:.1f} s, "
-                  f"simulate {timing['compute_s']:.1f} s at {timing['env_steps_per_s']:,.0f} env-steps/s")
+            print(f"  round {r + 1} {name:>8}: trace {timing.trace_s:.1f} s, compile {timing.compile_s:.1f} s, "
+                  f"simulate {timing.compute_s:.1f} s at {timing.env_steps_per_s:,.0f} env-steps/s")
     median = lambda name, field: statistics.median(t[field] for t in seen[name])
     for field in ("compile_s", "compute_s"):
         print(f"median {field}: engine {median('engine', field):.2f}, one loop {median('one loop', field):.2f}, "

@@ -157,12 +157,12 @@ def main() -> None:
     sources = kernel_sources(work / "dump")
     events = kernel_events(work / "trace", set(sources))
     steps, trials = config.total_steps, len(results.metrics["collisions"])
-    env_steps, devices = trials * steps, plain.timing["devices"]  # a device's share is one batch (program.blockwise)
+    env_steps, devices = trials * steps, plain.timing.devices  # a device's share is one batch (program.blockwise)
     total = sum(sum(d) for d in events.values())
     kernels = {n: d for n, d in events.items() if not control_flow(n)}
     launches = sum(len(d) for d in kernels.values())
     dispatch = sum(sum(d) for n, d in events.items() if control_flow(n))
-    simulate = plain.timing["compute_s"]
+    simulate = plain.timing.compute_s
     print(f"{processor()}; {args.config}: {trials} trials x {steps} steps in blocks of {config.trials_per_block}, "
           f"one chunk, {devices} device(s), each running its share as one batch")
     print(f"unprofiled: simulate {simulate:.3f} s = {simulate * 1e6 / env_steps:.2f} core-us per env-step; "

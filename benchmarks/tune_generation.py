@@ -54,7 +54,7 @@ def main() -> None:
     print(f"tune: first generation {time.perf_counter() - t0:.1f} s (trace {evaluator.trace_s:.1f} s, compile {evaluator.compile_s:.1f} s, "
           f"rollout {first.seconds:.1f} s)")
     res = driver.run(sweep)
-    print(f"sweep: first run trace {res.timing['trace_s']:.1f} s, compile {res.timing['compile_s']:.1f} s, simulate {res.timing['compute_s']:.1f} s")
+    print(f"sweep: first run trace {res.timing.trace_s:.1f} s, compile {res.timing.compile_s:.1f} s, simulate {res.timing.compute_s:.1f} s")
 
     gen_s, gen_rate, sweep_s, sweep_rate = [], [], [], []
     for r in range(args.rounds):
@@ -65,8 +65,8 @@ def main() -> None:
         gen_s.append(wall)
         gen_rate.append(result.env_steps / result.seconds)
         res = driver.run(sweep)
-        sweep_s.append(res.timing["compute_s"])
-        sweep_rate.append(res.timing["env_steps_per_s"])
+        sweep_s.append(res.timing.compute_s)
+        sweep_rate.append(res.timing.env_steps_per_s)
         print(f"round {r + 1}: generation {wall:.2f} s ({result.seconds:.2f} s rollout, {gen_rate[-1]:,.0f} env-steps/s, "
               f"{len(population)} x {evaluator.per_candidate} trials x {tune.training.duration:g} s); "
               f"paper sweep {sweep_s[-1]:.2f} s ({sweep_rate[-1]:,.0f} env-steps/s, {len(res.ids)} trials x {sweep.duration:g} s)")

@@ -56,7 +56,7 @@ def test_one_and_two_devices_give_identical_trials(tmp_path, write_config):
 
 @pytest.mark.xdist_group("short")
 def test_a_trials_bits_do_not_depend_on_how_many_share_its_batch(tmp_path, write_config):
-    # each device runs its whole share as one batch (program.blockwise): 15 trials on one
+    # each device runs its whole share as one batch (aspjax.rollout.blockwise): 15 trials on one
     # device are one batch of 15; in blocks of 5 on two devices (one padding block) two
     # batches of 10. The other test's layouts both run batches of 15.
     cfg = write_config(**SHORT)
@@ -67,7 +67,7 @@ def test_a_trials_bits_do_not_depend_on_how_many_share_its_batch(tmp_path, write
 
 
 # The paper's 450 trials for 12 s on 1 and on 2 devices in one process: batches of 450
-# against 2 x 225 (program.blockwise). Before the portable math and the fixed-order sums,
+# against 2 x 225 (aspjax.rollout.blockwise). Before the portable math and the fixed-order sums,
 # XLA's CPU backend rounded some vectorised operations differently for the two, and this
 # check failed within these 12 s: the traces of 2 trials differed in the last bits.
 LAYOUTS = """
@@ -77,7 +77,7 @@ from aspjax.sweep import load_config, run
 from aspjax.sweep.results import differing_results
 cfg = dataclasses.replace(load_config("configs/paper.yaml"), duration=12.0)
 one, two = (run(cfg, devices=d) for d in (1, 2))
-assert (one.timing["devices"], two.timing["devices"]) == (1, 2)
+assert (one.timing.devices, two.timing.devices) == (1, 2)
 print("differing:", differing_results(one, two))
 """
 

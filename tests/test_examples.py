@@ -50,7 +50,7 @@ def test_rules_run_through_the_one_engine_and_the_tutorial_runs(tmp_path, read_c
     for bit the same trials; at a positive rate the rules differ. Then
     examples/tutorial.ipynb, which runs the same study, executed cell by cell."""
     from aspjax.sweep import load_config, run, write_outputs
-    from aspjax.sweep.builder import programs_of
+    from aspjax.sweep.program import programs_of
     from aspjax.sweep.config import variant_configs
 
     config = load_config(smoke, {**ONE_SEED, "variants": RULE_GRID})

@@ -15,7 +15,7 @@ import yaml
 from aspjax.config import DATA, STRUCTURE, field_roles
 from aspjax.sim import EnvConfig
 from aspjax.sweep import build, build_program, dump_config, from_dict, load_config
-from aspjax.sweep.builder import programs_of
+from aspjax.sweep.program import programs_of
 from aspjax.commands.sweep import main as sweep_main
 from aspjax.sweep.config import DATA_KEYS, STRUCTURE_KEYS, SweepConfig, structure
 from shapes import short

@@ -12,7 +12,7 @@ from aspjax.sim.arenas import LAYOUTS, START_CLEARANCE, _pose_clearance, free_sp
 from aspjax.sweep import build_program, run
 from aspjax.commands.sweep import main as sweep_main
 from aspjax.sweep.config import from_dict, load_config, variant_configs
-from aspjax.sweep.builder import programs_of
+from aspjax.sweep.program import programs_of
 from shapes import short
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -71,7 +71,7 @@ def test_a_variant_computes_the_same_alone_and_beside_another_arena_and_network(
 
 
 def test_a_program_holds_its_params_as_constants_only_where_every_variant_has_the_same():
-    from aspjax.sweep.program import shared_params
+    from aspjax.rollout import shared_params
 
     alone = build_program([from_dict(STUDY_BASE)])
     shared = shared_params(alone.params)

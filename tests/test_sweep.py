@@ -99,9 +99,9 @@ def test_resume_after_stop_equals_uninterrupted(tmp_path, smoke):
     config = from_dict(dict(yaml.safe_load(smoke.read_text()), seeds=1, duration=0.96, chunk_seconds=0.32))  # 3 chunks
     full = run(config, tmp_path / "full")
     part = run(config, tmp_path / "resumed", stop_after_chunks=1)
-    assert part.timing["steps_done"] < config.total_steps
+    assert part.timing.steps_done < config.total_steps
     resumed = run(config, tmp_path / "resumed")
-    assert resumed.timing["steps_this_run"] == config.total_steps - part.timing["steps_done"]
+    assert resumed.timing.steps_this_run == config.total_steps - part.timing.steps_done
     for name in full.metrics:
         np.testing.assert_array_equal(full.metrics[name], resumed.metrics[name], err_msg=name)
     assert differing_results(full, resumed) == []
@@ -113,9 +113,9 @@ def test_waves_give_the_same_results_and_resume_across_wave_boundaries(tmp_path,
     also when stopped inside the first wave and again inside the second, and resumed."""
     config = load_config(smoke, {"seeds": 4, "duration": 3.2})  # 2 chunks per wave
     whole = run(config, tmp_path / "one")
-    assert whole.timing["waves"] == 1
+    assert whole.timing.waves == 1
     waves = run(config, tmp_path / "two", wave_trials=30)
-    assert waves.timing["waves"] == 2 and waves.timing["wave_trials"] == 30
+    assert waves.timing.waves == 2 and waves.timing.wave_trials == 30
     assert differing_results(whole, waves) == []
     assert (tmp_path / "two" / "traces" / "xy.npy").exists()
     first = run(config, tmp_path / "stopped", wave_trials=30, stop_after_chunks=1)
@@ -123,7 +123,7 @@ def test_waves_give_the_same_results_and_resume_across_wave_boundaries(tmp_path,
     second = run(config, tmp_path / "stopped", wave_trials=30, stop_after_chunks=2)
     assert len(second.ids) == 30  # the first wave finished, the second started
     rest = run(config, tmp_path / "stopped", wave_trials=3000)  # the checkpoint's waves win
-    assert rest.timing["waves"] == 2 and differing_results(whole, rest) == []
+    assert rest.timing.waves == 2 and differing_results(whole, rest) == []
     for name in whole.metrics:
         np.testing.assert_array_equal(whole.metrics[name], rest.metrics[name], err_msg=name)
 
@@ -252,7 +252,7 @@ def test_block_size_rule(root, smoke):
 def test_blocks_that_do_not_divide_the_trials_are_padded(smoke):
     config = load_config(smoke, {"block_trials": 8, "duration": 0.32})
     res = run(config)
-    assert res.timing["padded_trials"] == 32 and len(res.ids) == 30
+    assert res.timing.padded_trials == 32 and len(res.ids) == 30
     assert res.traces["xy"].shape[0] == 30 and np.all(np.isfinite(res.traces["xy"]))
 
 

@@ -37,10 +37,10 @@ def test_stored_trace_gives_the_bits_of_a_fresh_trace(smoke, monkeypatch):
     warm = run(config)
     monkeypatch.setitem(compile_cache._ENABLED, "folder", None)
     fresh = run(config)
-    assert fresh.timing["trace_s"] > 1.0
+    assert fresh.timing.trace_s > 1.0
     # deserialised, not traced: a fraction of a fresh trace (~3 s; an absolute 0.5 s bound
     # failed at 0.52 s on a loaded 2-core AMD EPYC)
-    assert warm.timing["trace_s"] < 0.4 * fresh.timing["trace_s"]
+    assert warm.timing.trace_s < 0.4 * fresh.timing.trace_s
     _assert_same(_bits(warm), _bits(fresh))
 
 

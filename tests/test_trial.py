@@ -9,7 +9,8 @@ import pytest
 from aspjax.metrics import GRID_CELL, GRID_N, collision_onsets, degree_of_association, explored_area
 from aspjax.plasticity import TABLE_1_SENSITIVITY
 from aspjax.stimulus import Bell, Distractors, Sonar
-from aspjax.trial import blank_record, make_trial, run_single
+from aspjax.rollout import run_single
+from aspjax.trial import blank_record, make_trial
 
 #: 70.4 s, every single-trial rollout here: one compiled program (the scan's length is in
 #: it) for the plain trial, long enough for start 3's 60 s in its corner

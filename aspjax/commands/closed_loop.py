@@ -28,7 +28,7 @@ from aspjax.sweep.builder import build
 from aspjax.columns import pose_label
 from aspjax.sweep.config import SweepConfig, load_config
 from aspjax.train.io import ParamsFileError, load_params
-from aspjax.trial import rollout_trial
+from aspjax.rollout import rollout_trial
 
 
 def draw_trace(ax, arena, records, m, title: str, control_dt: float) -> None:

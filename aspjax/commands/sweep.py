@@ -256,11 +256,11 @@ def _run_in(out, config, planned, args, lead, quiet, sharding, lock, t_start) ->
         return 3 if failed else 0
     wall = time.perf_counter() - t_start
     t = res.timing
-    if t["steps_this_run"] == 0:
+    if t.steps_this_run == 0:
         print(f"all chunks were already done in {out}: outputs rewritten from its checkpoint(s) (use --fresh to rerun)")
-    programs = f"; {len(res.names)} variants in {t['programs']} program(s)" if res.is_study else ""
-    done = (f"done: {len(res.ids)} trials x {config.duration:g} s in {wall:.1f} s wall (trace {t['trace_s']:.1f} s, compile {t['compile_s']:.1f} s, "
-            f"simulate {t['compute_s']:.1f} s at {t['env_steps_per_s']:,.0f} env-steps/s){programs}, peak memory {peak_memory_gib():.2f} GiB")
+    programs = f"; {len(res.names)} variants in {t.programs} program(s)" if res.is_study else ""
+    done = (f"done: {len(res.ids)} trials x {config.duration:g} s in {wall:.1f} s wall (trace {t.trace_s:.1f} s, compile {t.compile_s:.1f} s, "
+            f"simulate {t.compute_s:.1f} s at {t.env_steps_per_s:,.0f} env-steps/s){programs}, peak memory {peak_memory_gib():.2f} GiB")
     write_run_file(out, numerics.provenance(), done)
     print(f"wrote {out}/: {' '.join(p.name for p in written)} {RUN_FILE}")
     print(done)

@@ -184,8 +184,8 @@ def _heldout(out: pathlib.Path, tune, learned, learned_rate, training, args) -> 
     heldout.write_heldout_csv(out / "heldout.csv", rows)
     (out / "heldout.md").write_text("\n".join(heldout.heldout_lines(tune, rows, rate, training)) + "\n")
     t = res.timing
-    _say(args.quiet, f"aspjax-tune: held-out test done: simulate {t['compute_s']:.1f} s at {t['env_steps_per_s']:,.0f} env-steps/s, "
-                     f"compile {t['compile_s']:.1f} s")
+    _say(args.quiet, f"aspjax-tune: held-out test done: simulate {t.compute_s:.1f} s at {t.env_steps_per_s:,.0f} env-steps/s, "
+                     f"compile {t.compile_s:.1f} s")
     return ["heldout.csv", "heldout.md", "heldout/"]
 
 

@@ -1,8 +1,6 @@
-"""Re-simulating one trial of a sweep, step by step, with the numbers of its trials.csv row.
-
-A trial's rounding depends on the block it ran in (docs/metrics.md), so the trial is
-re-run together with the rest of its block, exactly as the sweep ran it, and only its own
-per-step record is kept.
+"""Re-simulating one trial of a sweep, step by step, with the numbers of its trials.csv row:
+the trial's block runs through the sweep's own program factory (:mod:`aspjax.rollout`) with
+a record every step, and only the trial's own record is kept.
 """
 
 from __future__ import annotations
@@ -11,17 +9,17 @@ import dataclasses
 import pathlib
 
 import jax
-import jax.numpy as jnp
 import numpy as np
 
-from aspjax import compile_cache, numerics
-from aspjax.config import ConfigError
-from aspjax.metrics import degree_of_association
-from aspjax.sweep.builder import build_program
 from aspjax.columns import pose_label
+from aspjax.config import ConfigError
+from aspjax.metrics import Metrics, degree_of_association
+from aspjax.rollout import CompiledProgram, single_device
 from aspjax.sweep.config import SweepConfig, load_config
 from aspjax.sweep.identity import trial_identities
-from aspjax.trial import measured_step
+from aspjax.sweep.processes import TrialLayout
+from aspjax.sweep.program import build_program, program_description
+from aspjax.trial import StepRecord, TrialParams
 
 
 @dataclasses.dataclass(frozen=True)
@@ -79,41 +77,34 @@ def find_trial(config: SweepConfig, start: int, rate: float, seed: int) -> int:
     return int(hit[0])
 
 
-def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
-    """Re-run trial ``index`` of ``config`` with its block and return its per-step record.
-    Traced once per program as the sweep's chunks are (:func:`aspjax.compile_cache.compile_traced`):
-    with a cache on, a later replay of any trial of the sweep reads the stored trace."""
-    from aspjax.sweep.processes import TrialLayout, trial_sharding
-    from aspjax.sweep.program import blockwise, program_description
+def replay_sample(params: TrialParams, record: StepRecord, metrics: Metrics, stimulus) -> tuple:
+    """What a replay keeps of every step (:class:`TrialReplay`'s arrays, in its field order)."""
+    return (record.pose, record.touch, record.conditioned, metrics.collisions, metrics.path_length,
+            degree_of_association(record.weights, params.w_init, params.w_target))
 
+
+def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
+    """Re-run trial ``index`` of ``config`` and return its per-step record: its block, as the
+    sweep built and laid it out, through the sweep's program factory (:mod:`aspjax.rollout`)
+    with a record every step, in one chunk. A trial's bits depend neither on its batch nor
+    on the chunking (:func:`aspjax.rollout.blockwise`), so with the kinematic drive they are
+    the sweep's (tests/test_replay.py); the dynamic drive's last bits depend on the program
+    (docs/reproducibility.md). Traced once per program as the sweep's chunks are: with a
+    cache on, a later replay of any trial of the sweep reads the stored trace."""
     program = build_program([config])  # as the sweep builds it: world and network are per-trial data
-    trial, env = program.trial, program.built[0].env
+    env = program.built[0].env
     ids = trial_identities(config)
     block = config.trials_per_block
-    sharding = trial_sharding(1)
+    sharding = single_device()
     order = TrialLayout(sharding, len(ids), block).order
     rows = order[(index // block) * block:(index // block + 1) * block]  # the trial's block, padding included
-    keys = jnp.asarray(ids.key_data(config.base_seed)[rows])
-    rates = jnp.asarray(ids.rate[rows])
+    put = lambda x: jax.device_put(np.asarray(x), sharding)
+    keys, rates = put(ids.key_data(config.base_seed)[rows]), put(ids.rate[rows])
     starts = program.trial_starts(config, ids)
-    poses = jnp.asarray(starts[rows])
-    params = jax.tree_util.tree_map(jnp.asarray, program.trial_params(ids.variant[rows]))  # passed as data, as in the sweep
-
-    def run_one(pose, rate, raw_key, p):
-        key = jax.random.wrap_key_data(raw_key)
-
-        def one_step(c, _):
-            c, record = measured_step(trial, c, rate, key, p)
-            metrics = c[1]
-            out = (record.pose, record.touch, record.conditioned, metrics.collisions, metrics.path_length,
-                   degree_of_association(record.weights, p.w_init, p.w_target))
-            return c, out
-
-        carry = (trial.init(pose, rate, p), trial.init_metrics(pose))
-        return jax.lax.scan(one_step, carry, None, length=config.total_steps)[1]
-
+    params = jax.tree_util.tree_map(put, program.trial_params(ids.variant[rows]))  # passed as data, as in the sweep
     description = {**program_description(program, [config]), "steps": config.total_steps}
-    run = compile_cache.compile_traced(blockwise(jax.vmap(run_one), block, sharding), (poses, rates, keys, params), name="replay",
-                                       description=description, compiler_options=numerics.COMPILER_OPTIONS)[0]
-    out = jax.tree_util.tree_map(lambda x: np.asarray(x)[index % block], run(poses, rates, keys, params))
+    compiled = CompiledProgram(program.trial, block, sharding, description, name="replay-", params=program.params, sample=replay_sample)
+    carry = compiled.init(put(starts[rows]), rates, params)
+    _, out = compiled.chunk((config.total_steps, 0), carry, rates, keys, params)
+    out = jax.tree_util.tree_map(lambda x: np.asarray(x)[index % block], out)
     return TrialReplay(config, index, starts[index].astype(np.float64), *out, env=env)

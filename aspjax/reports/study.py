@@ -248,7 +248,7 @@ def _claims_lines(res, views, keys, verdicts, claim_keys, table, baseline, place
              f"# Robustness study `{cfg.name}`: which of the paper's claims survive the details it leaves open")
     lines = [title, "",
              f"{len(names)} variants x {cfg.n_trials} trials ({len(cfg.pose_numbers)} starts x {len(cfg.rates)} ARs "
-             f"x {cfg.seeds} seeds, {cfg.duration:g} s each) = {len(res.ids):,} trials in {res.timing['programs']} compiled "
+             f"x {cfg.seeds} seeds, {cfg.duration:g} s each) = {len(res.ids):,} trials in {res.timing.programs} compiled "
              f"program(s). In each variant a claim's verdict reads its effect's 99 % interval over that variant's {len(cfg.pose_numbers)} start "
              "poses (two-stage bootstrap: starts, then seeds; docs/metrics.md, where the effects, bands and the rule are defined); a claim "
              f"*holds* when it {' or '.join(HOLDS)}. With {len(cfg.pose_numbers)} starts an interval is wide, and 'inconclusive' is an honest "

@@ -12,7 +12,8 @@ claims, figures and report files are :mod:`aspjax.reports` (no JAX); ``write_out
 re-exported here.
 """
 
-from aspjax.sweep.builder import Built, Program, build, build_program
+from aspjax.sweep.builder import Built, build
+from aspjax.sweep.program import Program, build_program
 from aspjax.sweep.config import ConfigError, SweepConfig, dump_config, from_dict, load_config, variant_configs
 from aspjax.sweep.driver import run
 from aspjax.sweep.plan import memory_plan

@@ -1,14 +1,12 @@
 """The one builder: a config (one variant) -> its world, network, bound trial and start
-poses (:func:`build`); the variants of one compiled program -> their shared trial and
-stacked per-trial data (:func:`build_program`). The sweep, the study, the replay, the
-closed-loop figures, the memory plan and the benchmarks all build here, and nothing
-outside :mod:`aspjax.sim` but :func:`make_world` calls ``make_env``.
+poses (:func:`build`). The sweep's programs (:func:`aspjax.sweep.program.build_program`),
+the replay, the closed-loop figures, the memory plan and the benchmarks all build here,
+and nothing outside :mod:`aspjax.sim` but :func:`make_world` calls ``make_env``.
 """
 
 from __future__ import annotations
 
 import dataclasses
-from typing import NamedTuple
 
 import jax
 import numpy as np
@@ -17,12 +15,11 @@ from aspjax import compile_cache
 from aspjax.sim import Env, make_env
 from aspjax.sim.arenas import random_start_poses
 from aspjax.columns import RANDOM_POSE_BASE
-from aspjax.sweep.config import SweepConfig, structure
-from aspjax.sweep.identity import Identities
+from aspjax.sweep.config import SweepConfig
 from aspjax.train.io import load_params
 from aspjax.train.network import Params
 from aspjax.train.reflex import train_touch_network
-from aspjax.trial import Trial, TrialParams, make_trial, padded_hidden
+from aspjax.trial import Trial, make_trial, padded_hidden
 
 
 def load_network(config: SweepConfig) -> Params:
@@ -99,63 +96,3 @@ def hidden_width(config: SweepConfig) -> int:
     :data:`aspjax.trial.HIDDEN_PAD`."""
     own = config.train.hidden if config.network is None else int(load_network(config).w1.shape[0])
     return padded_hidden(own)
-
-
-def programs_of(configs: list[SweepConfig]) -> list[list[int]]:
-    """Variant indices grouped by structure and padded hidden width, in order of first
-    appearance: one compiled program each. The width too, because a layer of 16 and one of
-    32 round differently (:data:`aspjax.trial.HIDDEN_PAD`): so every variant computes bit
-    for bit what it computes alone."""
-    groups: dict[tuple[str, int], list[int]] = {}
-    for i, c in enumerate(configs):
-        groups.setdefault((structure(c), hidden_width(c)), []).append(i)
-    return list(groups.values())
-
-
-class Program(NamedTuple):
-    """The variants of one compiled program: the bound trial (the structure they share),
-    each variant's :class:`TrialParams` stacked on a leading axis, its start poses, and
-    each variant's :class:`Built` (its world padded to the program's)."""
-
-    members: tuple[int, ...]  # the variants' indices in the run
-    trial: Trial
-    params: TrialParams  # (V, ...) leaves
-    start_poses: np.ndarray  # (V, P, 3), P = config.pose_numbers
-    built: tuple[Built, ...]
-
-    def local(self, variant: np.ndarray) -> np.ndarray:
-        """Each run variant index's position in this program."""
-        return np.searchsorted(np.asarray(self.members), variant)
-
-    def trial_starts(self, config: SweepConfig, ids: Identities) -> np.ndarray:
-        """(n, 3) each trial's start pose, from its variant and pose number."""
-        return self.start_poses[self.local(ids.variant), np.searchsorted(np.asarray(config.pose_numbers), ids.pose_number)]
-
-    def trial_params(self, variant: np.ndarray) -> TrialParams:
-        """Each trial's :class:`TrialParams` (host arrays, trial axis first), from its run variant index."""
-        rows = self.local(variant)
-        return jax.tree_util.tree_map(lambda x: x[rows], self.params)
-
-
-def build_program(configs: list[SweepConfig], members: tuple[int, ...] | None = None) -> Program:
-    """One compiled program's variants ``configs`` (their run indices ``members``, default
-    0, 1, ...), which share every structural setting (:func:`aspjax.sweep.config.structure`):
-    each :func:`build`\\ -t with walls, zones and hidden units padded to the largest, its
-    world and network as per-trial data."""
-    first = configs[0]
-    for c in configs[1:]:
-        if structure(c) != structure(first):
-            raise ValueError(f"variant {c.name!r} differs from {first.name!r} in more than data (aspjax.sweep.config.DATA_KEYS): "
-                             "start poses, rates, seeds, duration, bumpers, ...; variants of one program share them")
-        if hidden_width(c) != hidden_width(first):
-            raise ValueError(f"variant {c.name!r} runs {hidden_width(c)} hidden units (padded), {first.name!r} {hidden_width(first)}: "
-                             "variants of one program share the padded width (aspjax.sweep.builder.programs_of)")
-    arenas = [c.world.arena_geometry() for c in configs]
-    n_walls = max(len(a.walls) for a in arenas)
-    n_zones = max(max(1, len(a.dead_end_zones)) for a in arenas)
-    networks = [load_network(c) for c in configs]
-    hidden = max(int(net.w1.shape[0]) for net in networks)
-    built = tuple(build(c, n_walls, n_zones, hidden, net) for c, net in zip(configs, networks))
-    stacked = jax.tree_util.tree_map(lambda *x: np.stack([np.asarray(v) for v in x]), *[b.trial.params for b in built])
-    poses = np.stack([b.start_poses for b in built])
-    return Program(tuple(range(len(configs))) if members is None else tuple(members), built[0].trial, stacked, poses, built)

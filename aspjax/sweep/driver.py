@@ -1,8 +1,9 @@
 """The one run path: :func:`run` runs every variant of a config (a plain sweep is a study of
-one variant), one compiled program per structure (:func:`aspjax.sweep.builder.programs_of`),
+one variant), one compiled program per structure (:func:`aspjax.sweep.program.programs_of`),
 each program wave by wave and chunk by chunk with a checkpoint after each chunk
 (:func:`run_program`), and returns one :class:`aspjax.sweep.results.Results`. The plan of
-programs and the memory they need: :mod:`aspjax.sweep.plan`.
+programs and the memory they need: :mod:`aspjax.sweep.plan`; the compiled functions:
+:mod:`aspjax.rollout`.
 """
 
 from __future__ import annotations
@@ -16,16 +17,16 @@ from typing import Callable, NamedTuple
 import jax
 import numpy as np
 
-from aspjax import compile_cache, numerics
+from aspjax import numerics
 from aspjax.metrics import trial_columns
+from aspjax.rollout import CompiledProgram
 from aspjax.sweep import checkpoints
-from aspjax.sweep.builder import Program
 from aspjax.sweep.config import SweepConfig
 from aspjax.sweep.identity import Identities, trial_identities
 from aspjax.sweep.plan import Plan, planned_programs, program_fingerprint, program_folder
 from aspjax.sweep.processes import TrialLayout, trial_sharding
-from aspjax.sweep.program import WAVE_TRIALS, chunk_plan, program_description, program_functions, trace_records, wave_blocks
-from aspjax.sweep.results import Results, TraceStore, _RowTraces
+from aspjax.sweep.program import WAVE_TRIALS, Program, chunk_plan, program_description, trace_records, wave_blocks
+from aspjax.sweep.results import Results, RunTiming, TraceStore, _RowTraces
 from aspjax.trial import TrialParams
 
 
@@ -61,22 +62,21 @@ def run(
     finished. ``planned``: :func:`aspjax.sweep.plan.planned_programs` of ``config``, when
     the caller built it already (the CLI, for its memory plan). With the kinematic drive results do not
     depend on the device or process count, the wave size, the chunking or resumes
-    (:mod:`aspjax.sweep.program`); the dynamic drive's last bits depend on the layout
-    (docs/metrics.md, Reproducibility)."""
+    (:mod:`aspjax.rollout`); the dynamic drive's last bits depend on the layout
+    (docs/reproducibility.md)."""
     t_start = time.perf_counter()
     names, configs, programs = planned or planned_programs(config)
     parts: list[ProgramRun] = []
     budget = stop_after_chunks
     for k, program in enumerate(programs):
+        if budget is not None and budget <= 0 and parts:
+            break
         on_program(k, len(programs), [names[i] for i in program.members])
         group = [configs[i] for i in program.members]
-        part = run_program(program, group, program_folder(out_dir, k, len(programs)), on_progress=on_progress,
-                           stop_after_chunks=budget, devices=devices, on_note=on_note, wave_trials=wave_trials)
-        parts.append(part)
+        parts.append(run_program(program, group, program_folder(out_dir, k, len(programs)), on_progress=on_progress,
+                                 stop_after_chunks=budget, devices=devices, on_note=on_note, wave_trials=wave_trials))
         if budget is not None:
-            budget -= part.timing.chunks_run
-            if budget <= 0 and k + 1 < len(programs):
-                break
+            budget -= parts[-1].timing.chunks_run
     # variant-major order over the programs (a program holds any variants of the run)
     order = np.argsort(np.concatenate([p.ids.variant for p in parts]), kind="stable")
     cat = lambda xs: np.concatenate(xs)[order]
@@ -91,21 +91,9 @@ def run(
     metrics = {m: cat([p.metrics[m] for p in parts]) for m in parts[0].metrics}
     networks = [b.network for program in programs for b in program.built]
     by_variant = dict(zip([i for program in programs for i in program.members], networks))
-    return Results(config, names, configs, all_ids, metrics, traces, failed_step >= 0, failed_step,
-                   _run_timing([p.timing for p in parts], config.n_trials * len(configs), len(programs), len(all_ids), t_start),
+    timing = RunTiming.of([p.timing for p in parts], config.n_trials * len(configs), len(programs), len(all_ids), time.perf_counter() - t_start)
+    return Results(config, names, configs, all_ids, metrics, traces, failed_step >= 0, failed_step, timing,
                    [by_variant[i] for i in sorted(by_variant)], cat([p.start_poses for p in parts]), numerics.math_line())
-
-
-def _run_timing(timings: list[ProgramTiming], planned: int, n_programs: int, n_trials: int, t_start: float) -> dict[str, float]:
-    """``Results.timing``: the programs' seconds summed, their layout; per-trial step counts
-    are over every trial of the run (``planned``), finished or not."""
-    total = lambda field: sum(getattr(t, field) for t in timings)
-    compute_s, steps = total("compute_s"), total("steps_this_run")
-    return {"devices": timings[-1].devices, "block_trials": timings[-1].block_trials, "waves": total("waves"),
-            "padded_trials": total("padded_trials"), "wave_trials": max(t.wave_trials for t in timings),
-            "programs": n_programs, "trace_s": total("trace_s"), "compile_s": total("compile_s"), "compute_s": compute_s,
-            "wall_s": time.perf_counter() - t_start, "trials": n_trials, "steps_this_run": steps / planned,
-            "steps_done": total("steps_done") / planned, "env_steps_per_s": steps / compute_s if compute_s else 0.0}
 
 
 class ProgramTiming(NamedTuple):
@@ -136,7 +124,20 @@ class ProgramRun(NamedTuple):
     timing: ProgramTiming
 
 
-class _Wave(NamedTuple):
+class Cursor(NamedTuple):
+    """Where a program's run stands: the wave running and how many of its chunks are done."""
+
+    wave: int
+    chunk: int
+
+    @classmethod
+    def after(cls, chunks_done: int, n_chunks: int) -> "Cursor":
+        """After ``chunks_done`` chunks over all waves: a checkpoint holds the wave of its last chunk."""
+        wave = max(0, chunks_done - 1) // n_chunks
+        return cls(wave, chunks_done - wave * n_chunks)
+
+
+class Wave(NamedTuple):
     """One wave's trials on the devices: rows ``lo:hi`` of the program."""
 
     lo: int
@@ -148,47 +149,45 @@ class _Wave(NamedTuple):
     params: TrialParams
 
 
-class _Waves:
-    """The program's trials cut into waves of whole blocks, and each wave put on the
-    devices with its first carry (the init program compiled once per wave shape)."""
+class Waves:
+    """The program's trials cut into waves of whole blocks, each wave put on the devices with
+    its first carry; every wave's programs compiled once (:class:`aspjax.rollout.CompiledProgram`)."""
 
     def __init__(self, program: Program, config: SweepConfig, ids: Identities, sharding, per_wave: int, description: dict):
-        self.program, self.config, self.ids, self.sharding, self.description = program, config, ids, sharding, description
+        self.program, self.config, self.ids, self.sharding = program, config, ids, sharding
         self.size = per_wave * config.trials_per_block
         self.count = -(-len(ids) // self.size)
         self.key_data = ids.key_data(config.base_seed)
         self.start_poses = program.trial_starts(config, ids)
-        self.init, self.chunk = program_functions(program.trial, config, sharding, program.params)
-        self.init_programs, self.trace_s, self.compile_s = {}, 0.0, 0.0
+        self.compiled = CompiledProgram(program.trial, config.trials_per_block, sharding, description,
+                                        record_every=config.record_every, params=program.params)
 
     def params(self, lo: int, hi: int) -> TrialParams:
         return self.program.trial_params(self.ids.variant[lo:hi])
 
-    def open(self, w: int) -> _Wave:
+    def open(self, w: int) -> Wave:
         lo, hi = w * self.size, min(len(self.ids), (w + 1) * self.size)
         layout = TrialLayout(self.sharding, hi - lo, self.config.trials_per_block)
         params = jax.tree_util.tree_map(layout.put, self.params(lo, hi))
-        poses, rates = layout.put(self.start_poses[lo:hi]), layout.put(self.ids.rate[lo:hi])
-        if poses.shape not in self.init_programs:
-            self.init_programs[poses.shape], t_trace, t_compile = compile_cache.compile_traced(
-                self.init, (poses, rates, params), name="init", description=self.description, out_shardings=self.sharding,
-                compiler_options=numerics.COMPILER_OPTIONS)
-            self.trace_s, self.compile_s = self.trace_s + t_trace, self.compile_s + t_compile
-        carry = self.init_programs[poses.shape](poses, rates, params)
-        return _Wave(lo, hi, layout, carry, rates, layout.put(self.key_data[lo:hi]), params)
+        rates = layout.put(self.ids.rate[lo:hi])
+        carry = self.compiled.init(layout.put(self.start_poses[lo:hi]), rates, params)
+        return Wave(lo, hi, layout, carry, rates, layout.put(self.key_data[lo:hi]), params)
 
 
-def _compile_chunks(waves: _Waves, wave: _Wave, shapes) -> tuple[dict, float, float]:
-    """Each distinct chunk shape traced and compiled ahead of time, so both are reported
-    apart (a stored trace skips the tracing, the compilation cache the compiling:
-    compile_cache.compile_traced)."""
-    compiled, trace_s, compile_s = {}, 0.0, 0.0
-    for shape in shapes:
-        compiled[shape], t_trace, t_compile = compile_cache.compile_traced(
-            waves.chunk, (wave.carry, wave.rates, wave.keys, wave.params), {"records": shape[0], "tail": shape[1]}, name="chunk",
-            description=waves.description, out_shardings=waves.sharding, compiler_options=numerics.rollout_options(waves.sharding))
-        trace_s, compile_s = trace_s + t_trace, compile_s + t_compile
-    return compiled, trace_s, compile_s
+class FinishedRows:
+    """The trials.csv columns of the program's finished waves, (n,) each, filled wave by wave."""
+
+    def __init__(self, n: int, columns: dict[str, np.ndarray] | None = None):
+        self.n, self.columns = n, dict(columns or {})
+
+    def add(self, params: TrialParams, config: SweepConfig, final, lo: int) -> None:
+        """A finished wave's rows (from its final ``(state, metrics)`` and its trials' params on the host), at ``lo``."""
+        state, metrics = final
+        w_target = config.stimulus.measured_target(params.w_init, params.w_target)  # the test sonars' alone in a paradigm's analogue
+        columns = trial_columns(metrics, state.w, params.w_init, w_target, params.hidden, config.control_dt, config.duration)
+        columns["failed_step"] = np.asarray(metrics.failed_step).astype(np.int64)
+        for name, values in columns.items():
+            self.columns.setdefault(name, np.zeros(self.n, values.dtype))[lo:lo + len(values)] = values
 
 
 def _resume(ckpt, fingerprint: str, sharding, store: TraceStore | None, wave_trials: int, n: int, config: SweepConfig,
@@ -222,7 +221,7 @@ def run_program(
     The trial axis is sharded over ``devices`` local devices per process (all when None;
     see :func:`aspjax.sweep.processes.trial_sharding`), each device running its share, a
     whole number of blocks of ``trials_per_block`` trials, as one batch
-    (:func:`aspjax.sweep.program.blockwise`); the results are the same whatever the device
+    (:func:`aspjax.rollout.blockwise`); the results are the same whatever the device
     or process count; padding trials are dropped.
     Programs of more than ``wave_trials`` trials run in waves of whole blocks
     (:func:`aspjax.sweep.program.wave_blocks`): a wave's per-trial rows are kept before the
@@ -243,74 +242,61 @@ def run_program(
     if out_dir is not None:
         pathlib.Path(out_dir).mkdir(parents=True, exist_ok=True)
         ckpt = pathlib.Path(out_dir) / checkpoints.checkpoint_name()
-    lead = jax.process_index() == 0
-    store = TraceStore(None if out_dir is None else pathlib.Path(out_dir) / "traces", n, trace_records(config)) if lead else None
+    store = TraceStore(None if out_dir is None else pathlib.Path(out_dir) / "traces", n, trace_records(config)) if jax.process_index() == 0 else None
     done_chunks, resume_from, per_wave = _resume(ckpt, fingerprint, sharding, store, wave_trials, n, config, on_note)
-    waves = _Waves(program, config, ids, sharding, per_wave, program_description(program, configs))
+    waves = Waves(program, config, ids, sharding, per_wave, program_description(program, configs))
     plan = chunk_plan(config)
     steps_of = [r * config.record_every + t for r, t in plan]
     record_at = np.cumsum([0] + [r for r, _ in plan])  # each chunk's first trace record
-    n_chunks = len(plan)
+    start = Cursor.after(done_chunks, len(plan))
 
-    w = 0 if not done_chunks else (done_chunks - 1) // n_chunks
-    wave = waves.open(w)
-    rows = {}  # trials.csv column -> (n,) host array, filled as waves finish
+    wave = waves.open(start.wave)
+    rows = FinishedRows(n)
     if resume_from is not None:
-        _, saved, old_traces, rows = checkpoints.load_checkpoint(resume_from, wave.layout.checkpoint_rows, wave.layout.local_rows(wave.carry))
-        wave = wave._replace(carry=wave.layout.from_local_rows(saved))
+        _, saved, old_traces, finished = checkpoints.load_checkpoint(resume_from, wave.layout.checkpoint_rows, wave.layout.local_rows(wave.carry))
+        wave, rows = wave._replace(carry=wave.layout.from_local_rows(saved)), FinishedRows(n, finished)
         if store is not None and old_traces:  # an older checkpoint that holds its wave's traces
             store.write(wave.lo, old_traces)
+    # a run whose every chunk is in the checkpoint only rewrites its outputs and compiles no chunk
+    if done_chunks < waves.count * len(plan):
+        waves.compiled.prepare(sorted(set(plan)), wave.carry, wave.rates, wave.keys, wave.params)
 
-    # a run whose every chunk is in the checkpoint only rewrites its outputs and compiles nothing
-    shapes = sorted(set(plan)) if done_chunks < waves.count * n_chunks else []
-    compiled, trace_s, compile_s = _compile_chunks(waves, wave, shapes)
-    trace_s, compile_s = trace_s + waves.trace_s, compile_s + waves.compile_s
-
-    g = done_chunks  # chunks done over all waves; the checkpoint holds the wave of the last one
-    steps_done = sum(min(waves.size, n - (c // n_chunks) * waves.size) * steps_of[c % n_chunks] for c in range(g))  # trial-steps
-    compute_s, steps_this_run, chunks_run = 0.0, 0, 0
+    wave_rows = lambda w: min(waves.size, n - w * waves.size)
+    steps_done = sum(wave_rows(c // len(plan)) * steps_of[c % len(plan)] for c in range(done_chunks))  # trial-steps
+    compute_s, steps_this_run, chunks_run, finished_trials = 0.0, 0, 0, start.wave * waves.size
     report = on_progress or (lambda progress: None)
     report(Progress(steps_done / n, config.total_steps, 0, 0.0, n))
-    finished = w * waves.size  # trials whose rows are in ``rows``
-    while True:
-        if g - w * n_chunks == n_chunks:  # the wave is complete: keep its rows
-            _finish_wave(waves.params(wave.lo, wave.hi), config, wave.layout.gather(wave.carry), wave.lo, rows, n)
-            finished, w = wave.hi, w + 1
-            if w == waves.count:
-                break
+    for w in range(start.wave, waves.count):
+        if w > start.wave:
             wave = waves.open(w)
+        for c in range(start.chunk if w == start.wave else 0, len(plan)):
+            if stop_after_chunks is not None and chunks_run >= stop_after_chunks:
+                break
+            t0 = time.perf_counter()
+            carry, chunk_traces = waves.compiled.chunk(plan[c], wave.carry, wave.rates, wave.keys, wave.params)
+            new = wave.layout.gather(chunk_traces)
+            wave = wave._replace(carry=carry)
+            compute_s += time.perf_counter() - t0
+            if store is not None:
+                store.write(wave.lo, new, int(record_at[c]))
+            steps_this_run += (wave.hi - wave.lo) * steps_of[c]
+            chunks_run += 1
+            if ckpt is not None:
+                checkpoints.save_checkpoint(ckpt, w * len(plan) + c + 1, fingerprint, wave.layout.checkpoint_rows,
+                                            wave.layout.local_rows(wave.carry), {}, rows.columns, wave_blocks=per_wave,
+                                            keep_previous=not wave.layout.single)
+            report(Progress((steps_done + steps_this_run) / n, config.total_steps, steps_this_run / n, compute_s, n))
+        else:  # every chunk of the wave done: keep its rows
+            rows.add(waves.params(wave.lo, wave.hi), config, wave.layout.gather(wave.carry), wave.lo)
+            finished_trials = wave.hi
             continue
-        if stop_after_chunks is not None and chunks_run >= stop_after_chunks:
-            break
-        t0 = time.perf_counter()
-        c = g % n_chunks
-        carry, chunk_traces = compiled[plan[c]](wave.carry, wave.rates, wave.keys, wave.params)
-        new = wave.layout.gather(chunk_traces)
-        wave = wave._replace(carry=carry)
-        compute_s += time.perf_counter() - t0
-        if store is not None:
-            store.write(wave.lo, new, int(record_at[c]))
-        steps_this_run += (wave.hi - wave.lo) * steps_of[c]
-        steps_done += (wave.hi - wave.lo) * steps_of[c]
-        g, chunks_run = g + 1, chunks_run + 1
-        if ckpt is not None:
-            checkpoints.save_checkpoint(ckpt, g, fingerprint, wave.layout.checkpoint_rows, wave.layout.local_rows(wave.carry), {},
-                                        rows, wave_blocks=per_wave, keep_previous=not wave.layout.single)
-        report(Progress(steps_done / n, config.total_steps, steps_this_run / n, compute_s, n))
+        break  # stopped inside the wave
 
-    kept = {k: v[:finished] for k, v in (store.arrays if store is not None else {}).items()}
+    kept = {k: v[:finished_trials] for k, v in (store.arrays if store is not None else {}).items()}
     timing = ProgramTiming(wave.layout.n_devices, wave.layout.block, wave.layout.n_padded * waves.count, waves.count, waves.size,
-                           trace_s, compile_s, compute_s, time.perf_counter() - t_start, steps_this_run, steps_done, chunks_run)
-    return ProgramRun(ids.take(slice(0, finished)), {k: v[:finished] for k, v in rows.items() if k != "failed_step"},
-                      rows["failed_step"][:finished] if rows else np.zeros(0, np.int64), kept, waves.start_poses[:finished], timing)
-
-
-def _finish_wave(params: TrialParams, config: SweepConfig, final, lo: int, rows: dict, n: int) -> None:
-    """Add a finished wave's trials.csv rows (from its final ``(state, metrics)`` and its
-    trials' params on the host) to ``rows`` at ``lo``."""
-    state, metrics = final
-    w_target = config.stimulus.measured_target(params.w_init, params.w_target)  # the test sonars' alone in a paradigm's analogue
-    columns = trial_columns(metrics, state.w, params.w_init, w_target, params.hidden, config.control_dt, config.duration)
-    columns["failed_step"] = np.asarray(metrics.failed_step).astype(np.int64)
-    for name, values in columns.items():
-        rows.setdefault(name, np.zeros(n, values.dtype))[lo:lo + len(values)] = values
+                           waves.compiled.trace_s, waves.compiled.compile_s, compute_s, time.perf_counter() - t_start, steps_this_run,
+                           steps_done + steps_this_run, chunks_run)
+    columns = rows.columns
+    return ProgramRun(ids.take(slice(0, finished_trials)), {k: v[:finished_trials] for k, v in columns.items() if k != "failed_step"},
+                      columns["failed_step"][:finished_trials] if columns else np.zeros(0, np.int64), kept,
+                      waves.start_poses[:finished_trials], timing)

@@ -12,10 +12,10 @@ from typing import NamedTuple
 import jax
 import jax.numpy as jnp
 
-from aspjax.sweep.builder import Program, build_program, programs_of
 from aspjax.sweep.config import SweepConfig, variant_configs
 from aspjax.sweep.processes import padded_trials
-from aspjax.sweep.program import WAVE_TRIALS, trace_records, trace_sample, wave_blocks
+from aspjax.rollout import trace_sample
+from aspjax.sweep.program import WAVE_TRIALS, Program, build_program, programs_of, trace_records, wave_blocks
 from aspjax.trial import blank_record
 
 

@@ -39,7 +39,7 @@ def load_results(folder: str | pathlib.Path):
     from aspjax.columns import METRIC_COLUMNS, parse_pose_label
     from aspjax.sweep.config import load_config, structure, variant_configs
     from aspjax.sweep.identity import Identities
-    from aspjax.sweep.results import Results
+    from aspjax.sweep.results import Results, RunTiming
 
     folder = pathlib.Path(folder)
     resolved, trials = folder / "resolved.yaml", folder / "trials.csv"
@@ -69,7 +69,7 @@ def load_results(folder: str | pathlib.Path):
         raise FolderError(f"{trials}: {len(rows)} trials, but {resolved.name} describes {expected}")
     metrics = {m: np.array([float(r[m]) if r[m] != "" else np.nan for r in rows]) for m in METRIC_COLUMNS}
     failed_step = np.array([int(r["failed_step"]) for r in rows], np.int64)
-    timing = {"programs": len({structure(c) for c in configs})}
+    timing = RunTiming(programs=len({structure(c) for c in configs}))
     return Results(config, names, configs, ids, metrics, {}, failed_step >= 0, failed_step, timing, [None] * len(names), None, _provenance(resolved))
 
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 import dataclasses
 import pathlib
 from collections.abc import Mapping
+from typing import NamedTuple
 
 import numpy as np
 
@@ -40,6 +41,38 @@ class _RowTraces(Mapping):
         return len(self.names)
 
 
+class RunTiming(NamedTuple):
+    """Where a run's time went, and its layout (``Results.timing``; zeros for a report
+    rewritten from its files)."""
+
+    devices: int = 0
+    block_trials: int = 0
+    waves: int = 0
+    padded_trials: int = 0
+    wave_trials: int = 0
+    programs: int = 0
+    trace_s: float = 0.0
+    compile_s: float = 0.0
+    compute_s: float = 0.0  # seconds simulating
+    wall_s: float = 0.0
+    trials: int = 0  # finished
+    steps_this_run: float = 0.0  # control steps per trial simulated in this run, over every trial of the run
+    steps_done: float = 0.0  # the same, resumed ones included
+    env_steps_per_s: float = 0.0
+
+    @classmethod
+    def of(cls, programs: list, planned: int, n_programs: int, n_trials: int, wall_s: float) -> "RunTiming":
+        """The programs' :class:`aspjax.sweep.driver.ProgramTiming` summed, with their layout;
+        the step counts per trial are over every trial of the run (``planned``), finished or not."""
+        total = lambda field: sum(getattr(t, field) for t in programs)
+        compute_s, steps = total("compute_s"), total("steps_this_run")
+        return cls(devices=programs[-1].devices, block_trials=programs[-1].block_trials, waves=total("waves"),
+                   padded_trials=total("padded_trials"), wave_trials=max(t.wave_trials for t in programs), programs=n_programs,
+                   trace_s=total("trace_s"), compile_s=total("compile_s"), compute_s=compute_s, wall_s=wall_s, trials=n_trials,
+                   steps_this_run=steps / planned, steps_done=total("steps_done") / planned,
+                   env_steps_per_s=steps / compute_s if compute_s else 0.0)
+
+
 @dataclasses.dataclass
 class Results:
     """What a run produced, every variant's trials in one order (variant, start pose, rate,
@@ -53,7 +86,7 @@ class Results:
     traces: Mapping[str, np.ndarray]  # trace_sample name -> (n, records, ...), read on access
     failed: np.ndarray  # (n,) bool
     failed_step: np.ndarray  # (n,) int, -1 if not failed
-    timing: dict[str, float]
+    timing: RunTiming
     networks: list  # each variant's network
     start_poses: np.ndarray | None  # (n, 3) each trial's start pose (None: a report from trials.csv alone)
     provenance: str | None = None  # the math mode the trials were made with (numerics.math_line; None: this process's)
@@ -65,9 +98,10 @@ class Results:
 
     def variant(self, v: int) -> "Results":
         """The trials of variant ``v`` as the Results of its own config (what the tables,
-        claims and figures of one variant read); itself for a run of one variant."""
+        claims and figures of one variant read); for a run of one variant the same trials
+        with that variant's config (a one-variant study's without its ``variants:``)."""
         if len(self.names) == 1:
-            return self
+            return self if self.config is self.configs[0] else dataclasses.replace(self, config=self.configs[0])
         rows = np.flatnonzero(self.ids.variant == v)
         ids = self.ids.take(rows)
         ids = dataclasses.replace(ids, variant=np.zeros_like(ids.variant))

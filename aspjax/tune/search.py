@@ -1,6 +1,6 @@
 """The search: an evolution strategy of evosax over the sensitivity matrix S (Eq. 5), each
-generation's whole population scored in ONE batched rollout of the sweep's own program
-(:mod:`aspjax.sweep.program`): candidates x training geometries x starts x seeds, the
+generation's whole population scored in ONE batched rollout of the one program factory
+(:mod:`aspjax.rollout`): candidates x training geometries x starts x seeds, the
 candidate's S and w'' (and, with ``search_rate``, its association rate) per-trial data.
 
 Fitness, fixed before any run (docs/tune.md): a candidate's collisions plus
@@ -26,14 +26,13 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aspjax import compile_cache, numerics
 from aspjax.metrics import trial_columns
 from aspjax.reports.calibration import per_metre_fitness
-from aspjax.sweep.builder import Program, build_program
+from aspjax.rollout import CompiledProgram
 from aspjax.sweep.config import SweepConfig, default_block
 from aspjax.sweep.identity import Identities
 from aspjax.sweep.processes import TrialLayout, trial_sharding
-from aspjax.sweep.program import blockwise, make_chunk_fn, program_description
+from aspjax.sweep.program import Program, build_program, program_description
 from aspjax.train.network import N_TOUCH
 from aspjax.trial import trial_params
 from aspjax.tune.config import STRATEGIES, TRAINING_SEED_BASE, TuneConfig
@@ -101,20 +100,13 @@ class Evaluator:
         n = len(args[0])
         block = default_block(n)
         layout = TrialLayout(self.sharding, n, block)
-        trial = self.program.trial
-        init = blockwise(jax.vmap(lambda pose, rate, p: (trial.init(pose, rate, p), trial.init_metrics(pose))), block, self.sharding)
-        chunk = make_chunk_fn(trial, 1, block, self.sharding)
         description = {**program_description(self.program, self.configs), "block": block, "tune": True}
+        # no records (the fitness reads the final metrics); S and w'' are per-trial data, never constants
+        program = CompiledProgram(self.program.trial, block, self.sharding, description, name="tune-")
         poses, rates, keys, params = (jax.tree_util.tree_map(layout.put, a) for a in args)
-        compile_init, t1, c1 = compile_cache.compile_traced(init, (poses, rates, params), name="tune-init", description=description,
-                                                            out_shardings=self.sharding, compiler_options=numerics.COMPILER_OPTIONS)
-        carry = compile_init(poses, rates, params)
-        compile_chunk, t2, c2 = compile_cache.compile_traced(chunk, (carry, rates, keys, params), {"records": 0, "tail": self.steps},
-                                                             name="tune-chunk", description=description, out_shardings=self.sharding,
-                                                             compiler_options=numerics.rollout_options(self.sharding))
-        self.compiled = (layout, compile_init, compile_chunk)
-        self.trace_s, self.compile_s = t1 + t2, c1 + c2
-
+        program.prepare([(0, self.steps)], program.init(poses, rates, params), rates, keys, params)
+        self.compiled = (layout, program)
+        self.trace_s, self.compile_s = program.trace_s, program.compile_s
     def evaluate(self, genes: np.ndarray, generation: int) -> Generation:
         """Score every candidate of ``genes`` (C, n_genes) on generation ``generation``'s training trials."""
         tr, n_c = self.tune.training, len(genes)
@@ -133,11 +125,11 @@ class Evaluator:
         trial_rates = rates[candidate]
         if self.compiled is None:
             self._compile((poses, trial_rates, keys, params))
-        layout, init, chunk = self.compiled
+        layout, program = self.compiled
         t0 = time.perf_counter()
         put = lambda a: jax.tree_util.tree_map(layout.put, a)
         p, r = put(params), layout.put(trial_rates)
-        carry, _ = chunk(init(layout.put(poses), r, p), r, layout.put(keys), p)
+        carry, _ = program.chunk((0, self.steps), program.init(layout.put(poses), r, p), r, layout.put(keys), p)
         state, metrics = layout.gather(carry)
         seconds = time.perf_counter() - t0
         columns = trial_columns(metrics, state.w, params.w_init, params.w_target, params.hidden, self.configs[0].control_dt, tr.duration)
