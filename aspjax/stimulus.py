@@ -17,7 +17,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aspjax.config import require, structure_field
+from aspjax.decoding import require, structure_field
 from aspjax.plasticity import TABLE_1_SENSITIVITY, table1_mirrored, table1_shuffled
 from aspjax.sim import robot
 from aspjax.train.network import N_SONAR, N_TOUCH, Params

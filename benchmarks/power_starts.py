@@ -27,7 +27,7 @@ import numpy as np
 
 from aspjax.reports import statistics as st
 from aspjax.reports.claims import _reduction
-from aspjax.sweep.reload import load_results
+from aspjax.commands.report import load_results
 from aspjax.reports.tables import unit_values
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]

@@ -141,7 +141,7 @@ def main() -> None:
 
     compile_cache.enable(work / "cache")
 
-    from aspjax.config import with_changes
+    from aspjax.decoding import with_changes
     from aspjax.sweep import run
     from aspjax.sweep.config import load_config
 

@@ -1,4 +1,4 @@
-"""The rules' calibration (aspjax.reports.calibration): the tune's per-metre fitness per
+"""The rules' calibration (aspjax.tune.calibration): the tune's per-metre fitness per
 rule and rate, its interval over the units, and the chosen rate, the grid's best."""
 
 import csv
@@ -6,7 +6,8 @@ import csv
 import numpy as np
 
 from aspjax.commands.calibrate import main as calibrate_main
-from aspjax.reports.calibration import SEPARATOR, calibration_rows, chosen_rates, per_metre_fitness
+from aspjax.tune.calibration import SEPARATOR, calibration_rows, chosen_rates
+from aspjax.tune.fitness import per_metre_fitness
 
 
 def _trials(rng):

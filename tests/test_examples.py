@@ -91,7 +91,7 @@ def test_each_rule_may_have_its_own_rates(tmp_path, smoke):
     the rate column is then that rule's own knob, and a trial's key stays derived from its
     identity, so rate 0 is the same trial under every rule and a (start, rate, seed) draws
     the same trial whatever grid it sits in."""
-    from aspjax.config import ConfigError
+    from aspjax.decoding import ConfigError
     from aspjax.sweep import load_config, run, write_outputs
 
     own = [0.0, 1e-5, 1e-4, 0.001, 0.01]

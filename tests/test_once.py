@@ -52,7 +52,7 @@ def test_the_isa_cap_is_appended_once_whoever_set_it_first(monkeypatch):
 
 def test_a_tune_decodes_its_experiment_once(root, monkeypatch):
     """The tune's experiment is decoded when the config is read; its training and held-out
-    sweeps are typed changes of it (aspjax.config.with_changes), never a re-decode."""
+    sweeps are typed changes of it (aspjax.decoding.with_changes), never a re-decode."""
     from aspjax.sweep import config as sweep_config
     from aspjax.tune.config import load_tune_config
 

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import yaml
 
-from aspjax.config import DATA, STRUCTURE, field_roles
+from aspjax.decoding import DATA, STRUCTURE, field_roles
 from aspjax.sim import EnvConfig
 from aspjax.sweep import build, build_program, dump_config, from_dict, load_config
 from aspjax.sweep.program import programs_of
@@ -176,12 +176,9 @@ def _module_of(path: pathlib.Path) -> str:
 
 
 def _runtime_nodes(path: pathlib.Path):
-    """Every node of ``path``'s code but the ``if typing.TYPE_CHECKING:`` blocks (annotations only)."""
-    tree = ast.parse(path.read_text())
-    for node in ast.walk(tree):
-        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
-            node.body = []
-    return list(ast.walk(tree))
+    """Every node of ``path``'s code, ``if typing.TYPE_CHECKING:`` blocks too: no import runs
+    back up the layers, not even one for annotations."""
+    return list(ast.walk(ast.parse(path.read_text())))
 
 
 def _imports(path: pathlib.Path) -> set[str]:

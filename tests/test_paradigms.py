@@ -160,7 +160,7 @@ def test_the_committed_battery_reruns_byte_for_byte(tmp_path):
 
 
 def test_the_battery_config_round_trips_through_its_resolved_yaml(tmp_path):
-    from aspjax.config import to_plain
+    from aspjax.decoding import to_plain
     from aspjax.paradigms.battery import load_battery_config
 
     config = load_battery_config(ROOT / "configs" / "paradigms.yaml")

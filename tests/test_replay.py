@@ -131,6 +131,6 @@ def test_replay_says_when_its_numbers_differ_from_the_sweeps(sweep_dir, tmp_path
     args = [str(folder), "--start", "3", "--rate", "0", "--seed", "0", "--seconds", "1", "--fps", "2", "--out", str(tmp_path / "a.gif")]
     assert replay_main(args) == 0
     out = capsys.readouterr().out.splitlines()
-    assert out[-1].startswith(f"note: the sweep recorded {cells[4]} collisions") and "docs/metrics.md" in out[-1]
+    assert out[-1].startswith(f"note: the sweep recorded {cells[4]} collisions") and "docs/reproducibility.md" in out[-1]
     assert replay_main([str(sweep_dir)] + args[1:]) == 0  # the sweep's own numbers: no note
     assert not capsys.readouterr().out.splitlines()[-1].startswith("note:")

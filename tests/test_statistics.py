@@ -10,7 +10,7 @@ import scipy.stats
 
 from aspjax.reports import statistics as st
 from aspjax.reports.claims import placebo_summary, placebo_verdicts
-from aspjax.sweep.reload import load_results
+from aspjax.commands.report import load_results
 from aspjax.commands.sweep import main as sweep_main
 from aspjax.commands.report import main as report_main
 

@@ -15,7 +15,7 @@ from aspjax.sweep import checkpoints, load_config, run
 from aspjax.reports.claims import VERDICTS, claims
 from aspjax.commands.sweep import main as sweep_main
 from aspjax.sweep.config import from_dict
-from aspjax.sweep.reload import load_results
+from aspjax.commands.report import load_results
 from aspjax.commands.report import main as report_main
 from aspjax.sweep.results import differing_results
 

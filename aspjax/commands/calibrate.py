@@ -2,7 +2,7 @@
 calibration study's folder (``aspjax-sweep configs/rules_calibration.yaml`` writes it):
 calibration.csv (the fitness curve per rule, with intervals, and the chosen rate),
 calibration.md and calibration.png, from its trials.csv alone
-(:mod:`aspjax.reports.calibration`). Exit 2 for a folder without trials.csv.
+(:mod:`aspjax.tune.calibration`). Exit 2 for a folder without trials.csv.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ def main(argv: list[str] | None = None) -> int:
     folder = pathlib.Path(args.folder)
     if not (folder / "trials.csv").is_file():
         return command_error("aspjax-calibrate", f"{folder} has no trials.csv (run aspjax-sweep configs/rules_calibration.yaml first)")
-    from aspjax.reports.calibration import chosen_rates, write_calibration
+    from aspjax.tune.calibration import chosen_rates, write_calibration
 
     rows = write_calibration(folder)
     print(f"wrote {folder}/: calibration.csv calibration.md calibration.png")

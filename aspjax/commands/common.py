@@ -11,12 +11,15 @@ The commands themselves are the other modules of this package, one each: ``sweep
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import pathlib
 import resource
 import sys
+from typing import Callable, Iterator
 
 from aspjax import compile_cache
+from aspjax.sweep.lock import FolderLock
 
 #: The run's processor and timings (in .gitignore): the one output file that differs between processors.
 RUN_FILE = "run.txt"
@@ -34,6 +37,34 @@ def command_error(prog: str, message) -> int:
     """``prog: error: message`` on stderr; the exit code of bad input (2)."""
     print(f"{prog}: error: {message}", file=sys.stderr)
     return 2
+
+
+class OutputTaken(ValueError):
+    """An output folder that holds another config's results (one line)."""
+
+
+def held_identity(path: pathlib.Path, read: Callable[[pathlib.Path], str]) -> str | None:
+    """``read(path)`` (the identity of the run a folder's resolved.yaml describes), None when
+    the file is missing, "" when it cannot be read."""
+    if not path.exists():
+        return None
+    try:
+        return read(path)
+    except Exception:  # an unreadable or foreign resolved.yaml: a different config
+        return ""
+
+
+@contextlib.contextmanager
+def claim_output(out: pathlib.Path, lock_name: str, held: str | None, mine: str, fresh: bool) -> Iterator[FolderLock]:
+    """The output folder of a run, claimed for the block: refused (:class:`OutputTaken`) when
+    it holds results of another config (``held``, from :func:`held_identity`, differs from this
+    run's ``mine``) unless ``fresh``, or (:class:`aspjax.sweep.lock.FolderBusy`) when another
+    live run holds its lock ``lock_name``; the lock is held until the block ends. The one claim
+    of aspjax-sweep, aspjax-tune and aspjax-paradigms."""
+    if held is not None and held != mine and not fresh:
+        raise OutputTaken(f"{out} holds results of a different config; pass --fresh to replace them or choose --out")
+    with FolderLock(out, lock_name) as lock:
+        yield lock
 
 
 def write_run_file(out: pathlib.Path, provenance: str, done: str) -> None:

@@ -70,7 +70,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--metrics", nargs="+", default=list(METRICS), help="trials.csv columns (default: %(default)s)")
     parser.add_argument("--out", help="also write the table to this file")
     args = parser.parse_args(argv)
-    from aspjax.sweep.reload import FolderError, load_results
+    from aspjax.commands.report import FolderError, load_results
 
     try:
         res = load_results(pathlib.Path(args.folder))

@@ -13,7 +13,8 @@ the robot analogues' study (``aspjax-sweep configs/paradigms_robot.yaml``), thei
 effects are robot.csv and a column of paradigms.md. The config's ``sensitivity`` runs
 (each a battery with one detail changed) go to sensitivity.csv and a section of
 paradigms.md. ``--report-only`` rewrites the report from results.csv, curves.csv and
-sensitivity.csv. Exit 2 on bad input, also while another run holds the folder.
+sensitivity.csv. Exit 2 on bad input, also while another run holds the folder or it holds another
+config's results (unless ``--fresh``).
 """
 
 from __future__ import annotations
@@ -22,10 +23,10 @@ import pathlib
 import sys
 import time
 
-import numpy as np
 import yaml
 
-from aspjax.commands.common import CliParser, add_compile_arguments, command_error, from_compile_arguments, write_run_file
+from aspjax.commands.common import (CliParser, OutputTaken, add_compile_arguments, claim_output, command_error, from_compile_arguments,
+                                    held_identity, write_run_file)
 
 PROG = "aspjax-paradigms"
 
@@ -75,18 +76,50 @@ def write_sensitivity(out: pathlib.Path, config, log) -> None:
         write_csv(out / "sensitivity.csv", SENSITIVITY_COLUMNS, rows)
 
 
-def main(argv: list[str] | None = None) -> int:
+def _parser() -> CliParser:
     parser = CliParser(prog=PROG, description="Every plasticity rule through the canonical Pavlovian paradigms, as one jitted program.")
     parser.add_argument("config", help="battery YAML, e.g. configs/paradigms.yaml")
     parser.add_argument("--networks", type=int, help="trained networks (the intervals' units)")
     parser.add_argument("--seeds", type=int, help="noise seeds per network")
     parser.add_argument("--out", help="output folder (default sweeps/<config name>/)")
+    parser.add_argument("--fresh", action="store_true", help="replace the results of another config in --out")
     parser.add_argument("--report-only", action="store_true", help="rewrite the report from the folder's results.csv and curves.csv")
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
     add_compile_arguments(parser)
-    args = parser.parse_args(argv)
+    return parser
 
-    from aspjax.config import ConfigError, to_plain, with_changes
+
+def _run(out: pathlib.Path, config, resolved: str, args) -> None:
+    """The battery, its sensitivity runs and the report (resolved.yaml last: a folder without it is an interrupted run)."""
+    from aspjax import numerics
+    from aspjax.paradigms.battery import run_battery
+
+    from_compile_arguments(args)
+    n_rows = sum(len(e.rates) for e in config.entries) * len(config.paradigms) * 2 * config.networks * config.seeds
+    _log(args.quiet, f"{PROG}: {len(config.entries)} rules x {len(config.paradigms)} paradigms x 2 groups x their rates x "
+                     f"{config.networks} networks x {config.seeds} seeds = {n_rows} rows, one program")
+    t0 = time.perf_counter()
+    (out / "resolved.yaml").unlink(missing_ok=True)
+    rows = run_battery(config, on_stage=lambda stage: _log(args.quiet, f"  {stage} ({time.perf_counter() - t0:.1f} s)"))
+    write_rows(out, config, rows)
+    write_sensitivity(out, config, lambda text: _log(args.quiet, f"  {text} ({time.perf_counter() - t0:.1f} s)"))
+    simulated = time.perf_counter() - t0
+    _log(args.quiet, f"  writing the report ({simulated:.1f} s)")
+    _report(out, config)
+    (out / "resolved.yaml").write_text(resolved)
+    write_run_file(out, numerics.provenance(), f"battery in {simulated:.1f} s (training, compiling and running), report in "
+                                               f"{time.perf_counter() - t0 - simulated:.1f} s")
+
+
+def _report(out: pathlib.Path, config) -> None:
+    from aspjax.reports.paradigms import write_report
+
+    write_report(out, config.base_seed, config.margin, config.report_rate, config.networks, config.seeds, config.robot)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    from aspjax.decoding import ConfigError, to_plain, with_changes
     from aspjax.paradigms.battery import load_battery_config
 
     try:
@@ -97,39 +130,20 @@ def main(argv: list[str] | None = None) -> int:
         return command_error(PROG, err)
     out = pathlib.Path(args.out or f"sweeps/{config.name}")
     resolved = yaml.safe_dump({**to_plain(config), "rules": to_plain(config.entries)}, sort_keys=False)
+    held = held_identity(out / "resolved.yaml", lambda path: path.read_text())
+    from aspjax.sweep.lock import FolderBusy
 
-    from aspjax.reports.paradigms import write_report
-    from aspjax.sweep.lock import FolderBusy, FolderLock
-
-    report = lambda: write_report(out, config.base_seed, config.margin, config.report_rate, config.networks, config.seeds, config.robot)
     try:
-        with FolderLock(out, ".aspjax-paradigms.lock"):
-            if args.report_only:
-                if not (out / "results.csv").is_file() or not (out / "resolved.yaml").is_file() or (out / "resolved.yaml").read_text() != resolved:
-                    return command_error(PROG, f"{out} holds no finished run of this config (resolved.yaml differs or is missing)")
-                report()
+        with claim_output(out, ".aspjax-paradigms.lock", held, resolved, args.fresh):
+            if not args.report_only:
+                _run(out, config, resolved, args)
+            elif held != resolved or not (out / "results.csv").is_file():
+                return command_error(PROG, f"{out} holds no finished run of this config (resolved.yaml differs or is missing)")
+            else:
+                _report(out, config)
                 print(f"{out}: rewrote effects.csv paradigms.md paradigms.png")
                 return 0
-            from aspjax import numerics
-            from aspjax.paradigms.battery import run_battery
-
-            from_compile_arguments(args)
-
-            n_rows = sum(len(e.rates) for e in config.entries) * len(config.paradigms) * 2 * config.networks * config.seeds
-            _log(args.quiet, f"{PROG}: {len(config.entries)} rules x {len(config.paradigms)} paradigms x 2 groups x their rates x "
-                             f"{config.networks} networks x {config.seeds} seeds = {n_rows} rows, one program")
-            t0 = time.perf_counter()
-            (out / "resolved.yaml").unlink(missing_ok=True)  # a finished run has one; an interrupted one none
-            rows = run_battery(config, on_stage=lambda stage: _log(args.quiet, f"  {stage} ({time.perf_counter() - t0:.1f} s)"))
-            write_rows(out, config, rows)
-            write_sensitivity(out, config, lambda text: _log(args.quiet, f"  {text} ({time.perf_counter() - t0:.1f} s)"))
-            simulated = time.perf_counter() - t0
-            _log(args.quiet, f"  writing the report ({simulated:.1f} s)")
-            report()
-            (out / "resolved.yaml").write_text(resolved)
-            write_run_file(out, numerics.provenance(), f"battery in {simulated:.1f} s (training, compiling and running), report in "
-                                                       f"{time.perf_counter() - t0 - simulated:.1f} s")
-    except FolderBusy as err:
+    except (OutputTaken, FolderBusy) as err:
         return command_error(PROG, err)
     print(f"wrote {out}/: resolved.yaml results.csv curves.csv effects.csv paradigms.md paradigms.png"
           + "".join(f" {f}" for f in ("sensitivity.csv", "robot.csv") if (out / f).is_file()))

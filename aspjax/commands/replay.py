@@ -56,7 +56,7 @@ def _check_renderer() -> str | None:
     return None
 
 
-def main(argv: list[str] | None = None) -> int:
+def _parser() -> CliParser:
     parser = CliParser(prog="aspjax-replay", description="Write a video of one trial of a sweep.")
     parser.add_argument("sweep", help="a folder written by aspjax-sweep (holding resolved.yaml)")
     parser.add_argument("--start", type=parse_pose_label, required=True, help="start pose: 1, 2, ... (named) or r1, r2, ... (random)")
@@ -69,12 +69,56 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--size", type=int, default=480, help="frame width and height in pixels (default 480)")
     parser.add_argument("--out", required=True, help="video file, .gif or .mp4")
     add_compile_arguments(parser)
-    args = parser.parse_args(argv)
+    return parser
+
+
+def _window_problem(args, config) -> str | None:
+    """What is wrong with the time window, the frame rate or the view (one line), or None."""
+    duration = config.duration
+    seconds = duration - args.start_s if args.seconds is None else args.seconds
+    if not (0 <= args.start_s < duration and 0 < seconds and args.start_s + seconds <= duration + 1e-9):
+        return f"the window --from {args.start_s:g} --seconds {seconds:g} lies outside the trial (0..{duration:g} s)"
+    if not 0 < args.fps <= 1 / config.control_dt:
+        return f"--fps must be in (0, {1 / config.control_dt:g}] (one frame per control step at most), got {args.fps:g}"
+    return _check_renderer() if args.view == "3d" else None
+
+
+def _write(args, config, index: int, out: pathlib.Path, t_start: float) -> None:
+    """Re-simulate the trial, draw its frames, write the video and say what it shows."""
+    import numpy as np
+
+    from aspjax.replay.frames import MujocoView, TopView
+    from aspjax.replay.simulate import recorded_row, replay_trial
+    from aspjax.replay.video import write_video
+
+    seconds = config.duration - args.start_s if args.seconds is None else args.seconds
+    replay = replay_trial(config, index)
+    t_sim = time.perf_counter()
+    times = args.start_s + (np.arange(int(round(seconds * args.fps))) + 1) / args.fps
+    steps = np.clip(np.round(times / config.control_dt).astype(int) - 1, 0, config.total_steps - 1)
+    view = (TopView if args.view == "top" else MujocoView)(replay, args.size)
+    try:
+        with warnings.catch_warnings():  # the encoder is started with fork + exec at once
+            warnings.filterwarnings("ignore", message="os.fork", category=RuntimeWarning)
+            written = write_video(out, (view.frame(int(k)) for k in steps), args.fps)
+    finally:
+        view.close()
+    collisions, path = int(replay.collisions[-1]), f"{float(replay.path_length[-1]):.6g}"
+    print(f"wrote {out}: {written} frames ({seconds:g} s of trial {index} from {args.start_s:g} s at {args.fps:g} fps, {args.view} view); "
+          f"trial: {collisions} collisions, path {path} m; simulated in {t_sim - t_start:.1f} s, frames in {time.perf_counter() - t_sim:.1f} s")
+    row = recorded_row(args.sweep, index)
+    if row is not None and (row["collisions"] != str(collisions) or row["path_length_m"] != path):
+        print(f"note: the sweep recorded {row['collisions']} collisions and a {row['path_length_m']} m path for this trial; the replay "
+              f"runs it in another compiled program, whose last bits differ (docs/reproducibility.md)")
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
     t_start = time.perf_counter()
     if args.view == "3d" and "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
         os.environ["MUJOCO_GL"] = "egl"  # headless; read when mujoco is first imported
 
-    from aspjax.config import ConfigError
+    from aspjax.decoding import ConfigError
     from aspjax.replay.simulate import find_trial, load_sweep
 
     out = pathlib.Path(args.out)
@@ -88,44 +132,11 @@ def main(argv: list[str] | None = None) -> int:
         index = find_trial(config, args.start, args.rate, args.seed)
     except ConfigError as err:
         return _error(err)
-    duration = config.duration
-    seconds = duration - args.start_s if args.seconds is None else args.seconds
-    if not (0 <= args.start_s < duration and 0 < seconds and args.start_s + seconds <= duration + 1e-9):
-        return _error(f"the window --from {args.start_s:g} --seconds {seconds:g} lies outside the trial (0..{duration:g} s)")
-    if not 0 < args.fps <= 1 / config.control_dt:
-        return _error(f"--fps must be in (0, {1 / config.control_dt:g}] (one frame per control step at most), got {args.fps:g}")
-    if args.view == "3d":
-        problem = _check_renderer()
-        if problem:
-            return _error(problem)
-
-    import numpy as np
-
+    problem = _window_problem(args, config)
+    if problem:
+        return _error(problem)
     from_compile_arguments(args)
-    from aspjax.replay.frames import MujocoView, TopView
-    from aspjax.replay.simulate import recorded_row, replay_trial
-    from aspjax.replay.video import write_video
-
-    replay = replay_trial(config, index)
-    t_sim = time.perf_counter()
-    n_frames = int(round(seconds * args.fps))
-    times = args.start_s + (np.arange(n_frames) + 1) / args.fps
-    steps = np.clip(np.round(times / config.control_dt).astype(int) - 1, 0, config.total_steps - 1)
-    view = (TopView if args.view == "top" else MujocoView)(replay, args.size)
-    try:
-        with warnings.catch_warnings():  # the encoder is started with fork + exec at once
-            warnings.filterwarnings("ignore", message="os.fork", category=RuntimeWarning)
-            written = write_video(out, (view.frame(int(k)) for k in steps), args.fps)
-    finally:
-        view.close()
-    print(f"wrote {out}: {written} frames ({seconds:g} s of trial {index} from {args.start_s:g} s at {args.fps:g} fps, {args.view} view); "
-          f"trial: {int(replay.collisions[-1])} collisions, path {float(replay.path_length[-1]):.6g} m; "
-          f"simulated in {t_sim - t_start:.1f} s, frames in {time.perf_counter() - t_sim:.1f} s")
-    row = recorded_row(args.sweep, index)
-    collisions, path = int(replay.collisions[-1]), f"{float(replay.path_length[-1]):.6g}"
-    if row is not None and (row["collisions"] != str(collisions) or row["path_length_m"] != path):
-        print(f"note: the sweep recorded {row['collisions']} collisions and a {row['path_length_m']} m path for this trial; the replay "
-              f"runs it in another compiled program, whose last bits differ (docs/metrics.md, Reproducibility)")
+    _write(args, config, index, out, t_start)
     return 0
 
 

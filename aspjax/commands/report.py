@@ -1,10 +1,17 @@
 """``aspjax-report FOLDER [FOLDER ...]``: rewrite result folders' tables and figures from
 their ``resolved.yaml`` and ``trials.csv`` alone, in seconds, without simulating: a change
-in the statistics never needs a rerun. A sweep's or a study's folder:
-:func:`aspjax.sweep.reload.rewrite_folder`; an ``aspjax-tune`` folder (``learned.csv``
-beside ``heldout/``): its held-out study, then heldout.csv and heldout.md
-(:func:`aspjax.tune.heldout.rewrite_tune_folder`; the training-arena fitness and the
-superstition columns, which need the search's check and the traces, are carried over).
+in the statistics never needs a rerun.
+
+A sweep's or a study's folder (:func:`rewrite_folder`) gets every file
+:func:`aspjax.reports.report.write_outputs` writes from trials (``trials.csv`` is read,
+never written; :func:`load_results` reads a finished run back). What reads the per-step
+traces (association.png, trajectories.png, a stimulus's figures and its summary.md section)
+is kept as it is: those do not depend on the statistics, and the committed folders do not
+hold their traces. An ``aspjax-tune`` folder (``learned.csv`` beside ``heldout/``,
+:func:`rewrite_tune_folder`): its held-out study, then heldout.csv and heldout.md (the
+training-arena fitness and the superstition columns, which need the search's check and
+the traces, are carried over). ``aspjax-sweep CONFIG --report-only`` does the same for
+its folder.
 
 Exit codes: 0 done; 2 bad input (no such folder, no resolved.yaml / trials.csv, a
 trials.csv that does not match its config).
@@ -12,12 +19,111 @@ trials.csv that does not match its config).
 
 from __future__ import annotations
 
+import csv
 import pathlib
+import re
 import sys
 import time
 
+import numpy as np
+
 from aspjax.commands.common import CliParser
-from aspjax.sweep.reload import FolderError, rewrite_folder
+from aspjax.decoding import ConfigError
+
+
+class FolderError(ValueError):
+    """A folder that cannot be reported on, in one line."""
+
+
+def _provenance(resolved: pathlib.Path) -> str | None:
+    """The math line of resolved.yaml's first line (an older folder's also named the processor)."""
+    first = resolved.read_text().splitlines()[0] if resolved.exists() else ""
+    found = re.match(r"# (?:made on .*?, )?(math: .*)$", first)
+    return found.group(1) if found else None
+
+
+def load_results(folder: str | pathlib.Path):
+    """The :class:`~aspjax.sweep.results.Results` of a finished run, from its folder's
+    ``resolved.yaml`` and ``trials.csv``: identities, metrics (as trials.csv holds them) and
+    failures; no traces, start poses or networks."""
+    from aspjax.columns import METRIC_COLUMNS, parse_pose_label
+    from aspjax.sweep.config import load_config, structure, variant_configs
+    from aspjax.sweep.identity import Identities
+    from aspjax.sweep.results import Results, RunTiming
+
+    folder = pathlib.Path(folder)
+    resolved, trials = folder / "resolved.yaml", folder / "trials.csv"
+    for path in (resolved, trials):
+        if not path.is_file():
+            raise FolderError(f"{folder} holds no {path.name}: not a result folder of aspjax-sweep")
+    try:
+        config = load_config(resolved, on_note=lambda message: None)
+    except ConfigError as err:
+        raise FolderError(f"{resolved}: {err}") from None
+    named = variant_configs(config)
+    names, configs = [n for n, _ in named], [c for _, c in named]
+    with open(trials, newline="") as f:
+        rows = list(csv.DictReader(f))
+    missing = [c for c in ("trial", "start_pose", "rate", "seed", *METRIC_COLUMNS, "failed", "failed_step") if rows and c not in rows[0]]
+    if not rows or missing:
+        raise FolderError(f"{trials}: " + ("no trials" if not rows else f"missing column(s) {', '.join(missing)}"))
+    index = {n: i for i, n in enumerate(names)}
+    try:
+        variant = np.array([index[r["variant"]] if config.variants is not None else 0 for r in rows], np.int32)
+    except KeyError as err:
+        raise FolderError(f"{trials}: variant {err} is not one of {resolved.name}'s") from None
+    ids = Identities(np.array([parse_pose_label(r["start_pose"]) for r in rows], np.int32), np.array([float(r["rate"]) for r in rows], np.float32),
+                     np.array([int(r["seed"]) for r in rows], np.int32), variant)
+    expected = config.n_trials * len(names)
+    if len(rows) != expected:
+        raise FolderError(f"{trials}: {len(rows)} trials, but {resolved.name} describes {expected}")
+    metrics = {m: np.array([float(r[m]) if r[m] != "" else np.nan for r in rows]) for m in METRIC_COLUMNS}
+    failed_step = np.array([int(r["failed_step"]) for r in rows], np.int64)
+    timing = RunTiming(programs=len({structure(c) for c in configs}))
+    return Results(config, names, configs, ids, metrics, {}, failed_step >= 0, failed_step, timing, [None] * len(names), None, _provenance(resolved))
+
+
+def rewrite_folder(folder: str | pathlib.Path) -> list[pathlib.Path]:
+    """Every file of a run's report that reads trials only, rewritten (the module's doc)."""
+    from aspjax.reports import report
+
+    return report.write_outputs(pathlib.Path(folder), load_results(folder), trials_csv=False)
+
+
+def rewrite_tune_folder(folder: str | pathlib.Path) -> list[pathlib.Path]:
+    """An aspjax-tune folder's held-out study (``heldout/``) rewritten, then heldout.csv and
+    heldout.md; the training-arena fitness and the superstition columns (traces) carried over
+    from the previous heldout.md / heldout.csv."""
+    from aspjax.tune.config import load_tune_config
+    from aspjax.tune.heldout import heldout_lines, heldout_rows, read_training_lines, report_rate, write_heldout_csv
+
+    folder = pathlib.Path(folder)
+    try:
+        tune = load_tune_config(folder / "resolved.yaml")
+    except ConfigError as err:
+        raise FolderError(f"{folder / 'resolved.yaml'}: {err}") from None
+    written = rewrite_folder(folder / "heldout")
+    res = load_results(folder / "heldout")
+    learned_rate = tune.training.rate
+    with open(folder / "learned.csv", newline="") as f:
+        for row in csv.reader(f):
+            if row and row[0] == "rate":
+                learned_rate = float(row[1])
+    rate = report_rate(tune, learned_rate)
+    old = {}
+    if (folder / "heldout.csv").exists():
+        with open(folder / "heldout.csv", newline="") as f:
+            old = {(r["matrix"], r["geometry"]): r for r in csv.DictReader(f)}
+    rows = heldout_rows(tune, res, folder / "heldout" / "claims.csv", rate)
+    for r in rows:  # what the traces gave, as the run wrote it
+        for key in ("distractor_weight", "distractor_speed_change"):
+            value = old.get((r["matrix"], r["geometry"]), {}).get(key, "")
+            if value != "":
+                r[key] = float(value)
+    write_heldout_csv(folder / "heldout.csv", rows)
+    training = read_training_lines(folder / "heldout.md")
+    (folder / "heldout.md").write_text("\n".join(heldout_lines(tune, rows, rate, training)) + "\n")
+    return written + [folder / "heldout.csv", folder / "heldout.md"]
 
 
 def report(folder: str | pathlib.Path) -> list[pathlib.Path]:
@@ -26,8 +132,6 @@ def report(folder: str | pathlib.Path) -> list[pathlib.Path]:
     if not folder.is_dir():
         raise FolderError(f"{folder} is not a folder")
     if (folder / "learned.csv").exists() and (folder / "heldout").is_dir():
-        from aspjax.tune.heldout import rewrite_tune_folder
-
         return rewrite_tune_folder(folder)
     return rewrite_folder(folder)
 

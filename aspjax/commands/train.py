@@ -14,7 +14,7 @@ import sys
 import time
 
 from aspjax.commands.common import CliParser, add_compile_arguments, from_compile_arguments
-from aspjax.config import ConfigError, decode, read_yaml
+from aspjax.decoding import ConfigError, decode, read_yaml
 from aspjax.train.io import ParamsFileError, save_params
 from aspjax.train.reflex import TrainConfig, pattern_table, train_touch_network
 

@@ -20,8 +20,8 @@ import pathlib
 import sys
 import time
 
-from aspjax.commands.common import (RUN_FILE, CliParser, ProgressBar, add_compile_arguments, command_error, from_compile_arguments,
-                                    usable_cores, write_run_file)
+from aspjax.commands.common import (RUN_FILE, CliParser, OutputTaken, ProgressBar, add_compile_arguments, claim_output, command_error,
+                                    from_compile_arguments, held_identity, usable_cores, write_run_file)
 
 #: Fresh training seed sets the final matrices are compared on (fitness.png, heldout.md).
 CHECK_GENERATIONS = 4
@@ -36,7 +36,7 @@ def _say(quiet: bool, message: str) -> None:
         print(message, file=sys.stderr, flush=True)
 
 
-def main(argv: list[str] | None = None) -> int:
+def _parser() -> CliParser:
     parser = CliParser(prog="aspjax-tune", description="Evolve the sensitivity matrix of Eq. 5 and test it on held-out arenas.")
     parser.add_argument("config", help="tune YAML, e.g. configs/tune_sensitivity.yaml")
     parser.add_argument("--generations", type=int, help="generations of the search (config key search.generations)")
@@ -47,14 +47,24 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--devices", type=int, help="shard the trials over this many local devices (default: all)")
     parser.add_argument("--cpu-devices", type=int, help="expose this many CPU devices (default: one per core)")
     add_compile_arguments(parser)
-    args = parser.parse_args(argv)
+    return parser
+
+
+def _fingerprint_of(resolved: pathlib.Path) -> str:
+    from aspjax.tune.config import load_tune_config
+
+    return load_tune_config(resolved).fingerprint()
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
     t_start = time.perf_counter()
     import importlib.util
 
     if importlib.util.find_spec("evosax") is None:  # an extra: the main install leaves flax & co. out
         return _error('aspjax-tune needs evosax and flax, the "tune" extra: pip install -e ".[tune]"')
 
-    from aspjax.config import ConfigError
+    from aspjax.decoding import ConfigError
     from aspjax.tune.config import load_tune_config
 
     try:
@@ -71,33 +81,21 @@ def main(argv: list[str] | None = None) -> int:
         pass  # JAX already runs in this process (main() from Python): keep its devices
     from_compile_arguments(args)
     out = pathlib.Path(args.out) if args.out else pathlib.Path("sweeps") / tune.name
-    resolved = out / "resolved.yaml"
-    if resolved.exists() and not args.fresh:
-        try:
-            previous = load_tune_config(resolved).fingerprint()
-        except ConfigError:
-            previous = None
-        if previous != tune.fingerprint():
-            return _error(f"{out} holds a tune of a different config; pass --fresh to replace it or choose --out")
     from aspjax.sweep import processes
-    from aspjax.sweep.lock import FolderBusy, FolderLock
+    from aspjax.sweep.lock import FolderBusy
 
     try:
         processes.trial_sharding(args.devices)
-    except ValueError as err:
-        return _error(err)
-    lock = FolderLock(out, ".aspjax-tune.lock")
-    try:
-        lock.acquire()
-    except FolderBusy as err:
+    except ValueError as err:  # --devices out of range
         return _error(err)
     try:
-        return _run_in(out, tune, args, t_start)
+        with claim_output(out, ".aspjax-tune.lock", held_identity(out / "resolved.yaml", _fingerprint_of), tune.fingerprint(), args.fresh):
+            return _run_in(out, tune, args, t_start)
+    except (OutputTaken, FolderBusy) as err:
+        return _error(err)
     except KeyboardInterrupt:
         print(f"\naspjax-tune: interrupted; run the same command again to resume from the checkpoints in {out}", file=sys.stderr)
         return 130
-    finally:
-        lock.release()
 
 
 def _run_in(out: pathlib.Path, tune, args, t_start: float) -> int:

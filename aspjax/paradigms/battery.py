@@ -24,7 +24,7 @@ import jax.numpy as jnp
 import numpy as np
 import optax
 
-from aspjax.config import ConfigError, decode, read_yaml, require, to_plain
+from aspjax.decoding import ConfigError, decode, read_yaml, require, to_plain
 from aspjax.numerics import jit_small, matvec
 from aspjax.paradigms.schedules import PARADIGMS, STIMULI, schedule, stimulus_vector
 from aspjax.plasticity import RULES, Synapses, clamp_net, net_bounds, target_weights

@@ -1,12 +1,12 @@
 """The ``rule:`` section of a sweep config: which plasticity rule every trial runs
 (:data:`aspjax.plasticity.RULES`) and its parameters, validated like every config section
-(:mod:`aspjax.config`). Not imported by ``aspjax.plasticity`` itself, which stays JAX only."""
+(:mod:`aspjax.decoding`). Not imported by ``aspjax.plasticity`` itself, which stays JAX only."""
 
 from __future__ import annotations
 
 import dataclasses
 
-from aspjax.config import data_field, require, structure_field
+from aspjax.decoding import data_field, require, structure_field
 from aspjax.plasticity.rules import RULES, resolve_parameters
 
 

@@ -12,7 +12,7 @@ import jax
 import numpy as np
 
 from aspjax.columns import pose_label
-from aspjax.config import ConfigError
+from aspjax.decoding import ConfigError
 from aspjax.metrics import Metrics, degree_of_association
 from aspjax.rollout import CompiledProgram, single_device
 from aspjax.sweep.config import SweepConfig, load_config

@@ -3,5 +3,5 @@ independent units (``statistics``), trials.csv and the group statistics (``table
 paper's claims and their verdicts (``claims``), the figures (``figures``), each stimulus's
 section and figures (``stimuli``), a study's files (``study``) and the one writer of every
 run's files (``report.write_outputs``). They read a :class:`aspjax.sweep.Results`; the
-engine (:mod:`aspjax.sweep`) makes it, and ``aspjax.sweep.reload`` reads one back from a
-folder."""
+engine (:mod:`aspjax.sweep`) makes it, and ``aspjax-report`` (:mod:`aspjax.commands.report`)
+reads one back from a folder."""

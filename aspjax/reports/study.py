@@ -10,7 +10,6 @@ from __future__ import annotations
 import csv
 import dataclasses
 import hashlib
-import typing
 
 import numpy as np
 
@@ -19,8 +18,6 @@ from aspjax.reports import figures, tables
 from aspjax.reports import statistics as st
 from aspjax.reports.claims import CLOSE_BOUND, HOLDS, PLACEBO_SPLITS_STUDY, Placebo, comparisons, VERDICTS, claims, false_alarm_lines, placebo_verdicts
 
-if typing.TYPE_CHECKING:  # the engine's type, for annotations only: the reports import no JAX
-    from aspjax.sweep.config import SweepConfig
 
 #: docs/modelling.md, "The paper sweep's arena": the AR-0 criterion and its thresholds.
 BASELINE_REACH = 0.5  # at least this fraction of AR-0 trials spend time in a dead end
@@ -59,7 +56,7 @@ def baseline_table(res) -> list[dict]:
     return rows
 
 
-def varied_keys(config: SweepConfig) -> list[str]:
+def varied_keys(config) -> list[str]:
     """The keys the study varies, in the order they first appear."""
     spec = config.variants or {}
     keys = list((spec.get("grid") or {}).keys())
@@ -68,7 +65,7 @@ def varied_keys(config: SweepConfig) -> list[str]:
     return keys
 
 
-def _value(cfg: SweepConfig, key: str):
+def _value(cfg, key: str):
     """``cfg``'s value of a dotted key; the geometry keys resolved (null -> the layout's
     default), a whole rule section by its label."""
     if key in ("world.corridor_width", "world.dead_end_depth"):
@@ -141,7 +138,7 @@ def varies_rule(keys: list[str]) -> bool:
 RULE_PART_KEYS = ("rates", "sensitivity")
 
 
-def _rule_and_setting(cfg: SweepConfig, keys: list[str]) -> tuple[str, str]:
+def _rule_and_setting(cfg, keys: list[str]) -> tuple[str, str]:
     """A variant's rule label (with a named sensitivity other than Table 1) and the rest of
     what the study varies in it (its geometry, ...)."""
     rest = " ".join(str(_value(cfg, k)) for k in keys if not _is_rule_key(k) and k not in RULE_PART_KEYS)
@@ -200,7 +197,7 @@ def _plot_rules(path, res, keys, stats) -> None:
     fig.savefig(path, dpi=110)
 
 
-def _describe(cfg: SweepConfig, keys: list[str]) -> dict:
+def _describe(cfg, keys: list[str]) -> dict:
     return {"world.arena": cfg.world.arena, **{k: _value(cfg, k) for k in keys if k != "world.arena"}}
 
 

@@ -23,7 +23,7 @@ import numpy as np
 with contextlib.redirect_stdout(io.StringIO()):
     from mujoco import mjx
 
-from aspjax.config import InvalidValue, data_field, decode, require, structure_field, to_plain
+from aspjax.decoding import InvalidValue, data_field, decode, require, structure_field, to_plain
 from aspjax.sim import drive, geometry, lean_stages, robot, small_linalg
 from aspjax.sim.arenas import ARENAS, WALL_RADIUS, Arena, get_arena, padded_walls, padded_zones
 from aspjax.sim.model import build_model
@@ -37,7 +37,7 @@ class EnvConfig:
     """One description of a world (the sweep config's ``world:`` section): its geometry, the
     robot's timing, noise and drive. ``make_env(world)`` builds it; ``make_env("bay",
     **fields)`` is a shorthand. Each field that a study may vary says its role
-    (:func:`aspjax.config.field_roles`): per-trial ``data`` (one compiled program serves
+    (:func:`aspjax.decoding.field_roles`): per-trial ``data`` (one compiled program serves
     every value: walls, noise) or program ``structure`` (one program per value)."""
 
     arena: str = data_field("corridor")  # a layout of aspjax.sim.arenas.ARENAS

@@ -1,11 +1,11 @@
 """The sweep configuration: one frozen dataclass with its range checks, read from YAML by
-the one decoder of :mod:`aspjax.config`.
+the one decoder of :mod:`aspjax.decoding`.
 
 Its sections are the other packages' own config classes: ``train`` is
 :class:`aspjax.train.TrainConfig`, ``world`` is :class:`aspjax.sim.EnvConfig` (the one
 description of a world: geometry, noise, drive, bumpers), ``bell`` is
 :class:`aspjax.stimulus.BellSchedule`, ``rule`` is :class:`aspjax.plasticity.config.RuleConfig`. Which keys a study may vary, as
-per-trial data or as program structure, each field says itself (:func:`aspjax.config.field_roles`).
+per-trial data or as program structure, each field says itself (:func:`aspjax.decoding.field_roles`).
 Every user error is a one-line :class:`ConfigError` naming the file and the key.
 """
 
@@ -23,7 +23,7 @@ import numpy as np
 import yaml
 
 from aspjax.columns import RANDOM_POSE_BASE
-from aspjax.config import DATA, OMIT_DEFAULT, ROLE, STRUCTURE, ConfigError, InvalidValue, data_field, decode, field_roles, read_yaml, require, to_plain
+from aspjax.decoding import DATA, OMIT_DEFAULT, ROLE, STRUCTURE, ConfigError, InvalidValue, data_field, decode, field_roles, read_yaml, require, to_plain
 from aspjax.plasticity.config import RuleConfig
 from aspjax.plasticity.rules import rule_code
 from aspjax.sim.env import EnvConfig
@@ -181,7 +181,7 @@ def default_block(n_trials: int) -> int:
 
 
 #: Dotted key -> ``data`` or ``structure``: the keys a study may vary, as each field declares
-#: (:func:`aspjax.config.field_roles`); every other key is fixed for a whole run.
+#: (:func:`aspjax.decoding.field_roles`); every other key is fixed for a whole run.
 ROLES = field_roles(SweepConfig)
 #: Keys a ``variants:`` section may vary as data (one compiled program for all their values) ...
 DATA_KEYS = tuple(k for k, role in ROLES.items() if role == DATA)

@@ -10,7 +10,7 @@ import jax.numpy as jnp
 import numpy as np
 import optax
 
-from aspjax.config import data_field, require
+from aspjax.decoding import data_field, require
 from aspjax.numerics import jit_small
 from aspjax.sim.robot import reflex_wheel_speeds
 from aspjax.train.network import N_TOUCH, Params, apply, extend_inputs, init_params

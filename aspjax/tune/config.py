@@ -1,12 +1,12 @@
 """The tune configuration (``aspjax-tune CONFIG``): what is searched, on which trials, and
-the held-out test, read by the one decoder of :mod:`aspjax.config`.
+the held-out test, read by the one decoder of :mod:`aspjax.decoding`.
 
 ``experiment`` holds the sweep keys that training and the held-out test share (network,
 noise, rule, stimulus and distractors, starts, the held-out rates, seeds and duration):
 it is decoded once, when the tune config is read, into an
 :class:`aspjax.sweep.config.SweepConfig`, without the keys the tune sets itself (the
 geometry, the sensitivity, variants); the training and held-out sweeps are that config with
-typed changes (:func:`aspjax.config.with_changes`). Every user error is one line
+typed changes (:func:`aspjax.decoding.with_changes`). Every user error is one line
 naming the file and the key; the CLI prints it and exits 2 before anything is written.
 """
 
@@ -18,7 +18,7 @@ import json
 import pathlib
 from typing import Literal
 
-from aspjax.config import ConfigError, decode, read_yaml, require, to_plain, with_changes
+from aspjax.decoding import ConfigError, decode, read_yaml, require, to_plain, with_changes
 from aspjax.sim.arenas import LAYOUTS
 from aspjax.stimulus import STIMULI
 from aspjax.sweep.config import SweepConfig, from_dict, set_path

@@ -179,43 +179,6 @@ def read_training_lines(path: pathlib.Path) -> list[dict]:
     return out
 
 
-def rewrite_tune_folder(folder: str | pathlib.Path) -> list[pathlib.Path]:
-    """An aspjax-tune folder's held-out study (``heldout/``) rewritten, then heldout.csv and
-    heldout.md; the training-arena fitness and the superstition columns (traces) carried over
-    from the previous heldout.md / heldout.csv."""
-    from aspjax.config import ConfigError
-    from aspjax.sweep.reload import FolderError, load_results, rewrite_folder
-    from aspjax.tune.config import load_tune_config
-
-    folder = pathlib.Path(folder)
-    try:
-        tune = load_tune_config(folder / "resolved.yaml")
-    except ConfigError as err:
-        raise FolderError(f"{folder / 'resolved.yaml'}: {err}") from None
-    written = rewrite_folder(folder / "heldout")
-    res = load_results(folder / "heldout")
-    learned_rate = tune.training.rate
-    with open(folder / "learned.csv", newline="") as f:
-        for row in csv.reader(f):
-            if row and row[0] == "rate":
-                learned_rate = float(row[1])
-    rate = report_rate(tune, learned_rate)
-    old = {}
-    if (folder / "heldout.csv").exists():
-        with open(folder / "heldout.csv", newline="") as f:
-            old = {(r["matrix"], r["geometry"]): r for r in csv.DictReader(f)}
-    rows = heldout_rows(tune, res, folder / "heldout" / "claims.csv", rate)
-    for r in rows:  # what the traces gave, as the run wrote it
-        for key in ("distractor_weight", "distractor_speed_change"):
-            value = old.get((r["matrix"], r["geometry"]), {}).get(key, "")
-            if value != "":
-                r[key] = float(value)
-    write_heldout_csv(folder / "heldout.csv", rows)
-    training = read_training_lines(folder / "heldout.md")
-    (folder / "heldout.md").write_text("\n".join(heldout_lines(tune, rows, rate, training)) + "\n")
-    return written + [folder / "heldout.csv", folder / "heldout.md"]
-
-
 def plot_matrices(path: pathlib.Path, learned: np.ndarray, table1: np.ndarray) -> None:
     """The learned matrix beside Table 1, as the paper prints it (rows u1..u5, columns c1..)."""
     from aspjax.figure import subplots

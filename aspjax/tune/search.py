@@ -27,7 +27,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from aspjax.metrics import trial_columns
-from aspjax.reports.calibration import per_metre_fitness
+from aspjax.tune.fitness import per_metre_fitness
 from aspjax.rollout import CompiledProgram
 from aspjax.sweep.config import SweepConfig, default_block
 from aspjax.sweep.identity import Identities
@@ -56,7 +56,7 @@ def genes_to_rates(genes: np.ndarray, q: int, rate: float, search_rate: bool) ->
 
 def fitness_of(columns: dict, candidate: np.ndarray, n_candidates: int, contact_weight: float) -> np.ndarray:
     """(C,) each candidate's (collisions + contact_weight * contact s) per metre driven, over
-    its trials (the fitness the rules' calibration uses too: aspjax.reports.calibration)."""
+    its trials (:mod:`aspjax.tune.fitness`, which the rules' calibration uses too)."""
     return per_metre_fitness(columns, candidate, n_candidates, contact_weight)
 
 

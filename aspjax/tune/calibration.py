@@ -3,9 +3,10 @@ per-metre fitness of every rule at every rate of a log grid, on the tune's train
 layouts only, with a 95 % interval over the units (layout x start pose), and the chosen
 rate, the grid's best positive rate.
 
-The fitness (stated before any calibration run, the tune's own: aspjax.tune.search) is
-``(collisions + contact_weight x contact seconds) / metres driven``, the sums over a
-rule's trials at one rate; lower is better. NumPy only (the reports' layer).
+The fitness is the tune's own (:mod:`aspjax.tune.fitness`, stated before any calibration
+run): ``(collisions + contact_weight x contact seconds) / metres driven``, the sums over a
+rule's trials at one rate; lower is better. The command is ``python -m
+aspjax.commands.calibrate``.
 """
 
 from __future__ import annotations
@@ -17,20 +18,11 @@ import numpy as np
 
 from aspjax.columns import rate_str
 from aspjax.reports.statistics import CONFIDENCE, RESAMPLES, percentile_interval, stream
+from aspjax.tune.fitness import CONTACT_WEIGHT, per_metre_fitness
 
-#: The weight of a second in contact against one collision (the tune's default, Training.contact_weight).
-CONTACT_WEIGHT = 1.0
 #: How a calibration study names its variants: "<rule> @ <layout>" (configs/rules_calibration.yaml).
 SEPARATOR = " @ "
 COLUMNS = ("rule", "rate", "fitness", "low", "high", "units", "chosen")
-
-
-def per_metre_fitness(columns: dict, group: np.ndarray, n_groups: int, contact_weight: float = CONTACT_WEIGHT) -> np.ndarray:
-    """(n_groups,) each group's (collisions + contact_weight * contact s) per metre driven,
-    summed over its trials (``group``: each trial's group index)."""
-    cost = np.asarray(columns["collisions"], np.float64) + contact_weight * np.asarray(columns["contact_time_s"], np.float64)
-    total = lambda x: np.bincount(group, weights=np.asarray(x, np.float64), minlength=n_groups)
-    return total(cost) / np.maximum(total(columns["path_length_m"]), 1e-3)
 
 
 def calibration_rows(trials: list[dict], base_seed: int = 0, n_resamples: int = RESAMPLES) -> list[dict]:
