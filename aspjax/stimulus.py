@@ -115,9 +115,11 @@ class SonarPhases:
 
     @property
     def active(self) -> bool:
+        """Whether the phases change anything: a first phase, or only some sonars tested."""
         return self.first_seconds > 0 or self.test_sonars != "all"
 
     def in_first(self, step: jax.Array, control_dt: float) -> jax.Array:
+        """True while ``step`` lies in the first phase."""
         return step < int(round(self.first_seconds / control_dt))
 
 
@@ -212,6 +214,7 @@ class Sonar:
         return np.asarray(c)[:N_SONAR]
 
     def caption(self, c: np.ndarray) -> str:
+        """The replay caption's part for this stimulus: the distractors that fire."""
         on = np.flatnonzero(np.asarray(c)[N_SONAR:] > 0.5)
         return "".join(f"  D{j + 1}" for j in on)
 
@@ -239,9 +242,11 @@ class Bell:
         return cls(bell or BellSchedule())
 
     def named_matrix(self, name: str = "uniform") -> np.ndarray:
+        """S (1, 5): the bell's one row, every bumper alike (:data:`BELL_UNIFORM_SENSITIVITY`)."""
         return BELL_UNIFORM_SENSITIVITY
 
     def initial_weights(self, net: Params) -> jax.Array:
+        """w' (H, 1): zero, the bell is a new input."""
         return jnp.zeros((net.w1.shape[0], 1), net.w1.dtype)
 
     def read(self, step: jax.Array, control_dt: float, touch: jax.Array, sonar: jax.Array, key: jax.Array) -> jax.Array:
@@ -249,18 +254,23 @@ class Bell:
         return self.schedule.bell(step * control_dt, jnp.any(touch > 0))[None]
 
     def taught_touch(self, step: jax.Array, control_dt: float, touch: jax.Array) -> jax.Array:
+        """The touch the rule is taught: the touch itself (no pre-exposure phase)."""
         return touch
 
     def measured_target(self, w_init: np.ndarray, w_target: np.ndarray) -> np.ndarray:
+        """The targets trials.csv's degree of association is measured against: w'' itself."""
         return w_target
 
     def trace_sample(self, conditioned: jax.Array, weights: jax.Array) -> dict[str, jax.Array]:
+        """Nothing of its own in a sweep's traces."""
         return {}
 
     def ray_levels(self, c: np.ndarray) -> np.ndarray:
+        """The replay's sonar rays: all dark, the sonars are not this trial's CS."""
         return np.zeros(N_SONAR, np.float32)  # the sonars are not this trial's CS
 
     def caption(self, c: np.ndarray) -> str:
+        """The replay caption's part: BELL while the key is pressed."""
         return "  BELL" if c[0] > 0.5 else "      "
 
 

@@ -28,6 +28,7 @@ TITLES = {
 
 
 def draw_arena(ax, arena, random_starts: int = 3, seed: int = 0, rays: bool = True) -> None:
+    """One arena on ``ax``: its walls, named starts, ``random_starts`` seeded random ones and (``rays``) the sonar rays from the first."""
     setup_axes(ax, arena)
     for i, pose in enumerate(arena.start_poses):
         draw_robot(ax, arena, pose, label=str(i + 1), rays=rays)
@@ -37,6 +38,7 @@ def draw_arena(ax, arena, random_starts: int = 3, seed: int = 0, rays: bool = Tr
 
 
 def main(argv: list[str] | None = None) -> None:
+    """The command (the module's doc): its exit code."""
     parser = CliParser(prog="python -m aspjax.commands.arenas", description="Draw each arena top-down, and the family of corridor layouts.")
     parser.add_argument("--out", default="docs", help="folder for arena_<name>.png and arena_family.png")
     args = parser.parse_args(argv)

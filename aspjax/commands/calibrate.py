@@ -14,6 +14,7 @@ from aspjax.commands.common import CliParser, command_error
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command (the module's doc): its exit code."""
     parser = CliParser(prog="aspjax-calibrate", description="Each rule's calibrated rate from a calibration study's trials.csv.")
     parser.add_argument("folder", help="the calibration study's result folder, e.g. sweeps/rules_calibration")
     args = parser.parse_args(argv)

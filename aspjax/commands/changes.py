@@ -45,6 +45,7 @@ def committed_files(folder: pathlib.Path) -> list[str]:
 
 
 def read_rows(path: pathlib.Path) -> list[dict[str, str]]:
+    """A CSV file's rows as dicts of strings."""
     with path.open(newline="") as f:
         return list(csv.DictReader(f))
 

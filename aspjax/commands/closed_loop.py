@@ -54,6 +54,7 @@ def draw_trace(ax, arena, records, m, title: str, control_dt: float) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command (the module's doc): its exit code."""
     parser = CliParser(prog="python -m aspjax.commands.closed_loop", description=__doc__.splitlines()[0])
     parser.add_argument("--params", help="trained network (aspjax-train); default: train one now")
     parser.add_argument("--out", default="docs")

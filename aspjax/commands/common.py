@@ -74,6 +74,7 @@ def write_run_file(out: pathlib.Path, provenance: str, done: str) -> None:
 
 
 def peak_memory_gib() -> float:
+    """This process's peak resident memory so far, in GiB."""
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20  # KiB on Linux
 
 

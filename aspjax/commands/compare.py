@@ -97,6 +97,7 @@ def compare_folders(old: pathlib.Path, new: pathlib.Path, files: list[str] | Non
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command (the module's doc): its exit code."""
     parser = CliParser(prog="python -m aspjax.commands.compare", description=__doc__.splitlines()[0])
     parser.add_argument("old", type=pathlib.Path)
     parser.add_argument("new", type=pathlib.Path)

@@ -63,6 +63,7 @@ def contrast_lines(res, base: tuple[str, float], others: list[tuple[str, float]]
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command (the module's doc): its exit code."""
     parser = CliParser(prog="aspjax-contrast", description="Paired contrasts between a study's variants, over the shared start poses.")
     parser.add_argument("folder", help="a study's result folder, e.g. sweeps/rules")
     parser.add_argument("base", help="VARIANT@RATE the others are compared with, e.g. asp@1")

@@ -118,6 +118,7 @@ def _report(out: pathlib.Path, config) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command (the module's doc): its exit code."""
     args = _parser().parse_args(argv)
     from aspjax.decoding import ConfigError, to_plain, with_changes
     from aspjax.paradigms.battery import load_battery_config

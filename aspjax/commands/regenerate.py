@@ -232,6 +232,7 @@ def regenerate(root: pathlib.Path, names: list[str], apply: bool, workspace: pat
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command (the module's doc): its exit code."""
     parser = CliParser(prog=PROG, description="Make every committed result folder again (sweeps/MANIFEST.yaml) and say what moved.")
     mode = parser.add_mutually_exclusive_group(required=True)
     mode.add_argument("--check", action="store_true", help="compare with the committed folders; exit 0 only when all are unchanged")

@@ -113,6 +113,7 @@ def _write(args, config, index: int, out: pathlib.Path, t_start: float) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command (the module's doc): its exit code."""
     args = _parser().parse_args(argv)
     t_start = time.perf_counter()
     if args.view == "3d" and "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):

@@ -137,6 +137,7 @@ def report(folder: str | pathlib.Path) -> list[pathlib.Path]:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command (the module's doc): its exit code."""
     parser = CliParser(prog="aspjax-report", description="Rewrite result folders' tables and figures from their trials.csv, without simulating.")
     parser.add_argument("folders", nargs="+", help="result folders of aspjax-sweep or aspjax-tune, e.g. sweeps/paper")
     args = parser.parse_args(argv)

@@ -144,6 +144,7 @@ def _announce(config, planned, n_dev: int, needed: int, available: int, out: pat
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command (the module's doc): its exit code."""
     args = _parser().parse_args(argv)
     t_start = time.perf_counter()
     lead = args.process_id in (None, 0)  # process 0 writes the outputs and talks

@@ -27,6 +27,7 @@ def load_train_config(path: str | None, overrides: dict) -> TrainConfig:
 
 
 def format_table(table, tolerance: float) -> str:
+    """The 32 bumper patterns' targets and outputs as a text table, with the errors above ``tolerance`` marked."""
     lines = ["pattern (u1..u5)   target (L, R)     output (L, R)       error", "-" * 66]
     for pattern, target, output, err in table:
         flag = "" if err <= tolerance else "  > tolerance"
@@ -39,6 +40,7 @@ def format_table(table, tolerance: float) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command (the module's doc): its exit code."""
     parser = CliParser(prog="aspjax-train", description="Train the touch-only reflex network (paper Section 4.1).")
     parser.add_argument("--config", help="YAML with TrainConfig fields")
     parser.add_argument("--hidden", type=int, help="tanh hidden units (default 10)")

@@ -57,6 +57,7 @@ def _fingerprint_of(resolved: pathlib.Path) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command (the module's doc): its exit code."""
     args = _parser().parse_args(argv)
     t_start = time.perf_counter()
     import importlib.util

@@ -53,6 +53,7 @@ class RuleEntry:
 
     @property
     def name(self) -> str:
+        """The rule's name in the tables: its label, else its kind."""
         return self.label or self.kind
 
 

@@ -45,6 +45,7 @@ class Paradigm:
     differs: tuple[int, ...] = (0,)  # the phases in which the groups differ; the others are given alike, draws included
 
     def groups(self) -> dict[str, tuple[Phase, ...]]:
+        """The two groups' phases by name: experimental and control."""
         return {"experimental": self.experimental, "control": self.control}
 
 

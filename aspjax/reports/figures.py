@@ -68,6 +68,7 @@ def plot_metric_by_rate(path, res, rows, metric, ylabel, title, log=False):
 
 
 def plot_association(path, res):
+    """association.png: the degree of association over time, its mean per rate with its spread over the trials."""
     cfg = res.config
     t = res.record_times()
     fig, ax = subplots(figsize=(6.5, 4.2))
@@ -87,6 +88,7 @@ def plot_association(path, res):
 
 
 def plot_trajectories(path, res, pose_number=None, seed=0):
+    """trajectories.png: one trial's path per rate, from start ``pose_number`` (default the first) and ``seed``."""
     cfg = res.config
     arena = cfg.world.arena_geometry()
     pose_number = pose_number or cfg.pose_numbers[0]

@@ -37,6 +37,7 @@ UNIT = "trained networks (two-stage bootstrap: networks, then seeds)"
 
 
 def write_csv(path: pathlib.Path, columns: tuple[str, ...], rows) -> None:
+    """A CSV file of ``columns`` and ``rows``."""
     with open(path, "w", newline="") as f:
         writer = csv.writer(f, lineterminator="\n")
         writer.writerow(columns)
@@ -44,6 +45,7 @@ def write_csv(path: pathlib.Path, columns: tuple[str, ...], rows) -> None:
 
 
 def read_csv(path: pathlib.Path) -> list[dict]:
+    """A CSV file's rows as dicts of strings."""
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
 

@@ -101,6 +101,7 @@ class State:
 
     @property
     def pose(self) -> jax.Array:
+        """(x, y, yaw) of the robot: the first three joint positions."""
         return self.data.qpos[:3]
 
 

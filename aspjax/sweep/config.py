@@ -115,10 +115,12 @@ class SweepConfig:
     # -- derived ----------------------------------------------------------------------
     @property
     def control_dt(self) -> float:
+        """Seconds per control step (the world's)."""
         return self.world.control_dt
 
     @property
     def total_steps(self) -> int:
+        """Control steps per trial."""
         return int(round(self.duration / self.control_dt))
 
     @property

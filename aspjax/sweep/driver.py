@@ -163,9 +163,11 @@ class Waves:
                                         record_every=config.record_every, params=program.params)
 
     def params(self, lo: int, hi: int) -> TrialParams:
+        """The :class:`TrialParams` of the program's trials ``lo:hi``, on the host."""
         return self.program.trial_params(self.ids.variant[lo:hi])
 
     def open(self, w: int) -> Wave:
+        """Wave ``w``'s trials on the devices, with their first carry."""
         lo, hi = w * self.size, min(len(self.ids), (w + 1) * self.size)
         layout = TrialLayout(self.sharding, hi - lo, self.config.trials_per_block)
         params = jax.tree_util.tree_map(layout.put, self.params(lo, hi))

@@ -59,6 +59,7 @@ class Geometry:
         return self.arena, float(arena.corridor_width), float(arena.dead_end_depth)
 
     def label(self, config: SweepConfig) -> str:
+        """The geometry's name in the tables, e.g. ``bay w=0.9 d=0.3``."""
         arena, width, depth = self.resolved(config)
         return f"{arena} w={width:g} d={depth:g}"
 
@@ -131,6 +132,7 @@ class TuneConfig:
 
     @property
     def n_genes(self) -> int:
+        """The search's genes: every entry of S (q x 5), and the rate's with ``search_rate``."""
         return self.experiment.stimulus.n_inputs * 5 + int(self.search.search_rate)
 
     def to_mapping(self) -> dict:

@@ -123,6 +123,7 @@ def heldout_rows(tune: TuneConfig, res, claims_csv: pathlib.Path, rate: float) -
 
 
 def write_heldout_csv(path: pathlib.Path, rows: list[dict]) -> None:
+    """heldout.csv: one row per (matrix, geometry), every key of the rows a column, floats to 6 digits."""
     keys = list(dict.fromkeys(k for r in rows for k in r))
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, keys, lineterminator="\n")

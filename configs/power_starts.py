@@ -15,7 +15,7 @@ geometries). Each simulated experiment draws k starts from a pilot with replacem
 of each start's 30 seeds without replacement, and computes the 99 % two-stage interval
 (2,000 resamples) of both reductions; 100 experiments per (k, n).
 
-    python benchmarks/power_starts.py            # ~2 min on a 2-core machine
+    python configs/power_starts.py            # ~2 min on a 2-core machine
 """
 
 from __future__ import annotations
