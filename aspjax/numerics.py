@@ -11,7 +11,7 @@ Use these on the small axes of the per-step code.
 :data:`SMALL_PROGRAM_OPTIONS` those of the engine's small programs (:func:`jit_small`:
 training the touch reflex, trial params and keys, the association columns of trials.csv).
 
-**Portable math** (docs/metrics.md, Reproducibility): the same config gives the same bytes
+**Portable math** (docs/reproducibility.md): the same config gives the same bytes
 on the project's AVX-512 (Intel Xeons, an AMD EPYC) and AVX2 (an AMD EPYC) processors.
 Three things differed, the first two measured by compiling for each instruction set on
 one AVX-512 machine, the third by capping oneDNN on one:
@@ -47,7 +47,7 @@ from aspjax.processor import PORTABLE_ISA, configure_process, math_line, math_mo
 #: CPU backend hands small dots and reductions to YNNPACK by default; for this model's
 #: batched 3x3 rotations and 16 x 25 ray tests those library calls cost more than XLA's
 #: own loops (benchmarks/profile_step.py: ~20 % of an env-step), and switching them off
-#: changes no result bit (docs/metrics.md, Speed). Per computation, not in XLA_FLAGS,
+#: changes no result bit (docs/speed.md). Per computation, not in XLA_FLAGS,
 #: so the engine compiles the same way whatever the user's environment or importing code.
 #: Fast math is pinned off so that a user's ``XLA_FLAGS`` (which per-computation options
 #: override) cannot change a result.
@@ -66,7 +66,7 @@ def rollout_options(sharding) -> dict:
     split (the ``cpu-parallel-task-assigner`` pass, which cuts a large kernel into tasks for
     the process's thread pool) off where the mesh has several devices: there each device
     already keeps a core busy, and the split's tasks only queue behind the other devices'
-    kernels (docs/metrics.md, Speed). On one device the split is what uses the other cores.
+    kernels (docs/speed.md). On one device the split is what uses the other cores.
     The split does not change what an element computes, so the bits are the same."""
     if sharding.mesh.size > 1:
         return {**COMPILER_OPTIONS, "xla_disable_hlo_passes": "cpu-parallel-task-assigner"}

@@ -1,7 +1,7 @@
 """This machine's processor, as the engine names it (model name, model number and
 instruction-set flags, from ``/proc/cpuinfo``, which ``lscpu`` reads), and the math mode:
 the cap of XLA's instruction set at AVX, below every processor of the project, which
-leaves out FMA (portable math; why: :mod:`aspjax.numerics`, docs/metrics.md, Reproducibility). The bottom
+leaves out FMA (portable math; why: :mod:`aspjax.numerics`, docs/reproducibility.md). The bottom
 of the package, importing neither JAX nor anything of aspjax: the math mode is set before
 JAX starts (importing ``aspjax.sim`` does it), the compilation cache's folder per
 processor (:mod:`aspjax.compile_cache`) and the tests ask it, and the reports read the
@@ -49,7 +49,7 @@ def processor() -> str:
 #: (AVX2 and later), LLVM contracts ``a * b + c`` into one rounding where it finds the
 #: pattern, and it finds other patterns once XLA has folded a constant (``1 * x`` to
 #: ``x``), so a step with the world as constants rounded differently from the same step
-#: with the world as data (docs/metrics.md, Speed: 1,471 of 95,760 sonar distances
+#: with the world as data (docs/speed.md: 1,471 of 95,760 sonar distances
 #: in 400 steps of the tests' short shape; none without FMA).
 PORTABLE_ISA = "AVX"
 #: oneDNN's cap (below): its AVX2 kernels, as on every processor of the project.
@@ -59,7 +59,7 @@ _ISA_FLAG = "--xla_cpu_max_isa="
 #: Eq. 5 of a network padded to 32 hidden units: ``trial._network_arrays``), picks its kernels by the processor
 #: at run time, past XLA's cap; its own cap is this variable, read when it first runs.
 #: Without it the AVX-512 and the AVX2 kernels sum those dots in other orders
-#: (docs/metrics.md, Reproducibility: 449 of the tune's 2,700 held-out trials).
+#: (docs/reproducibility.md: 449 of the tune's 2,700 held-out trials).
 _ONEDNN_ISA_VARIABLE = "ONEDNN_MAX_CPU_ISA"
 
 

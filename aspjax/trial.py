@@ -71,7 +71,7 @@ class TrialParams:
 #: vectorises a 10-wide and a 20-wide layer differently (last-bit differences), so a network
 #: computes bit for bit the same whatever it shares a program with only at a common width.
 #: 16 holds the paper's 10 units (and every network of up to 16) at 0.8x the step's cost of
-#: 32 (docs/metrics.md, Speed); a 16-wide and a 32-wide layer round differently too, so a
+#: 32 (docs/speed.md); a 16-wide and a 32-wide layer round differently too, so a
 #: study runs each padded width as a program of its own (``builder.programs_of``).
 HIDDEN_PAD = 16
 

@@ -11,7 +11,7 @@ each stage of ``mjx.step`` (kinematics, mass-matrix factor, collision, constrain
 bias forces, smooth acceleration, Newton solve, Euler step) and the env's physics step,
 each compiled on its own; ``compare`` says which differ. On the Xeon model 167 of
 2026-12-17 every stage agreed between AVX-512 and AVX2, while the whole sweep's chunk
-program did not (docs/metrics.md, Reproducibility). Run it on two processors (the same
+program did not (docs/reproducibility.md). Run it on two processors (the same
 DIR copied over) to find where they part.
 """
 

@@ -12,7 +12,7 @@ The dynamic drive's trials depend on the program's layout (measured on an AMD EP
 10 of 45, the whole config on one CPU device 56 of 450; the whole config as the CLI runs it
 here, two CPU devices, reproduced all 450 rows and every file byte for byte). So
 ``paper_dynamic`` is checked whole, in its committed layout, by the slow case below
-(docs/metrics.md, Reproducibility).
+(docs/reproducibility.md).
 """
 
 import csv
@@ -28,7 +28,7 @@ from aspjax.processor import model_number, processor_model_and_flags
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 #: (model name, model number) -> {config: the rows known to differ and why}. Empty: every
-#: processor seen so far reproduces the committed bytes (docs/metrics.md, Reproducibility).
+#: processor seen so far reproduces the committed bytes (docs/reproducibility.md).
 EXPECTED_DIFFERENCES: dict[tuple[str, str], dict[str, str]] = {}
 
 

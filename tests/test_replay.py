@@ -114,7 +114,7 @@ def test_no_sweep_folder_or_unwritable_output(sweep_dir, tmp_path, capsys):
 
 
 def test_replay_says_when_its_numbers_differ_from_the_sweeps(sweep_dir, tmp_path, capsys):
-    """The dynamic drive's last bits depend on the compiled program (docs/metrics.md): when a
+    """The dynamic drive's last bits depend on the compiled program (docs/reproducibility.md): when a
     replay's counts differ from its trials.csv row, the command says so, with both."""
     import shutil
 

@@ -75,7 +75,7 @@ def test_batch_independence_over_30_seconds(smoke):
     """A trial run alone agrees with the same trial inside a 30-trial batch over 30 s.
 
     The keys, hence every noise sample, are the same by construction; XLA may still round
-    the last bit differently for another batch size (docs/metrics.md), so positions are
+    the last bit differently for another batch size (docs/reproducibility.md), so positions are
     compared to 10 um and event counts exactly.
     """
     base = yaml.safe_load(smoke.read_text())

@@ -140,7 +140,7 @@ def add_compile_arguments(parser) -> None:
     group.add_argument("--no-compile-cache", action="store_true", help="compile everything afresh, write no cache")
     parser.add_argument("--native-math", action="store_true",
                         help="let XLA compile for this processor's full instruction set instead of AVX: results then differ between "
-                             "processors (the outputs say 'math: native'; docs/metrics.md, Reproducibility)")
+                             "processors (the outputs say 'math: native'; docs/reproducibility.md)")
 
 
 def from_compile_arguments(args) -> pathlib.Path | None:

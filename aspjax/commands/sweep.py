@@ -41,7 +41,7 @@ def _error(message) -> int:
 
 def default_cpu_devices(config) -> int:
     """One CPU device per usable core, but no more than there are blocks of trials. The
-    results do not depend on it (docs/metrics.md); only the speed does."""
+    results do not depend on it (docs/reproducibility.md); only the speed does."""
     cores = usable_cores()
     blocks = -(-config.n_trials // config.trials_per_block)
     return max(1, min(cores, blocks))

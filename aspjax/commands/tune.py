@@ -179,7 +179,8 @@ def _heldout(out: pathlib.Path, tune, learned, learned_rate, training, args) -> 
         bar.close()
     report.write_outputs(folder, res)
     rate = heldout.report_rate(tune, learned_rate)
-    rows = heldout.heldout_rows(tune, res, folder / "claims.csv", rate)
+    # the metrics as trials.csv holds them, as aspjax-report reads them back: the run and a rewrite give the same bytes
+    rows = heldout.heldout_rows(tune, report.as_written(res), folder / "claims.csv", rate)
     heldout.write_heldout_csv(out / "heldout.csv", rows)
     (out / "heldout.md").write_text("\n".join(heldout.heldout_lines(tune, rows, rate, training)) + "\n")
     t = res.timing

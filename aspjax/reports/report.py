@@ -124,7 +124,7 @@ def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> 
     if res.failed.any():
         lines += ["", f"**{int(res.failed.sum())} trial(s) failed** (non-finite state); see the `failed` and `failed_step` columns of trials.csv."]
     made = res.provenance or "math: unknown"  # the engine and reload always set it
-    lines += ["", f"_{made[0].upper() + made[1:]}: compiled so that AVX-512 and AVX2 processors agree (docs/metrics.md, Reproducibility)._"]
+    lines += ["", f"_{made[0].upper() + made[1:]}: compiled so that AVX-512 and AVX2 processors agree (docs/reproducibility.md)._"]
     path.write_text("\n".join(lines) + "\n")
 
 

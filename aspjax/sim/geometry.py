@@ -54,7 +54,7 @@ def ray_stadium_distance(origin, direction, walls, radius, xp=jnp):
     inside = (xp.abs(o_ac) < radius) & (o_al >= 0) & (o_al <= length)
 
     # round ends, in the world frame (the same quadratic; ~2x faster than in the wall's
-    # frame when the walls are per-trial data: docs/metrics.md, Speed)
+    # frame when the walls are per-trial data: docs/speed.md)
     r2 = radius * radius
     far_x = origin[..., :, None, 0] - walls[:, 2]  # (..., R, N): from the end at along = length
     far_y = origin[..., :, None, 1] - walls[:, 3]

@@ -3,8 +3,8 @@
 MJX factorises the robot's 3x3 mass matrix and its Newton solver's 3x3 Hessian with
 ``jax.scipy.linalg.cho_factor`` / ``cho_solve``. On the CPU each of these lowers to a LAPACK
 custom call that XLA runs matrix by matrix over the batch: ~0.3 us per factorisation and
-~0.45 us per triangular solve per trial (timed alone over 450 matrices; docs/metrics.md,
-Speed), six such calls per kinematic step (nine with the dynamic drive), about a quarter of
+~0.45 us per triangular solve per trial (timed alone over 450 matrices; docs/speed.md),
+six such calls per kinematic step (nine with the dynamic drive), about a quarter of
 a whole env-step. Written out as scalar arithmetic (3 square roots and 3 divisions for n = 3),
 the same factorisation fuses with the code around it and costs next to nothing.
 

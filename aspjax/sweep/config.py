@@ -137,7 +137,7 @@ class SweepConfig:
     def trials_per_block(self) -> int:
         """Trials per block, the unit of the layout: every device's share is a whole number
         of blocks (padded with copies of trial 0), run as one batch, and waves are whole
-        blocks too (docs/metrics.md). ``block_trials`` when given; otherwise the largest divisor of the
+        blocks too (docs/speed.md). ``block_trials`` when given; otherwise the largest divisor of the
         trial count in [16, 64] that makes an even number of blocks (1 or 2 devices then
         need no padding), else the largest divisor in [16, 64], else min(trials, 64)."""
         return self.block_trials if self.block_trials is not None else default_block(self.n_trials)

@@ -44,7 +44,7 @@ def trace_records(config: SweepConfig) -> int:
 
 
 #: Trials simulated together before their results are written out and the next wave
-#: starts: memory is bounded by the wave, not the sweep (docs/metrics.md). About the
+#: starts: memory is bounded by the wave, not the sweep (docs/speed.md). About the
 #: paper sweep's 450, so that a sweep of any size peaks where the paper's does.
 WAVE_TRIALS = 512
 
