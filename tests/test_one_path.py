@@ -81,9 +81,7 @@ print("differ", int((frames[0] != frames[1]).any(axis=-1).sum()))
 """
     res = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600,
                          env=dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl")))
-    if res.returncode != 0 and ("OpenGL" in res.stderr or "EGL" in res.stderr or "GLFW" in res.stderr):
-        pytest.skip(f"no OpenGL backend for MuJoCo's renderer: {res.stderr.strip().splitlines()[-1]}")
-    assert res.returncode == 0, res.stderr[-2000:]
+    assert res.returncode == 0, res.stderr[-2000:]  # .ci/run installs EGL where it is missing: no skip
     assert int(res.stdout.split()[-1]) > 100  # pixels that differ between the two arenas' frames
 
 

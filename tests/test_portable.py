@@ -1,24 +1,25 @@
-"""Portable math (aspjax.numerics): a config gives the same bits whether this machine's
-XLA may use AVX-512 or only the AVX2 of the project's other kind of processor.
+"""Portable math (aspjax.processor, aspjax.numerics): a config gives the same bits on every
+processor the project runs on, whatever instruction set this machine's XLA could use.
 
 XLA reads its instruction-set cap (``--xla_cpu_max_isa``) once per process, so each case
-runs in its own process: the engine's portable mode (the cap at AVX2, set when aspjax.sim
-is imported), the same with a user's ``XLA_FLAGS`` asking for AVX-512 (the engine's cap
-must win), and ``ASPJAX_NATIVE_MATH=1``. The native case shows the difference the portable
-mode removes: the touch reflex trained with LLVM's optimisations on (plain ``jax.jit``)
-gets other last bits with AVX-512 than with AVX2.
+runs in its own process: the engine's portable mode (the cap at AVX, no FMA, set when
+aspjax.sim is imported), the same with a user's ``XLA_FLAGS`` asking for AVX-512 (the
+engine's cap must win), and ``ASPJAX_NATIVE_MATH=1``. Every check runs on whatever
+processor runs the suite, never skipped: the portable reflex is the committed digest here
+as on every other processor, and the native one, trained with LLVM's optimisations on and
+FMA (which every processor of the project has), differs from it, so the check can fail.
 """
 
 import json
 import os
-import pathlib
 import subprocess
 import sys
 
 import pytest
 
-FLAGS = pathlib.Path("/proc/cpuinfo").read_text().split() if pathlib.Path("/proc/cpuinfo").exists() else []
-pytestmark = pytest.mark.skipif("avx512f" not in FLAGS, reason="needs an AVX-512 processor to compile for two instruction sets")
+#: sha256 of the touch reflex trained by TrainConfig() in portable math (its leaves' bytes):
+#: the same on every processor (AMD EPYC family 25 model 1, AVX2, 2026-12-23).
+PORTABLE_REFLEX_SHA256 = "6af9c71cfe61e49e20372c5556e34c72aa84c72f7dbf0dc9ceb3a3dd03a0597a"
 
 SCRIPT = """
 import hashlib, json, sys
@@ -51,13 +52,13 @@ def _result(proc: subprocess.Popen) -> dict:
 
 
 def test_the_trained_reflex_has_the_same_bits_whatever_the_instruction_set():
-    """The small programs, and the cap against a user's XLA_FLAGS."""
+    """The small programs, and the cap against a user's XLA_FLAGS, on this processor."""
     portable, asked_avx512 = _run("-"), _run("-", "--xla_cpu_max_isa=AVX512")  # side by side: 2 cores
     a, b = _result(portable), _result(asked_avx512)
     native = _result(_run("-", native=True))
     assert a["math"] == b["math"] == "portable" and native["math"] == "native"
-    assert a["network"] == b["network"] == native["network"]  # unoptimised: the same code for AVX-512 and AVX2
-    assert a["network_optimised"] == b["network_optimised"]  # the cap wins over the user's flag ...
+    assert a["network"] == b["network"] == PORTABLE_REFLEX_SHA256, (a["network"], b["network"])  # every processor's bits
+    assert a["network_optimised"] == b["network_optimised"]  # the cap wins over the user's flag, optimised too ...
     assert a["network_optimised"] != native["network_optimised"]  # ... and matters: the check can fail
 
 

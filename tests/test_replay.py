@@ -1,6 +1,7 @@
 """aspjax-replay: the replayed trial is the sweep's trial (same collisions and path as its
 trials.csv row), the video has the frames asked for, and bad input is one line, exit 2."""
 
+import os
 import subprocess
 import sys
 
@@ -70,16 +71,39 @@ def test_mp4_from_a_later_start(sweep_dir, tmp_path):
     assert frames.shape == (50, 320, 320, 3)  # 24 - 14 = 10 s at 5 fps
 
 
-def test_3d_view_renders_or_says_why_not_in_one_line(sweep_dir, tmp_path):
+def test_3d_view_renders(sweep_dir, tmp_path):
+    """MuJoCo's renderer headless (the CLI picks EGL without a display; .ci/run installs
+    Debian's EGL libraries where they are missing): frames, not the fallback."""
     out = tmp_path / "c.gif"
     res = subprocess.run([sys.executable, "-m", "aspjax.commands.replay", str(sweep_dir), "--start", "2", "--rate", "1", "--seed", "0",
                           "--seconds", "2", "--view", "3d", "--size", "160", "--out", str(out)], capture_output=True, text=True, timeout=600)
-    assert res.returncode in (0, 2), res.stderr[-2000:]
-    if res.returncode == 0:
-        with Image.open(out) as gif:
-            assert gif.n_frames == 20 and gif.size == (160, 160)
-    else:  # no OpenGL backend on this machine
-        assert res.stderr.strip().splitlines()[-1].startswith("aspjax-replay: error: --view 3d needs an OpenGL backend") and not out.exists()
+    assert res.returncode == 0, res.stderr[-2000:]
+    with Image.open(out) as gif:
+        assert gif.n_frames == 20 and gif.size == (160, 160)
+        frame = np.asarray(gif.convert("RGB"))
+    assert frame.std() > 5  # a scene, not a blank frame
+
+
+def test_3d_view_without_opengl_is_one_line_exit_2(sweep_dir, tmp_path, capsys, monkeypatch):
+    import mujoco
+
+    def no_context(*args, **kwargs):
+        raise RuntimeError("gladLoadGL error")  # what MuJoCo raises where no OpenGL context can be made
+
+    monkeypatch.setattr(mujoco, "Renderer", no_context)
+    monkeypatch.setenv("MUJOCO_GL", os.environ.get("MUJOCO_GL", "egl"))  # the CLI sets it where unset: restored after
+    out = tmp_path / "c.gif"
+    assert replay_main([str(sweep_dir), "--start", "2", "--rate", "1", "--seed", "0", "--seconds", "2", "--view", "3d", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith("aspjax-replay: error: --view 3d needs an OpenGL backend") and not out.exists()
+
+
+def test_an_unknown_opengl_backend_is_one_line_exit_2(sweep_dir, tmp_path):
+    res = subprocess.run([sys.executable, "-m", "aspjax.commands.replay", str(sweep_dir), "--start", "2", "--rate", "1", "--seed", "0",
+                          "--view", "3d", "--out", str(tmp_path / "c.gif")], capture_output=True, text=True, timeout=600,
+                         env={**os.environ, "MUJOCO_GL": "nonexistent"})
+    err = res.stderr.strip()
+    assert res.returncode == 2 and len(err.splitlines()) == 1 and "MUJOCO_GL" in err, err[-2000:]
 
 
 BAD = {

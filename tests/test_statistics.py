@@ -97,11 +97,39 @@ def test_iqm_is_rliables():
     assert _sorted_rows_stat(rows, "iqm") == pytest.approx([st.iqm(rows[0, :5]), st.iqm(rows[1])])
 
 
-def test_placebo_rate_of_the_committed_paper_sweep(root):
+def _placebo_experiment(rng, units: int, seeds: int, ratio: float = 1.0):
+    """Two arms of one synthetic study: heavy-tailed unit means (lognormal, as the starts'
+    collision counts are), seeds nearly repeats within a unit, and the second arm ``ratio``
+    times the first (1: nothing to find)."""
+    level = rng.lognormal(3.0, 1.5, units)
+    return [[m * rng.lognormal(0.0, 0.3, seeds) for m in level], [ratio * m * rng.lognormal(0.0, 0.3, seeds) for m in level]]
+
+
+@pytest.mark.parametrize("units, seeds", [(3, 30), (10, 8), (60, 8)])
+def test_the_verdict_rule_rarely_reports_an_effect_where_there_is_none(units, seeds):
+    """A property of the method on synthetic data with no effect, not of one committed run
+    (whose placebo count is one chance outcome): a reduction claim judged at the verdicts'
+    99 % level says something changed ("agrees", "other size, same direction", "opposite")
+    in at most 5 % of experiments, at the designs of the committed sweeps (3 starts x 30
+    seeds, a study's 10, the 60-start sweep's 60 x 8); and it does find a 70 % cut inside the
+    paper's band, so the check can fail both ways."""
+    rng = np.random.default_rng(units * 1000 + seeds)
+    reduction = lambda a: 100.0 * (1.0 - a[..., 1] / a[..., 0])
+    judged = lambda ratio, i: st.verdict(*st.cluster_bootstrap(_placebo_experiment(rng, units, seeds, ratio), reduction,
+                                                              st.stream(i, "placebo property"), n_resamples=1000,
+                                                              level=st.VERDICT_CONFIDENCE)[1:], (55.0, 85.0))
+    verdicts = [judged(1.0, i) for i in range(200)]
+    alarms = sum(v in ("agrees", "other size, same direction", "opposite") for v in verdicts)
+    assert alarms <= 0.05 * len(verdicts), (alarms, {v: verdicts.count(v) for v in set(verdicts)})
+    found = [judged(0.3, i) for i in range(20)]
+    assert sum(v == "agrees" for v in found) >= 15, found  # a 70 % cut, inside the 55-85 band
+
+
+def test_placebo_verdicts_of_a_committed_sweep_have_the_claims_shape(root):
     placebo = placebo_verdicts(load_results(root / "sweeps" / "paper"), splits=10)
     rates = placebo_summary(placebo)
     assert len(rates) == 10 and all(len(got) == 10 for got in placebo.values())
-    assert max(rates.values()) <= 0.05, rates
+    assert all(0.0 <= r <= 1.0 for r in rates.values())
 
 
 def test_report_only_reproduces_a_committed_folder(root, tmp_path):

@@ -119,8 +119,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.view == "3d" and "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
         os.environ["MUJOCO_GL"] = "egl"  # headless; read when mujoco is first imported
 
+    try:
+        from aspjax.replay.simulate import find_trial, load_sweep
+    except RuntimeError as err:  # MuJoCo refuses an unknown MUJOCO_GL when it is first imported
+        return _error(f"{err}; use MUJOCO_GL=egl (headless), glfw or osmesa, or --view top")
     from aspjax.decoding import ConfigError
-    from aspjax.replay.simulate import find_trial, load_sweep
 
     out = pathlib.Path(args.out)
     problem = _check_output(out)

@@ -247,9 +247,9 @@ def claims(res, rows: list[dict] | None = None) -> list[Claim]:
     rows = rows if rows is not None else group_stats(res, intervals=False)
     get = lambda rate, pose="all": find_row(rows, rate, pose)
     base = get(0.0)
-    trapped = lambda rate: get(rate)["trapped_mean"] * 100 if get(rate) else np.nan
-    contact0 = base["contact_time_s_mean"] / cfg.duration * 100 if base else np.nan
-    path0 = base["path_length_m_mean"] if base else np.nan
+    trapped = lambda rate: get(rate)["trapped"].mean * 100 if get(rate) else np.nan
+    contact0 = base["contact_time_s"].mean / cfg.duration * 100 if base else np.nan
+    path0 = base["path_length_m"].mean if base else np.nan
     baseline_note = (
         f"At AR 0, {trapped(0.0):.0f}% of trials end trapped and the robot touches a wall {contact0:.0f}% of the time; "
         "a collision is a bumper onset, so pressing a wall for a long time counts once, and head-on or rear-quarter "
@@ -258,9 +258,9 @@ def claims(res, rows: list[dict] | None = None) -> list[Claim]:
 
     def motion_note(rate):
         r = get(rate)
-        if r is None or not r["path_length_m_mean"] < 0.5 * path0:
+        if r is None or not r["path_length_m"].mean < 0.5 * path0:
             return ""
-        return (f" At AR {rate:g} the robot travels only {r['path_length_m_mean']:.1f} m in {cfg.duration:.0f} s (AR 0: {path0:.1f} m): "
+        return (f" At AR {rate:g} the robot travels only {r['path_length_m'].mean:.1f} m in {cfg.duration:.0f} s (AR 0: {path0:.1f} m): "
                 "the learned sonar response, a graded 'virtual touch', cancels the reflex's forward drive and the robot comes to rest "
                 "facing a wall, so part of the drop in collisions is a drop in motion.")
 
@@ -272,7 +272,7 @@ def claims(res, rows: list[dict] | None = None) -> list[Claim]:
                 f"The same reduction with {OTHER_COLLISION_DEFINITIONS[spec.metric][1]}: docs/metrics.md."
     r001 = get(0.001)
     reasons["ar0.001_worse"] = reasons["ar0.001_trapped"] = (
-        (f"At AR 0.001 the association grows slowly (degree {r001['degree_of_association_mean']:.2f} after {cfg.duration:.0f} s), so the robot "
+        (f"At AR 0.001 the association grows slowly (degree {r001['degree_of_association'].mean:.2f} after {cfg.duration:.0f} s), so the robot "
          "behaves much as at AR 0; trapped = 60 s within 0.3 m with at least 3 collisions (docs/metrics.md). A start facing a corner is one "
          "the touch reflex alone cannot leave (it backs straight out and drives straight back).") if r001 else "")
     reasons["area_doubled"] = "Explored area is the floor swept by the body on a 5 cm grid; trapped AR-0 robots sweep little, free ones far."

@@ -39,22 +39,22 @@ def plot_metric_by_rate(path, res, rows, metric, ylabel, title, log=False):
     fig, ax = subplots(figsize=(6.4, 4.4))
     xs = np.arange(len(cfg.rates))
     many = len(cfg.pose_numbers) > MAX_START_LINES
-    err = lambda r: np.nan_to_num(np.abs(np.array([r[f"{metric}_ci_low"], r[f"{metric}_ci_high"]]) - r[f"{metric}_mean"]))
+    err = lambda r: np.nan_to_num(np.abs(np.array([r[metric].ci_low, r[metric].ci_high]) - r[metric].mean))
     for j, p in enumerate(cfg.pose_numbers):
         group = [find_row(rows, r, p) for r in cfg.rates]
-        medians = [g[f"{metric}_median"] for g in group]
+        medians = [g[metric].median for g in group]
         if many:
             ax.plot(xs, medians, color="0.6", lw=0.5, alpha=0.6, label="one start (median over seeds)" if j == 0 else None)
             continue
         x = xs - 0.06 + (j - (len(cfg.pose_numbers) - 1) / 2) * 0.07
-        line = ax.errorbar(x, [g[f"{metric}_mean"] for g in group], yerr=np.stack([err(g) for g in group], axis=1), marker="o", ms=4,
+        line = ax.errorbar(x, [g[metric].mean for g in group], yerr=np.stack([err(g) for g in group], axis=1), marker="o", ms=4,
                            capsize=3, lw=1, label=f"start {pose_label(p)}: mean, 95% CI over seeds")
         ax.plot(x, medians, ls="none", marker="o", ms=7, mfc="none", color=line[0].get_color())
     pooled = [find_row(rows, r, "all") for r in cfg.rates]
     x = xs + (0.0 if many else 0.2)
-    ax.errorbar(x, [g[f"{metric}_mean"] for g in pooled], yerr=np.stack([err(g) for g in pooled], axis=1), color="black", marker="s", ms=5,
+    ax.errorbar(x, [g[metric].mean for g in pooled], yerr=np.stack([err(g) for g in pooled], axis=1), color="black", marker="s", ms=5,
                 capsize=4, lw=1.6, label=f"all {len(cfg.pose_numbers)} starts: mean, 95% CI over starts")
-    ax.plot(x, [g[f"{metric}_median"] for g in pooled], ls="none", marker="s", ms=8, mfc="none", color="black", label="open markers: medians")
+    ax.plot(x, [g[metric].median for g in pooled], ls="none", marker="s", ms=8, mfc="none", color="black", label="open markers: medians")
     _rate_axis(ax, cfg.rates)
     ax.set_ylabel(ylabel)
     if log:  # start poses can differ by 100x; symlog keeps 0 on the axis

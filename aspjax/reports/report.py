@@ -26,9 +26,9 @@ MAX_START_COLUMNS = 6
 
 def _robust(row, metric, fmt="{:.1f}") -> str:
     """``median / IQM / mean [95 % interval]`` of a group row."""
-    if row is None or not np.isfinite(row[f"{metric}_mean"]):
+    if row is None or not np.isfinite(row[metric].mean):
         return "n/a"
-    return f"{fmt.format(row[f'{metric}_median'])} / {fmt.format(row[f'{metric}_iqm'])} / {fmt.format(row[f'{metric}_mean'])} {interval(row, metric, fmt)}"
+    return f"{fmt.format(row[metric].median)} / {fmt.format(row[metric].iqm)} / {fmt.format(row[metric].mean)} {interval(row, metric, fmt)}"
 
 
 #: summary.md's own section headings; any other is a stimulus's (it reads traces).
@@ -83,7 +83,7 @@ def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> 
         cells = [mean_std(find_row(rows, rate, p), "collisions") for p in columns]
         allr = find_row(rows, rate, "all")
         paper = f"-{PAPER_REDUCTION[rate]:.0f}%" if rate in PAPER_REDUCTION else ""
-        change = "" if rate == 0 else st.format_interval(allr["collisions_change_pct"], allr["collisions_change_ci_low"], allr["collisions_change_ci_high"], "{:+.0f}", "%")
+        change = "" if rate == 0 else st.format_interval(allr.change_pct, *allr.change_ci, "{:+.0f}", "%")
         lines.append(f"| {rate_str(rate)} | " + "".join(f"{c} | " for c in cells) + f"{mean_std(allr, 'collisions')} | {change} | {paper} |")
     lines += ["", "Median / IQM (interquartile mean) / mean [95% CI of the mean]:", "",
               "| AR | " + "".join(f"start {pose_label(p)} (over seeds) | " for p in columns) + (f"all (over {k} starts) |" if k > 1 else "all (over seeds) |"), "|" + "---|" * (len(columns) + 2)]
@@ -101,7 +101,7 @@ def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> 
         cells = []
         for rate in cfg.rates:
             r = find_row(rows, rate, "all")
-            cells.append(f"{mean_std(r, m, f)}; {f.format(r[f'{m}_median'])}; {f.format(r[f'{m}_iqm'])}; {interval(r, m, f)}")
+            cells.append(f"{mean_std(r, m, f)}; {f.format(r[m].median)}; {f.format(r[m].iqm)}; {interval(r, m, f)}")
         lines.append(f"| {words} | " + " | ".join(cells) + " |")
     lines += stimulus_lines(cfg.stimulus, res) if len(res.traces) else _carried_sections(path)
     if is_paper_setup(cfg):

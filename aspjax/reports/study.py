@@ -174,8 +174,8 @@ def _plot_rules(path, res, keys, stats) -> None:
         col, colour = settings.index(setting), colours(rules.index(rule) % colours.N)
         for row, (metric, words) in enumerate(RULE_FIGURE_METRICS):
             pooled = [tables.find_row(rows, r, "all") for r in cfg.rates]
-            mean = np.array([p[f"{metric}_mean"] for p in pooled])
-            err = np.abs(np.array([[p[f"{metric}_ci_low"] for p in pooled], [p[f"{metric}_ci_high"] for p in pooled]]) - mean)
+            mean = np.array([p[metric].mean for p in pooled])
+            err = np.abs(np.array([[p[metric].ci_low for p in pooled], [p[metric].ci_high for p in pooled]]) - mean)
             ax = axes[row, col]
             ax.errorbar(x + 0.06 * (rules.index(rule) - len(rules) / 2), mean, yerr=np.nan_to_num(err), color=colour, marker="o", ms=3.5, lw=1.2,
                         capsize=2, label=rule)
@@ -214,9 +214,9 @@ def _write_variants_csv(path, res, keys, stats) -> None:
         for name, cfg, rows in zip(res.names, res.configs, stats):
             d = _describe(cfg, keys)
             for r in rows:
-                start = pose_label(r["start_pose"]) if r["start_pose"] != "all" else "all"
-                w.writerow([name, *(d[h] for h in head), rate_str(r["rate"]), start, r["n"], r["interval_unit"],
-                            *(f"{r[f'{m}_{s}']:.6g}" for m in metrics for s in STATS)])
+                start = pose_label(r.start_pose) if r.start_pose != "all" else "all"
+                w.writerow([name, *(d[h] for h in head), rate_str(r.rate), start, r.n, r.interval_unit,
+                            *(f"{getattr(r[m], s):.6g}" for m in metrics for s in STATS)])
 
 
 def _write_claims_csv(path, names, verdicts) -> None:

@@ -5,6 +5,7 @@ and ``summary.csv``."""
 from __future__ import annotations
 
 import csv
+import dataclasses
 import pathlib
 
 import numpy as np
@@ -63,7 +64,58 @@ def unit_values(res, metric: str, rate: float) -> list[np.ndarray]:
     return [values[rows[(rate, pose)]] for pose in res.config.pose_numbers]
 
 
-def group_stats(res, intervals: bool = True) -> list[dict]:
+@dataclasses.dataclass
+class MetricSummary:
+    """One metric over a group's trials: mean, sample std, median, interquartile mean, and
+    the 95 % interval of the mean (NaN where none was computed)."""
+
+    mean: float
+    std: float
+    median: float
+    iqm: float
+    ci_low: float = np.nan
+    ci_high: float = np.nan
+
+
+@dataclasses.dataclass
+class GroupRow:
+    """The trials of one rate and start pose (``start_pose`` a pose number, or "all": pooled
+    over the starts), every metric of :data:`SUMMARY_METRICS` summarised; the change of mean
+    collisions against AR 0 of the same start (or pooled), in %, with its interval."""
+
+    rate: float
+    start_pose: int | str
+    n: int
+    interval_unit: str
+    metrics: dict[str, MetricSummary]
+    change_pct: float = np.nan
+    change_ci: tuple[float, float] | None = None  # None: no interval computed
+
+    def __getitem__(self, metric: str) -> MetricSummary:
+        return self.metrics[metric]
+
+    def csv_row(self, label) -> dict:
+        """summary.csv's columns of this row, in order (``label``: a start's label)."""
+        row = {"rate": self.rate, "start_pose": self.start_pose if self.start_pose == "all" else label(self.start_pose), "n": self.n,
+               "interval_unit": self.interval_unit}
+        for m, x in self.metrics.items():
+            row.update({f"{m}_mean": x.mean, f"{m}_std": x.std, f"{m}_median": x.median, f"{m}_iqm": x.iqm})
+        if self.change_ci is not None:
+            row.update({f"{m}_{end}": getattr(x, end) for m, x in self.metrics.items() for end in ("ci_low", "ci_high")})
+        row["collisions_change_pct"] = self.change_pct
+        if self.change_ci is not None:
+            row["collisions_change_ci_low"], row["collisions_change_ci_high"] = self.change_ci
+        return row
+
+
+def _summary(v: np.ndarray) -> MetricSummary:
+    from aspjax.reports import statistics as st
+
+    return MetricSummary(mean=float(v.mean()) if len(v) else np.nan, std=float(v.std(ddof=1)) if len(v) > 1 else np.nan,
+                         median=float(np.median(v)) if len(v) else np.nan, iqm=float(st.iqm(v)) if len(v) else np.nan)
+
+
+def group_stats(res, intervals: bool = True) -> list[GroupRow]:
     """Per (rate, start pose), and per rate over all poses ("all"), of every metric: mean,
     sample std, median and interquartile mean (IQM), and with ``intervals`` a 95 % interval
     of the mean: over the seeds of that start (BCa, ``scipy.stats.bootstrap``), or for
@@ -79,78 +131,71 @@ def group_stats(res, intervals: bool = True) -> list[dict]:
     for rate in cfg.rates:
         for pose in poses + ["all"]:
             sel = ok & np.isclose(res.ids.rate, rate) & ((res.ids.pose_number == pose) if pose != "all" else True)
-            row = {"rate": rate, "start_pose": pose, "n": int(sel.sum()),
-                   "interval_unit": "seeds of this start (BCa)" if pose != "all" else st.UNIT if len(poses) > 1 else "seeds of the one start"}
-            for m in SUMMARY_METRICS:
-                v = res.metrics[m][sel].astype(np.float64)
-                row[f"{m}_mean"] = float(v.mean()) if len(v) else np.nan
-                row[f"{m}_std"] = float(v.std(ddof=1)) if len(v) > 1 else np.nan
-                row[f"{m}_median"] = float(np.median(v)) if len(v) else np.nan
-                row[f"{m}_iqm"] = float(st.iqm(v)) if len(v) else np.nan
-            rows.append(row)
+            unit = "seeds of this start (BCa)" if pose != "all" else st.UNIT if len(poses) > 1 else "seeds of the one start"
+            rows.append(GroupRow(rate, pose, int(sel.sum()), unit, {m: _summary(res.metrics[m][sel].astype(np.float64)) for m in SUMMARY_METRICS}))
     if intervals:
         for m in SUMMARY_METRICS:
-            per_start = [r for r in rows if r["start_pose"] != "all"]
-            ci = st.seed_intervals([unit_values(res, m, r["rate"])[poses.index(r["start_pose"])] for r in per_start],
+            per_start = [r for r in rows if r.start_pose != "all"]
+            ci = st.seed_intervals([unit_values(res, m, r.rate)[poses.index(r.start_pose)] for r in per_start],
                                    st.stream(cfg.base_seed, cfg.statistics_key(), "summary", m))
             for r, (lo, hi) in zip(per_start, ci):
-                r[f"{m}_ci_low"], r[f"{m}_ci_high"] = float(lo), float(hi)
+                r.metrics[m].ci_low, r.metrics[m].ci_high = float(lo), float(hi)
         for r in rows:  # pooled: every metric's mean from the same two-stage resamples
-            if r["start_pose"] == "all":
-                units = [np.stack([unit_values(res, m, r["rate"])[u] for m in SUMMARY_METRICS], axis=-1) for u in range(len(poses))]
+            if r.start_pose == "all":
+                units = [np.stack([unit_values(res, m, r.rate)[u] for m in SUMMARY_METRICS], axis=-1) for u in range(len(poses))]
                 with np.errstate(all="ignore"):
-                    reps = st.resample_arms([units], st.stream(cfg.base_seed, cfg.statistics_key(), "summary", r["rate"]))[:, 0]
+                    reps = st.resample_arms([units], st.stream(cfg.base_seed, cfg.statistics_key(), "summary", r.rate))[:, 0]
                 for j, m in enumerate(SUMMARY_METRICS):
-                    r[f"{m}_ci_low"], r[f"{m}_ci_high"] = st.percentile_interval(reps[:, j])
-    base = {r["start_pose"]: r["collisions_mean"] for r in rows if r["rate"] == 0.0}
+                    r.metrics[m].ci_low, r.metrics[m].ci_high = st.percentile_interval(reps[:, j])
+    base = {r.start_pose: r.metrics["collisions"].mean for r in rows if r.rate == 0.0}
     reduction = lambda a: 100.0 * (a[..., 1] / a[..., 0] - 1.0)
     for row in rows:
-        b = base.get(row["start_pose"], np.nan)
-        row["collisions_change_pct"] = 100.0 * (row["collisions_mean"] - b) / b if b and np.isfinite(b) else np.nan
+        b = base.get(row.start_pose, np.nan)
+        row.change_pct = 100.0 * (row.metrics["collisions"].mean - b) / b if b and np.isfinite(b) else np.nan
         if not intervals:
             continue
         lo = hi = np.nan
-        if row["rate"] != 0.0 and np.isfinite(row["collisions_change_pct"]):
-            at = [unit_values(res, "collisions", r) for r in (0.0, row["rate"])]
-            seed = st.stream(cfg.base_seed, cfg.statistics_key(), "summary change", row["rate"], row["start_pose"])
-            if row["start_pose"] == "all":
+        if row.rate != 0.0 and np.isfinite(row.change_pct):
+            at = [unit_values(res, "collisions", r) for r in (0.0, row.rate)]
+            seed = st.stream(cfg.base_seed, cfg.statistics_key(), "summary change", row.rate, row.start_pose)
+            if row.start_pose == "all":
                 _, lo, hi = st.cluster_bootstrap(at, reduction, seed)
             else:
-                u = poses.index(row["start_pose"])
+                u = poses.index(row.start_pose)
                 lo, hi = st.seed_contrast_interval(lambda *m: reduction(np.stack(m, -1)), [at[0][u], at[1][u]], seed)
-        row["collisions_change_ci_low"], row["collisions_change_ci_high"] = lo, hi
+        row.change_ci = (lo, hi)
     return rows
 
 
-def find_row(rows: list[dict], rate, pose) -> dict | None:
+def find_row(rows: list[GroupRow], rate, pose) -> GroupRow | None:
     """The group row of (rate, start pose or "all"); None if there is none."""
     for r in rows:
-        if np.isclose(r["rate"], rate) and r["start_pose"] == pose:
+        if np.isclose(r.rate, rate) and r.start_pose == pose:
             return r
     return None
 
 
-def interval(row: dict | None, metric: str, fmt: str = "{:.1f}") -> str:
+def interval(row: GroupRow | None, metric: str, fmt: str = "{:.1f}") -> str:
     """``[low, high]``, the 95 % interval of ``metric``'s mean in a group row."""
-    if row is None or f"{metric}_ci_low" not in row or not np.isfinite(row[f"{metric}_ci_low"]):
+    if row is None or not np.isfinite(row[metric].ci_low):
         return "[n/a]"
-    return ("[" + fmt + ", " + fmt + "]").format(row[f"{metric}_ci_low"], row[f"{metric}_ci_high"])
+    return ("[" + fmt + ", " + fmt + "]").format(row[metric].ci_low, row[metric].ci_high)
 
 
-def mean_std(row: dict | None, metric: str, fmt: str = "{:.1f}") -> str:
+def mean_std(row: GroupRow | None, metric: str, fmt: str = "{:.1f}") -> str:
     """``mean ± std`` of ``metric`` in a group row; ``n/a`` without one."""
-    if row is None or not np.isfinite(row[f"{metric}_mean"]):
+    if row is None or not np.isfinite(row[metric].mean):
         return "n/a"
-    std = row[f"{metric}_std"]
-    return (fmt + " ± " + fmt).format(row[f"{metric}_mean"], std if np.isfinite(std) else 0.0)
+    std = row[metric].std
+    return (fmt + " ± " + fmt).format(row[metric].mean, std if np.isfinite(std) else 0.0)
 
 
-def write_summary_csv(path: pathlib.Path, rows: list[dict]) -> None:
+def write_summary_csv(path: pathlib.Path, rows: list[GroupRow]) -> None:
     """summary.csv: the group rows, starts labelled as in trials.csv (``all`` for the pooled rows)."""
-    keys = list(rows[0].keys())
-    label = lambda pose: pose if pose == "all" else pose_label(pose)
+    cells = [r.csv_row(pose_label) for r in rows]
     with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=keys)
+        w = csv.DictWriter(f, fieldnames=list(cells[0]))
         w.writeheader()
-        for r in rows:
-            w.writerow({k: label(v) if k == "start_pose" else (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+        for r in cells:
+            w.writerow({k: f"{v:.6g}" if isinstance(v, float) else v for k, v in r.items()})
+

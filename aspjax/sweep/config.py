@@ -248,7 +248,6 @@ def upgrade(raw: dict, where: str, on_note: Callable[[str], None] | None = None)
     return raw
 
 
-_VARIANTS = "_variant_configs"  # where from_dict keeps a study's variants, decoded once (no field: not in YAML or fingerprint)
 
 
 def variant_configs(config: SweepConfig, where: str = "config", base_dir: pathlib.Path | None = None) -> list[tuple[str, SweepConfig]]:
@@ -259,8 +258,6 @@ def variant_configs(config: SweepConfig, where: str = "config", base_dir: pathli
     spec = config.variants
     if spec is None:
         return [(config.name, config)]
-    if _VARIANTS in config.__dict__:  # expanded and validated when the config was read (from_dict)
-        return list(config.__dict__[_VARIANTS])
     if not isinstance(spec, dict) or not set(spec) <= {"grid", "named"} or not spec:
         raise ConfigError(f"{where}: key 'variants' must be a mapping with 'grid' (key -> list of values) and/or 'named' (a list of mappings)")
     grid, named = spec.get("grid") or {}, spec.get("named") or []
@@ -324,7 +321,12 @@ def from_dict(raw: dict, where: str = "config", base_dir: pathlib.Path | None = 
     a relative ``network`` path is looked up in the working directory, then in ``base_dir``
     (the config's folder). A ``variants`` section is expanded and every variant validated too."""
     config = decode(SweepConfig, upgrade(raw, where, on_note), where)
-    variants = variant_configs(config, where, base_dir) if config.variants is not None else None
+    if config.variants is not None:  # every variant validated now (expanding again later is a pure function of the config: ~20 ms)
+        variants = variant_configs(config, where, base_dir)
+        named = [dict(v, network=c.network) if "network" in v else v for v, (_, c) in
+                 zip(config.variants.get("named") or [], variants[len(variants) - len(config.variants.get("named") or []):])]
+        if named != list(config.variants.get("named") or []):  # a variant's network file as found (relative to base_dir)
+            config = dataclasses.replace(config, variants={**config.variants, "named": named})
     if config.network is not None:
         path = pathlib.Path(config.network)
         if not path.is_absolute() and base_dir is not None and not path.exists():
@@ -332,8 +334,6 @@ def from_dict(raw: dict, where: str = "config", base_dir: pathlib.Path | None = 
         if not path.is_file():
             raise ConfigError(f"{where}: key 'network' names an unreadable network file {config.network!r}")
         config = dataclasses.replace(config, network=str(path))
-    if variants is not None:  # decoded once: the run's plan reads them from here (variant_configs)
-        object.__setattr__(config, _VARIANTS, tuple(variants))
     return config
 
 
