@@ -326,3 +326,37 @@ def test_the_reports_import_no_jax():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
     assert out == "[]", out
 
+
+
+def test_one_place_builds_the_batches_programs():
+    """The sweep, the tune, the replay and one trial alone take their init and chunk functions
+    from aspjax/rollout.py: nothing else scans the step, blocks a batch or compiles a trace."""
+    pattern = re.compile(r"\b(measured_step|make_chunk_fn|blockwise|compile_traced|program_functions)\(")
+    calls = []
+    for path in sorted((ROOT / "aspjax").rglob("*.py")):
+        if path.name in ("rollout.py", "compile_cache.py", "trial.py"):  # the factory, the cache, the step itself
+            continue
+        for node in _runtime_nodes(path):
+            if isinstance(node, ast.Call) and pattern.match(ast.unparse(node.func).split(".")[-1] + "("):
+                calls.append(f"{path.relative_to(ROOT)}:{node.lineno}: {ast.unparse(node.func)}")
+    assert not calls, calls
+    users = [p.relative_to(ROOT).as_posix() for p in (ROOT / "aspjax").rglob("*.py") if "CompiledProgram(" in p.read_text() and p.name != "rollout.py"]
+    assert sorted(users) == ["aspjax/replay/simulate.py", "aspjax/sweep/driver.py", "aspjax/tune/search.py"], users
+
+
+def test_no_command_line_main_is_over_60_lines():
+    long = []
+    for path in sorted((ROOT / "aspjax" / "commands").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.FunctionDef) and node.name == "main" and node.end_lineno - node.lineno + 1 > 60:
+                long.append(f"{path.name}: {node.end_lineno - node.lineno + 1} lines")
+    assert not long, long
+
+
+def test_docs_layout_names_every_module():
+    text = (ROOT / "docs" / "layout.md").read_text()
+    named = set(re.findall(r"`(aspjax/[\w/]+\.py)`", text)) | {f"aspjax/{d}/" for d in re.findall(r"`aspjax/(\w+)/`", text)}
+    missing = [p.relative_to(ROOT).as_posix() for p in sorted((ROOT / "aspjax").rglob("*.py")) if p.name != "__init__.py"
+               and p.relative_to(ROOT).as_posix() not in named and f"aspjax/{p.relative_to(ROOT / 'aspjax').parts[0]}/" not in named
+               and p.stem not in re.findall(r"`(\w+)(?:\.py)?`", text)]
+    assert not missing, f"docs/layout.md does not say what these hold: {missing}"
