@@ -41,29 +41,21 @@ def start_two_processes(config, out, cpu_devices=(1, 1)):
 
 
 @pytest.mark.xdist_group("short")  # tests/shapes.py
-def test_one_and_two_devices_give_identical_trials(tmp_path, write_config):
-    # 15 trials: two devices need one padding trial, dropped from the results; the short
-    # shape (tests/shapes.py): the one-device process finds its program in the session's
-    # cache (JAX's cache key names every device of the process, so a 1-device run inside a
-    # 2-device process would compile it again)
+def test_one_and_two_devices_and_any_batch_give_identical_trials(tmp_path, write_config):
+    """15 trials (the short shape, tests/shapes.py: the one-device process finds its program
+    in the session's cache; JAX's cache key names every device of the process, so a 1-device
+    run inside a 2-device process would compile it again): on one device one batch of 15;
+    on two devices in blocks of 15, one of them padding, dropped from the results; on two
+    devices in blocks of 5, two batches of 10, a padding block among them. Each device runs
+    its whole share as one batch (aspjax.rollout.blockwise), so the batches' sizes differ and
+    a trial's bits must not."""
     cfg = write_config(**SHORT)
     sweep(cfg, "--out", tmp_path / "one", "--cpu-devices", "1")
     sweep(cfg, "--out", tmp_path / "two", "--cpu-devices", "2")
-    one, two = (tmp_path / d / "trials.csv" for d in ("one", "two"))
-    assert len(one.read_text().splitlines()) == 16
-    assert one.read_text() == two.read_text()
-
-
-@pytest.mark.xdist_group("short")
-def test_a_trials_bits_do_not_depend_on_how_many_share_its_batch(tmp_path, write_config):
-    # each device runs its whole share as one batch (aspjax.rollout.blockwise): 15 trials on one
-    # device are one batch of 15; in blocks of 5 on two devices (one padding block) two
-    # batches of 10. The other test's layouts both run batches of 15.
-    cfg = write_config(**SHORT)
-    sweep(cfg, "--out", tmp_path / "one", "--cpu-devices", "1")
-    sweep(cfg, "--out", tmp_path / "two", "--cpu-devices", "2", "--block-trials", "5")
-    one, two = (tmp_path / d / "trials.csv" for d in ("one", "two"))
-    assert one.read_text() == two.read_text()
+    sweep(cfg, "--out", tmp_path / "two_small", "--cpu-devices", "2", "--block-trials", "5")
+    one, two, two_small = ((tmp_path / d / "trials.csv").read_text() for d in ("one", "two", "two_small"))
+    assert len(one.splitlines()) == 16
+    assert one == two and one == two_small
 
 
 # The paper's 450 trials for 12 s on 1 and on 2 devices in one process: batches of 450

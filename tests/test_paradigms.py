@@ -132,15 +132,15 @@ def test_the_committed_report_is_its_results_output(tmp_path):
 
 
 @pytest.mark.xdist_group("paradigms")
-def test_a_rule_of_ones_own_runs_through_the_battery_from_the_readme(capsys):
-    """The README's example, as written."""
-    text = (ROOT / "README.md").read_text()
-    section = text[text.index("## The conditioning phenomena battery"):]
+def test_a_rule_of_ones_own_runs_through_the_battery_as_the_docs_say(capsys):
+    """docs/paradigms.md's example (the README points to it), as written."""
+    text = (ROOT / "docs" / "paradigms.md").read_text()
+    section = text[text.index("## A rule of one's own"):]
     code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
     from aspjax.plasticity import RULES
 
     try:
-        exec(compile(code, "README.md", "exec"), {})
+        exec(compile(code, "docs/paradigms.md", "exec"), {})
     finally:
         RULES.pop("delta_summed", None)  # the registry is the process's: leave it as the other tests expect it
     printed = capsys.readouterr().out
@@ -181,7 +181,8 @@ def test_every_paradigms_source_is_in_the_references_of_docs_paradigms():
 def test_the_readmes_table_is_the_committed_batterys():
     readme = (ROOT / "README.md").read_text()
     section = readme[readme.index("## The conditioning phenomena battery"):]
-    table = [line for line in section.split("```python")[0].splitlines() if line.startswith("|")]
+    section = section[:section.index("\n## ", 3)]
+    table = [line for line in section.split("What it says about ASP")[0].splitlines() if line.startswith("|")]
     committed = (ROOT / "sweeps" / "paradigms" / "paradigms.md").read_text()
     glance = committed[committed.index("## At a glance"):committed.index("## The paradigms")]
     assert table == [line for line in glance.splitlines() if line.startswith("|")]

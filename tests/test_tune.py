@@ -60,17 +60,25 @@ def test_bad_tune_config_is_one_line_exit_2_nothing_written(case, tmp_path, caps
     assert not out.exists()
 
 
+@pytest.fixture(scope="session")
+def smoke_tune(tmp_path_factory):
+    """configs/tune_smoke.yaml run once per test session, whole (3 generations and the
+    held-out study): the folder the tune's tests read."""
+    out = tmp_path_factory.mktemp("tune") / "tune"
+    assert tune_main([str(SMOKE), "--out", str(out), "--quiet"]) == 0
+    return out
+
+
 @pytest.mark.xdist_group("tune")  # one search program: compiled once (tests/shapes.py)
-def test_search_resumes_bitwise_and_extends(tmp_path, capsys):
-    """Two generations in one go, and one then another (a resume, and an extended search)
-    write the same learned.csv and fitness.csv, byte for byte."""
-    whole, parts = tmp_path / "whole", tmp_path / "parts"
-    assert tune_main([str(SMOKE), "--generations", "2", "--out", str(whole), "--skip-heldout", "--quiet"]) == 0
+def test_search_resumes_bitwise_and_extends(smoke_tune, tmp_path, capsys):
+    """One generation, then the search extended to three (a resume), write the learned.csv
+    and fitness.csv of the three generations run in one go, byte for byte."""
+    parts = tmp_path / "parts"
     assert tune_main([str(SMOKE), "--generations", "1", "--out", str(parts), "--skip-heldout", "--quiet"]) == 0
     assert len(_rows(parts / "fitness.csv")) == 1
-    assert tune_main([str(SMOKE), "--generations", "2", "--out", str(parts), "--skip-heldout", "--quiet"]) == 0
+    assert tune_main([str(SMOKE), "--generations", "3", "--out", str(parts), "--skip-heldout", "--quiet"]) == 0
     for name in ("learned.csv", "fitness.csv"):
-        assert (whole / name).read_bytes() == (parts / name).read_bytes(), name
+        assert (smoke_tune / name).read_bytes() == (parts / name).read_bytes(), name
     assert (parts / "checkpoint.npz").exists()
     # a folder holding more generations than asked for is refused, not silently reported
     assert tune_main([str(SMOKE), "--generations", "1", "--out", str(parts), "--skip-heldout", "--quiet"]) == 2
@@ -78,13 +86,12 @@ def test_search_resumes_bitwise_and_extends(tmp_path, capsys):
 
 
 @pytest.mark.xdist_group("tune")  # one search program: compiled once (tests/shapes.py)
-def test_tune_end_to_end(tmp_path):
+def test_tune_end_to_end(smoke_tune):
     """The smoke tune: a learned matrix in [0, 1], the evolution's history, and the held-out
     study with rows learned, table1, uniform, ar0; rate-0 trials identical under every
     matrix (no matrix acts at AR 0); Table 1's zero rows never associate the distractors,
     the uniform matrix does."""
-    out = tmp_path / "tune"
-    assert tune_main([str(SMOKE), "--out", str(out), "--quiet"]) == 0
+    out = smoke_tune
     for name in ("resolved.yaml", "learned.csv", "fitness.csv", "fitness.png", "matrices.png", "heldout.csv", "heldout.md",
                  "heldout/trials.csv", "heldout/claims.md", "heldout/config.yaml"):
         assert (out / name).exists(), name

@@ -16,13 +16,14 @@ import hashlib
 import itertools
 import json
 import pathlib
-import warnings
+import weakref
 from typing import Any, Callable, Literal
 
 import numpy as np
 import yaml
 
 from aspjax.columns import RANDOM_POSE_BASE
+from aspjax.sweep.upgrade import upgrade
 from aspjax.decoding import DATA, OMIT_DEFAULT, ROLE, STRUCTURE, ConfigError, InvalidValue, data_field, decode, field_roles, read_yaml, require, to_plain
 from aspjax.plasticity.config import RuleConfig
 from aspjax.plasticity.rules import rule_code
@@ -31,10 +32,6 @@ from aspjax.stimulus import STIMULI, BellSchedule, Distractors, SonarPhases, Sti
 from aspjax.train.reflex import TrainConfig
 
 MAX_VARIANTS = 1000
-#: Keys of the config's earlier forms, before the world's geometry moved into ``world:`` and
-#: ASP's dissociation rate into ``rule:``.
-MOVED_KEYS = {"arena": "world.arena", "corridor_width": "world.corridor_width", "dead_end_depth": "world.dead_end_depth",
-              "dissociation_rate": "rule.dissociation_rate"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -206,48 +203,10 @@ def set_path(raw: dict, path: str, value, where: str = "variants") -> None:
     raw[leaf] = value
 
 
-def _note(message: str) -> None:
-    warnings.warn(message, FutureWarning, stacklevel=3)
 
 
-def upgrade(raw: dict, where: str, on_note: Callable[[str], None] | None = None) -> dict:
-    """``raw`` with the keys of the config's earlier forms (:data:`MOVED_KEYS`: the geometry
-    and the dissociation rate at the top level) moved to their place in ``world:`` and
-    ``rule:``, in the config and in its variants; ``on_note`` (default: a FutureWarning) is
-    told once, in one line. A key given in both places is a :class:`ConfigError`."""
-    note = on_note or _note
-    raw, moved = dict(raw), []
-    for old, new in MOVED_KEYS.items():
-        if old in raw:
-            name, leaf = new.split(".", 1)
-            section = raw.get(name)
-            section = dict(section) if isinstance(section, dict) else {} if section is None else section
-            if not isinstance(section, dict):
-                continue  # decode reports the bad section
-            if leaf in section:
-                raise ConfigError(f"{where}: key '{old}' is given twice, at the top level (the old form) and as '{new}'; keep '{new}'")
-            section[leaf] = raw.pop(old)
-            raw[name] = section
-            moved.append(old)
-    spec = raw.get("variants")
-    if isinstance(spec, dict):
-        spec = dict(spec)
-        grid = spec.get("grid")
-        if isinstance(grid, dict) and any(k in MOVED_KEYS for k in grid):
-            moved += [k for k in grid if k in MOVED_KEYS]
-            spec["grid"] = {MOVED_KEYS.get(k, k): v for k, v in grid.items()}
-        named = spec.get("named")
-        if isinstance(named, list) and any(isinstance(v, dict) and set(v) & set(MOVED_KEYS) for v in named):
-            moved += [k for v in named if isinstance(v, dict) for k in v if k in MOVED_KEYS]
-            spec["named"] = [{MOVED_KEYS.get(k, k): x for k, x in v.items()} if isinstance(v, dict) else v for v in named]
-        raw["variants"] = spec
-    if moved:
-        keys = list(dict.fromkeys(moved))
-        note(f"{where}: read in the old form: {', '.join(repr(k) for k in keys)} now live{'s' if len(keys) == 1 else ''} in a section "
-             f"({', '.join(repr(MOVED_KEYS[k]) for k in keys)}); resolved.yaml is written in the new form")
-    return raw
-
-
+#: id(config) -> a study's variants as :func:`from_dict` decoded them (dropped with the config).
+_DECODED: dict[int, tuple] = {}
 
 
 def variant_configs(config: SweepConfig, where: str = "config", base_dir: pathlib.Path | None = None) -> list[tuple[str, SweepConfig]]:
@@ -258,6 +217,8 @@ def variant_configs(config: SweepConfig, where: str = "config", base_dir: pathli
     spec = config.variants
     if spec is None:
         return [(config.name, config)]
+    if id(config) in _DECODED:  # expanded and validated when the config was read (from_dict)
+        return list(_DECODED[id(config)])
     if not isinstance(spec, dict) or not set(spec) <= {"grid", "named"} or not spec:
         raise ConfigError(f"{where}: key 'variants' must be a mapping with 'grid' (key -> list of values) and/or 'named' (a list of mappings)")
     grid, named = spec.get("grid") or {}, spec.get("named") or []
@@ -321,12 +282,7 @@ def from_dict(raw: dict, where: str = "config", base_dir: pathlib.Path | None = 
     a relative ``network`` path is looked up in the working directory, then in ``base_dir``
     (the config's folder). A ``variants`` section is expanded and every variant validated too."""
     config = decode(SweepConfig, upgrade(raw, where, on_note), where)
-    if config.variants is not None:  # every variant validated now (expanding again later is a pure function of the config: ~20 ms)
-        variants = variant_configs(config, where, base_dir)
-        named = [dict(v, network=c.network) if "network" in v else v for v, (_, c) in
-                 zip(config.variants.get("named") or [], variants[len(variants) - len(config.variants.get("named") or []):])]
-        if named != list(config.variants.get("named") or []):  # a variant's network file as found (relative to base_dir)
-            config = dataclasses.replace(config, variants={**config.variants, "named": named})
+    variants = variant_configs(config, where, base_dir) if config.variants is not None else None
     if config.network is not None:
         path = pathlib.Path(config.network)
         if not path.is_absolute() and base_dir is not None and not path.exists():
@@ -334,6 +290,9 @@ def from_dict(raw: dict, where: str = "config", base_dir: pathlib.Path | None = 
         if not path.is_file():
             raise ConfigError(f"{where}: key 'network' names an unreadable network file {config.network!r}")
         config = dataclasses.replace(config, network=str(path))
+    if variants is not None:  # decoded once: the run's plan reads them back (variant_configs), the config itself stays as read
+        _DECODED[id(config)] = tuple(variants)
+        weakref.finalize(config, _DECODED.pop, id(config), None)
     return config
 
 
