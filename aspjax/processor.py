@@ -37,6 +37,11 @@ def model_number() -> str:
     return next((value for key, value in _cpuinfo() if key == "model"), "")
 
 
+def family_number() -> str:
+    """lscpu's "CPU family" (e.g. ``25``; empty where unknown)."""
+    return next((value for key, value in _cpuinfo() if key == "cpu family"), "")
+
+
 def processor() -> str:
     """This machine's processor, as a run's ``run.txt`` records it: model name and vector
     instruction set, e.g. ``Intel(R) Xeon(R) Processor (AVX-512)``."""

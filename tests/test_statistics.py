@@ -149,3 +149,13 @@ def test_report_only_reproduces_a_committed_folder(root, tmp_path):
 def test_report_refuses_a_folder_without_trials(tmp_path, capsys):
     assert report_main([str(tmp_path)]) == 2
     assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_a_folder_read_back_counts_its_programs_as_the_run_did(root):
+    """A study rewritten from its trials.csv names the compiled programs the run ran: grouped
+    by structure and by padded network width (the robustness study's hidden20 runs alone)."""
+    import re
+
+    for name in ("robustness", "rules"):
+        said = re.search(r"in (\d+) compiled program\(s\)", (root / "sweeps" / name / "claims.md").read_text()).group(1)
+        assert load_results(root / "sweeps" / name).timing.programs == int(said), name

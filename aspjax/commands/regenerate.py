@@ -185,16 +185,20 @@ def copy_committed(src: pathlib.Path, dst: pathlib.Path) -> None:
 
 
 def record(root: pathlib.Path, date: str, changes: list[FolderChanges], seconds: dict[str, float]) -> pathlib.Path:
-    """docs/regenerations/DATE.md: the machine, the engine's commit and what moved."""
-    from aspjax import numerics
+    """docs/regenerations/DATE.md: the machine, the engine's commit, the math mode the
+    folders were made in (their resolved.yaml say it) and what moved."""
+    from aspjax.processor import family_number, model_number, processor
 
+    maths = sorted({lines[0].lstrip("# ") for c in changes if (path := root / "sweeps" / c.name / "resolved.yaml").is_file()
+                    and (lines := path.read_text().splitlines()) and lines[0].startswith("# math:")})
     try:
         commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root, capture_output=True, text=True, check=True).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         commit = "unknown"
     lines = [f"# The regeneration of {date}", "", f"`aspjax-regenerate --apply` on commit {commit} (the engine; uncommitted changes "
-             f"are not named), {numerics.provenance()}. Each folder was made again by its commands in `sweeps/MANIFEST.yaml` and "
-             "compared with the copy committed before; the committed folders are now the new ones.", ""]
+             f"are not named), on {processor()}, family {family_number()} model {model_number()}; the folders' {'; '.join(maths) or 'math mode unrecorded'}. Each folder was made "
+             "again by its commands in `sweeps/MANIFEST.yaml` and compared with the copy committed before; the committed folders "
+             "are now the new ones.", ""]
     lines += changes_table(changes)
     lines += ["", "Wall time per folder: " + ", ".join(f"`{c.name}` {seconds[c.name]:.0f} s" for c in changes) + "."]
     path = root / RECORDS / f"{date}.md"

@@ -47,7 +47,8 @@ def load_results(folder: str | pathlib.Path):
     ``resolved.yaml`` and ``trials.csv``: identities, metrics (as trials.csv holds them) and
     failures; no traces, start poses or networks."""
     from aspjax.columns import METRIC_COLUMNS, parse_pose_label
-    from aspjax.sweep.config import load_config, structure, variant_configs
+    from aspjax.sweep.config import load_config, variant_configs
+    from aspjax.sweep.program import programs_of
     from aspjax.sweep.identity import Identities
     from aspjax.sweep.results import Results, RunTiming
 
@@ -79,7 +80,7 @@ def load_results(folder: str | pathlib.Path):
         raise FolderError(f"{trials}: {len(rows)} trials, but {resolved.name} describes {expected}")
     metrics = {m: np.array([float(r[m]) if r[m] != "" else np.nan for r in rows]) for m in METRIC_COLUMNS}
     failed_step = np.array([int(r["failed_step"]) for r in rows], np.int64)
-    timing = RunTiming(programs=len({structure(c) for c in configs}))
+    timing = RunTiming(programs=len(programs_of(configs)))  # as the run grouped them: by structure and padded width
     return Results(config, names, configs, ids, metrics, {}, failed_step >= 0, failed_step, timing, [None] * len(names), None, _provenance(resolved))
 
 
