@@ -43,21 +43,29 @@ RULE_GRID = {"grid": {"rule": [{"kind": "asp"}, {"kind": "asp", "dissociation_ra
 ONE_SEED = {"seeds": 1}
 
 
+@pytest.fixture(scope="module")
+def rule_study(smoke):
+    """The tutorial's small study, run once for the tests of this module."""
+    from aspjax.sweep import load_config, run
+
+    config = load_config(smoke, {**ONE_SEED, "variants": RULE_GRID})
+    return config, run(config)
+
+
 @pytest.mark.xdist_group("rules")  # the rules study's two programs, shared with the next test
-def test_rules_run_through_the_one_engine_and_the_tutorial_runs(tmp_path, read_csv, smoke, monkeypatch):
+def test_rules_run_through_the_one_engine_and_the_tutorial_runs(tmp_path, read_csv, rule_study, monkeypatch):
     """A study over rules: ASP with and without dissociation in one program (its parameter is
     per-trial data), Oja's rule in another; every rule's rate 0 is the trained network, bit
     for bit the same trials; at a positive rate the rules differ. Then
     examples/tutorial.ipynb, which runs the same study, executed cell by cell."""
-    from aspjax.sweep import load_config, run, write_outputs
+    from aspjax.sweep import write_outputs
     from aspjax.sweep.program import programs_of
     from aspjax.sweep.config import variant_configs
 
-    config = load_config(smoke, {**ONE_SEED, "variants": RULE_GRID})
+    config, res = rule_study
     names = [n for n, _ in variant_configs(config)]
     assert names == ["asp", "asp beta=0.5", "hebbian"]
     assert programs_of([c for _, c in variant_configs(config)]) == [[0, 1], [2]]
-    res = run(config)
     at = lambda v, rate: (res.ids.variant == v) & (res.ids.rate == rate)
     for metric, values in res.metrics.items():
         for v in (1, 2):
@@ -86,7 +94,7 @@ def test_rules_run_through_the_one_engine_and_the_tutorial_runs(tmp_path, read_c
 
 
 @pytest.mark.xdist_group("rules")  # the programs of the test above: rates are per-trial data
-def test_each_rule_may_have_its_own_rates(tmp_path, smoke):
+def test_each_rule_may_have_its_own_rates(tmp_path, smoke, rule_study):
     """A rule study's variant may give its rule its own rate values (as many as the study's):
     the rate column is then that rule's own knob, and a trial's key stays derived from its
     identity, so rate 0 is the same trial under every rule and a (start, rate, seed) draws
@@ -98,7 +106,7 @@ def test_each_rule_may_have_its_own_rates(tmp_path, smoke):
     named = [{"name": "asp", "rule": {"kind": "asp"}}, {"name": "asp beta=0.5", "rule": {"kind": "asp", "dissociation_rate": 0.5}},
              {"name": "hebbian", "rule": {"kind": "hebbian"}, "rates": own}]
     res = run(load_config(smoke, {**ONE_SEED, "variants": {"named": named}}))
-    common = run(load_config(smoke, {**ONE_SEED, "variants": RULE_GRID}))  # every rule at the study's rates
+    common = rule_study[1]  # every rule at the study's rates
     assert sorted(set(np.round(res.ids.rate[res.ids.variant == 2], 9))) == own
     assert sorted(set(np.round(res.ids.rate[res.ids.variant == 0], 9))) == [0.0, 0.001, 0.01, 0.1, 1.0]
     at = lambda r, v, rate: (r.ids.variant == v) & np.isclose(r.ids.rate, rate)

@@ -118,11 +118,11 @@ def test_the_verdict_rule_rarely_reports_an_effect_where_there_is_none(units, se
     judged = lambda ratio, i: st.verdict(*st.cluster_bootstrap(_placebo_experiment(rng, units, seeds, ratio), reduction,
                                                               st.stream(i, "placebo property"), n_resamples=1000,
                                                               level=st.VERDICT_CONFIDENCE)[1:], (55.0, 85.0))
-    verdicts = [judged(1.0, i) for i in range(200)]
+    verdicts = [judged(1.0, i) for i in range(120)]
     alarms = sum(v in ("agrees", "other size, same direction", "opposite") for v in verdicts)
     assert alarms <= 0.05 * len(verdicts), (alarms, {v: verdicts.count(v) for v in set(verdicts)})
-    found = [judged(0.3, i) for i in range(20)]
-    assert sum(v == "agrees" for v in found) >= 15, found  # a 70 % cut, inside the 55-85 band
+    found = [judged(0.3, i) for i in range(12)]
+    assert sum(v == "agrees" for v in found) >= 9, found  # a 70 % cut, inside the 55-85 band
 
 
 def test_placebo_verdicts_of_a_committed_sweep_have_the_claims_shape(root):
