@@ -32,7 +32,7 @@ def contrast_lines(res, base: tuple[str, float], others: list[tuple[str, float]]
     """The markdown table of ``others`` against ``base`` (each (variant name, rate)) in the
     study's Results ``res``."""
     from aspjax.reports import statistics as st
-    from aspjax.reports.tables import unit_values
+    from aspjax.reports.tables import crossing, unit_values
 
     views = {}
 
@@ -49,14 +49,15 @@ def contrast_lines(res, base: tuple[str, float], others: list[tuple[str, float]]
 
     change = lambda a: 100.0 * (a[..., 1] / a[..., 0] - 1.0)
     label = lambda name, rate: f"{name} @ {rate:g}"
-    lines = [f"Against {label(*base)}: the change of the mean, with its 95 % interval over the {len(res.config.pose_numbers)} start poses "
-             "(the same starts drawn for both arms; two-stage bootstrap).", "",
+    units = f"the {len(res.config.pose_numbers)} start poses (the same starts drawn for both arms; two-stage bootstrap)" if res.config.network_seeds is None else \
+        f"the {res.config.n_networks} networks x {len(res.config.pose_numbers)} start poses (the same networks and starts drawn for both arms; pigeonhole bootstrap)"
+    lines = [f"Against {label(*base)}: the change of the mean, with its 95 % interval over {units}.", "",
              "| " + " | ".join(["variant"] + list(metrics)) + " |", "|---" * (len(metrics) + 1) + "|"]
     for other in others:
         cells = []
         for metric in metrics:
             rng = st.stream(res.config.base_seed, "contrast", *base, *other, metric)
-            point, lo, hi = st.cluster_bootstrap([arm(*base, metric), arm(*other, metric)], change, rng)
+            point, lo, hi = st.cluster_bootstrap([arm(*base, metric), arm(*other, metric)], change, rng, crossed=crossing(views[base[0]]))
             cells.append(st.format_interval(point, lo, hi, "{:+.0f}", "%"))
         lines.append(f"| {label(*other)} | " + " | ".join(cells) + " |")
     return lines

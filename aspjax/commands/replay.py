@@ -1,6 +1,6 @@
 """``aspjax-replay``: any trial of a sweep as a video.
 
-    aspjax-replay SWEEP_DIR --start P --rate A --seed S [--from T0] [--seconds T] [--fps F]
+    aspjax-replay SWEEP_DIR --start P --rate A --seed S [--network N] [--from T0] [--seconds T] [--fps F]
         [--view top|3d] [--size PX] --out FILE.gif|FILE.mp4
 
 Re-simulates the trial from the folder's resolved.yaml and the trial's key, with the rest
@@ -62,6 +62,7 @@ def _parser() -> CliParser:
     parser.add_argument("--start", type=parse_pose_label, required=True, help="start pose: 1, 2, ... (named) or r1, r2, ... (random)")
     parser.add_argument("--rate", type=float, required=True, help="association rate")
     parser.add_argument("--seed", type=int, required=True, help="seed (run index)")
+    parser.add_argument("--network", type=int, help="the trial's network, by its training seed (a sweep over networks: trials.csv's network column)")
     parser.add_argument("--from", dest="start_s", type=float, default=0.0, help="first second of the trial to show (default 0)")
     parser.add_argument("--seconds", type=float, help="seconds to show (default: to the end of the trial)")
     parser.add_argument("--fps", type=float, default=10.0, help="frames per second of simulated time (default 10)")
@@ -133,7 +134,7 @@ def main(argv: list[str] | None = None) -> int:
         return _error(f"--size must be a multiple of 16 in 16..4096, got {args.size}")
     try:
         config = load_sweep(args.sweep)
-        index = find_trial(config, args.start, args.rate, args.seed)
+        index = find_trial(config, args.start, args.rate, args.seed, args.network)
     except ConfigError as err:
         return _error(err)
     problem = _window_problem(args, config)

@@ -73,15 +73,18 @@ def load_results(folder: str | pathlib.Path):
         variant = np.array([index[r["variant"]] if config.variants is not None else 0 for r in rows], np.int32)
     except KeyError as err:
         raise FolderError(f"{trials}: variant {err} is not one of {resolved.name}'s") from None
+    if config.network_seeds is not None and "network" not in rows[0]:
+        raise FolderError(f"{trials}: no network column, but {resolved.name} replicates over networks")
+    network = None if config.network_seeds is None else np.array([int(r["network"]) for r in rows], np.int32)
     ids = Identities(np.array([parse_pose_label(r["start_pose"]) for r in rows], np.int32), np.array([float(r["rate"]) for r in rows], np.float32),
-                     np.array([int(r["seed"]) for r in rows], np.int32), variant)
+                     np.array([int(r["seed"]) for r in rows], np.int32), variant, network)
     expected = config.n_trials * len(names)
     if len(rows) != expected:
         raise FolderError(f"{trials}: {len(rows)} trials, but {resolved.name} describes {expected}")
     metrics = {m: np.array([float(r[m]) if r[m] != "" else np.nan for r in rows]) for m in METRIC_COLUMNS}
     failed_step = np.array([int(r["failed_step"]) for r in rows], np.int64)
     timing = RunTiming(programs=len(programs_of(configs)))  # as the run grouped them: by structure and padded width
-    return Results(config, names, configs, ids, metrics, {}, failed_step >= 0, failed_step, timing, [None] * len(names), None, _provenance(resolved))
+    return Results(config, names, configs, ids, metrics, {}, failed_step >= 0, failed_step, timing, [[None] * c.n_networks for c in configs], None, _provenance(resolved))
 
 
 def rewrite_folder(folder: str | pathlib.Path) -> list[pathlib.Path]:

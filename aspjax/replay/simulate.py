@@ -67,13 +67,18 @@ def recorded_row(folder: str | pathlib.Path, index: int) -> dict[str, str] | Non
     return None
 
 
-def find_trial(config: SweepConfig, start: int, rate: float, seed: int) -> int:
-    """The trials.csv row of (start pose, rate, seed); ConfigError naming what exists."""
+def find_trial(config: SweepConfig, start: int, rate: float, seed: int, network: int | None = None) -> int:
+    """The trials.csv row of (start pose, rate, seed[, network: its training seed, in a run
+    over networks]); ConfigError naming what exists."""
     ids = trial_identities(config)
-    hit = np.flatnonzero((ids.pose_number == start) & np.isclose(ids.rate, rate) & (ids.seed == seed))
+    if (network is None) != (ids.network is None):
+        raise ConfigError(f"this sweep runs networks {list(config.network_seeds)}: name one (--network)" if network is None
+                          else "this sweep runs one network: leave --network out")
+    hit = np.flatnonzero((ids.pose_number == start) & np.isclose(ids.rate, rate) & (ids.seed == seed) & (True if network is None else ids.network == network))
     if len(hit) != 1:
-        raise ConfigError(f"no trial start {pose_label(start)}, rate {rate:g}, seed {seed} in this sweep: start poses {[pose_label(p) for p in config.pose_numbers]}, "
-                          f"rates {[float(r) for r in config.rates]}, seeds 0..{config.seeds - 1}")
+        networks = "" if network is None else f"networks {list(config.network_seeds)}, "
+        raise ConfigError(f"no trial start {pose_label(start)}, rate {rate:g}, seed {seed}{'' if network is None else f', network {network}'} in this sweep: "
+                          f"{networks}start poses {[pose_label(p) for p in config.pose_numbers]}, rates {[float(r) for r in config.rates]}, seeds 0..{config.seeds - 1}")
     return int(hit[0])
 
 
@@ -101,7 +106,7 @@ def replay_trial(config: SweepConfig, index: int) -> TrialReplay:
     put = lambda x: jax.device_put(np.asarray(x), sharding)
     keys, rates = put(ids.key_data(config.base_seed)[rows]), put(ids.rate[rows])
     starts = program.trial_starts(config, ids)
-    params = jax.tree_util.tree_map(put, program.trial_params(ids.variant[rows]))  # passed as data, as in the sweep
+    params = jax.tree_util.tree_map(put, program.trial_params(ids.take(rows)))  # passed as data, as in the sweep
     description = {**program_description(program, [config]), "steps": config.total_steps}
     compiled = CompiledProgram(program.trial, block, sharding, description, name="replay-", params=program.params, sample=replay_sample)
     carry = compiled.init(put(starts[rows]), rates, params)

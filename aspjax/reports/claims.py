@@ -1,9 +1,8 @@
 """The paper's claims (Section 4.2) beside ours: each claim's effect with its 99 % interval
-over the independent units (the start poses), its verdict by the rule of
-:func:`aspjax.reports.statistics.verdict`, the per-start evidence over seeds, the likely
-reasons in words, and the false-alarm rate of the same rule on placebo comparisons
-(docs/metrics.md, "Verdicts and their intervals", where each effect and band is defined;
-they were fixed there before any report used them).
+over the independent units (the start poses, or networks x starts), its verdict
+(:func:`aspjax.reports.statistics.verdict`), the per-start evidence over seeds, the likely
+reasons, and the same rule's false-alarm rate on placebos (docs/metrics.md, "Verdicts and
+their intervals": each effect and band was fixed there before any report used them).
 """
 
 from __future__ import annotations
@@ -16,7 +15,7 @@ import scipy.stats
 
 from aspjax.columns import pose_label, rate_str
 from aspjax.reports import statistics as st
-from aspjax.reports.tables import find_row, group_stats, unit_values
+from aspjax.reports.tables import crossing, find_row, group_stats, start_values, unit_values
 
 #: The paper's reported reductions in collisions against AR 0 (Section 4.2).
 PAPER_REDUCTION = {0.01: 70.0, 1.0: 96.0}
@@ -132,17 +131,17 @@ def comparisons(cfg) -> list[Comparison]:
 
 
 def judge(spec: Comparison, arms: list[list[np.ndarray]], rng: np.random.Generator, n_resamples: int = st.RESAMPLES,
-          statistic: str = "mean") -> tuple[float, float, float, str]:
-    """(effect, low, high, verdict) of ``spec`` on ``arms`` (one per rate, units aligned):
-    the interval at the verdicts' level (:data:`~aspjax.reports.statistics.VERDICT_CONFIDENCE`),
+          statistic: str = "mean", crossed: tuple[int, int] | None = None) -> tuple[float, float, float, str]:
+    """(effect, low, high, verdict) of ``spec`` on ``arms`` (one per rate, units aligned; ``crossed``:
+    :func:`~aspjax.reports.tables.crossing`): the interval at the verdicts' level (:data:`~aspjax.reports.statistics.VERDICT_CONFIDENCE`),
     simultaneous over the contrasts of a :attr:`Comparison.simultaneous` claim."""
     if not spec.simultaneous:
-        point, lo, hi = st.cluster_bootstrap(arms, spec.effect, rng, statistic, n_resamples, st.VERDICT_CONFIDENCE)
+        point, lo, hi = st.cluster_bootstrap(arms, spec.effect, rng, statistic, n_resamples, st.VERDICT_CONFIDENCE, crossed)
         return point, lo, hi, st.verdict(lo, hi, spec.band)
     pooled = st.pooled_statistic(arms, statistic)
     with np.errstate(all="ignore"):
         points = spec.effect(pooled)
-        reps = spec.effect(st.resample_arms(arms, rng, n_resamples, statistic))
+        reps = spec.effect(st.resample_arms(arms, rng, n_resamples, statistic, crossed=crossed))
     level = 1.0 - (1.0 - st.VERDICT_CONFIDENCE) / points.shape[-1]
     intervals = np.array([st.percentile_interval(reps[:, j], level) for j in range(points.shape[-1])])
     lo, hi = float(np.min(intervals[:, 0])), float(np.min(intervals[:, 1]))
@@ -155,10 +154,10 @@ def _fmt(point, lo, hi, unit):
 
 
 def _per_start(res, spec: Comparison, base_seed: int, key: str) -> list[tuple[int, float, float, float, str]]:
-    """Per start: (pose, effect, low, high, verdict), the interval over that start's seeds (BCa)."""
+    """Per start: (pose, effect, low, high, verdict), the interval over that start's seeds (BCa; over networks: its trials pooled)."""
     out = []
     for u, pose in enumerate(res.config.pose_numbers):
-        samples = [unit_values(res, spec.metric, r)[u] for r in spec.rates]
+        samples = [start_values(res, spec.metric, r)[u] for r in spec.rates]
         if any(len(s) == 0 for s in samples):
             continue
         with np.errstate(all="ignore"):
@@ -186,11 +185,13 @@ def _comparison_claim(res, spec: Comparison, reason: str) -> Claim:
     cfg = res.config
     name = cfg.statistics_key()
     arms = [unit_values(res, spec.metric, r) for r in spec.rates]
-    point, lo, hi, verdict = judge(spec, arms, st.stream(cfg.base_seed, name, spec.key, "pooled"))
+    cross = crossing(res)
+    point, lo, hi, verdict = judge(spec, arms, st.stream(cfg.base_seed, name, spec.key, "pooled"), crossed=cross)
     means = ", ".join(f"{np.concatenate(a).mean():.3g}" for a in arms)
-    text = f"{_fmt(point, lo, hi, spec.unit)} over {len(cfg.pose_numbers)} starts (means {means} at AR {', '.join(rate_str(r) for r in spec.rates)})"
+    text = f"{_fmt(point, lo, hi, spec.unit)} over {f'{len(cfg.pose_numbers)} starts' if cross is None else f'{cross[0]} networks x {cross[1]} starts'} " \
+           f"(means {means} at AR {', '.join(rate_str(r) for r in spec.rates)})"
     if spec.effect is _reduction:
-        ip, il, ih, _ = judge(spec, arms, st.stream(cfg.base_seed, name, spec.key, "pooled iqm"), statistic="iqm")
+        ip, il, ih, _ = judge(spec, arms, st.stream(cfg.base_seed, name, spec.key, "pooled iqm"), statistic="iqm", crossed=cross)
         text += f"; IQM: {_fmt(ip, il, ih, spec.unit)}"
     text += "; per start, over seeds: " + _per_start_text(_per_start(res, spec, cfg.base_seed, name), spec.unit)
     return Claim(spec.key, spec.paper, text, verdict, reason, point, lo, hi)
@@ -204,7 +205,7 @@ def _starts_close(res, rates) -> Claim | None:
     cfg = res.config
     if len(cfg.pose_numbers) < 2 or not rates:
         return None
-    arms = [unit_values(res, "collisions", r) for r in rates]
+    arms = [start_values(res, "collisions", r) for r in rates]
     if any(len(u) < 2 for arm in arms for u in arm):
         return None
     name = cfg.statistics_key()
@@ -305,7 +306,7 @@ def placebo_verdicts(res, splits: int = PLACEBO_SPLITS) -> dict[str, list["Place
             arms = st.placebo_arms(units, len(spec.rates), perm)
             if any(len(u) == 0 for arm in arms for u in arm):
                 break
-            _, lo, hi, verdict = judge(spec, arms, st.stream(cfg.base_seed, name, spec.key, "placebo", i), st.PLACEBO_RESAMPLES)
+            _, lo, hi, verdict = judge(spec, arms, st.stream(cfg.base_seed, name, spec.key, "placebo", i), st.PLACEBO_RESAMPLES, crossed=crossing(res))
             got.append(Placebo(verdict, hi - lo))
         out[spec.key] = got
     return out
@@ -337,8 +338,7 @@ def false_alarm_lines(placebo: dict[str, list[Placebo]], papers: dict[str, str],
         fa = sum(p.verdict in st.FALSE_ALARMS for p in got)
         widths = [p.width for p in got if np.isfinite(p.width)]
         rate = f"**{100 * fa / n:.1f}%**" if n else "n/a (fewer seeds per start than the claim has arms)"
-        lines.append(f"| {papers.get(key, key)} | {n} | " + " | ".join(share(v) for v in VERDICTS) + f" | {rate} | "
-                     + (f"{np.median(widths):.0f} |" if widths else "- |"))
+        lines.append(f"| {papers.get(key, key)} | {n} | " + " | ".join(share(v) for v in VERDICTS) + f" | {rate} | " + (f"{np.median(widths):.0f} |" if widths else "- |"))
     return lines
 
 

@@ -17,7 +17,7 @@ from aspjax.reports import figures, study, tables
 from aspjax.reports import statistics as st
 from aspjax.reports.stimuli import stimulus_figures, stimulus_lines
 from aspjax.reports.claims import AGREE_POINTS, PAPER_REDUCTION, claims, false_alarm_lines, is_paper_setup, placebo_verdicts
-from aspjax.reports.tables import find_row, interval, mean_std
+from aspjax.reports.tables import crossing, find_row, interval, mean_std, unit_values
 
 
 #: Start poses up to which summary.md gives each its own column (more: summary.csv has them).
@@ -56,6 +56,11 @@ def _carried_sections(path: pathlib.Path) -> list[str]:
     return out
 
 
+def _seed_list(seeds) -> str:
+    seeds = list(seeds)
+    return f"{seeds[0]}-{seeds[-1]}" if seeds == list(range(seeds[0], seeds[-1] + 1)) and len(seeds) > 2 else ", ".join(map(str, seeds))
+
+
 def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> None:
     """summary.md of one variant ``res``: Fig. 2 as a table, its robust aggregates and
     intervals, the other metrics, the stimulus's own section and, for the paper's set-up,
@@ -69,7 +74,16 @@ def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> 
     starts = [pose_label(p) for p in cfg.pose_numbers]
     lines.append(f"{arena} arena, {k} start pose{'s' if k > 1 else ''} {starts if columns else f'({starts[0]} ... {starts[-1]})'}, ARs {list(cfg.rates)}, {cfg.seeds} seeds, {cfg.duration:g} s each. "
                  f"Failed trials: {int(res.failed.sum())}. Written by `aspjax-sweep`; metric definitions and the interval rules in docs/metrics.md.")
-    if k > 1:
+    cross = crossing(res)
+    if cross is not None:
+        lines += ["", f"Units: {cross[0]} reflex network{'s' if cross[0] > 1 else ''} (training seed{'s' if cross[0] > 1 else ''} {_seed_list(cfg.network_seeds)}) crossed with the {k} start poses, every network "
+                  "from every start; both are random factors, the seeds of one (network, start) cell vary only the sensor and slip noise. A start's "
+                  "column: its trials, the networks pooled (interval: BCa bootstrap over them). `all`: pooled over the cells (interval: the pigeonhole "
+                  "bootstrap, networks and starts drawn independently, then seeds; docs/metrics.md). The tables' intervals are 95 %, the claims' 99 %."]
+        lines += [] if cross[0] < 2 else ["", "Shares of the collisions' variance (networks / starts / network x start / seeds; the first two are the ICCs per factor): "
+                  + "; ".join(f"AR {rate_str(r)}: " + " / ".join(f"{v:.2f}" for v in st.variance_shares(unit_values(res, 'collisions', r), cross).values())
+                              for r in cfg.rates) + "."]
+    elif k > 1:
         lines += ["", f"Units: the {k} start poses are the independent units; the seeds of one start vary only the sensor and slip noise. "
                   "A start's column: over its seeds (interval: BCa bootstrap over seeds). `all`: pooled over the starts (interval: the two-stage "
                   "bootstrap, starts then seeds). The tables' intervals are 95 %, the claims' 99 % (docs/metrics.md)."]
@@ -108,7 +122,8 @@ def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> 
         found = claims(res, rows)
         lines += ["", "## The paper's claims, point by point", "",
                   f"Each claim's effect (docs/metrics.md, where every effect, band and the verdict rule are defined) with its 99 % interval over the "
-                  f"{k} start poses (two-stage bootstrap); the verdict reads that interval: agrees (inside the paper's band), other size, same "
+                  + (f"{k} start poses (two-stage bootstrap)" if cross is None else f"{cross[0]} networks x {k} start poses (pigeonhole bootstrap)")
+                  + "; the verdict reads that interval: agrees (inside the paper's band), other size, same "
                   "direction (clear of it), no effect (within ±15 around 0), opposite (below 0), inconclusive (too wide to tell). Per start: "
                   "the same effect over that start's seeds.", "",
                   "| paper | ours: effect [99% CI] | verdict | likely reasons |", "|---|---|---|---|"]

@@ -50,6 +50,8 @@ FALSE_ALARMS = (AGREES, OTHER_SIZE, OPPOSITE)
 NO_EFFECT_MARGIN = 15.0
 #: The unit of a pooled interval, as the tables name it.
 UNIT = "start poses (two-stage bootstrap: starts, then seeds)"
+#: ... and of a run over several networks, crossed with the starts.
+CROSSED_UNIT = "networks x start poses (pigeonhole bootstrap: networks and starts, then seeds)"
 
 
 def stream(base_seed: int, *names) -> np.random.Generator:
@@ -148,19 +150,39 @@ def seed_contrast_interval(effect: Callable[..., np.ndarray], samples: Sequence[
     return (lo, hi) if np.isfinite(lo) and np.isfinite(hi) else (point, point) if np.isfinite(point) else (np.nan, np.nan)
 
 
+def drawn_units(rng: np.random.Generator, n_resamples: int, k: int, crossed: tuple[int, int] | None = None) -> np.ndarray:
+    """(B, k) the units of each bootstrap replicate, drawn with replacement. With ``crossed``
+    (R, C), R * C = k, the units are the cells of two crossed random factors, row-major
+    (networks x starts): each replicate draws R rows and C columns with replacement, each
+    independently, and takes every (row, column) cell of the draw: the pigeonhole bootstrap
+    of Owen (2007, Ann. Appl. Stat. 1(2), 386-411). With one row it is the one-factor draw,
+    the same numbers from ``rng``."""
+    if crossed is None or crossed[0] == 1:
+        return rng.integers(0, k, (n_resamples, k))
+    rows, cols = crossed
+    if rows * cols != k:
+        raise ValueError(f"a crossed design of {rows} x {cols} cells has {rows * cols} units, not {k}")
+    r = rng.integers(0, rows, (n_resamples, rows))
+    c = rng.integers(0, cols, (n_resamples, cols))
+    return (r[:, :, None] * cols + c[:, None, :]).reshape(n_resamples, k)
+
+
 def resample_arms(arms: Sequence[Sequence[np.ndarray]], rng: np.random.Generator, n_resamples: int = RESAMPLES,
-                  statistic: str = "mean", resample_units: bool = True, per_unit: bool = False) -> np.ndarray:
+                  statistic: str = "mean", resample_units: bool = True, per_unit: bool = False,
+                  crossed: tuple[int, int] | None = None) -> np.ndarray:
     """Two-stage bootstrap replicates of each arm's ``statistic``.
 
-    ``arms[a][u]``: the values of arm ``a`` (e.g. a rate) in unit ``u`` (e.g. a start), the
-    units aligned across arms; (n,) arrays, or (n, M) for M metrics of the same trials at
-    once (``statistic`` "mean" only). Each replicate draws the units with replacement (all
-    of them, in order, with ``resample_units=False``: a stratified bootstrap over seeds
-    alone), then, for every arm, the seeds of each chosen unit with replacement. Returns
-    (B, arms) of the statistic over the pooled resample, or with ``per_unit`` (B, arms,
-    units) per chosen unit; with M metrics a trailing axis of M."""
+    ``arms[a][u]``: the values of arm ``a`` (e.g. a rate) in unit ``u`` (e.g. a start, or a
+    (network, start) cell), the units aligned across arms; (n,) arrays, or (n, M) for M
+    metrics of the same trials at once (``statistic`` "mean" only). Each replicate draws
+    the units with replacement (:func:`drawn_units`: with ``crossed`` (networks, starts),
+    networks and starts each, the pigeonhole bootstrap; all of them, in order, with
+    ``resample_units=False``: a stratified bootstrap over seeds alone), then, for every arm,
+    the seeds of each chosen unit with replacement. Returns (B, arms) of the statistic over
+    the pooled resample, or with ``per_unit`` (B, arms, units) per chosen unit; with M
+    metrics a trailing axis of M."""
     k = len(arms[0])
-    units = rng.integers(0, k, (n_resamples, k)) if resample_units else np.broadcast_to(np.arange(k), (n_resamples, k))
+    units = drawn_units(rng, n_resamples, k, crossed) if resample_units else np.broadcast_to(np.arange(k), (n_resamples, k))
     out = []
     for arm in arms:
         sizes = np.array([len(u) for u in arm])
@@ -196,6 +218,31 @@ def resample_arms(arms: Sequence[Sequence[np.ndarray]], rng: np.random.Generator
     return np.stack(out, axis=1)
 
 
+def variance_shares(cells: Sequence[np.ndarray], crossed: tuple[int, int]) -> dict[str, float]:
+    """The shares of the variance of one metric in a crossed design (``cells``: the trials'
+    values of each (network, start) cell, network-major; ``crossed`` (networks, starts)):
+    networks, starts, their interaction and the seeds within a cell, by the method of
+    moments of the two-way random model with replication (Searle, Casella & McCulloch 1992,
+    ch. 4), negative estimates set to 0; the cells' harmonic mean count stands in for an
+    unbalanced one (failed trials). ``networks`` and ``starts`` are the ICCs per factor."""
+    n_rows, n_cols = crossed
+    means = np.array([np.mean(c) if len(c) else np.nan for c in cells]).reshape(n_rows, n_cols)
+    counts = np.array([len(c) for c in cells], np.float64)
+    if not np.all(counts > 1) or n_rows < 2 or n_cols < 2:
+        return {k: np.nan for k in ("networks", "starts", "network x start", "seeds")}
+    n = len(counts) / np.sum(1.0 / counts)
+    grand = means.mean()
+    row, col = means.mean(1), means.mean(0)
+    ms_rows = n_cols * n * np.sum((row - grand) ** 2) / (n_rows - 1)
+    ms_cols = n_rows * n * np.sum((col - grand) ** 2) / (n_cols - 1)
+    ms_cells = n * np.sum((means - row[:, None] - col[None, :] + grand) ** 2) / ((n_rows - 1) * (n_cols - 1))
+    ms_seeds = sum(np.sum((np.asarray(c, np.float64) - np.mean(c)) ** 2) for c in cells) / np.sum(counts - 1)
+    parts = {"networks": max(0.0, (ms_rows - ms_cells) / (n_cols * n)), "starts": max(0.0, (ms_cols - ms_cells) / (n_rows * n)),
+             "network x start": max(0.0, (ms_cells - ms_seeds) / n), "seeds": ms_seeds}
+    total = sum(parts.values())
+    return {k: (v / total if total > 0 else np.nan) for k, v in parts.items()}
+
+
 def percentile_interval(replicates: np.ndarray, level: float = CONFIDENCE) -> tuple[float, float]:
     """The central ``level`` of bootstrap replicates (NaN replicates ignored)."""
     r = np.asarray(replicates, np.float64)
@@ -212,14 +259,16 @@ def pooled_statistic(arms: Sequence[Sequence[np.ndarray]], statistic: str = "mea
 
 
 def cluster_bootstrap(arms: Sequence[Sequence[np.ndarray]], effect: Callable[[np.ndarray], np.ndarray], rng: np.random.Generator,
-                      statistic: str = "mean", n_resamples: int = RESAMPLES, level: float = CONFIDENCE) -> tuple[float, float, float]:
+                      statistic: str = "mean", n_resamples: int = RESAMPLES, level: float = CONFIDENCE,
+                      crossed: tuple[int, int] | None = None) -> tuple[float, float, float]:
     """(point, low, high): ``effect`` of the arms' pooled ``statistic`` and its two-stage
-    percentile interval at ``level`` over the units (:func:`resample_arms`). ``effect`` maps
+    percentile interval at ``level`` over the units (:func:`resample_arms`; ``crossed``:
+    (networks, starts) of a crossed design, the pigeonhole bootstrap). ``effect`` maps
     (B, arms) to (B,)."""
     pooled = pooled_statistic(arms, statistic)[None, :]
     with np.errstate(all="ignore"):
         point = float(effect(pooled)[0])
-        lo, hi = percentile_interval(effect(resample_arms(arms, rng, n_resamples, statistic)), level)
+        lo, hi = percentile_interval(effect(resample_arms(arms, rng, n_resamples, statistic, crossed=crossed)), level)
     return point, lo, hi
 
 

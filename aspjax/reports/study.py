@@ -317,11 +317,12 @@ def _rule_lines(res, views, keys) -> list[str]:
                 if any(0.0 not in res.configs[v].rates or [r for r in res.configs[v].rates if r > 0] != own[rule] for v in vs):
                     cells[(rule, setting)] = "- (needs rate 0 and one grid for the rule)"
                     continue
-                base = [u for v in vs for u in tables.unit_values(views[v], metric, 0.0)]
+                base, cross = tables.pooled_units([views[v] for v in vs], metric, 0.0)
                 parts = []
                 for r in own[rule]:
-                    at = [u for v in vs for u in tables.unit_values(views[v], metric, r)]
-                    point, lo, hi = st.cluster_bootstrap([base, at], change, st.stream(res.config.base_seed, rule, setting, metric, r, "rule change"))
+                    at, _ = tables.pooled_units([views[v] for v in vs], metric, r)
+                    point, lo, hi = st.cluster_bootstrap([base, at], change, st.stream(res.config.base_seed, rule, setting, metric, r, "rule change"),
+                                                         crossed=cross)
                     parts.append(st.format_interval(point, lo, hi, "{:+.0f}", "%"))
                 cells[(rule, setting)] = " / ".join(parts) + f" (rate 0: {np.concatenate(base).mean():.3g})"
         lines += ["", f"**{words}**", "", *head]

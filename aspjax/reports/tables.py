@@ -22,46 +22,84 @@ def metric_cell(metric: str, value) -> int | str:
     return int(value) if metric in INTEGER_COLUMNS else ("" if np.isnan(value) else f"{float(value):.6g}")
 
 
-def trials_header(study: bool) -> list[str]:
-    """trials.csv's columns: a study's start with ``variant``; nothing else differs."""
-    return (["variant"] if study else []) + ["trial", "start_pose", "rate", "seed", *METRIC_COLUMNS, "failed", "failed_step"]
+def trials_header(study: bool, networks: bool = False) -> list[str]:
+    """trials.csv's columns: a study's start with ``variant``; a run over several networks
+    (``networks:``) has ``network`` (its training seed) before ``start_pose``; nothing else differs."""
+    return (["variant"] if study else []) + ["trial"] + (["network"] if networks else []) + ["start_pose", "rate", "seed", *METRIC_COLUMNS, "failed", "failed_step"]
 
 
 def write_trials_csv(path: pathlib.Path, res) -> None:
-    """One row per trial, streamed: its variant (a study's), its index in the run, its start
-    label (``1`` named, ``r1`` random), rate and seed, every metric of
-    :data:`METRIC_COLUMNS`, and its failure."""
+    """One row per trial, streamed: its variant (a study's), its index in the run, its
+    network's training seed (a run over networks), its start label (``1`` named, ``r1``
+    random), rate and seed, every metric of :data:`METRIC_COLUMNS`, and its failure."""
+    networks = res.ids.network is not None
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(trials_header(res.is_study))
+        w.writerow(trials_header(res.is_study, networks))
         for i in range(len(res.ids)):
             row = [res.names[res.ids.variant[i]]] if res.is_study else []
-            row += [i, pose_label(int(res.ids.pose_number[i])), rate_str(res.ids.rate[i]), int(res.ids.seed[i])]
+            row += [i] + ([int(res.ids.network[i])] if networks else [])
+            row += [pose_label(int(res.ids.pose_number[i])), rate_str(res.ids.rate[i]), int(res.ids.seed[i])]
             row += [metric_cell(m, res.metrics[m][i]) for m in METRIC_COLUMNS]
             row += [int(res.failed[i]), int(res.failed_step[i])]
             w.writerow(row)
 
 
+def units(res) -> list[tuple[int | None, int]]:
+    """The cells of the independent units, as (network's training seed, start pose): every
+    network from every start, network-major (a run over ``networks:``); else (None, pose),
+    the start poses alone."""
+    networks = res.config.network_seeds or (None,)
+    return [(n, pose) for n in networks for pose in res.config.pose_numbers]
+
+
+def crossing(res) -> tuple[int, int] | None:
+    """(networks, starts) of a run whose units are crossed (:func:`units`), for the pigeonhole
+    bootstrap (:func:`aspjax.reports.statistics.drawn_units`); None: the starts alone."""
+    return None if res.config.network_seeds is None else (res.config.n_networks, len(res.config.pose_numbers))
+
+
 def _unit_rows(res) -> dict:
-    """(rate, pose) -> the finished trials' rows in seed order, built once per Results."""
+    """(rate, network, pose) -> the finished trials' rows in seed order, built once per Results."""
     rows = res.__dict__.get("_unit_rows")
     if rows is None:
         rows = {}
         for rate in res.config.rates:
             at = np.flatnonzero(res.select(rate=rate))
-            for pose in res.config.pose_numbers:
-                idx = at[res.ids.pose_number[at] == pose]
-                rows[(rate, pose)] = idx[np.argsort(res.ids.seed[idx], kind="stable")]
+            for network, pose in units(res):
+                idx = at[(res.ids.pose_number[at] == pose) & (True if network is None else res.ids.network[at] == network)]
+                rows[(rate, network, pose)] = idx[np.argsort(res.ids.seed[idx], kind="stable")]
         res.__dict__["_unit_rows"] = rows
     return rows
 
 
 def unit_values(res, metric: str, rate: float) -> list[np.ndarray]:
-    """``metric`` of the finished trials at ``rate``, one array per start pose (the units),
-    each in seed order."""
+    """``metric`` of the finished trials at ``rate``, one array per unit (:func:`units`: a
+    start pose, or a (network, start) cell), each in seed order."""
     rows = _unit_rows(res)
     values = np.asarray(res.metrics[metric], np.float64)
-    return [values[rows[(rate, pose)]] for pose in res.config.pose_numbers]
+    return [values[rows[(rate, network, pose)]] for network, pose in units(res)]
+
+
+def pooled_units(views: list, metric: str, rate: float) -> tuple[list[np.ndarray], tuple[int, int] | None]:
+    """The units of several variants pooled (a study's settings: (arena, start) pairs), with
+    their crossing: each network from every variant's every start, network-major (the same
+    networks in each variant), so the pigeonhole bootstrap draws networks across them all."""
+    cells = [unit_values(v, metric, rate) for v in views]
+    cross = crossing(views[0])
+    if cross is None:
+        return [u for c in cells for u in c], None
+    n = cross[0]
+    per = [len(c) // n for c in cells]
+    return [c[i * p + j] for i in range(n) for c, p in zip(cells, per) for j in range(p)], (n, sum(per))
+
+
+def start_values(res, metric: str, rate: float) -> list[np.ndarray]:
+    """``metric`` of the finished trials at ``rate``, one array per start pose: its cells'
+    values, network after network (the same as :func:`unit_values` without networks)."""
+    cells = unit_values(res, metric, rate)
+    k = len(res.config.pose_numbers)
+    return cells if len(cells) == k else [np.concatenate(cells[u::k]) for u in range(k)]
 
 
 @dataclasses.dataclass
@@ -127,24 +165,26 @@ def group_stats(res, intervals: bool = True) -> list[GroupRow]:
     cfg = res.config
     ok = ~res.failed
     poses = list(cfg.pose_numbers)
+    cross = crossing(res)
     rows = []
     for rate in cfg.rates:
         for pose in poses + ["all"]:
             sel = ok & np.isclose(res.ids.rate, rate) & ((res.ids.pose_number == pose) if pose != "all" else True)
-            unit = "seeds of this start (BCa)" if pose != "all" else st.UNIT if len(poses) > 1 else "seeds of the one start"
+            unit = ("seeds of this start (BCa)" if cross is None else "trials of this start, networks pooled (BCa)") if pose != "all" else (
+                st.UNIT if cross is None else st.CROSSED_UNIT) if len(poses) > 1 or cross is not None else "seeds of the one start"
             rows.append(GroupRow(rate, pose, int(sel.sum()), unit, {m: _summary(res.metrics[m][sel].astype(np.float64)) for m in SUMMARY_METRICS}))
     if intervals:
         for m in SUMMARY_METRICS:
             per_start = [r for r in rows if r.start_pose != "all"]
-            ci = st.seed_intervals([unit_values(res, m, r.rate)[poses.index(r.start_pose)] for r in per_start],
+            ci = st.seed_intervals([start_values(res, m, r.rate)[poses.index(r.start_pose)] for r in per_start],
                                    st.stream(cfg.base_seed, cfg.statistics_key(), "summary", m))
             for r, (lo, hi) in zip(per_start, ci):
                 r.metrics[m].ci_low, r.metrics[m].ci_high = float(lo), float(hi)
         for r in rows:  # pooled: every metric's mean from the same two-stage resamples
             if r.start_pose == "all":
-                units = [np.stack([unit_values(res, m, r.rate)[u] for m in SUMMARY_METRICS], axis=-1) for u in range(len(poses))]
+                cells = [np.stack(values, axis=-1) for values in zip(*(unit_values(res, m, r.rate) for m in SUMMARY_METRICS))]
                 with np.errstate(all="ignore"):
-                    reps = st.resample_arms([units], st.stream(cfg.base_seed, cfg.statistics_key(), "summary", r.rate))[:, 0]
+                    reps = st.resample_arms([cells], st.stream(cfg.base_seed, cfg.statistics_key(), "summary", r.rate), crossed=cross)[:, 0]
                 for j, m in enumerate(SUMMARY_METRICS):
                     r.metrics[m].ci_low, r.metrics[m].ci_high = st.percentile_interval(reps[:, j])
     base = {r.start_pose: r.metrics["collisions"].mean for r in rows if r.rate == 0.0}
@@ -156,11 +196,12 @@ def group_stats(res, intervals: bool = True) -> list[GroupRow]:
             continue
         lo = hi = np.nan
         if row.rate != 0.0 and np.isfinite(row.change_pct):
-            at = [unit_values(res, "collisions", r) for r in (0.0, row.rate)]
             seed = st.stream(cfg.base_seed, cfg.statistics_key(), "summary change", row.rate, row.start_pose)
             if row.start_pose == "all":
-                _, lo, hi = st.cluster_bootstrap(at, reduction, seed)
+                at = [unit_values(res, "collisions", r) for r in (0.0, row.rate)]
+                _, lo, hi = st.cluster_bootstrap(at, reduction, seed, crossed=cross)
             else:
+                at = [start_values(res, "collisions", r) for r in (0.0, row.rate)]
                 u = poses.index(row.start_pose)
                 lo, hi = st.seed_contrast_interval(lambda *m: reduction(np.stack(m, -1)), [at[0][u], at[1][u]], seed)
         row.change_ci = (lo, hi)

@@ -18,7 +18,7 @@ from aspjax.columns import RANDOM_POSE_BASE
 from aspjax.sweep.config import SweepConfig
 from aspjax.train.io import load_params
 from aspjax.train.network import Params
-from aspjax.train.reflex import train_touch_network
+from aspjax.train.reflex import train_touch_network, train_touch_networks
 from aspjax.trial import Trial, make_trial, padded_hidden
 
 
@@ -42,6 +42,31 @@ def _trained_network(train) -> Params:
         if not any(isinstance(leaf, jax.core.Tracer) for leaf in jax.tree_util.tree_leaves(net)):
             _TRAINED[train] = net
     return net
+
+
+def load_networks(config: SweepConfig) -> list[Params]:
+    """Every reflex network of ``config``, in ``config.network_seeds`` order: the one of
+    :func:`load_network` without ``networks:``; else one per training seed, each trained with
+    ``config.train`` but its seed, all that are not stored yet in one ``vmap``-ped jit
+    (:func:`aspjax.train.reflex.train_touch_networks`) and each stored on its own, so a
+    network is the same bits whichever others it was trained beside."""
+    seeds = config.network_seeds
+    if seeds is None:
+        return [load_network(config)]
+    trains = [dataclasses.replace(config.train, seed=s) for s in seeds]
+    missing = [t for t in trains if t not in _TRAINED]
+    if missing:
+        batch = {}  # trained on first use, only if some network is not in the stored results
+
+        def trained(t):
+            if not batch:
+                stacked = train_touch_networks(config.train, [m.seed for m in missing])
+                batch.update({m: jax.tree_util.tree_map(lambda x, i=i: x[i], stacked) for i, m in enumerate(missing)})
+            return batch[t]
+
+        for t in missing:
+            _TRAINED[t] = compile_cache.stored_result("touch-networks", dataclasses.asdict(t), lambda t=t: trained(t))
+    return [_TRAINED[t] for t in trains]
 
 
 def make_world(config: SweepConfig, n_walls: int | None = None, n_zones: int | None = None) -> Env:

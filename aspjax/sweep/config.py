@@ -32,6 +32,9 @@ from aspjax.stimulus import STIMULI, BellSchedule, Distractors, SonarPhases, Sti
 from aspjax.train.reflex import TrainConfig
 
 MAX_VARIANTS = 1000
+#: Reflex networks one run may replicate over (``networks:``): each is a set of per-trial
+#: arrays in every program, and a trial's key folds in its network's seed (a uint31).
+MAX_NETWORKS = 256
 
 
 @dataclasses.dataclass(frozen=True)
@@ -54,6 +57,7 @@ class SweepConfig:
     clamp: bool = True  # Eq. 9
     network: str | None = data_field(None)  # parameter file from aspjax-train; None: train one with `train`
     train: TrainConfig = TrainConfig()
+    networks: int | tuple[int, ...] | None = dataclasses.field(default=None, metadata={OMIT_DEFAULT: True})  # several reflex networks, a random factor crossed with the starts: N (training seeds train.seed .. train.seed + N - 1) or a list of training seeds; None: the one network of `train` (or `network`)
     world: EnvConfig = EnvConfig()  # the world: arena and its geometry, noise, control step, drive, bumpers
     base_seed: int = 0  # root of every trial's key
     chunk_seconds: float = 12.0  # simulated seconds between checkpoints
@@ -77,6 +81,7 @@ class SweepConfig:
         for r in self.rates:
             require(0.0 <= r <= 1.0, "rates", f"has value {r!r} outside [0, 1]")
         require(len(set(self.rates)) == len(self.rates), "rates", f"repeats a rate: {list(self.rates)}")
+        self._check_networks()
         require(1 <= self.seeds < 2**31, "seeds", f"must be in 1..{2**31 - 1} (a uint32 part of each trial's key), got {self.seeds!r}")
         require(self.duration > 0, "duration", f"must be > 0 seconds, got {self.duration!r}")
         require(self.total_steps >= 1, "duration", f"is shorter than one control step ({self.control_dt} s): {self.duration!r}")
@@ -109,7 +114,39 @@ class SweepConfig:
             require(bool(np.all(m <= f32)), "sensitivity", f"must be at most {f32:.4g} (float32), got max {m.max()!r}")
             set_("sensitivity", tuple(tuple(float(v) for v in row) for row in m))
 
+    def _check_networks(self) -> None:
+        n = self.networks
+        if n is None:
+            return
+        if isinstance(n, int):
+            require(1 <= n <= MAX_NETWORKS, "networks", f"must be in 1..{MAX_NETWORKS} networks (or a list of training seeds), got {n!r}")
+            require(0 <= self.train.seed and self.train.seed + n <= 2**31, "networks",
+                    f"seeds train.seed .. train.seed + {n - 1} must lie in 0..{2**31 - 1} (each folds into its trials' keys); train.seed is {self.train.seed!r}")
+        else:
+            object.__setattr__(self, "networks", tuple(int(s) for s in n))
+            seeds = self.networks
+            require(len(seeds) > 0, "networks", "must be a non-empty list of training seeds (or a count)")
+            require(len(seeds) <= MAX_NETWORKS, "networks", f"names {len(seeds)} networks; at most {MAX_NETWORKS}")
+            require(len(set(seeds)) == len(seeds), "networks", f"repeats a training seed: {sorted(s for s in set(seeds) if seeds.count(s) > 1)}")
+            require(all(0 <= s < 2**31 for s in seeds), "networks", f"training seeds must lie in 0..{2**31 - 1} (each folds into its trials' keys), got {list(seeds)}")
+        require(self.network is None, "networks", f"replicates over networks trained on the fly; 'network' names a file ({self.network!r}): use one or the other")
+
     # -- derived ----------------------------------------------------------------------
+    @property
+    def network_seeds(self) -> tuple[int, ...] | None:
+        """The training seeds of the run's reflex networks (``networks:``), in order; None for
+        a run of the one network of ``train`` (or ``network``), whose trials' identities and
+        keys are those of a run before networks were a factor."""
+        n = self.networks
+        if n is None:
+            return None
+        return tuple(self.train.seed + i for i in range(n)) if isinstance(n, int) else n
+
+    @property
+    def n_networks(self) -> int:
+        """Reflex networks every variant runs (1 without ``networks:``)."""
+        return 1 if self.networks is None else len(self.network_seeds)
+
     @property
     def control_dt(self) -> float:
         """Seconds per control step (the world's)."""
@@ -128,7 +165,7 @@ class SweepConfig:
     @property
     def n_trials(self) -> int:
         """Trials of one variant (the whole sweep without ``variants``)."""
-        return len(self.pose_numbers) * len(self.rates) * self.seeds
+        return self.n_networks * len(self.pose_numbers) * len(self.rates) * self.seeds
 
     @property
     def trials_per_block(self) -> int:

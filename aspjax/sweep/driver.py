@@ -22,7 +22,7 @@ from aspjax.metrics import trial_columns
 from aspjax.rollout import CompiledProgram
 from aspjax.sweep import checkpoints
 from aspjax.sweep.config import SweepConfig
-from aspjax.sweep.identity import Identities, trial_identities
+from aspjax.sweep.identity import Identities, concatenate, trial_identities
 from aspjax.sweep.plan import Plan, planned_programs, program_fingerprint, program_folder
 from aspjax.sweep.processes import TrialLayout, trial_sharding
 from aspjax.sweep.program import WAVE_TRIALS, Program, chunk_plan, program_description, trace_records, wave_blocks
@@ -80,7 +80,7 @@ def run(
     # variant-major order over the programs (a program holds any variants of the run)
     order = np.argsort(np.concatenate([p.ids.variant for p in parts]), kind="stable")
     cat = lambda xs: np.concatenate(xs)[order]
-    all_ids = Identities(*(cat([getattr(p.ids, f) for p in parts]) for f in ("pose_number", "rate", "seed", "variant")))
+    all_ids = concatenate([p.ids for p in parts], order)
     offsets = np.cumsum([0] + [len(p.ids) for p in parts])
     if len(parts) == 1:
         traces = parts[0].traces
@@ -89,8 +89,8 @@ def run(
         traces = _RowTraces(len(order), [(p.traces, np.flatnonzero(m), order[m] - lo) for p, lo, m in zip(parts, offsets, mine) if m.any()])
     failed_step = cat([p.failed_step for p in parts])
     metrics = {m: cat([p.metrics[m] for p in parts]) for m in parts[0].metrics}
-    networks = [b.network for program in programs for b in program.built]
-    by_variant = dict(zip([i for program in programs for i in program.members], networks))
+    by_variant = {i: [b.network for b in program.built[k * len(program.built) // len(program.members):(k + 1) * len(program.built) // len(program.members)]]
+                  for program in programs for k, i in enumerate(program.members)}
     timing = RunTiming.of([p.timing for p in parts], config.n_trials * len(configs), len(programs), len(all_ids), time.perf_counter() - t_start)
     return Results(config, names, configs, all_ids, metrics, traces, failed_step >= 0, failed_step, timing,
                    [by_variant[i] for i in sorted(by_variant)], cat([p.start_poses for p in parts]), numerics.math_line())
@@ -164,7 +164,7 @@ class Waves:
 
     def params(self, lo: int, hi: int) -> TrialParams:
         """The :class:`TrialParams` of the program's trials ``lo:hi``, on the host."""
-        return self.program.trial_params(self.ids.variant[lo:hi])
+        return self.program.trial_params(self.ids.take(slice(lo, hi)))
 
     def open(self, w: int) -> Wave:
         """Wave ``w``'s trials on the devices, with their first carry."""

@@ -1,6 +1,8 @@
-"""Who each trial is: its (variant, start pose, rate, seed) identity, in one fixed order,
-and its PRNG key, derived from that identity alone (:func:`trial_key`), so a trial draws
-the same numbers whatever else shares its batch, its device or its run."""
+"""Who each trial is: its (variant, network, start pose, rate, seed) identity, in one fixed
+order, and its PRNG key, derived from that identity alone (:func:`trial_key`), so a trial
+draws the same numbers whatever else shares its batch, its device or its run. The network
+is part of the identity only in a run that replicates over networks (``networks:``): a run
+of one network keeps the identities and keys it had before networks were a factor."""
 
 from __future__ import annotations
 
@@ -20,13 +22,15 @@ def rate_code(rate: float) -> int:
     return int(round(float(rate) * 1e9))
 
 
-def trial_key(base_seed: int, pose_number, rate_id, seed) -> jax.Array:
-    """The key of trial (start pose, rate, seed), independent of everything else.
+def trial_key(base_seed: int, pose_number, rate_id, seed, network=None) -> jax.Array:
+    """The key of trial (start pose, rate, seed[, network]), independent of everything else.
 
-    ``rate_id`` is :func:`rate_code` of the rate; the parts may be traced (vmap over trials).
+    ``rate_id`` is :func:`rate_code` of the rate; ``network`` the training seed of the
+    trial's reflex network, folded in last (None: a run of one network, today's keys); the
+    parts may be traced (vmap over trials).
     """
     key = jax.random.key(base_seed)
-    for part in (pose_number, rate_id, seed):
+    for part in (pose_number, rate_id, seed) + (() if network is None else (network,)):
         key = jax.random.fold_in(key, part)
     return key
 
@@ -37,19 +41,24 @@ class Identities:
     rate: np.ndarray  # (n,) association rate
     seed: np.ndarray  # (n,) run index 0..seeds-1
     variant: np.ndarray  # (n,) index of the trial's variant in the run (0 for a plain sweep)
+    network: np.ndarray | None = None  # (n,) training seed of the trial's reflex network; None: a run of one network (``networks:`` unset)
+
+    FIELDS = ("pose_number", "rate", "seed", "variant", "network")
 
     def __len__(self) -> int:
         return len(self.rate)
 
     def take(self, rows) -> "Identities":
-        return Identities(self.pose_number[rows], self.rate[rows], self.seed[rows], self.variant[rows])
+        return Identities(*(None if getattr(self, f) is None else getattr(self, f)[rows] for f in self.FIELDS))
 
     def key_data(self, base_seed: int) -> np.ndarray:
         """(n, key words) raw data of every trial's :func:`trial_key`. The variant is not part
-        of it: the same (start, rate, seed) draws the same noise in every variant (common
-        random numbers, so variants are compared trial by trial)."""
-        return np.asarray(_key_data(base_seed, jnp.asarray(self.pose_number, jnp.uint32),
-                                    jnp.asarray([rate_code(r) for r in self.rate], jnp.uint32), jnp.asarray(self.seed, jnp.uint32)))
+        of it: the same (network, start, rate, seed) draws the same noise in every variant
+        (common random numbers, so variants are compared trial by trial)."""
+        parts = (jnp.asarray(self.pose_number, jnp.uint32), jnp.asarray([rate_code(r) for r in self.rate], jnp.uint32), jnp.asarray(self.seed, jnp.uint32))
+        if self.network is None:
+            return np.asarray(_key_data(base_seed, *parts))
+        return np.asarray(_key_data_networks(base_seed, *parts, jnp.asarray(self.network, jnp.uint32)))
 
 
 @functools.partial(jit_small, static_argnums=0)  # one program: eager, the fold-ins cost ~0.5 s a run
@@ -57,11 +66,31 @@ def _key_data(base_seed: int, pose_number, rate_id, seed) -> jax.Array:
     return jax.random.key_data(jax.vmap(functools.partial(trial_key, base_seed))(pose_number, rate_id, seed))
 
 
+@functools.partial(jit_small, static_argnums=0)
+def _key_data_networks(base_seed: int, pose_number, rate_id, seed, network) -> jax.Array:
+    return jax.random.key_data(jax.vmap(functools.partial(trial_key, base_seed))(pose_number, rate_id, seed, network))
+
+
+def concatenate(parts: list["Identities"], order: np.ndarray | None = None) -> Identities:
+    """The identities of ``parts`` one after another (then taken in ``order``)."""
+    def field(f):
+        if getattr(parts[0], f) is None:
+            return None
+        values = np.concatenate([getattr(p, f) for p in parts])
+        return values if order is None else values[order]
+    return Identities(*(field(f) for f in Identities.FIELDS))
+
+
 def trial_identities(config: SweepConfig, variants=(0,), configs: list[SweepConfig] | None = None) -> Identities:
     """The trials of ``variants`` (indices into the run's variants) in a fixed order:
-    variant, then start pose, then rate, then seed; each variant's rates its own config's
-    (``configs``, one per variant listed; default ``config``'s for all)."""
-    rates = [c.rates for c in configs] if configs is not None else [config.rates] * len(variants)
-    grid = [(v, p, r, s) for v, own in zip(variants, rates) for p in config.pose_numbers for r in own for s in range(config.seeds)]
-    v, p, r, s = zip(*grid)
-    return Identities(np.array(p, np.int32), np.array(r, np.float32), np.array(s, np.int32), np.array(v, np.int32))
+    variant, then network (its training seed, in ``config.network_seeds`` order), then start
+    pose, then rate, then seed: networks and starts crossed, every network from every
+    start. Each variant's rates and networks its own config's (``configs``, one per
+    variant listed; default ``config``'s for all): as many networks in every variant (the
+    run's ``networks:``), seeded from the variant's own ``train.seed``."""
+    own_configs = configs if configs is not None else [config] * len(variants)
+    grid = [(v, n, p, r, s) for v, c in zip(variants, own_configs) for n in (c.network_seeds or (-1,))
+            for p in config.pose_numbers for r in c.rates for s in range(config.seeds)]
+    v, n, p, r, s = zip(*grid)
+    return Identities(np.array(p, np.int32), np.array(r, np.float32), np.array(s, np.int32), np.array(v, np.int32),
+                      None if config.network_seeds is None else np.array(n, np.int32))

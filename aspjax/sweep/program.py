@@ -14,7 +14,7 @@ import numpy as np
 
 from aspjax.plasticity.rules import rule_code
 from aspjax.rollout import shared_params
-from aspjax.sweep.builder import Built, build, hidden_width, load_network
+from aspjax.sweep.builder import Built, build, hidden_width, load_networks
 from aspjax.sweep.config import SweepConfig, structure
 from aspjax.sweep.identity import Identities
 from aspjax.trial import Trial, TrialParams
@@ -91,14 +91,16 @@ def programs_of(configs: list[SweepConfig]) -> list[list[int]]:
 
 class Program(NamedTuple):
     """The variants of one compiled program: the bound trial (the structure they share),
-    each variant's :class:`TrialParams` stacked on a leading axis, its start poses, and
-    each variant's :class:`Built` (its world padded to the program's)."""
+    the :class:`TrialParams` of each (variant, network) slot stacked on a leading axis
+    (variant-major; one slot a variant without ``networks:``), its start poses, and each
+    slot's :class:`Built` (its world padded to the program's)."""
 
     members: tuple[int, ...]  # the variants' indices in the run
     trial: Trial
-    params: TrialParams  # (V, ...) leaves
+    params: TrialParams  # (V * N, ...) leaves, N networks a variant
     start_poses: np.ndarray  # (V, P, 3), P = config.pose_numbers
-    built: tuple[Built, ...]
+    built: tuple[Built, ...]  # (V * N,) slots, variant-major
+    network_seeds: tuple[tuple[int, ...] | None, ...] = ()  # each variant's training seeds (SweepConfig.network_seeds)
 
     def local(self, variant: np.ndarray) -> np.ndarray:
         """Each run variant index's position in this program."""
@@ -108,17 +110,33 @@ class Program(NamedTuple):
         """(n, 3) each trial's start pose, from its variant and pose number."""
         return self.start_poses[self.local(ids.variant), np.searchsorted(np.asarray(config.pose_numbers), ids.pose_number)]
 
-    def trial_params(self, variant: np.ndarray) -> TrialParams:
-        """Each trial's :class:`TrialParams` (host arrays, trial axis first), from its run variant index."""
-        rows = self.local(variant)
+    def slots(self, ids: Identities) -> np.ndarray:
+        """(n,) each trial's (variant, network) slot in :attr:`params`."""
+        local = self.local(ids.variant)
+        if ids.network is None:
+            return local
+        per = len(self.network_seeds[0])
+        slot = np.full(len(ids), -1, np.int64)
+        for v, seeds in enumerate(self.network_seeds):
+            for j, seed in enumerate(seeds):
+                slot[(local == v) & (ids.network == seed)] = v * per + j
+        if (slot < 0).any():
+            raise ValueError(f"trial {int(np.flatnonzero(slot < 0)[0])}'s network {int(ids.network[slot < 0][0])} is none of its variant's {self.network_seeds}")
+        return slot
+
+    def trial_params(self, ids: Identities) -> TrialParams:
+        """Each trial's :class:`TrialParams` (host arrays, trial axis first), from its variant
+        and network."""
+        rows = self.slots(ids)
         return jax.tree_util.tree_map(lambda x: x[rows], self.params)
 
 
 def build_program(configs: list[SweepConfig], members: tuple[int, ...] | None = None) -> Program:
     """One compiled program's variants ``configs`` (their run indices ``members``, default
     0, 1, ...), which share every structural setting (:func:`aspjax.sweep.config.structure`):
-    each :func:`build`\\ -t with walls, zones and hidden units padded to the largest, its
-    world and network as per-trial data."""
+    each :func:`build`\\ -t with walls, zones and hidden units padded to the largest, once
+    for each of its networks (:func:`aspjax.sweep.builder.load_networks`), its world and
+    network as per-trial data."""
     first = configs[0]
     for c in configs[1:]:
         if structure(c) != structure(first):
@@ -130,9 +148,11 @@ def build_program(configs: list[SweepConfig], members: tuple[int, ...] | None = 
     arenas = [c.world.arena_geometry() for c in configs]
     n_walls = max(len(a.walls) for a in arenas)
     n_zones = max(max(1, len(a.dead_end_zones)) for a in arenas)
-    networks = [load_network(c) for c in configs]
-    hidden = max(int(net.w1.shape[0]) for net in networks)
-    built = tuple(build(c, n_walls, n_zones, hidden, net) for c, net in zip(configs, networks))
+    networks = [load_networks(c) for c in configs]
+    hidden = max(int(net.w1.shape[0]) for nets in networks for net in nets)
+    built = tuple(build(c, n_walls, n_zones, hidden, net) for c, nets in zip(configs, networks) for net in nets)
     stacked = jax.tree_util.tree_map(lambda *x: np.stack([np.asarray(v) for v in x]), *[b.trial.params for b in built])
-    poses = np.stack([b.start_poses for b in built])
-    return Program(tuple(range(len(configs))) if members is None else tuple(members), built[0].trial, stacked, poses, built)
+    per = len(networks[0])
+    poses = np.stack([b.start_poses for b in built[::per]])
+    return Program(tuple(range(len(configs))) if members is None else tuple(members), built[0].trial, stacked, poses, built,
+                   tuple(c.network_seeds for c in configs))

@@ -87,7 +87,7 @@ class Results:
     failed: np.ndarray  # (n,) bool
     failed_step: np.ndarray  # (n,) int, -1 if not failed
     timing: RunTiming
-    networks: list  # each variant's network
+    networks: list  # each variant's reflex networks, a list (in its network_seeds order)
     start_poses: np.ndarray | None  # (n, 3) each trial's start pose (None: a report from trials.csv alone)
     provenance: str | None = None  # the math mode the trials were made with (numerics.math_line; None: this process's)
 

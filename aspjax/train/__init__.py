@@ -13,7 +13,7 @@ from aspjax.train.network import (
     readout,
     trained_bounds,
 )
-from aspjax.train.reflex import TrainConfig, pattern_table, reflex_dataset, train_touch_network
+from aspjax.train.reflex import TrainConfig, pattern_table, reflex_dataset, train_touch_network, train_touch_networks
 
 __all__ = [
     "N_INPUTS",
@@ -33,5 +33,6 @@ __all__ = [
     "reflex_dataset",
     "save_params",
     "train_touch_network",
+    "train_touch_networks",
     "trained_bounds",
 ]

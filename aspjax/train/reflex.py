@@ -46,8 +46,22 @@ def train_touch_network(config: TrainConfig = TrainConfig()) -> Params:
     """Backprop (Adam, MSE, full batch) on the 32 touch patterns with the 5 touch inputs
     only, then extended with 16 zero-weight distance inputs (w' = 0). Deterministic, and the
     same bits on AVX-512 and AVX2 processors (:func:`aspjax.numerics.jit_small`)."""
-    x, y = (jnp.asarray(a, jnp.float32) for a in reflex_dataset())
     params = init_params(jax.random.key(config.seed), config.hidden, N_TOUCH)
+    return extend_inputs(jit_small(lambda p: _train(p, config))(params))
+
+
+def train_touch_networks(config: TrainConfig, seeds) -> Params:
+    """The networks of :func:`train_touch_network` for each training seed in ``seeds`` (in
+    place of ``config.seed``), trained together: one ``vmap``-ped jit, stacked on a leading
+    axis. Network i is the same bits as trained alone (tests/test_networks.py)."""
+    keys = jax.vmap(jax.random.key)(jnp.asarray(list(seeds), jnp.uint32))
+    params = jax.vmap(lambda key: init_params(key, config.hidden, N_TOUCH))(keys)
+    return jax.vmap(extend_inputs)(jit_small(jax.vmap(lambda p: _train(p, config)))(params))
+
+
+def _train(params: Params, config: TrainConfig) -> Params:
+    """``config.steps`` full-batch Adam steps from ``params`` on the reflex data set."""
+    x, y = (jnp.asarray(a, jnp.float32) for a in reflex_dataset())
     schedule = optax.cosine_decay_schedule(config.learning_rate, config.steps, alpha=0.01)
     opt = optax.adam(schedule)
 
@@ -60,9 +74,8 @@ def train_touch_network(config: TrainConfig = TrainConfig()) -> Params:
         updates, state = opt.update(grads, state, p)
         return (optax.apply_updates(p, updates), state), None
 
-    train = jit_small(lambda p: jax.lax.scan(step, (p, opt.init(p)), None, length=config.steps))
-    (params, _), _ = train(params)
-    return extend_inputs(params)
+    (params, _), _ = jax.lax.scan(step, (params, opt.init(params)), None, length=config.steps)
+    return params
 
 
 def pattern_table(params: Params) -> list[tuple[tuple[int, ...], np.ndarray, np.ndarray, float]]:

@@ -65,7 +65,7 @@ def superstition(res, rows: np.ndarray) -> dict[str, float]:
     bumper touching, against while none is on."""
     if "distractor" not in res.traces:
         return {}
-    net = res.networks[0]
+    net = res.networks[0][0]
     n_d = res.configs[0].distractors.count
     bumper = np.linalg.norm(np.asarray(net.w1)[:, :N_TOUCH]) / np.sqrt(N_TOUCH)
     weight = np.asarray(res.traces["distractor_weight"][rows][:, -1], np.float64) / np.sqrt(n_d) / bumper
