@@ -16,6 +16,15 @@ of each start's 30 seeds without replacement, and computes the 99 % two-stage in
 (2,000 resamples) of both reductions; 100 experiments per (k, n).
 
     python configs/power_starts.py            # ~2 min on a 2-core machine
+
+Over networks and starts (``--crossed``, issue 52): the same criterion for a design of N
+networks x S starts x n seeds, the pilot being ``sweeps/paper_starts_pilot`` (10 networks x
+10 starts x 4 seeds, configs/paper_starts_pilot.yaml). Each simulated experiment draws N of
+the pilot's networks and S of its starts with replacement, independently, takes every
+drawn (network, start) cell with n of its seeds (without replacement), and computes the
+99 % pigeonhole interval (2,000 resamples) of both reductions; 50 experiments per design.
+
+    python configs/power_starts.py --crossed  # ~5 min on a 2-core machine
 """
 
 from __future__ import annotations
@@ -28,7 +37,7 @@ import numpy as np
 from aspjax.reports import statistics as st
 from aspjax.reports.claims import _reduction
 from aspjax.commands.report import load_results
-from aspjax.reports.tables import unit_values
+from aspjax.reports.tables import crossing, unit_values
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 PILOT = [f"bay w={w} d={d} drive=kinematic" for w in (0.55, 0.7, 0.9) for d in (0.1, 0.3)]
@@ -64,7 +73,53 @@ def widths(pool, k: int, n: int, rng: np.random.Generator) -> dict[float, float]
     return out
 
 
+CROSSED_DESIGNS = [(10, 30, 2), (10, 30, 4), (10, 40, 4), (10, 60, 2), (15, 40, 2), (20, 30, 2), (20, 40, 2)]
+CROSSED_EXPERIMENTS = 50
+
+
+def crossed_pool(folder: pathlib.Path) -> tuple[dict[float, list[list[np.ndarray]]], dict]:
+    """rate -> [network][start] collision counts of the pilot's cells (its seeds), and the
+    shares of the collisions' variance per factor at each rate."""
+    res = load_results(folder)
+    n_net, n_start = crossing(res)
+    pool = {}
+    for rate in (0.0, 0.01, 1.0):
+        cells = unit_values(res, "collisions", rate)
+        pool[rate] = [cells[i * n_start:(i + 1) * n_start] for i in range(n_net)]
+    return pool, {rate: st.variance_shares(unit_values(res, "collisions", rate), (n_net, n_start)) for rate in res.config.rates}
+
+
+def crossed_widths(pool, networks: int, starts: int, n: int, rng: np.random.Generator) -> dict[float, float]:
+    """Median 99 % pigeonhole interval width of each reduction over simulated experiments."""
+    n_net, n_start = len(pool[0.0]), len(pool[0.0][0])
+    out = {}
+    for rate in (0.01, 1.0):
+        got = []
+        for e in range(CROSSED_EXPERIMENTS):
+            nets, sts = rng.integers(0, n_net, networks), rng.integers(0, n_start, starts)
+            arms = [[pool[r][i][j][rng.choice(len(pool[r][i][j]), n, replace=False)] for i in nets for j in sts] for r in (0.0, rate)]
+            _, lo, hi = st.cluster_bootstrap(arms, _reduction, rng, n_resamples=2000, level=st.VERDICT_CONFIDENCE, crossed=(networks, starts))
+            got.append(hi - lo)
+        out[rate] = float(np.median(got))
+    return out
+
+
+def main_crossed() -> int:
+    pool, shares = crossed_pool(ROOT / "sweeps" / "paper_starts_pilot")
+    for rate, share in shares.items():
+        print(f"pilot AR {rate:g}: variance shares " + ", ".join(f"{k} {v:.2f}" for k, v in share.items()))
+    rng = np.random.default_rng(0)
+    print("| networks | starts | seeds | trials (x 5 ARs) | AR 0.01 / AR 1 width | meets the target |")
+    print("|---|---|---|---|---|---|")
+    for networks, starts, n in CROSSED_DESIGNS:
+        w = crossed_widths(pool, networks, starts, n, rng)
+        print(f"| {networks} | {starts} | {n} | {networks * starts * n * 5:,} | {w[0.01]:.1f} / {w[1.0]:.1f} | {'yes' if max(w.values()) <= TARGET else 'no'} |", flush=True)
+    return 0
+
+
 def main() -> int:
+    if "--crossed" in sys.argv[1:]:
+        return main_crossed()
     pilots = {"paper sweep (3 starts)": pilot_pool(ROOT / "sweeps" / "paper"),
               "robustness bay, kinematic (18 starts)": pilot_pool(ROOT / "sweeps" / "robustness", PILOT)}
     for name, pool in pilots.items():

@@ -21,6 +21,8 @@ folders:
     - aspjax-sweep configs/bell.yaml
   bell_unpaired:
     - aspjax-sweep configs/bell_unpaired.yaml
+  paper_starts_pilot:
+    - aspjax-sweep configs/paper_starts_pilot.yaml
   paper_starts:
     - aspjax-sweep configs/paper_starts.yaml
   rules_calibration:

@@ -164,3 +164,25 @@ def test_the_crossed_interval_covers_within_two_points_of_its_level(networks, st
     pigeonhole intervals cover the true contrast within 2 points of their levels."""
     coverage = _coverage(2000, networks, starts, seeds, network_sd=1.0, crossed=True)
     assert abs(coverage[0] - 0.95) <= 0.02 and abs(coverage[1] - 0.99) <= 0.02, coverage
+
+
+def test_variance_shares_recover_the_components_of_a_crossed_design():
+    rng = np.random.default_rng(3)
+    n_net, n_start, seeds = 40, 60, 6
+    parts = [rng.normal(0, 2.0, (n_net, 1, 1)), rng.normal(0, 1.0, (1, n_start, 1)), rng.normal(0, 1.0, (n_net, n_start, 1)),
+             rng.normal(0, 1.0, (n_net, n_start, seeds))]  # variances 4 : 1 : 1 : 1
+    values = sum(parts)
+    shares = st.variance_shares([values[n, s] for n in range(n_net) for s in range(n_start)], (n_net, n_start))
+    drawn = np.array([p.var(ddof=1) for p in parts])  # the components as drawn (40 networks' variance is itself noisy)
+    np.testing.assert_allclose([shares[k] for k in ("networks", "starts", "network x start", "seeds")], drawn / drawn.sum(), atol=0.03)
+    flat = st.variance_shares([rng.normal(0, 1, seeds) for _ in range(n_net * n_start)], (n_net, n_start))
+    assert flat["networks"] < 0.02 and flat["starts"] < 0.02 and flat["seeds"] > 0.9
+
+
+def test_the_per_cell_view_counts_the_cells_a_rule_makes_worse():
+    base = [np.array([100.0, 100.0]), np.array([10.0, 10.0]), np.array([4.0, 6.0]), np.array([0.0, 0.0])]
+    treated = [np.array([10.0, 10.0]), np.array([20.0, 20.0]), np.array([5.0, 5.0]), np.array([3.0, 3.0])]
+    view = st.cell_reductions(base, treated, (2, 2), np.random.default_rng(0), n_resamples=200)
+    assert view["raised"] == 2 and view["cells"] == 4  # the 10 -> 20 cell and the 0 -> 3 cell
+    assert view["median"] == pytest.approx(0.0)  # of 90, -100, 0 (the empty-base cell has no reduction)
+    assert view["low"] <= view["median"] <= view["high"]

@@ -163,3 +163,31 @@ def plot_claims(path, names, claim_keys, table, bands) -> None:
         pa.set_title(key + ("" if band is None else f" (band {band[0]:g} to {band[1]:g})"), fontsize=7)
         pa.grid(axis="x", alpha=0.3)
     fig.savefig(path, dpi=110, bbox_inches="tight")
+
+
+def plot_cells(path, res, base_rate: float = 0.0, rate: float = 1.0):
+    """Each (network, start) cell's mean collisions at ``base_rate`` against ``rate`` (log
+    axes, 1 added), a colour per network, the diagonal where the rule changes nothing:
+    the cells below it are rescued, those above it made worse."""
+    from aspjax.reports.tables import crossing, unit_values
+
+    n_net, n_start = crossing(res)
+    base = np.array([c.mean() if len(c) else np.nan for c in unit_values(res, "collisions", base_rate)]) + 1
+    at = np.array([c.mean() if len(c) else np.nan for c in unit_values(res, "collisions", rate)]) + 1
+    fig, ax = subplots(figsize=(5.6, 5.2))
+    colours = [f"C{i % 10}" for i in range(n_net)]
+    for i, seed in enumerate(res.config.network_seeds):
+        cells = slice(i * n_start, (i + 1) * n_start)
+        ax.scatter(base[cells], at[cells], s=18, color=colours[i], alpha=0.8, label=f"network {seed}" if n_net <= 10 else None)
+    top = np.nanmax(np.concatenate([base, at])) * 1.5
+    ax.plot([1, top], [1, top], color="0.4", lw=1, ls="--", label="no change")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlim(0.8, top)
+    ax.set_ylim(0.8, top)
+    ax.set_xlabel(f"mean collisions + 1 at AR {rate_str(base_rate)}")
+    ax.set_ylabel(f"mean collisions + 1 at AR {rate_str(rate)}")
+    ax.set_title(f"Each (network, start) cell: {n_net} networks x {n_start} starts\nbelow the diagonal ASP lowers collisions, above it raises them", fontsize=9)
+    ax.legend(fontsize=7, ncol=2, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)

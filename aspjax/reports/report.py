@@ -56,6 +56,21 @@ def _carried_sections(path: pathlib.Path) -> list[str]:
     return out
 
 
+def _cell_lines(res, cross) -> list[str]:
+    """The per-cell view of each reduction against AR 0 (cells.png draws AR 1's)."""
+    cfg = res.config
+    out = []
+    for rate in [r for r in cfg.rates if r > 0]:
+        if 0.0 not in cfg.rates:
+            break
+        c = st.cell_reductions(unit_values(res, "collisions", 0.0), unit_values(res, "collisions", rate), cross,
+                               st.stream(cfg.base_seed, cfg.statistics_key(), "cell reductions", rate))
+        out.append(f"AR {rate_str(rate)}: median {c['median']:.0f} % [{c['low']:.0f}, {c['high']:.0f}] (IQR {c['q1']:.0f} to {c['q3']:.0f}); "
+                   f"raised in {c['raised']} of {c['cells']} cells ({100 * c['raised'] / max(1, c['cells']):.0f} %)")
+    return ["", "Per (network, start) cell, the reduction of mean collisions against AR 0 (95 % interval of the median: networks and starts "
+            "drawn, pigeonhole; cells.png draws AR 1's): " + "; ".join(out) + "."] if out else []
+
+
 def _seed_list(seeds) -> str:
     seeds = list(seeds)
     return f"{seeds[0]}-{seeds[-1]}" if seeds == list(range(seeds[0], seeds[-1] + 1)) and len(seeds) > 2 else ", ".join(map(str, seeds))
@@ -80,7 +95,7 @@ def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> 
                   "from every start; both are random factors, the seeds of one (network, start) cell vary only the sensor and slip noise. A start's "
                   "column: its trials, the networks pooled (interval: BCa bootstrap over them). `all`: pooled over the cells (interval: the pigeonhole "
                   "bootstrap, networks and starts drawn independently, then seeds; docs/metrics.md). The tables' intervals are 95 %, the claims' 99 %."]
-        lines += [] if cross[0] < 2 else ["", "Shares of the collisions' variance (networks / starts / network x start / seeds; the first two are the ICCs per factor): "
+        lines += [] if cross[0] < 2 else _cell_lines(res, cross) + ["", "Shares of the collisions' variance (networks / starts / network x start / seeds; the first two are the ICCs per factor): "
                   + "; ".join(f"AR {rate_str(r)}: " + " / ".join(f"{v:.2f}" for v in st.variance_shares(unit_values(res, 'collisions', r), cross).values())
                               for r in cfg.rates) + "."]
     elif k > 1:
@@ -153,6 +168,8 @@ def sweep_files(res, name: str) -> dict[str, Callable[[pathlib.Path], None]]:
         "fig2.png": lambda p: figures.plot_metric_by_rate(p, res, rows, "collisions", "collisions per run (symlog)", "Count of all detected collisions during a complete run (cf. paper Fig. 2)", log=True),
         "explored_area.png": lambda p: figures.plot_metric_by_rate(p, res, rows, "explored_area_m2", "explored area (m²)", "Floor area swept by the robot's body"),
     }
+    if crossing(res) is not None and crossing(res)[0] > 1 and {0.0, 1.0} <= set(res.config.rates):
+        files["cells.png"] = lambda p: figures.plot_cells(p, res)
     if len(res.traces):
         files["association.png"] = lambda p: figures.plot_association(p, res)
         files["trajectories.png"] = lambda p: figures.plot_trajectories(p, res)

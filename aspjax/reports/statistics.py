@@ -243,6 +243,28 @@ def variance_shares(cells: Sequence[np.ndarray], crossed: tuple[int, int]) -> di
     return {k: (v / total if total > 0 else np.nan) for k, v in parts.items()}
 
 
+def cell_reductions(base: Sequence[np.ndarray], treated: Sequence[np.ndarray], crossed: tuple[int, int], rng: np.random.Generator,
+                    n_resamples: int = RESAMPLES, level: float = CONFIDENCE) -> dict[str, float]:
+    """The per-cell view of a reduction (100 (1 - mean_treated / mean_base) in each
+    (network, start) cell, the cells network-major): its median over the cells with its
+    percentile interval by the pigeonhole draw of networks and starts (:func:`drawn_units`;
+    the cells' own means, the seeds not redrawn), its quartiles, and how many cells the
+    treatment raises (mean_treated > mean_base). Cells without a base count are left out."""
+    b = np.array([np.mean(x) if len(x) else np.nan for x in base])
+    t = np.array([np.mean(x) if len(x) else np.nan for x in treated])
+    with np.errstate(all="ignore"):
+        reduction = np.where(b > 0, 100.0 * (1.0 - t / b), np.nan)
+    units = drawn_units(rng, n_resamples, len(b), crossed)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        medians = np.nanmedian(reduction[units], axis=1)
+    lo, hi = percentile_interval(medians, level)
+    valid = np.isfinite(b) & np.isfinite(t)
+    q1, q3 = np.nanpercentile(reduction, [25, 75])
+    return {"median": float(np.nanmedian(reduction)), "low": lo, "high": hi, "q1": float(q1), "q3": float(q3),
+            "raised": int(np.sum(t[valid] > b[valid])), "cells": int(valid.sum())}
+
+
 def percentile_interval(replicates: np.ndarray, level: float = CONFIDENCE) -> tuple[float, float]:
     """The central ``level`` of bootstrap replicates (NaN replicates ignored)."""
     r = np.asarray(replicates, np.float64)
