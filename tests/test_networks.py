@@ -5,6 +5,7 @@ coverage on synthetic crossed data (docs/metrics.md, "Networks and starts")."""
 
 import csv
 import dataclasses
+import pathlib
 
 import numpy as np
 import pytest
@@ -15,6 +16,7 @@ from aspjax.sweep import run
 from aspjax.sweep.config import MAX_NETWORKS, from_dict
 from aspjax.sweep.identity import trial_identities, trial_key
 from aspjax.train.reflex import TrainConfig, train_touch_network, train_touch_networks
+from aspjax.reports.tables import unit_values
 from shapes import short
 
 import jax
@@ -186,3 +188,53 @@ def test_the_per_cell_view_counts_the_cells_a_rule_makes_worse():
     assert view["raised"] == 2 and view["cells"] == 4  # the 10 -> 20 cell and the 0 -> 3 cell
     assert view["median"] == pytest.approx(0.0)  # of 90, -100, 0 (the empty-base cell has no reduction)
     assert view["low"] <= view["median"] <= view["high"]
+
+
+# -- coverage, measured for a design ------------------------------------------------------
+
+PILOT = pathlib.Path(__file__).resolve().parents[1] / "sweeps" / "paper_starts_pilot"
+
+
+@pytest.fixture(scope="module")
+def pilot():
+    from aspjax.commands.report import load_results
+
+    return load_results(PILOT)
+
+
+def test_coverage_by_subsampling_agrees_with_a_brute_force_loop(pilot):
+    """One network x all 10 starts x all 4 seeds, subsampled from the 10 x 10 pilot, has 10
+    possible experiments (one per network): the loop judges each, the function draws them."""
+    from aspjax.reports.coverage import Design, measured_coverage
+    from aspjax.reports.claims import _reduction
+
+    cells = {rate: unit_values(pilot, "collisions", rate) for rate in (0.0, 1.0)}
+    truth = _reduction(np.array([np.concatenate(cells[0.0]).mean(), np.concatenate(cells[1.0]).mean()]))
+    covered = []
+    for n in range(10):
+        arms = [cells[rate][n * 10:(n + 1) * 10] for rate in (0.0, 1.0)]
+        _, lo, hi = st.cluster_bootstrap(arms, _reduction, np.random.default_rng(n), n_resamples=1000, level=0.99)
+        covered.append(lo <= truth <= hi)
+    measured = measured_coverage(pilot, Design(1, 10, 4), rate=1.0, method="subsampling", experiments=200)
+    assert abs(measured.covered - np.mean(covered)) <= 0.1, (measured.covered, covered)
+
+
+def test_a_design_of_three_starts_gets_too_few_units(pilot):
+    from aspjax.reports.coverage import Design, enough_units, measured_coverage, too_few_units
+
+    three = measured_coverage(pilot, Design(1, 3, 4), rate=1.0, experiments=150)
+    assert not enough_units(three) and three.covered < 0.9, three
+    assert too_few_units(three) == f"too few units (coverage {100 * three.covered:.0f} %)"
+    low, high = three.interval()
+    assert low < three.covered < high
+
+
+def test_report_coverage_prints_a_table_and_rejects_a_one_network_reference(capsys):
+    from aspjax.commands.report import main as report_main
+
+    root = PILOT.parents[1]
+    assert report_main([str(root / "sweeps" / "paper"), "--coverage", "--reference", str(PILOT), "--experiments", "20"]) == 0
+    out = capsys.readouterr().out
+    assert "| " + str(root / "sweeps" / "paper") + " | 1 network x 3 starts x 30 seeds |" in out and "too few units" in out
+    assert report_main([str(root / "sweeps" / "paper"), "--coverage", "--reference", str(root / "sweeps" / "paper")]) == 2
+    assert "must replicate over networks" in capsys.readouterr().err

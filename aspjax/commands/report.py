@@ -13,6 +13,11 @@ training-arena fitness and the superstition columns, which need the search's che
 the traces, are carried over). ``aspjax-sweep CONFIG --report-only`` does the same for
 its folder.
 
+``aspjax-report --coverage FOLDER ...`` rewrites nothing: it prints how often the verdicts'
+99 % intervals cover for each folder's design (units per factor, seeds per cell), measured
+on the study over networks and starts (``--reference``, default ``sweeps/paper_starts``;
+:mod:`aspjax.reports.coverage`).
+
 Exit codes: 0 done; 2 bad input (no such folder, no resolved.yaml / trials.csv, a
 trials.csv that does not match its config).
 """
@@ -140,11 +145,40 @@ def report(folder: str | pathlib.Path) -> list[pathlib.Path]:
     return rewrite_folder(folder)
 
 
+def coverage_report(folders: list[str], reference: str, experiments: int) -> list[str]:
+    """The measured coverage of the verdicts' intervals for each folder's design(s) (one
+    line a variant design), on ``reference`` (:mod:`aspjax.reports.coverage`)."""
+    from aspjax.reports.coverage import Design, coverage_lines
+
+    ref = load_results(reference)
+    if ref.config.network_seeds is None:
+        raise FolderError(f"{reference}: the reference study must replicate over networks (networks:)")
+    designs = {}
+    for folder in folders:
+        res = load_results(folder)
+        for v, name in enumerate(res.names):
+            designs.setdefault(Design.of(res.variant(v)), f"{folder}" + (f" ({name}, ...)" if res.is_study else ""))
+    return coverage_lines(ref, [(name, design) for design, name in designs.items()], experiments=experiments)
+
+
 def main(argv: list[str] | None = None) -> int:
     """The command (the module's doc): its exit code."""
     parser = CliParser(prog="aspjax-report", description="Rewrite result folders' tables and figures from their trials.csv, without simulating.")
     parser.add_argument("folders", nargs="+", help="result folders of aspjax-sweep or aspjax-tune, e.g. sweeps/paper")
+    parser.add_argument("--coverage", action="store_true", help="print how often the verdicts' 99 %% intervals cover for each folder's design, "
+                        "measured on --reference; rewrites nothing")
+    parser.add_argument("--reference", default="sweeps/paper_starts", help="the study over networks and starts that --coverage draws from")
+    parser.add_argument("--experiments", type=int, default=400, help="experiments per design for --coverage (default 400)")
     args = parser.parse_args(argv)
+    if args.experiments < 1:
+        parser.error(f"--experiments must be at least 1, got {args.experiments}")
+    if args.coverage:
+        try:
+            print("\n".join(coverage_report(args.folders, args.reference, args.experiments)))
+        except (FolderError, OSError) as err:
+            print(f"aspjax-report: error: {err}", file=sys.stderr)
+            return 2
+        return 0
     for folder in args.folders:
         t0 = time.perf_counter()
         try:
