@@ -7,6 +7,12 @@
 # `--check` compares the workspace with the committed folders, `--apply` also replaces them
 # (docs/regenerate.md).
 folders:
+  # first: every claims report measures its design's coverage on sweeps/paper_starts
+  # (aspjax/reports/coverage.py), which measures its own
+  paper_starts_pilot:
+    - aspjax-sweep configs/paper_starts_pilot.yaml
+  paper_starts:
+    - aspjax-sweep configs/paper_starts.yaml
   paper:
     - aspjax-sweep configs/paper.yaml
   paper_corridor:
@@ -21,10 +27,6 @@ folders:
     - aspjax-sweep configs/bell.yaml
   bell_unpaired:
     - aspjax-sweep configs/bell_unpaired.yaml
-  paper_starts_pilot:
-    - aspjax-sweep configs/paper_starts_pilot.yaml
-  paper_starts:
-    - aspjax-sweep configs/paper_starts.yaml
   rules_calibration:
     - aspjax-sweep configs/rules_calibration.yaml
     - python -m aspjax.commands.calibrate sweeps/rules_calibration

@@ -6,7 +6,8 @@ import pytest
 
 from aspjax.columns import METRIC_COLUMNS
 from aspjax.reports import statistics as st
-from aspjax.reports.claims import VERDICTS, claims, placebo_verdicts
+from aspjax.reports.claims import VERDICTS, claims
+from aspjax.reports.placebo import placebo_verdicts
 from aspjax.sweep.config import SweepConfig
 from aspjax.sweep.identity import Identities
 from aspjax.sweep.results import Results
@@ -39,9 +40,20 @@ def made_up(noise=0.01, **changes) -> Results:
 
 
 def verdicts(res) -> dict[str, str]:
-    found = {c.key: c.verdict for c in claims(res)}
+    """The verdict rule's verdicts (before the design's coverage gates them: a 3-start design's
+    are all reported as too few units, test_three_starts_report_too_few_units)."""
+    found = {c.key: c.judged for c in claims(res)}
     assert set(found.values()) <= set(VERDICTS)
     return found
+
+
+def test_three_starts_report_too_few_units_with_the_measured_coverage():
+    found = claims(made_up())
+    gated = [c for c in found if c.key != "starts_close"]
+    assert gated and all(c.verdict == "too few units" and c.rule_verdict in VERDICTS for c in gated)
+    assert all(c.coverage < 97 and c.shown == f"too few units (coverage {c.coverage:.0f} %)" for c in gated)
+    close = next(c for c in found if c.key == "starts_close")  # about these starts' own seeds: not gated
+    assert close.verdict in VERDICTS and np.isnan(close.coverage)
 
 
 def test_a_sweep_that_agrees_gets_agrees_everywhere():

@@ -202,7 +202,24 @@ def pilot():
     return load_results(PILOT)
 
 
-def test_coverage_by_subsampling_agrees_with_a_brute_force_loop(pilot):
+@pytest.fixture(scope="module")
+def pilot_cells():
+    from aspjax.reports.coverage import read_reference
+
+    return read_reference(PILOT)
+
+
+def test_the_reference_read_from_csv_is_the_reference_of_the_loaded_run(pilot, pilot_cells):
+    from aspjax.reports.coverage import reference_cells
+
+    loaded = reference_cells(pilot)
+    for rate in (0.0, 0.01, 1.0):
+        assert loaded[rate].shape == pilot_cells[rate].shape == (10, 10)
+        for a, b in zip(loaded[rate].ravel(), pilot_cells[rate].ravel()):
+            np.testing.assert_array_equal(a, b)
+
+
+def test_coverage_by_subsampling_agrees_with_a_brute_force_loop(pilot, pilot_cells):
     """One network x all 10 starts x all 4 seeds, subsampled from the 10 x 10 pilot, has 10
     possible experiments (one per network): the loop judges each, the function draws them."""
     from aspjax.reports.coverage import Design, measured_coverage
@@ -215,14 +232,14 @@ def test_coverage_by_subsampling_agrees_with_a_brute_force_loop(pilot):
         arms = [cells[rate][n * 10:(n + 1) * 10] for rate in (0.0, 1.0)]
         _, lo, hi = st.cluster_bootstrap(arms, _reduction, np.random.default_rng(n), n_resamples=1000, level=0.99)
         covered.append(lo <= truth <= hi)
-    measured = measured_coverage(pilot, Design(1, 10, 4), rate=1.0, method="subsampling", experiments=200)
+    measured = measured_coverage(pilot_cells, Design(1, 10, 4), rate=1.0, method="subsampling", experiments=200)
     assert abs(measured.covered - np.mean(covered)) <= 0.1, (measured.covered, covered)
 
 
-def test_a_design_of_three_starts_gets_too_few_units(pilot):
+def test_a_design_of_three_starts_gets_too_few_units(pilot_cells):
     from aspjax.reports.coverage import Design, enough_units, measured_coverage, too_few_units
 
-    three = measured_coverage(pilot, Design(1, 3, 4), rate=1.0, experiments=150)
+    three = measured_coverage(pilot_cells, Design(1, 3, 4), rate=1.0, experiments=150)
     assert not enough_units(three) and three.covered < 0.9, three
     assert too_few_units(three) == f"too few units (coverage {100 * three.covered:.0f} %)"
     low, high = three.interval()
@@ -238,3 +255,6 @@ def test_report_coverage_prints_a_table_and_rejects_a_one_network_reference(caps
     assert "| " + str(root / "sweeps" / "paper") + " | 1 network x 3 starts x 30 seeds |" in out and "too few units" in out
     assert report_main([str(root / "sweeps" / "paper"), "--coverage", "--reference", str(root / "sweeps" / "paper")]) == 2
     assert "must replicate over networks" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as stop:
+        report_main([str(root / "sweeps" / "paper"), "--coverage", "--experiments", "0"])
+    assert stop.value.code == 2 and "--experiments must be at least 1" in capsys.readouterr().err

@@ -9,7 +9,7 @@ import pytest
 import scipy.stats
 
 from aspjax.reports import statistics as st
-from aspjax.reports.claims import placebo_summary, placebo_verdicts
+from aspjax.reports.placebo import placebo_summary, placebo_verdicts
 from aspjax.commands.report import load_results
 from aspjax.commands.sweep import main as sweep_main
 from aspjax.commands.report import main as report_main

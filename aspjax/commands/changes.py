@@ -18,7 +18,7 @@ import re
 NOT_COMMITTED = ("run.txt", "checkpoint*", ".aspjax-*.lock", "traces", "programs")
 
 #: Tables whose rows have an identity: file name -> the identity columns.
-ROW_KEYS = {"trials.csv": ("variant", "start_pose", "rate", "seed"),
+ROW_KEYS = {"trials.csv": ("variant", "network", "start_pose", "rate", "seed"),
             "results.csv": ("rule", "rate", "paradigm", "group", "network", "seed")}
 
 #: Where a folder states its verdicts and choices: file name -> (identity columns, verdict column).

@@ -148,17 +148,22 @@ def report(folder: str | pathlib.Path) -> list[pathlib.Path]:
 def coverage_report(folders: list[str], reference: str, experiments: int) -> list[str]:
     """The measured coverage of the verdicts' intervals for each folder's design(s) (one
     line a variant design), on ``reference`` (:mod:`aspjax.reports.coverage`)."""
-    from aspjax.reports.coverage import Design, coverage_lines
+    from aspjax.reports.coverage import Design, coverage_lines, read_reference
 
-    ref = load_results(reference)
-    if ref.config.network_seeds is None:
-        raise FolderError(f"{reference}: the reference study must replicate over networks (networks:)")
-    designs = {}
+    if not (pathlib.Path(reference) / "trials.csv").is_file():
+        raise FolderError(f"{reference} holds no trials.csv: not a result folder of aspjax-sweep")
+    try:
+        ref = read_reference(pathlib.Path(reference))
+    except ValueError as err:
+        raise FolderError(str(err)) from None
+    designs: dict = {}
     for folder in folders:
         res = load_results(folder)
-        for v, name in enumerate(res.names):
-            designs.setdefault(Design.of(res.variant(v)), f"{folder}" + (f" ({name}, ...)" if res.is_study else ""))
-    return coverage_lines(ref, [(name, design) for design, name in designs.items()], experiments=experiments)
+        for v in range(len(res.names)):
+            named = designs.setdefault(Design.of(res.variant(v)), [])
+            if folder not in named:
+                named.append(folder)
+    return coverage_lines(ref, [(", ".join(names), design) for design, names in designs.items()], experiments=experiments)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -27,19 +27,29 @@ VERDICTS = st.VERDICTS
 HOLDS = (st.AGREES,)
 #: The unit of a pooled interval, as the tables name it.
 UNIT = st.UNIT
-PLACEBO_SPLITS = 50  # placebo splits of a sweep's rate-0 trials per claim (a study: PLACEBO_SPLITS_STUDY per variant)
-PLACEBO_SPLITS_STUDY = 10
 
 
 class Claim(NamedTuple):
     key: str  # short identifier (claims.csv)
     paper: str  # the paper's claim
     ours: str  # our numbers, with their intervals
-    verdict: str  # one of VERDICTS
+    verdict: str  # one of VERDICTS, or TOO_FEW_UNITS where the design's coverage is off (``rule_verdict`` then the rule's)
     reason: str  # likely reasons
     effect: float = np.nan  # the effect (docs/metrics.md), its 99 % interval over the units (VERDICT_CONFIDENCE)
     low: float = np.nan
     high: float = np.nan
+    coverage: float = np.nan  # the design's measured coverage of that interval, in % (NaN: not measured)
+    rule_verdict: str = ""  # the rule's verdict, before the coverage's gate (the placebos read it); "" where the same
+
+    @property
+    def shown(self) -> str:
+        """The verdict as a table prints it: ``too few units (coverage N %)`` where gated."""
+        return f"{st.TOO_FEW_UNITS} (coverage {self.coverage:.0f} %)" if self.verdict == st.TOO_FEW_UNITS else self.verdict
+
+    @property
+    def judged(self) -> str:
+        """The rule's verdict on the interval, gated or not."""
+        return self.rule_verdict or self.verdict
 
 
 @dataclasses.dataclass(frozen=True)
@@ -188,7 +198,7 @@ def _comparison_claim(res, spec: Comparison, reason: str) -> Claim:
     cross = crossing(res)
     point, lo, hi, verdict = judge(spec, arms, st.stream(cfg.base_seed, name, spec.key, "pooled"), crossed=cross)
     means = ", ".join(f"{np.concatenate(a).mean():.3g}" for a in arms)
-    text = f"{_fmt(point, lo, hi, spec.unit)} over {f'{len(cfg.pose_numbers)} starts' if cross is None else f'{cross[0]} networks x {cross[1]} starts'} " \
+    text = f"{_fmt(point, lo, hi, spec.unit)} over {f'1 network x {len(cfg.pose_numbers)} starts' if cross is None else f'{cross[0]} networks x {cross[1]} starts'} " \
            f"(means {means} at AR {', '.join(rate_str(r) for r in spec.rates)})"
     if spec.effect is _reduction:
         ip, il, ih, _ = judge(spec, arms, st.stream(cfg.base_seed, name, spec.key, "pooled iqm"), statistic="iqm", crossed=cross)
@@ -285,66 +295,21 @@ def claims(res, rows: list[dict] | None = None) -> list[Claim]:
     if close is not None:
         out.append(close)
     out += [_comparison_claim(res, s, reasons[s.key]) for s in specs if s not in order]
-    return out
+    return [gated(c, res) for c in out]
 
 
-def placebo_verdicts(res, splits: int = PLACEBO_SPLITS) -> dict[str, list["Placebo"]]:
-    """Claim key -> its verdicts (and interval widths) on ``splits`` placebo comparisons: the rate-0 trials of
-    each start dealt into the claim's arms, in seed order (by seed parity for two arms),
-    then after random permutations within each start (docs/metrics.md)."""
-    cfg = res.config
-    name = cfg.statistics_key()
-    if 0.0 not in cfg.rates:
-        return {}
-    rate0 = {}
-    out = {}
-    for spec in comparisons(cfg):
-        units = rate0.setdefault(spec.metric, unit_values(res, spec.metric, 0.0))
-        got = []
-        for i in range(splits):
-            perm = None if i == 0 else st.stream(cfg.base_seed, name, spec.key, "placebo split", i)
-            arms = st.placebo_arms(units, len(spec.rates), perm)
-            if any(len(u) == 0 for arm in arms for u in arm):
-                break
-            _, lo, hi, verdict = judge(spec, arms, st.stream(cfg.base_seed, name, spec.key, "placebo", i), st.PLACEBO_RESAMPLES, crossed=crossing(res))
-            got.append(Placebo(verdict, hi - lo))
-        out[spec.key] = got
-    return out
+def gated(claim: Claim, res) -> Claim:
+    """``claim`` with its interval's coverage for the design of ``res`` (the reductions',
+    :func:`aspjax.reports.coverage.design_coverage`), its verdict replaced by
+    ``too few units`` where that is not within 2 points of the level. "About the same from
+    every start" is about the run's own starts (its interval over their seeds): not gated."""
+    from aspjax.reports.coverage import design_coverage, enough_units
+
+    coverage = design_coverage(res) if claim.key != "starts_close" else None
+    if coverage is None:
+        return claim
+    claim = claim._replace(coverage=100.0 * coverage.covered)
+    return claim if enough_units(coverage) else claim._replace(verdict=st.TOO_FEW_UNITS, rule_verdict=claim.verdict)
 
 
-class Placebo(NamedTuple):
-    verdict: str
-    width: float  # of its 99 % interval (what the rule's power is limited by)
-
-
-def false_alarm_lines(placebo: dict[str, list[Placebo]], papers: dict[str, str], extra: str = "") -> list[str]:
-    """The placebo table printed under a claims table: per claim, how often each verdict came
-    out by chance, the false-alarm rate, and the placebos' median interval width (the power
-    the rule has: an effect below about half of it is not told from none)."""
-    if not placebo:
-        return []
-    total = sum(len(v) for v in placebo.values())
-    alarms = sum(p.verdict in st.FALSE_ALARMS for got in placebo.values() for p in got)
-    lines = ["", f"**False alarms, measured**: each comparison claim judged again on placebos where nothing differs (rate-0 trials of each start "
-                 f"dealt into the claim's arms by seed, in seed order and after random permutations within each start{extra}); "
-                 f"any verdict that says something changed ('agrees', 'other size, same direction', 'opposite') is a false alarm. All claims: {alarms} of {total} "
-                 f"({f'{100 * alarms / total:.1f}%' if total else 'none measurable'}; "
-                 f"target: at most 5%). The median width of the placebos' intervals is what the rule's power is limited by: a true effect "
-                 "smaller than about half of it reads 'no effect' or 'inconclusive'.", "",
-             "| claim | placebos | " + " | ".join(VERDICTS) + " | false alarms | median interval width |", "|---|---|" + "---|" * len(VERDICTS) + "---|---|"]
-    for key, got in placebo.items():
-        n = len(got)
-        share = lambda v: f"{100 * sum(p.verdict == v for p in got) / n:.0f}%" if n else "-"
-        fa = sum(p.verdict in st.FALSE_ALARMS for p in got)
-        widths = [p.width for p in got if np.isfinite(p.width)]
-        rate = f"**{100 * fa / n:.1f}%**" if n else "n/a (fewer seeds per start than the claim has arms)"
-        lines.append(f"| {papers.get(key, key)} | {n} | " + " | ".join(share(v) for v in VERDICTS) + f" | {rate} | " + (f"{np.median(widths):.0f} |" if widths else "- |"))
-    return lines
-
-
-def placebo_summary(placebo: dict[str, list[Placebo]]) -> dict[str, float]:
-    """Claim key -> its false-alarm rate (the fraction of its placebos with a verdict of change)."""
-    return {k: (sum(p.verdict in st.FALSE_ALARMS for p in got) / len(got) if got else np.nan) for k, got in placebo.items()}
-
-
-__all__ = ["Claim", "Comparison", "HOLDS", "VERDICTS", "claims", "comparisons", "false_alarm_lines", "is_paper_setup", "placebo_verdicts", "unit_values"]
+__all__ = ["Claim", "Comparison", "HOLDS", "VERDICTS", "claims", "comparisons", "gated", "is_paper_setup", "judge", "unit_values"]

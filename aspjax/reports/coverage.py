@@ -20,6 +20,8 @@ as many times over (the seeds of one cell are nearly repeats, docs/metrics.md).
 
 from __future__ import annotations
 
+import csv
+import pathlib
 from typing import NamedTuple
 
 import numpy as np
@@ -77,25 +79,51 @@ def binomial_interval(hits: int, n: int, z: float = 1.959964) -> tuple[float, fl
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
-def _cells(reference, rate: float) -> np.ndarray:
-    """(networks, starts) object array of the reference's cells' collision counts at ``rate``."""
-    n_net, n_start = crossing(reference)
-    values = unit_values(reference, "collisions", rate)
-    grid = np.empty((n_net, n_start), object)
-    for i in range(n_net):
-        for j in range(n_start):
-            grid[i, j] = values[i * n_start + j]
-    return grid
+def reference_cells(res, rates=(0.0, 0.01, 1.0)) -> dict[float, np.ndarray]:
+    """rate -> (networks, starts) object array of each cell's collision counts (its seeds), of
+    a run over networks (``res``)."""
+    n_net, n_start = crossing(res)
+    out = {}
+    for rate in rates:
+        values = unit_values(res, "collisions", rate)
+        grid = np.empty((n_net, n_start), object)
+        for i in range(n_net):
+            for j in range(n_start):
+                grid[i, j] = values[i * n_start + j]
+        out[rate] = grid
+    return out
 
 
-def measured_coverage(reference, design: Design, rate: float = 1.0, level: float = st.VERDICT_CONFIDENCE, method: str = "resampling",
-                      experiments: int = EXPERIMENTS, seed: int = 0) -> Coverage:
+def read_reference(folder: pathlib.Path, rates=(0.0, 0.01, 1.0)) -> dict[float, np.ndarray]:
+    """:func:`reference_cells` of a committed folder's trials.csv (its ``network``,
+    ``start_pose``, ``rate``, ``seed``, ``collisions`` and ``failed`` columns; failed trials
+    left out), read with the csv module alone."""
+    with open(pathlib.Path(folder) / "trials.csv", newline="") as f:
+        rows = [r for r in csv.DictReader(f) if r["failed"] == "0"]
+    if not rows or "network" not in rows[0]:
+        raise ValueError(f"{folder}: the reference study must replicate over networks (a network column in trials.csv)")
+    networks = list(dict.fromkeys(r["network"] for r in rows))
+    starts = list(dict.fromkeys(r["start_pose"] for r in rows))
+    out = {}
+    for rate in rates:
+        grid = np.empty((len(networks), len(starts)), object)
+        cells: dict = {}
+        for r in rows:
+            if abs(float(r["rate"]) - rate) < 1e-12:
+                cells.setdefault((r["network"], r["start_pose"]), []).append((int(r["seed"]), float(r["collisions"])))
+        for i, n in enumerate(networks):
+            for j, p in enumerate(starts):
+                grid[i, j] = np.array([v for _, v in sorted(cells.get((n, p), []))], np.float64)
+        out[rate] = grid
+    return out
+
+
+def measured_coverage(reference: dict[float, np.ndarray], design: Design, rate: float = 1.0, level: float = st.VERDICT_CONFIDENCE,
+                      method: str = "resampling", experiments: int = EXPERIMENTS, seed: int = 0) -> Coverage:
     """The coverage of the ``level`` interval of the AR-``rate`` reduction against AR 0 for
-    ``design``, measured on ``reference`` (a Results over networks and starts) by
-    ``method`` (the module's doc)."""
-    if crossing(reference) is None:
-        raise ValueError("the reference study must replicate over networks (networks:)")
-    base, at = _cells(reference, 0.0), _cells(reference, rate)
+    ``design``, measured on ``reference`` (:func:`reference_cells` or
+    :func:`read_reference`) by ``method`` (the module's doc)."""
+    base, at = reference[0.0], reference[rate]
     truth = float(_reduction(np.array([np.concatenate(list(base.ravel())).mean(), np.concatenate(list(at.ravel())).mean()])))
     n_net, n_start = base.shape
     replace = method == "resampling"
@@ -130,13 +158,15 @@ def too_few_units(coverage: Coverage) -> str:
     return f"too few units (coverage {100 * coverage.covered:.0f} %)"
 
 
-def coverage_lines(reference, designs: list[tuple[str, Design]], rates=(0.01, 1.0), method: str = "resampling",
+def coverage_lines(reference: dict[float, np.ndarray], designs: list[tuple[str, Design]], rates=(0.01, 1.0), method: str = "resampling",
                    experiments: int = EXPERIMENTS) -> list[str]:
     """A markdown table of the measured coverage of the verdicts' 99 % interval of each
     reduction for each named design, with its binomial interval and whether a verdict may
-    be printed."""
+    be printed; ``reference``: :func:`read_reference` or :func:`reference_cells`."""
+    n_net, n_start = reference[0.0].shape
+    seeds = min(len(c) for c in reference[0.0].ravel())
     lines = [f"Coverage of the 99 % interval of the reductions against AR 0, measured by {method} the reference "
-             f"({Design.of(reference)}; {experiments} experiments per design; the truth: the reference's own estimate).", "",
+             f"({Design(n_net, n_start, seeds)}; {experiments} experiments per design; the truth: the reference's own estimate).", "",
              "| design | units | " + " | ".join(f"AR {r:g}" for r in rates) + " | verdicts |", "|---|---|" + "---|" * len(rates) + "---|"]
     for name, design in designs:
         got = [measured_coverage(reference, design, rate, method=method, experiments=experiments) for rate in rates]
@@ -144,3 +174,45 @@ def coverage_lines(reference, designs: list[tuple[str, Design]], rates=(0.01, 1.
         ok = all(enough_units(c) for c in got)
         lines.append(f"| {name} | {design} | " + " | ".join(cells) + f" | {'printed' if ok else too_few_units(min(got, key=lambda c: c.covered))} |")
     return lines
+
+
+#: The committed study over networks and starts that a one-network run's coverage is
+#: measured on (its trials.csv): ``sweeps/paper_starts`` of the working folder where there is
+#: one (a regeneration's workspace makes it first: sweeps/MANIFEST.yaml), else the clone's.
+REFERENCE = pathlib.Path("sweeps") / "paper_starts"
+CLONE_REFERENCE = pathlib.Path(__file__).resolve().parents[2] / "sweeps" / "paper_starts"
+_MEASURED: dict = {}
+
+
+def reference_folder() -> pathlib.Path | None:
+    """Where the reference study is (:data:`REFERENCE`, else :data:`CLONE_REFERENCE`); None: nowhere."""
+    for folder in (REFERENCE, CLONE_REFERENCE):
+        if (folder / "trials.csv").is_file():
+            return folder.resolve()
+    return None
+
+
+def design_coverage(res, rates=(0.01, 1.0)) -> Coverage | None:
+    """The lowest measured coverage, over the reductions at ``rates``, of the verdicts' 99 %
+    interval for the design of ``res`` (one variant): measured on ``res`` itself by
+    resampling where it replicates over two or more networks (a double bootstrap of its own
+    networks and starts), else on :func:`reference_folder`; None where there is no reference to
+    measure on. Kept per (reference, design) for the process: a study's variants share it."""
+    rates = tuple(r for r in rates if r in res.config.rates and 0.0 in res.config.rates)
+    if not rates:
+        return None
+    own = res.config.network_seeds is not None and res.config.n_networks > 1
+    folder = None if own else reference_folder()
+    if own:
+        key = ("own", res.config.statistics_key(), len(res.ids))
+    elif folder is not None:
+        key = ("reference", str(folder), (folder / "trials.csv").stat().st_mtime_ns)
+    else:
+        return None
+    design = Design.of(res)
+    if (key, design, rates) not in _MEASURED:
+        if key not in _MEASURED:
+            _MEASURED[key] = reference_cells(res) if own else read_reference(folder)
+        got = [measured_coverage(_MEASURED[key], design, rate) for rate in rates]
+        _MEASURED[(key, design, rates)] = min(got, key=lambda c: c.covered)
+    return _MEASURED[(key, design, rates)]

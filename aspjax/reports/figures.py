@@ -17,7 +17,7 @@ from aspjax.reports.tables import find_row
 #: Colours of the verdicts in claims.png (green holds, amber another size, blue no effect,
 #: red the opposite, pale grey with a "?" inconclusive).
 VERDICT_COLOURS = {st.AGREES: "#2e7d32", st.OTHER_SIZE: "#ffb300", st.NO_EFFECT: "#64b5f6", st.OPPOSITE: "#c62828",
-                   st.INCONCLUSIVE: "#eeeeee", "n/a": "#9e9e9e"}
+                   st.INCONCLUSIVE: "#eeeeee", st.TOO_FEW_UNITS: "#d7ccc8", "n/a": "#9e9e9e"}
 
 
 def _rate_axis(ax, rates):

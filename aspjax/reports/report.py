@@ -16,7 +16,8 @@ from aspjax.columns import pose_label, rate_str
 from aspjax.reports import figures, study, tables
 from aspjax.reports import statistics as st
 from aspjax.reports.stimuli import stimulus_figures, stimulus_lines
-from aspjax.reports.claims import AGREE_POINTS, PAPER_REDUCTION, claims, false_alarm_lines, is_paper_setup, placebo_verdicts
+from aspjax.reports.claims import AGREE_POINTS, PAPER_REDUCTION, claims, is_paper_setup
+from aspjax.reports.placebo import false_alarm_lines, placebo_verdicts
 from aspjax.reports.tables import crossing, find_row, interval, mean_std, unit_values
 
 
@@ -140,10 +141,17 @@ def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> 
                   + (f"{k} start poses (two-stage bootstrap)" if cross is None else f"{cross[0]} networks x {k} start poses (pigeonhole bootstrap)")
                   + "; the verdict reads that interval: agrees (inside the paper's band), other size, same "
                   "direction (clear of it), no effect (within ±15 around 0), opposite (below 0), inconclusive (too wide to tell). Per start: "
-                  "the same effect over that start's seeds.", "",
+                  "the same effect over that start's seeds. A verdict is printed only where its interval's coverage, measured for this design "
+                  "(docs/metrics.md, \"Coverage, measured\"), is within 2 points of 99 %; elsewhere `too few units (coverage N %)`.", "",
                   "| paper | ours: effect [99% CI] | verdict | likely reasons |", "|---|---|---|---|"]
         for c in found:
-            lines.append(f"| {c.paper} | {c.ours} | **{c.verdict}** | {c.reason} |")
+            lines.append(f"| {c.paper} | {c.ours} | **{c.shown}** | {c.reason} |")
+        measured = [c.coverage for c in found if np.isfinite(c.coverage)]
+        lines += ["", f"Coverage of these 99 % intervals, measured for this design ({cfg.n_networks} network{'s' if cfg.n_networks > 1 else ''} x {k} "
+                  f"starts x {cfg.seeds} seeds; the lower of the two reductions'): **{measured[0]:.1f} %**, "
+                  + ("within 2 points of 99 %: the verdicts are printed." if all(c.verdict != st.TOO_FEW_UNITS for c in found)
+                     else "not within 2 points of 99 %: no verdict is printed.") if measured else
+                  "Coverage of these intervals: not measured (no study over networks and starts to measure it on: docs/metrics.md)."]
         lines += false_alarm_lines(placebo_verdicts(res), {c.key: c.paper for c in found})
         lines += ["", f"A reduction's band is the paper's value ± {AGREE_POINTS:.0f} percentage points. The set-up follows the paper and shared/FACTS.md; "
                   "nothing was tuned toward the paper's numbers (docs/modelling.md)."]

@@ -42,6 +42,10 @@ PLACEBO_RESAMPLES = 2_000  # of each placebo split's interval (it is judged, not
 #: The verdicts of a claim, from its effect's interval (:func:`verdict`).
 AGREES, OTHER_SIZE, NO_EFFECT, OPPOSITE, INCONCLUSIVE = "agrees", "other size, same direction", "no effect", "opposite", "inconclusive"
 VERDICTS = (AGREES, OTHER_SIZE, NO_EFFECT, OPPOSITE, INCONCLUSIVE)
+#: What a claims table reports in place of a verdict where the interval's coverage, measured
+#: for the design (:mod:`aspjax.reports.coverage`), is not within 2 points of its level.
+TOO_FEW_UNITS = "too few units"
+REPORTED_VERDICTS = VERDICTS + (TOO_FEW_UNITS,)
 #: The verdicts that are false alarms when nothing changed (the placebo's): every verdict
 #: that says something changed ("other size, same direction" too, stricter than agrees /
 #: opposite alone).

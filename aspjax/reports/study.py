@@ -16,7 +16,8 @@ import numpy as np
 from aspjax.columns import pose_label, rate_str
 from aspjax.reports import figures, tables
 from aspjax.reports import statistics as st
-from aspjax.reports.claims import CLOSE_BOUND, HOLDS, PLACEBO_SPLITS_STUDY, Placebo, comparisons, VERDICTS, claims, false_alarm_lines, placebo_verdicts
+from aspjax.reports.claims import CLOSE_BOUND, HOLDS, comparisons, claims
+from aspjax.reports.placebo import PLACEBO_SPLITS_STUDY, Placebo, false_alarm_lines, placebo_verdicts
 
 
 #: docs/modelling.md, "The paper sweep's arena": the AR-0 criterion and its thresholds.
@@ -95,7 +96,7 @@ def study_files(res) -> dict:
     # the arena criterion is the robustness study's, with ASP and Table 1
     baseline = [] if varies_rule(keys) or "sensitivity" in keys else baseline_table(res)
     files = {"variants.csv": lambda p: _write_variants_csv(p, res, keys, stats),
-             "claims.csv": lambda p: _write_claims_csv(p, res.names, verdicts),
+             "claims.csv": lambda p: _write_claims_csv(p, res.names, verdicts, res.configs),
              "claims.md": lambda p: p.write_text("\n".join(_claims_lines(res, views, keys, verdicts, claim_keys, table, baseline, placebo)) + "\n")}
     if baseline:
         files["baseline.csv"] = lambda p: _write_baseline_csv(p, baseline)
@@ -120,7 +121,7 @@ def study_placebo(res, views, keys, verdicts) -> dict[str, list[Placebo]]:
             if cfg.rule.kind == "none":
                 for c in vc:
                     if c.key in out:
-                        out[c.key].append(Placebo(c.verdict, c.high - c.low))
+                        out[c.key].append(Placebo(c.judged, c.high - c.low))
     return out
 
 
@@ -219,14 +220,15 @@ def _write_variants_csv(path, res, keys, stats) -> None:
                             *(f"{getattr(r[m], s):.6g}" for m in metrics for s in STATS)])
 
 
-def _write_claims_csv(path, names, verdicts) -> None:
+def _write_claims_csv(path, names, verdicts, configs) -> None:
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["variant", "claim", "verdict", "effect", "ci_low", "ci_high", "interval_unit", "ours", "paper"])
-        for name, vc in zip(names, verdicts):
+        w.writerow(["variant", "claim", "verdict", "effect", "ci_low", "ci_high", "interval_unit", "ours", "paper", "coverage_pct", "rule_verdict"])
+        for name, vc, cfg in zip(names, verdicts, configs):
             for c in vc:
-                unit = "seeds of the variant's starts" if c.key == "starts_close" else st.UNIT
-                w.writerow([name, c.key, c.verdict, *(f"{v:.4g}" for v in (c.effect, c.low, c.high)), unit, c.ours, c.paper])
+                unit = "seeds of the variant's starts" if c.key == "starts_close" else st.UNIT if cfg.network_seeds is None else st.CROSSED_UNIT
+                w.writerow([name, c.key, c.verdict, *(f"{v:.4g}" for v in (c.effect, c.low, c.high)), unit, c.ours, c.paper,
+                            "" if np.isnan(c.coverage) else f"{c.coverage:.1f}", c.judged])
 
 
 def _write_baseline_csv(path, baseline) -> None:
@@ -249,12 +251,21 @@ def _claims_lines(res, views, keys, verdicts, claim_keys, table, baseline, place
              f"program(s). In each variant a claim's verdict reads its effect's 99 % interval over that variant's {len(cfg.pose_numbers)} start "
              "poses (two-stage bootstrap: starts, then seeds; docs/metrics.md, where the effects, bands and the rule are defined); a claim "
              f"*holds* when it {' or '.join(HOLDS)}. With {len(cfg.pose_numbers)} starts an interval is wide, and 'inconclusive' is an honest "
-             "answer. Written by `aspjax-sweep`; per-variant effects and intervals in claims.csv, numbers in variants.csv.", "",
-             "| claim | " + " | ".join(VERDICTS) + " |", "|---|" + "---|" * len(VERDICTS)]
+             "answer; where the interval's coverage, measured for the variant's design (docs/metrics.md, \"Coverage, measured\"), is not within "
+             "2 points of 99 %, the verdict is `too few units` (the rule's own verdict in claims.csv). Written by `aspjax-sweep`; per-variant effects and intervals in claims.csv, numbers in variants.csv.", "",
+             "| claim | " + " | ".join(st.REPORTED_VERDICTS) + " |", "|---|" + "---|" * len(st.REPORTED_VERDICTS)]
+    coverage: dict = {}
+    for n, c in zip(names, res.configs):
+        measured = [x.coverage for x in verdicts[names.index(n)] if np.isfinite(x.coverage)]
+        if measured:
+            coverage.setdefault((f"{c.n_networks} network{'s' if c.n_networks > 1 else ''} x {len(c.pose_numbers)} starts x {c.seeds} seeds", measured[0]), []).append(n)
+    if coverage:
+        lines[-2:-2] = ["Coverage of the verdicts' 99 % intervals, measured for each variant's design (the lower of the two reductions'): "
+                        + "; ".join(f"{design}: {value:.1f} % ({len(ns)} variant{'s' if len(ns) > 1 else ''})" for (design, value), ns in coverage.items()) + ".", ""]
     for key in claim_keys:
         got = [table[(n, key)].verdict for n in names if (n, key) in table]
         lines.append(f"| {paper_text[key]} | " + " | ".join((f"**{sum(v == x for v in got)} of {len(got)}**" if x in HOLDS else str(sum(v == x for v in got)))
-                                                          for x in VERDICTS) + " |")
+                                                          for x in st.REPORTED_VERDICTS) + " |")
     extra = f"; {PLACEBO_SPLITS_STUDY} splits per variant" + ("; and the `none` rule's own verdicts at every rate" if varies_rule(keys) else "")
     lines += false_alarm_lines(placebo, paper_text, extra)
     if varies_rule(keys):
@@ -331,4 +342,4 @@ def _rule_lines(res, views, keys) -> list[str]:
     return lines
 
 
-__all__ = ["VERDICTS", "baseline_table", "study_files", "varied_keys", "varies_rule"]
+__all__ = ["baseline_table", "study_files", "varied_keys", "varies_rule"]

@@ -1,14 +1,14 @@
 # math: portable (XLA capped at AVX; aspjax.numerics)
 name: paper_starts
 start_poses: []
-random_starts: 60
+random_starts: 30
 rates:
 - 0.0
 - 0.001
 - 0.01
 - 0.1
 - 1.0
-seeds: 8
+seeds: 4
 duration: 300.0
 conditioned: sonar
 sensitivity: table1
@@ -32,6 +32,7 @@ train:
   steps: 4000
   learning_rate: 0.01
   tolerance: 0.05
+networks: 10
 world:
   arena: bay
   corridor_width: 0.9
