@@ -13,6 +13,7 @@ import yaml
 
 from aspjax.sweep import checkpoints, load_config, run
 from aspjax.reports.claims import VERDICTS, claims
+from aspjax.reports.statistics import REPORTED_VERDICTS
 from aspjax.commands.sweep import main as sweep_main
 from aspjax.sweep.config import from_dict
 from aspjax.commands.report import load_results
@@ -49,8 +50,9 @@ def test_smoke_end_to_end(tmp_path, capsys, smoke, read_csv):
     md = (out / "summary.md").read_text()
     table = md.split("## The paper's claims, point by point")[1].split("**False alarms")[0]
     shown = [line.split(" | ")[2].strip("*") for line in table.splitlines() if line.startswith("| ") and " | **" in line]
-    expected = [c.verdict for c in claims(load_results(out))]
-    assert len(expected) == 11 and set(expected) <= set(VERDICTS)
+    found = claims(load_results(out))
+    expected = [c.shown for c in found]
+    assert len(expected) == 11 and {c.verdict for c in found} <= set(REPORTED_VERDICTS) and {c.judged for c in found} <= set(VERDICTS)
     assert shown == expected
     assert "False alarms, measured" in md and "99% CI" in md
     # the report rewritten from trials.csv alone is the run's, byte for byte

@@ -47,6 +47,16 @@ class Placebo(NamedTuple):
     width: float  # of its 99 % interval (what the rule's power is limited by)
 
 
+def _wilson(hits: int, n: int) -> str:
+    """`` [low, high]`` in %, the Wilson 95 % interval of ``hits`` of ``n`` ('' for none)."""
+    from aspjax.reports.coverage import binomial_interval
+
+    if not n:
+        return ""
+    low, high = binomial_interval(hits, n)
+    return f" [{100 * low:.1f}, {100 * high:.1f}]"
+
+
 def false_alarm_lines(placebo: dict[str, list[Placebo]], papers: dict[str, str], extra: str = "") -> list[str]:
     """The placebo table printed under a claims table: per claim, how often each verdict came
     out by chance, the false-alarm rate, and the placebos' median interval width (the power
@@ -58,8 +68,9 @@ def false_alarm_lines(placebo: dict[str, list[Placebo]], papers: dict[str, str],
     lines = ["", f"**False alarms, measured**: each comparison claim judged again on placebos where nothing differs (rate-0 trials of each start "
                  f"dealt into the claim's arms by seed, in seed order and after random permutations within each start{extra}); "
                  f"any verdict that says something changed ('agrees', 'other size, same direction', 'opposite') is a false alarm. All claims: {alarms} of {total} "
-                 f"({f'{100 * alarms / total:.1f}%' if total else 'none measurable'}; "
-                 f"target: at most 5%). The median width of the placebos' intervals is what the rule's power is limited by: a true effect "
+                 f"({f'{100 * alarms / total:.1f}%' if total else 'none measurable'}{_wilson(alarms, total)}; "
+                 f"target: at most 5%). The splits re-deal the same rate-0 trials, so they are not independent checks: the binomial interval "
+                 "(Wilson, 95 %), which counts them as if they were, is narrower than the rate's true uncertainty. The median width of the placebos' intervals is what the rule's power is limited by: a true effect "
                  "smaller than about half of it reads 'no effect' or 'inconclusive'.", "",
              "| claim | placebos | " + " | ".join(VERDICTS) + " | false alarms | median interval width |", "|---|---|" + "---|" * len(VERDICTS) + "---|---|"]
     for key, got in placebo.items():
@@ -67,7 +78,7 @@ def false_alarm_lines(placebo: dict[str, list[Placebo]], papers: dict[str, str],
         share = lambda v: f"{100 * sum(p.verdict == v for p in got) / n:.0f}%" if n else "-"
         fa = sum(p.verdict in st.FALSE_ALARMS for p in got)
         widths = [p.width for p in got if np.isfinite(p.width)]
-        rate = f"**{100 * fa / n:.1f}%**" if n else "n/a (fewer seeds per start than the claim has arms)"
+        rate = f"**{100 * fa / n:.1f}%**{_wilson(fa, n)}" if n else "n/a (fewer seeds per start than the claim has arms)"
         lines.append(f"| {papers.get(key, key)} | {n} | " + " | ".join(share(v) for v in VERDICTS) + f" | {rate} | " + (f"{np.median(widths):.0f} |" if widths else "- |"))
     return lines
 
