@@ -8,17 +8,23 @@
 # (docs/regenerate.md).
 folders:
   # first: every claims report measures its design's coverage on sweeps/paper_starts
-  # (aspjax/reports/coverage.py), which measures its own
+  # (aspjax/reports/coverage.py; those folders say so with reads:), which measures its own
   paper_starts_pilot:
     - aspjax-sweep configs/paper_starts_pilot.yaml
   paper_starts:
     - aspjax-sweep configs/paper_starts.yaml
   paper:
-    - aspjax-sweep configs/paper.yaml
+    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
+    commands:
+      - aspjax-sweep configs/paper.yaml
   paper_corridor:
-    - aspjax-sweep configs/paper_corridor.yaml
+    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
+    commands:
+      - aspjax-sweep configs/paper_corridor.yaml
   paper_dynamic:
-    - aspjax-sweep configs/paper_dynamic.yaml
+    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
+    commands:
+      - aspjax-sweep configs/paper_dynamic.yaml
   paper_unpaired:
     - aspjax-sweep configs/paper_unpaired.yaml
   dissociation:
@@ -28,33 +34,49 @@ folders:
   bell_unpaired:
     - aspjax-sweep configs/bell_unpaired.yaml
   rules_calibration:
-    - aspjax-sweep configs/rules_calibration.yaml
-    - python -m aspjax.commands.calibrate sweeps/rules_calibration
+    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
+    commands:
+      - aspjax-sweep configs/rules_calibration.yaml
+      - python -m aspjax.commands.calibrate sweeps/rules_calibration
   rules:
-    - aspjax-sweep configs/rules.yaml
-    - >-
-      python -m aspjax.commands.contrast sweeps/rules asp@1 asp_touch_target@1 "asp table1_mirrored@0.3"
-      "asp table1_shuffled@1" ico@1 three_factor@0.3 rescorla_wagner_touch@1 rescorla_wagner_s@1
-      rescorla_wagner@0.03 hebbian@0.01 --metrics contact_time_s collisions path_length_m --out sweeps/rules/contrasts_vs_asp.md
-    - >-
-      python -m aspjax.commands.contrast sweeps/rules rescorla_wagner@0.03 rescorla_wagner_touch@1 rescorla_wagner_s@1
-      --metrics contact_time_s collisions path_length_m --out sweeps/rules/contrasts_gating.md
-    - >-
-      python -m aspjax.commands.contrast sweeps/rules rescorla_wagner_touch@1 rescorla_wagner_s@1
-      --metrics contact_time_s collisions path_length_m --out sweeps/rules/contrasts_s_mask.md
+    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
+    commands:
+      - aspjax-sweep configs/rules.yaml
+      - >-
+        python -m aspjax.commands.contrast sweeps/rules asp@1 asp_touch_target@1 "asp table1_mirrored@0.3"
+        "asp table1_shuffled@1" ico@1 three_factor@0.3 rescorla_wagner_touch@1 rescorla_wagner_s@1
+        rescorla_wagner@0.03 hebbian@0.01 --metrics contact_time_s collisions path_length_m --out sweeps/rules/contrasts_vs_asp.md
+      - >-
+        python -m aspjax.commands.contrast sweeps/rules rescorla_wagner@0.03 rescorla_wagner_touch@1 rescorla_wagner_s@1
+        --metrics contact_time_s collisions path_length_m --out sweeps/rules/contrasts_gating.md
+      - >-
+        python -m aspjax.commands.contrast sweeps/rules rescorla_wagner_touch@1 rescorla_wagner_s@1
+        --metrics contact_time_s collisions path_length_m --out sweeps/rules/contrasts_s_mask.md
   paradigms_robot:
-    - aspjax-sweep configs/paradigms_robot.yaml
+    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
+    commands:
+      - aspjax-sweep configs/paradigms_robot.yaml
   paradigms:
     reads: [paradigms_robot]  # configs/paradigms.yaml's robot: sweeps/paradigms_robot
     commands:
       - aspjax-paradigms configs/paradigms.yaml
   tune:
-    - aspjax-tune configs/tune_sensitivity.yaml
+    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
+    commands:
+      - aspjax-tune configs/tune_sensitivity.yaml
   tune_long:
-    - aspjax-tune configs/tune_sensitivity.yaml --generations 120 --out sweeps/tune_long
+    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
+    commands:
+      - aspjax-tune configs/tune_sensitivity.yaml --generations 120 --out sweeps/tune_long
   tune_no_distractors:
-    - aspjax-tune configs/tune_no_distractors.yaml
+    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
+    commands:
+      - aspjax-tune configs/tune_no_distractors.yaml
   tune_seed1:
-    - aspjax-tune configs/tune_seed1.yaml
+    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
+    commands:
+      - aspjax-tune configs/tune_seed1.yaml
   robustness:
-    - aspjax-sweep configs/robustness.yaml
+    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
+    commands:
+      - aspjax-sweep configs/robustness.yaml
