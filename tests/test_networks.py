@@ -246,7 +246,7 @@ def test_a_design_of_three_starts_gets_too_few_units(pilot_cells):
 
     three = measured_coverage(pilot_cells, Design(1, 3, 4), rate=1.0, experiments=150)
     assert not enough_units(three) and three.covered < 0.9, three
-    assert too_few_units(three) == f"too few units (coverage {100 * three.covered:.0f} %)"
+    assert too_few_units(100 * three.covered) == f"too few units (coverage {100 * three.covered:.0f} %)"
     low, high = three.interval()
     assert low < three.covered < high
 

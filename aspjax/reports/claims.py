@@ -44,7 +44,9 @@ class Claim(NamedTuple):
     @property
     def shown(self) -> str:
         """The verdict as a table prints it: ``too few units (coverage N %)`` where gated."""
-        return f"{st.TOO_FEW_UNITS} (coverage {self.coverage:.0f} %)" if self.verdict == st.TOO_FEW_UNITS else self.verdict
+        from aspjax.reports.coverage import too_few_units
+
+        return too_few_units(self.coverage) if self.verdict == st.TOO_FEW_UNITS else self.verdict
 
     @property
     def judged(self) -> str:

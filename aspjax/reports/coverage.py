@@ -25,19 +25,21 @@ import pathlib
 from typing import NamedTuple
 
 import numpy as np
+import scipy.stats
 
 from aspjax.reports import statistics as st
 from aspjax.reports.tables import crossing, unit_values
+
+def _reduction(a: np.ndarray) -> np.ndarray:
+    """A reduction claim's effect (``claims._reduction``; claims imports this module, not the reverse)."""
+    return 100.0 * (1.0 - a[..., 1] / a[..., 0])
+
 
 #: A verdict is printed only where its interval's measured coverage is within this many
 #: points of its stated level (issue 52); elsewhere the table says "too few units".
 COVERAGE_TOLERANCE = 2.0
 EXPERIMENTS = 400  # per design: a 99 % coverage's binomial standard error about 0.5 points
 RESAMPLES = 1000  # of each experiment's interval
-
-
-def _reduction(a: np.ndarray) -> np.ndarray:
-    return 100.0 * (1.0 - a[..., 1] / a[..., 0])
 
 
 class Design(NamedTuple):
@@ -69,28 +71,22 @@ class Coverage(NamedTuple):
         return binomial_interval(round(self.covered * self.experiments), self.experiments)
 
 
-def binomial_interval(hits: int, n: int, z: float = 1.959964) -> tuple[float, float]:
-    """The Wilson score interval of ``hits`` of ``n`` (Wilson 1927)."""
+def binomial_interval(hits: int, n: int) -> tuple[float, float]:
+    """The 95 % Wilson score interval of ``hits`` of ``n`` (Wilson 1927; ``scipy.stats.binomtest``)."""
     if n == 0:
         return (np.nan, np.nan)
-    p = hits / n
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return (max(0.0, centre - half), min(1.0, centre + half))
+    ci = scipy.stats.binomtest(int(hits), int(n)).proportion_ci(0.95, method="wilson")
+    return (float(ci.low), float(ci.high))
 
 
 def reference_cells(res, rates=(0.0, 0.01, 1.0)) -> dict[float, np.ndarray]:
     """rate -> (networks, starts) object array of each cell's collision counts (its seeds), of
     a run over networks (``res``)."""
-    n_net, n_start = crossing(res)
     out = {}
     for rate in rates:
-        values = unit_values(res, "collisions", rate)
-        grid = np.empty((n_net, n_start), object)
-        for i in range(n_net):
-            for j in range(n_start):
-                grid[i, j] = values[i * n_start + j]
-        out[rate] = grid
+        grid = np.empty(np.prod(crossing(res)), object)
+        grid[:] = unit_values(res, "collisions", rate)  # network-major cells
+        out[rate] = grid.reshape(crossing(res))
     return out
 
 
@@ -153,9 +149,9 @@ def enough_units(coverage: Coverage, tolerance: float = COVERAGE_TOLERANCE) -> b
     return abs(100.0 * (coverage.covered - coverage.level)) <= tolerance
 
 
-def too_few_units(coverage: Coverage) -> str:
-    """What a claims table says in place of a verdict whose interval's coverage is off."""
-    return f"too few units (coverage {100 * coverage.covered:.0f} %)"
+def too_few_units(coverage_pct: float) -> str:
+    """What a claims table says in place of a verdict whose interval's coverage (in %) is off."""
+    return f"{st.TOO_FEW_UNITS} (coverage {coverage_pct:.0f} %)"
 
 
 def coverage_lines(reference: dict[float, np.ndarray], designs: list[tuple[str, Design]], rates=(0.01, 1.0), method: str = "resampling",
@@ -172,7 +168,7 @@ def coverage_lines(reference: dict[float, np.ndarray], designs: list[tuple[str, 
         got = [measured_coverage(reference, design, rate, method=method, experiments=experiments) for rate in rates]
         cells = [f"{100 * c.covered:.1f} % [{100 * c.interval()[0]:.1f}, {100 * c.interval()[1]:.1f}]" for c in got]
         ok = all(enough_units(c) for c in got)
-        lines.append(f"| {name} | {design} | " + " | ".join(cells) + f" | {'printed' if ok else too_few_units(min(got, key=lambda c: c.covered))} |")
+        lines.append(f"| {name} | {design} | " + " | ".join(cells) + f" | {'printed' if ok else too_few_units(100 * min(c.covered for c in got))} |")
     return lines
 
 
