@@ -14,11 +14,15 @@
 # 20 points wide for the AR-0.01 and AR-1 reductions. The fewest trials that meet it: 10
 # networks x 30 starts x 2 seeds (widths 4.9 / 4.2 points); the second criterion of the
 # one-network design (a placebo deals a unit's rate-0 seeds into a reduction's two arms, at
-# least 2 seeds an arm) makes it 4 seeds (widths 4.6 / 3.8 points).
+# least 2 seeds an arm) makes it 4 seeds (widths 4.6 / 3.8 points). `placebo_seeds: 12`
+# adds 12 fresh rate-0 runs per unit for the placebo alone (aspjax/reports/placebo.py): 16
+# rate-0 seeds a unit, so 4 independent replications of a two-arm claim (2 seeds per unit
+# and arm), 2 of a four-arm one, 1 of a five-arm one; the design's own trials stay as they were.
 start_poses: []
 random_starts: 30
 rates: [0.0, 0.001, 0.01, 0.1, 1.0]
 seeds: 4
+placebo_seeds: 12
 duration: 300.0        # s: 9375 control steps of 32 ms
 sensitivity: table1    # the paper's Table 1
 clamp: true            # Eq. 9

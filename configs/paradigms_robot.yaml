@@ -5,17 +5,20 @@
 # pre-exposure; the test: every sonar's degree of association; control: no sonar in the
 # first 150 s, and no touch to the rule either). ASP and the touch-gated delta rule (the
 # rule of the battery that shows blocking), each at its calibrated rate
-# (sweeps/rules_calibration: 1 for both), on the rules study's held-out bay from 60 seeded
-# random starts (the independent units) x 2 seeds x 300 s. Chosen before it was run.
+# (sweeps/rules_calibration: 1 for both), on the rules study's held-out bay from 5 reflex
+# networks (training seeds 0-4) crossed with 20 seeded random starts (the independent
+# units) x 1 seed x 300 s, the studies' design (configs/robustness.yaml, sized by
+# `python configs/power_starts.py --studies`, issue 52). Chosen before it was run.
 # aspjax-sweep configs/paradigms_robot.yaml, then aspjax-paradigms configs/paradigms.yaml
 # puts its effects into sweeps/paradigms/paradigms.md.
 start_poses: []
-random_starts: 60
+random_starts: 20
 rates: [1.0]
-seeds: 2
+seeds: 1
 duration: 300.0
 sensitivity: table1
 train: {hidden: 10, seed: 0, steps: 4000}
+networks: 5
 world: {arena: bay, corridor_width: 0.9, dead_end_depth: 0.3, slip_noise: 0.1, sonar_noise: 0.1}
 base_seed: 0
 chunk_seconds: 60.0

@@ -25,6 +25,15 @@ drawn (network, start) cell with n of its seeds (without replacement), and compu
 99 % pigeonhole interval (2,000 resamples) of both reductions; 50 experiments per design.
 
     python configs/power_starts.py --crossed  # ~5 min on a 2-core machine
+
+For the studies (``--studies``: configs/robustness.yaml, rules.yaml, paradigms_robot.yaml),
+designs of at least 5 networks x 20 starts, each variant its own design: the same width
+target on the pilot, and the 99 % interval's coverage measured for the design on
+``sweeps/paper_starts`` (aspjax/reports/coverage.py, resampling, 400 experiments), which
+must lie within 2 points of 99 % for a verdict to be printed. The cheapest design that
+meets both is the studies' design.
+
+    python configs/power_starts.py --studies  # ~3 min on a 2-core machine
 """
 
 from __future__ import annotations
@@ -117,9 +126,31 @@ def main_crossed() -> int:
     return 0
 
 
+STUDY_DESIGNS = ((5, 20, 1), (5, 12, 2), (5, 20, 2), (5, 30, 1), (8, 20, 1), (10, 20, 1))
+
+
+def main_studies() -> int:
+    from aspjax.reports import coverage as cov
+
+    pool, _ = crossed_pool(ROOT / "sweeps" / "paper_starts_pilot")
+    reference = cov.read_reference(ROOT / "sweeps" / "paper_starts")
+    rng = np.random.default_rng(0)
+    print("| networks | starts | seeds | trials per variant (x 5 ARs) | AR 0.01 / AR 1 width | AR 0.01 / AR 1 coverage | meets both |")
+    print("|---|---|---|---|---|---|---|")
+    for networks, starts, n in STUDY_DESIGNS:
+        w = crossed_widths(pool, networks, starts, n, rng)
+        c = [cov.measured_coverage(reference, cov.Design(networks, starts, n), rate) for rate in (0.01, 1.0)]
+        ok = max(w.values()) <= TARGET and all(cov.enough_units(x) for x in c)
+        print(f"| {networks} | {starts} | {n} | {networks * starts * n * 5:,} | {w[0.01]:.1f} / {w[1.0]:.1f} | "
+              f"{100 * c[0].covered:.1f} / {100 * c[1].covered:.1f} % | {'yes' if ok else 'no'} |", flush=True)
+    return 0
+
+
 def main() -> int:
     if "--crossed" in sys.argv[1:]:
         return main_crossed()
+    if "--studies" in sys.argv[1:]:
+        return main_studies()
     pilots = {"paper sweep (3 starts)": pilot_pool(ROOT / "sweeps" / "paper"),
               "robustness bay, kinematic (18 starts)": pilot_pool(ROOT / "sweeps" / "robustness", PILOT)}
     for name, pool in pilots.items():

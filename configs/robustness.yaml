@@ -1,16 +1,30 @@
 # Which of the paper's claims survive the details it leaves open (issue 12, docs/modelling.md).
-# The paper's sweep (5 ARs x 30 seeds x 300 s) from three seeded random starts per geometry,
-# over the arena family (layout x corridor width x dead-end depth) under each drive
-# (kinematic and dynamic, docs/modelling.md) and, on the default corridor, one other
-# unknown at a time. One compiled program per drive and bumper setting (four in all).
+# The paper's 5 ARs x 300 s, per geometry from 5 reflex networks (training seeds 0-4, each
+# trained as `train:` says; a variant's `train.hidden` trains its own five) crossed with
+# 20 seeded random starts x 1 seed, over the arena family (layout x corridor width x
+# dead-end depth) under each drive (kinematic and dynamic, docs/modelling.md) and, on the
+# default corridor, one other unknown at a time. One compiled program per drive and bumper
+# setting (four in all).
+#
+# Sized before it ran (issue 52), by `python configs/power_starts.py --studies`: the fewest
+# trials per variant whose median 99 % pigeonhole interval is at most 20 points wide for
+# the AR-0.01 and AR-1 reductions on the pilot (sweeps/paper_starts_pilot) AND whose 99 %
+# interval's coverage, measured for the design on sweeps/paper_starts, lies within 2 points
+# of 99 %: 5 networks x 20 starts x 1 seed (widths 7.7 / 6.5 points; coverage 99.5 / 98.5 %),
+# the budget spent on units rather than on seeds (the design before: 1 network x 3 starts x
+# 30 seeds, coverage 68 %). `placebo_seeds: 3` adds 3 fresh rate-0 runs per unit, so that
+# each variant has one independent placebo replication of every two-arm claim with 2 seeds
+# per unit and arm (aspjax/reports/placebo.py).
 start_poses: []
-random_starts: 3
+random_starts: 20
 rates: [0.0, 0.001, 0.01, 0.1, 1.0]
-seeds: 30
+seeds: 1
+placebo_seeds: 3
 duration: 300.0
 sensitivity: table1
 clamp: true
 train: {hidden: 10, seed: 0, steps: 4000}
+networks: 5
 world: {arena: corridor, slip_noise: 0.1, sonar_noise: 0.1}
 base_seed: 0
 chunk_seconds: 60.0

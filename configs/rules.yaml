@@ -4,18 +4,23 @@
 # (the two below it, it, the one above; shifted down at the grid's top edge, 1), from
 # sweeps/rules_calibration/calibration.csv, where each rule's rate was chosen on the
 # tune's training layouts by the tune's per-metre fitness. Compared on the held-out bay
-# (the paper sweep's arena, 0.9 m wide, 0.3 m dead ends), never calibrated on, from 60
-# seeded random starts (the independent units) x 2 seeds x 300 s. The oracle is a degree
-# of association, not a learning rate: its grid is the degrees 0 ... 1. Chosen before the
-# comparison was run.
+# (the paper sweep's arena, 0.9 m wide, 0.3 m dead ends), never calibrated on, from 5
+# reflex networks (training seeds 0-4) crossed with 20 seeded random starts (the
+# independent units) x 1 seed x 300 s: the studies' design of configs/robustness.yaml, sized
+# by `python configs/power_starts.py --studies` (issue 52; the contest issue remakes it at
+# its own design), with 3 fresh rate-0 runs per unit for the placebo. The oracle is a
+# degree of association, not a learning rate: its grid is the degrees 0 ... 1. Chosen
+# before the comparison was run.
 start_poses: []
-random_starts: 60
+random_starts: 20
 rates: [0.0, 0.03, 0.1, 0.3, 1.0]
-seeds: 2
+seeds: 1
+placebo_seeds: 3
 duration: 300.0
 sensitivity: table1
 clamp: true
 train: {hidden: 10, seed: 0, steps: 4000}
+networks: 5
 world: {arena: bay, corridor_width: 0.9, dead_end_depth: 0.3, slip_noise: 0.1, sonar_noise: 0.1}
 base_seed: 0
 chunk_seconds: 60.0

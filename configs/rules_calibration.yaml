@@ -1,9 +1,11 @@
 # Each rule's rate, calibrated before the rules are compared (docs/rules.md), on the tune's
 # training layouts only (the corridor and horseshoe geometries of configs/tune_sensitivity.yaml;
 # never the bay, where the rules are compared): every rule and ablation at 13 rates of a
-# half-decade log grid from 1e-6 to 1 (and rate 0, the reflex), 10 seeded random starts x
-# 1 seed x 60 s per layout (the tune's training trials' length; starts, the independent
-# units, rather than seeds). Scored by the tune's per-metre fitness, stated before any run:
+# half-decade log grid from 1e-6 to 1 (and rate 0, the reflex), 3 reflex networks
+# (training seeds 0-2, crossed with everything else) x 10 seeded random starts x 1 seed x
+# 60 s per layout (the tune's training trials' length; networks and starts, the
+# independent units, rather than seeds; issue 52 asks for >= 3 networks here, the contest
+# issue remakes the calibration at its own design). Scored by the tune's per-metre fitness, stated before any run:
 # (collisions + 1 x contact s) per metre driven, lower is better; the chosen rate is each
 # rule's best positive rate (python -m aspjax.commands.calibrate sweeps/rules_calibration).
 # The set-up is the rules comparison's (configs/rules.yaml): no distractors, noise 0.1.
@@ -34,6 +36,7 @@ train:
   hidden: 10
   seed: 0
   steps: 4000
+networks: 3
 world:
   arena: corridor
   slip_noise: 0.1

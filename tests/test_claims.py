@@ -1,6 +1,8 @@
 """The paper's claims judged on made-up trials: each verdict follows the interval of the
 claim's effect over the start poses (aspjax/reports/claims.py, docs/metrics.md)."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -27,16 +29,19 @@ AGREEING = {
 }
 
 
-def made_up(noise=0.01, **changes) -> Results:
-    """The AGREEING sweep with some metrics replaced by ``changes``, as a run's Results."""
+def made_up(noise=0.01, cfg=CFG, **changes) -> Results:
+    """The AGREEING sweep with some metrics replaced by ``changes``, as a run's Results (with
+    ``cfg.placebo_seeds`` fresh rate-0 trials after the design's own)."""
     values = dict(AGREEING, **changes)
-    grid = [(p, r, s) for p in POSES for r in RATES for s in range(CFG.seeds)]
+    grid = [(p, r, s) for p in cfg.pose_numbers for r in cfg.rates for s in range(cfg.seeds)]
+    fresh = [(p, 0.0, s) for p in cfg.pose_numbers for s in range(cfg.seeds, cfg.seeds + cfg.placebo_seeds)]
+    jitter = 1.0 + noise * np.concatenate([np.random.default_rng(0).standard_normal(len(grid)), np.random.default_rng(1).standard_normal(len(fresh))])
+    grid += fresh
     pose, rate, seed = (np.array(v) for v in zip(*grid))
-    jitter = 1.0 + noise * np.random.default_rng(0).standard_normal(len(grid))
     metrics = {m: np.array([values[m](r, p) if m in values else 1.0 for p, r, _ in grid]) * (jitter if m in values and m != "trapped" else 1.0)
                for m in METRIC_COLUMNS}
     ids = Identities(pose.astype(np.int32), rate.astype(np.float32), seed.astype(np.int32), np.zeros(len(grid), np.int32))
-    return Results(CFG, [CFG.name], [CFG], ids, metrics, {}, np.zeros(len(grid), bool), -np.ones(len(grid), np.int64), {}, [None], None)
+    return Results(cfg, [cfg.name], [cfg], ids, metrics, {}, np.zeros(len(grid), bool), -np.ones(len(grid), np.int64), {}, [None], None)
 
 
 def verdicts(res) -> dict[str, str]:
@@ -116,12 +121,25 @@ def test_start_position_verdicts(spread_at, want):
     assert found["starts_close"] == want
 
 
-def test_placebo_of_a_made_up_sweep_rarely_raises_an_alarm():
-    """Rate-0 trials against rate-0 trials, split by seed parity and at random (40 splits,
-    two reductions): at most 5 % of the verdicts say that something changed."""
-    placebo = placebo_verdicts(made_up(noise=0.2), splits=40)
-    assert set(placebo) >= {"reduction_ar0.01", "reduction_ar1", "ar0.001_worse", "area_doubled", "dead_end_turning"}
+def test_placebo_replications_are_independent_with_two_seeds_per_arm_and_rarely_alarm():
+    """Rate-0 trials against rate-0 trials: each replication takes a block of its own, 2 seeds
+    of every start per arm, from the design's 8 rate-0 seeds and 152 fresh ones (placebo_seeds),
+    so a two-arm claim has 160 // 4 = 40 replications and the five-arm turning claim 16; with
+    20 starts at most 5 % of the two reductions' 80 verdicts say that something changed. The
+    design's own tables never see the fresh trials."""
+    design = SweepConfig(start_poses=(), random_starts=20, seeds=8)
+    cfg = dataclasses.replace(design, placebo_seeds=152)
+    res = made_up(noise=0.2, cfg=cfg).design()
+    assert len(res.ids) == len(made_up(noise=0.2, cfg=design).ids) and (res.ids.seed < 8).all() and len(res.rate_zero.ids) == 20 * 160
+    assert [c.judged for c in claims(res)] == [c.judged for c in claims(made_up(noise=0.2, cfg=design))]
+    placebo = placebo_verdicts(res, splits=50)
+    assert len(placebo["reduction_ar1"]) == 40 and len(placebo["dead_end_turning"]) == 16 and len(placebo["ar0.001_worse"]) == 20
     got = placebo["reduction_ar0.01"] + placebo["reduction_ar1"]
-    assert len(got) == 80
     alarms = sum(p.verdict in st.FALSE_ALARMS for p in got)
     assert alarms <= 4, [p.verdict for p in got]
+    assert len(placebo_verdicts(made_up(noise=0.2).design())["reduction_ar1"]) == 2  # 8 seeds: two blocks of 2 x 2
+
+
+def test_placebo_seeds_need_rate_zero():
+    with pytest.raises(ValueError, match="placebo_seeds"):
+        SweepConfig(rates=(0.5, 1.0), placebo_seeds=4)

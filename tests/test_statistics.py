@@ -128,7 +128,8 @@ def test_the_verdict_rule_rarely_reports_an_effect_where_there_is_none(units, se
 def test_placebo_verdicts_of_a_committed_sweep_have_the_claims_shape(root):
     placebo = placebo_verdicts(load_results(root / "sweeps" / "paper"), splits=10)
     rates = placebo_summary(placebo)
-    assert len(rates) == 10 and all(len(got) == 10 for got in placebo.values())
+    # 30 rate-0 seeds per start: 7 replications of a two-arm claim, 3 of a four- or five-arm one
+    assert len(rates) == 10 and sorted({len(got) for got in placebo.values()}) == [3, 7]
     assert all(0.0 <= r <= 1.0 for r in rates.values())
 
 

@@ -117,7 +117,9 @@ def test_bad_variants_are_one_line_errors(tmp_path, capsys, variants, words):
 def test_the_study_config_declares_at_least_24_variants_per_drive_in_five_programs():
     config = load_config(ROOT / "configs" / "robustness.yaml")
     named = variant_configs(config)
-    assert config.n_trials == 450
+    # issue 52: >= 5 networks x >= 20 starts a variant (5 ARs x 1 seed, + 3 placebo seeds at rate 0)
+    assert config.n_networks >= 5 and len(config.pose_numbers) >= 20
+    assert config.n_trials == 5 * 20 * (5 * 1 + 3)
     assert {c.world.arena for _, c in named} == set(LAYOUTS)
     by_drive = {d: [c for _, c in named if c.world.drive == d] for d in ("kinematic", "dynamic")}
     assert len(by_drive["kinematic"]) >= 24 and len(by_drive["dynamic"]) >= 18

@@ -137,7 +137,9 @@ def _announce(config, planned, n_dev: int, needed: int, available: int, out: pat
     layout = f"{n_dev} device(s) x blocks of {block} trials"
     padded = padded_trials(sizes[0], n_dev, block)
     layout += f", {n_waves} waves" if n_waves > len(groups) else f" ({padded - sizes[0]} of them padding)" if len(groups) == 1 and padded > sizes[0] else ""
-    shape = (f"{len(names)} variants x " if len(names) > 1 else "") + f"{len(config.pose_numbers)} start poses x {len(config.rates)} rates x {config.seeds} seeds"
+    shape = ((f"{len(names)} variants x " if len(names) > 1 else "") + (f"{config.n_networks} networks x " if config.networks is not None else "")
+             + f"{len(config.pose_numbers)} start poses x {len(config.rates)} rates x {config.seeds} seeds"
+             + (f", + {config.placebo_seeds} placebo seeds at rate 0" if config.placebo_seeds else ""))
     print(f"aspjax-sweep: {n_all:,} trials ({shape}), {config.duration:g} s each, {n_all * config.total_steps:.3g} env-steps, "
           f"in {len(groups)} compiled program(s) on {layout}; memory about {needed / 2**30:.1f} GiB of {available / 2**30:.1f} GiB "
           f"available; in {out}{' (resuming)' if resume else ''}", file=sys.stderr)

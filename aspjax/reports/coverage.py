@@ -119,13 +119,23 @@ def measured_coverage(reference: dict[float, np.ndarray], design: Design, rate: 
     """The coverage of the ``level`` interval of the AR-``rate`` reduction against AR 0 for
     ``design``, measured on ``reference`` (:func:`reference_cells` or
     :func:`read_reference`) by ``method`` (the module's doc)."""
-    base, at = reference[0.0], reference[rate]
-    truth = float(_reduction(np.array([np.concatenate(list(base.ravel())).mean(), np.concatenate(list(at.ravel())).mean()])))
-    n_net, n_start = base.shape
+    return grid_coverage([reference[0.0], reference[rate]], _reduction, design, level, method, experiments,
+                         seed=(seed, int(rate * 1e6)), rate=rate)
+
+
+def grid_coverage(grids: list[np.ndarray], effect, design: Design, level: float = st.VERDICT_CONFIDENCE, method: str = "resampling",
+                  experiments: int = EXPERIMENTS, seed: tuple[int, ...] = (0,), rate: float = np.nan) -> Coverage:
+    """The coverage of the ``level`` interval of ``effect`` (of the arms' pooled means: (B,
+    arms) -> (B,)) for ``design``, measured on ``grids``: one (networks, starts) object array
+    of each cell's values per arm, the cells aligned, by ``method`` (the module's doc). The
+    truth is ``effect`` of the grids' own pooled means. ``seed``: the draws' (first, then
+    after the design's sizes)."""
+    truth = float(effect(np.array([[np.concatenate(list(g.ravel())).mean() for g in grids]]))[0])
+    n_net, n_start = grids[0].shape
     replace = method == "resampling"
     if not replace and (design.networks > n_net or design.starts > n_start):
         raise ValueError(f"subsampling needs a design within the reference's {n_net} networks x {n_start} starts, got {design}")
-    rng = np.random.default_rng([seed, design.networks, design.starts, design.seeds, int(rate * 1e6), int(level * 1e4), replace])
+    rng = np.random.default_rng([seed[0], design.networks, design.starts, design.seeds, *seed[1:], int(level * 1e4), replace])
     hits = 0
     for _ in range(experiments):
         nets = rng.choice(n_net, design.networks, replace=replace)
@@ -136,9 +146,10 @@ def measured_coverage(reference: dict[float, np.ndarray], design: Design, rate: 
             picks = rng.choice(own, design.seeds, replace=False) if design.seeds <= own else rng.integers(0, own, design.seeds)
             return cell[picks]
 
-        arms = [[draw(grid[i, j]) for i in nets for j in starts] for grid in (base, at)]
+        arms = [[draw(grid[i, j]) for i in nets for j in starts] for grid in grids]
         crossed = (design.networks, design.starts) if design.networks > 1 else None
-        _, lo, hi = st.cluster_bootstrap(arms, _reduction, rng, n_resamples=RESAMPLES, level=level, crossed=crossed)
+        with np.errstate(all="ignore"):
+            _, lo, hi = st.cluster_bootstrap(arms, effect, rng, n_resamples=RESAMPLES, level=level, crossed=crossed)
         hits += bool(lo <= truth <= hi)
     return Coverage(design, level, rate, method, hits / experiments, experiments)
 
@@ -188,6 +199,26 @@ def reference_folder() -> pathlib.Path | None:
     return None
 
 
+def reference_coverage(design: Design, rates=(0.01, 1.0)) -> Coverage | None:
+    """The lowest measured coverage, over the reductions at ``rates``, of the verdicts' 99 %
+    interval for ``design``, measured on :func:`reference_folder` by resampling (None: no
+    reference); kept per (reference, design) for the process."""
+    folder = reference_folder()
+    if folder is None:
+        return None
+    key = ("reference", str(folder), (folder / "trials.csv").stat().st_mtime_ns)
+    return _kept(key, design, rates, lambda: read_reference(folder))
+
+
+def _kept(key, design: Design, rates, cells) -> Coverage:
+    if (key, design, rates) not in _MEASURED:
+        if key not in _MEASURED:
+            _MEASURED[key] = cells()
+        got = [measured_coverage(_MEASURED[key], design, rate) for rate in rates]
+        _MEASURED[(key, design, rates)] = min(got, key=lambda c: c.covered)
+    return _MEASURED[(key, design, rates)]
+
+
 def design_coverage(res, rates=(0.01, 1.0)) -> Coverage | None:
     """The lowest measured coverage, over the reductions at ``rates``, of the verdicts' 99 %
     interval for the design of ``res`` (one variant): measured on ``res`` itself by
@@ -197,18 +228,6 @@ def design_coverage(res, rates=(0.01, 1.0)) -> Coverage | None:
     rates = tuple(r for r in rates if r in res.config.rates and 0.0 in res.config.rates)
     if not rates:
         return None
-    own = res.config.network_seeds is not None and res.config.n_networks > 1
-    folder = None if own else reference_folder()
-    if own:
-        key = ("own", res.config.statistics_key(), len(res.ids))
-    elif folder is not None:
-        key = ("reference", str(folder), (folder / "trials.csv").stat().st_mtime_ns)
-    else:
-        return None
-    design = Design.of(res)
-    if (key, design, rates) not in _MEASURED:
-        if key not in _MEASURED:
-            _MEASURED[key] = reference_cells(res) if own else read_reference(folder)
-        got = [measured_coverage(_MEASURED[key], design, rate) for rate in rates]
-        _MEASURED[(key, design, rates)] = min(got, key=lambda c: c.covered)
-    return _MEASURED[(key, design, rates)]
+    if res.config.network_seeds is None or res.config.n_networks == 1:
+        return reference_coverage(Design.of(res), rates)
+    return _kept(("own", res.config.statistics_key(), len(res.ids)), Design.of(res), rates, lambda: reference_cells(res, (0.0, *rates)))

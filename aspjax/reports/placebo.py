@@ -1,6 +1,7 @@
 """The false-alarm rate of the verdict rule, measured (docs/metrics.md, "The false-alarm
 rate"): every comparison claim judged again on placebos, the rate-0 trials of each unit
-dealt into the claim's arms, where nothing differs but chance. The placebos read the
+dealt into the claim's arms, where nothing differs but chance, each replication from
+trials of its own. The placebos read the
 rule's verdict itself (:attr:`aspjax.reports.claims.Claim.judged`), before the design's
 coverage gates what a table prints."""
 
@@ -14,28 +15,33 @@ from aspjax.reports import statistics as st
 from aspjax.reports.claims import VERDICTS, comparisons, judge
 from aspjax.reports.tables import crossing, unit_values
 
-PLACEBO_SPLITS = 50  # placebo splits of a sweep's rate-0 trials per claim (a study: PLACEBO_SPLITS_STUDY per variant)
+PLACEBO_SPLITS = 50  # at most this many placebo replications per claim of a sweep (a study: PLACEBO_SPLITS_STUDY per variant)
 PLACEBO_SPLITS_STUDY = 10
+#: Seeds per unit in each placebo arm: at least 2, so that the seeds drawn within a unit are
+#: not one trial repeated (with 1, a 99 % interval excluded 0 in 2-3.5 % of splits, issue 52).
+PLACEBO_ARM_SEEDS = 2
 
 
 def placebo_verdicts(res, splits: int = PLACEBO_SPLITS) -> dict[str, list["Placebo"]]:
-    """Claim key -> its verdicts (and interval widths) on ``splits`` placebo comparisons: the rate-0 trials of
-    each start dealt into the claim's arms, in seed order (by seed parity for two arms),
-    then after random permutations within each start (docs/metrics.md)."""
+    """Claim key -> its verdicts (and interval widths) on independent placebo replications.
+    A replication of a claim with A arms takes its own block of 2A rate-0 seeds of every unit
+    (seeds 2Ar .. 2A(r + 1) - 1; the design's own rate-0 trials, then the fresh ones of
+    ``placebo_seeds``), dealt into the arms by seed parity, :data:`PLACEBO_ARM_SEEDS` each, so
+    no trial serves two replications of a claim: as many replications as every unit's rate-0
+    seeds fill, at most ``splits`` (docs/metrics.md, "The false-alarm rate")."""
     cfg = res.config
     name = cfg.statistics_key()
     if 0.0 not in cfg.rates:
         return {}
+    pool = res.rate_zero if res.rate_zero is not None else res
     rate0 = {}
     out = {}
     for spec in comparisons(cfg):
-        units = rate0.setdefault(spec.metric, unit_values(res, spec.metric, 0.0))
+        units = rate0.setdefault(spec.metric, unit_values(pool, spec.metric, 0.0))
+        block = PLACEBO_ARM_SEEDS * len(spec.rates)
         got = []
-        for i in range(splits):
-            perm = None if i == 0 else st.stream(cfg.base_seed, name, spec.key, "placebo split", i)
-            arms = st.placebo_arms(units, len(spec.rates), perm)
-            if any(len(u) == 0 for arm in arms for u in arm):
-                break
+        for i in range(min(splits, min(len(u) for u in units) // block)):
+            arms = st.placebo_arms([u[i * block:(i + 1) * block] for u in units], len(spec.rates))
             _, lo, hi, verdict = judge(spec, arms, st.stream(cfg.base_seed, name, spec.key, "placebo", i), st.PLACEBO_RESAMPLES, crossed=crossing(res))
             got.append(Placebo(verdict, hi - lo))
         out[spec.key] = got
@@ -65,12 +71,14 @@ def false_alarm_lines(placebo: dict[str, list[Placebo]], papers: dict[str, str],
         return []
     total = sum(len(v) for v in placebo.values())
     alarms = sum(p.verdict in st.FALSE_ALARMS for got in placebo.values() for p in got)
-    lines = ["", f"**False alarms, measured**: each comparison claim judged again on placebos where nothing differs (rate-0 trials of each start "
-                 f"dealt into the claim's arms by seed, in seed order and after random permutations within each start{extra}); "
-                 f"any verdict that says something changed ('agrees', 'other size, same direction', 'opposite') is a false alarm. All claims: {alarms} of {total} "
-                 f"({f'{100 * alarms / total:.1f}%' if total else 'none measurable'}{_wilson(alarms, total)}; "
-                 f"target: at most 5%). The splits re-deal the same rate-0 trials, so they are not independent checks: the binomial interval "
-                 "(Wilson, 95 %), which counts them as if they were, is narrower than the rate's true uncertainty. The median width of the placebos' intervals is what the rule's power is limited by: a true effect "
+    lines = ["", f"**False alarms, measured**: each comparison claim judged again on placebos where nothing differs: independent replications, "
+                 f"each from rate-0 trials of its own ({PLACEBO_ARM_SEEDS} seeds of every unit per arm, dealt by seed parity; the design's own rate-0 "
+                 f"trials, then the fresh ones of `placebo_seeds`{extra}); any verdict that says something changed ('agrees', 'other size, same "
+                 f"direction', 'opposite') is a false alarm. All claims: {alarms} of {total} "
+                 f"({f'{100 * alarms / total:.1f}%' if total else 'none measurable'}{_wilson(alarms, total)}; target: at most 5%). "
+                 "A claim's replications share no trial, only the units (networks and starts), so its rate's binomial interval (Wilson, 95 %) "
+                 "is its own; the claims of one replication share trials, so the interval of the count over all claims is narrower than its "
+                 "true uncertainty. The median width of the placebos' intervals is what the rule's power is limited by: a true effect "
                  "smaller than about half of it reads 'no effect' or 'inconclusive'.", "",
              "| claim | placebos | " + " | ".join(VERDICTS) + " | false alarms | median interval width |", "|---|---|" + "---|" * len(VERDICTS) + "---|---|"]
     for key, got in placebo.items():
@@ -78,7 +86,7 @@ def false_alarm_lines(placebo: dict[str, list[Placebo]], papers: dict[str, str],
         share = lambda v: f"{100 * sum(p.verdict == v for p in got) / n:.0f}%" if n else "-"
         fa = sum(p.verdict in st.FALSE_ALARMS for p in got)
         widths = [p.width for p in got if np.isfinite(p.width)]
-        rate = f"**{100 * fa / n:.1f}%**{_wilson(fa, n)}" if n else "n/a (fewer seeds per start than the claim has arms)"
+        rate = f"**{100 * fa / n:.1f}%**{_wilson(fa, n)}" if n else f"n/a (fewer than {PLACEBO_ARM_SEEDS} rate-0 seeds per unit and arm)"
         lines.append(f"| {papers.get(key, key)} | {n} | " + " | ".join(share(v) for v in VERDICTS) + f" | {rate} | " + (f"{np.median(widths):.0f} |" if widths else "- |"))
     return lines
 

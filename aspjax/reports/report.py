@@ -203,8 +203,9 @@ def write_outputs(out: pathlib.Path, res, trials_csv: bool = True) -> list[pathl
     claims.*). Every table reads the metrics as trials.csv holds them. (``resolved.yaml``
     is written by the CLI when the run starts.)"""
     out.mkdir(parents=True, exist_ok=True)
-    files = {"trials.csv": lambda p: tables.write_trials_csv(p, res)} if trials_csv else {}
-    res = as_written(res)
+    every = res  # trials.csv holds every trial, the placebo's fresh ones included
+    files = {"trials.csv": lambda p: tables.write_trials_csv(p, every)} if trials_csv else {}
+    res = as_written(res).design()
     if len(res.names) == 1:
         files.update(sweep_files(res.variant(0), res.config.name))
     if res.is_study:

@@ -327,16 +327,15 @@ def bound_verdict(low: float, high: float, bound: float) -> str:
     return AGREES if high <= bound else OPPOSITE if low > bound else INCONCLUSIVE
 
 
-def placebo_arms(units: Sequence[np.ndarray], n_arms: int, rng: np.random.Generator | None) -> list[list[np.ndarray]]:
+def placebo_arms(units: Sequence[np.ndarray], n_arms: int) -> list[list[np.ndarray]]:
     """Rate-0 trials dealt into ``n_arms`` placebo arms, unit by unit: each unit's trials
-    (in seed order) go to the arms in turn, by seed parity for two arms; with ``rng`` after
-    a random permutation within the unit. Nothing differs between the arms but chance."""
+    (in seed order) go to the arms in turn, by seed parity for two arms. Nothing differs
+    between the arms but chance."""
     out = [[] for _ in range(n_arms)]
     for values in units:
         values = np.asarray(values)
-        order = rng.permutation(len(values)) if rng is not None else np.arange(len(values))
         for a in range(n_arms):
-            out[a].append(values[order][a::n_arms])
+            out[a].append(values[a::n_arms])
     return out
 
 

@@ -109,8 +109,8 @@ def study_files(res) -> dict:
 
 
 def study_placebo(res, views, keys, verdicts) -> dict[str, list[Placebo]]:
-    """Claim key -> its verdicts on the study's placebos: every variant's rate-0 trials
-    dealt into the claim's arms (``PLACEBO_SPLITS_STUDY`` splits per variant) and, in a
+    """Claim key -> its verdicts on the study's placebos: every variant's independent
+    replications (at most ``PLACEBO_SPLITS_STUDY``; :func:`placebo_verdicts`) and, in a
     study of rules, the ``none`` rule's own verdicts (other trial keys, the same network)."""
     out: dict[str, list[Placebo]] = {}
     for view in views:
@@ -266,7 +266,7 @@ def _claims_lines(res, views, keys, verdicts, claim_keys, table, baseline, place
         got = [table[(n, key)].verdict for n in names if (n, key) in table]
         lines.append(f"| {paper_text[key]} | " + " | ".join((f"**{sum(v == x for v in got)} of {len(got)}**" if x in HOLDS else str(sum(v == x for v in got)))
                                                           for x in st.REPORTED_VERDICTS) + " |")
-    extra = f"; {PLACEBO_SPLITS_STUDY} splits per variant" + ("; and the `none` rule's own verdicts at every rate" if varies_rule(keys) else "")
+    extra = f"; at most {PLACEBO_SPLITS_STUDY} replications per variant" + ("; and the `none` rule's own verdicts at every rate" if varies_rule(keys) else "")
     lines += false_alarm_lines(placebo, paper_text, extra)
     if varies_rule(keys):
         lines += _rule_lines(res, views, keys)

@@ -46,6 +46,7 @@ class SweepConfig:
     random_starts: int = 0  # seeded random start poses in free space, added after the named ones
     rates: tuple[float, ...] = data_field((0.0, 0.001, 0.01, 0.1, 1.0))  # the rule's per-trial rate: ASP's association rate alpha (Eq. 2); a study's variant may have its own (as many)
     seeds: int = 30  # runs per (start pose, rate)
+    placebo_seeds: int = dataclasses.field(default=0, metadata={OMIT_DEFAULT: True})  # fresh rate-0 runs per unit beyond `seeds`, for the placebo alone (aspjax/reports/placebo.py): seeds seeds .. seeds + placebo_seeds - 1
     duration: float = 300.0  # s per trial
     conditioned: Literal["sonar", "bell"] = "sonar"  # "sonar" (16 distance sensors) or "bell" (experiment 1)
     sensitivity: str | tuple[tuple[float, ...], ...] = data_field("table1")  # sonar: "table1", "uniform", "table1_mirrored", "table1_shuffled" or q x 5; bell: "uniform" or 1 x 5 (columns u1..u5)
@@ -83,6 +84,9 @@ class SweepConfig:
         require(len(set(self.rates)) == len(self.rates), "rates", f"repeats a rate: {list(self.rates)}")
         self._check_networks()
         require(1 <= self.seeds < 2**31, "seeds", f"must be in 1..{2**31 - 1} (a uint32 part of each trial's key), got {self.seeds!r}")
+        require(0 <= self.placebo_seeds <= 10_000 and self.seeds + self.placebo_seeds < 2**31, "placebo_seeds",
+                f"must be in 0..10000 (fresh rate-0 runs per unit for the placebo), got {self.placebo_seeds!r}")
+        require(self.placebo_seeds == 0 or 0.0 in self.rates, "placebo_seeds", f"are rate-0 runs; rates {list(self.rates)} have no 0")
         require(self.duration > 0, "duration", f"must be > 0 seconds, got {self.duration!r}")
         require(self.total_steps >= 1, "duration", f"is shorter than one control step ({self.control_dt} s): {self.duration!r}")
         require(self.total_steps < 2**31, "duration", f"must be under {(2**31 - 1) * self.control_dt:.3g} s (the int32 step counter), got {self.duration!r}")
@@ -164,8 +168,9 @@ class SweepConfig:
 
     @property
     def n_trials(self) -> int:
-        """Trials of one variant (the whole sweep without ``variants``)."""
-        return self.n_networks * len(self.pose_numbers) * len(self.rates) * self.seeds
+        """Trials of one variant (the whole sweep without ``variants``), its placebo's fresh
+        rate-0 runs (``placebo_seeds``) included."""
+        return self.n_networks * len(self.pose_numbers) * (len(self.rates) * self.seeds + (self.placebo_seeds if 0.0 in self.rates else 0))
 
     @property
     def trials_per_block(self) -> int:

@@ -39,7 +39,7 @@ def trial_key(base_seed: int, pose_number, rate_id, seed, network=None) -> jax.A
 class Identities:
     pose_number: np.ndarray  # (n,) start pose: 1-based named pose, or RANDOM_POSE_BASE + i for random pose i
     rate: np.ndarray  # (n,) association rate
-    seed: np.ndarray  # (n,) run index 0..seeds-1
+    seed: np.ndarray  # (n,) run index 0..seeds-1 (at rate 0 up to seeds + placebo_seeds - 1: the placebo's own runs)
     variant: np.ndarray  # (n,) index of the trial's variant in the run (0 for a plain sweep)
     network: np.ndarray | None = None  # (n,) training seed of the trial's reflex network; None: a run of one network (``networks:`` unset)
 
@@ -87,10 +87,12 @@ def trial_identities(config: SweepConfig, variants=(0,), configs: list[SweepConf
     pose, then rate, then seed: networks and starts crossed, every network from every
     start. Each variant's rates and networks its own config's (``configs``, one per
     variant listed; default ``config``'s for all): as many networks in every variant (the
-    run's ``networks:``), seeded from the variant's own ``train.seed``."""
+    run's ``networks:``), seeded from the variant's own ``train.seed``. Rate 0 runs
+    ``placebo_seeds`` seeds more than the others: the placebo's fresh trials, after the
+    design's own (:meth:`aspjax.sweep.results.Results.design`)."""
     own_configs = configs if configs is not None else [config] * len(variants)
     grid = [(v, n, p, r, s) for v, c in zip(variants, own_configs) for n in (c.network_seeds or (-1,))
-            for p in config.pose_numbers for r in c.rates for s in range(config.seeds)]
+            for p in config.pose_numbers for r in c.rates for s in range(config.seeds + (c.placebo_seeds if r == 0.0 else 0))]
     v, n, p, r, s = zip(*grid)
     return Identities(np.array(p, np.int32), np.array(r, np.float32), np.array(s, np.int32), np.array(v, np.int32),
                       None if config.network_seeds is None else np.array(n, np.int32))

@@ -90,6 +90,7 @@ class Results:
     networks: list  # each variant's reflex networks, a list (in its network_seeds order)
     start_poses: np.ndarray | None  # (n, 3) each trial's start pose (None: a report from trials.csv alone)
     provenance: str | None = None  # the math mode the trials were made with (numerics.math_line; None: this process's)
+    rate_zero: "Results | None" = None  # every rate-0 trial, the placebo's fresh ones included (:meth:`design`; None: not yet split)
 
     @property
     def is_study(self) -> bool:
@@ -102,12 +103,26 @@ class Results:
         with that variant's config (a one-variant study's without its ``variants:``)."""
         if len(self.names) == 1:
             return self if self.config is self.configs[0] else dataclasses.replace(self, config=self.configs[0])
-        rows = np.flatnonzero(self.ids.variant == v)
-        ids = self.ids.take(rows)
-        ids = dataclasses.replace(ids, variant=np.zeros_like(ids.variant))
-        return Results(self.configs[v], [self.names[v]], [self.configs[v]], ids, {m: x[rows] for m, x in self.metrics.items()},
-                       _RowTraces(len(rows), [(self.traces, np.arange(len(rows)), rows)]), self.failed[rows], self.failed_step[rows], self.timing, [self.networks[v]],
-                       None if self.start_poses is None else self.start_poses[rows], self.provenance)
+        out = self._take(np.flatnonzero(self.ids.variant == v), self.configs[v])
+        return dataclasses.replace(out, ids=dataclasses.replace(out.ids, variant=np.zeros_like(out.ids.variant)), names=[self.names[v]],
+                                   configs=[self.configs[v]], networks=[self.networks[v]],
+                                   rate_zero=None if self.rate_zero is None else self.rate_zero.variant(v))
+
+    def design(self) -> "Results":
+        """The design's own trials (seeds below ``seeds``: what every table, claim and figure
+        reads), with every rate-0 trial, the placebo's fresh ones (``placebo_seeds``)
+        included, kept as :attr:`rate_zero` for the placebo (aspjax/reports/placebo.py)."""
+        if self.rate_zero is not None:
+            return self
+        own = self.ids.seed < self.config.seeds
+        at0 = np.isclose(self.ids.rate, 0.0)
+        main = self if own.all() else self._take(np.flatnonzero(own), self.config)
+        return dataclasses.replace(main, rate_zero=self._take(np.flatnonzero(at0), self.config))
+
+    def _take(self, rows: np.ndarray, config: SweepConfig) -> "Results":
+        return Results(config, self.names, self.configs, self.ids.take(rows), {m: x[rows] for m, x in self.metrics.items()},
+                       _RowTraces(len(rows), [(self.traces, np.arange(len(rows)), rows)]), self.failed[rows], self.failed_step[rows], self.timing,
+                       self.networks, None if self.start_poses is None else self.start_poses[rows], self.provenance)
 
     def select(self, rate=None, pose=None) -> np.ndarray:
         """Mask of the finished (not failed) trials of ``rate`` and/or start ``pose`` (a pose number)."""
