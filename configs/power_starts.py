@@ -58,7 +58,7 @@ EXPERIMENTS = 100
 
 def pilot_pool(folder: pathlib.Path, variants=None) -> dict[float, list[np.ndarray]]:
     """rate -> one array of collision counts per pilot start (its 30 seeds), of ``variants`` (all: None)."""
-    res = load_results(folder)
+    res = load_results(folder).design()
     pool: dict[float, list[np.ndarray]] = {0.0: [], 0.01: [], 1.0: []}
     for v, name in enumerate(res.names):
         if variants is None or name in variants:
@@ -89,7 +89,7 @@ CROSSED_EXPERIMENTS = 50
 def crossed_pool(folder: pathlib.Path) -> tuple[dict[float, list[list[np.ndarray]]], dict]:
     """rate -> [network][start] collision counts of the pilot's cells (its seeds), and the
     shares of the collisions' variance per factor at each rate."""
-    res = load_results(folder)
+    res = load_results(folder).design()
     n_net, n_start = crossing(res)
     pool = {}
     for rate in (0.0, 0.01, 1.0):

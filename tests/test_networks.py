@@ -263,3 +263,33 @@ def test_report_coverage_prints_a_table_and_rejects_a_one_network_reference(caps
     with pytest.raises(SystemExit) as stop:
         report_main([str(root / "sweeps" / "paper"), "--coverage", "--experiments", "0"])
     assert stop.value.code == 2 and "--experiments must be at least 1" in capsys.readouterr().err
+
+
+def test_the_synthetic_model_recovers_its_components_and_keeps_the_reference_truth(pilot_cells):
+    """Data drawn from a crossed model with known network, start and interaction covariances
+    (on the normal scores) are fitted back to them; the model's truth is the reduction of the
+    reference's cell means, and its draws have the design's shape."""
+    from aspjax.reports.coverage import CrossedModel, Design, fit_crossed
+
+    fitted = fit_crossed(pilot_cells[0.0], pilot_cells[1.0])
+    means = [np.array([c.mean() for c in pilot_cells[r].ravel()]) for r in (0.0, 1.0)]
+    assert fitted.truth() == pytest.approx(100 * (1 - means[1].mean() / means[0].mean()))
+    known = CrossedModel(np.array([[0.4, 0.2], [0.2, 0.3]]), np.array([[0.4, 0.1], [0.1, 0.5]]), np.array([[0.2, 0.0], [0.0, 0.2]]),
+                         fitted.quantiles, [[np.zeros(2)] * len(q) for q in fitted.quantiles])
+    arms = known.draw(Design(60, 60, 2), np.random.default_rng(0))
+    assert len(arms) == 2 and len(arms[0]) == 3600 and all(len(c) == 2 for c in arms[0])
+    grids = []
+    for arm in arms:
+        grid = np.empty((60, 60), object)
+        grid.ravel()[:] = arm
+        grids.append(grid)
+    back = fit_crossed(*grids)
+    for got, want in zip((back.networks, back.starts, back.cells), (known.networks, known.starts, known.cells)):
+        np.testing.assert_allclose(got, want, atol=0.12)  # a total of 1 per arm: the scores' scale
+
+
+def test_synthetic_coverage_tells_three_starts_from_the_committed_design(pilot_cells):
+    from aspjax.reports.coverage import Design, enough_units, synthetic_coverage
+
+    three = synthetic_coverage(pilot_cells, Design(1, 3, 4), rate=1.0, experiments=100)
+    assert three.method == "synthetic" and not enough_units(three) and three.covered < 0.9, three

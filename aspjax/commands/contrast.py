@@ -75,7 +75,7 @@ def main(argv: list[str] | None = None) -> int:
     from aspjax.commands.report import FolderError, load_results
 
     try:
-        res = load_results(pathlib.Path(args.folder))
+        res = load_results(pathlib.Path(args.folder)).design()  # the placebo's fresh rate-0 runs left out
         lines = contrast_lines(res, parse_arm(args.base), [parse_arm(o) for o in args.others], args.metrics)
     except (FolderError, ValueError, KeyError) as err:
         return command_error("aspjax-contrast", err)

@@ -16,6 +16,11 @@ Two ways to draw an experiment from the reference:
 
 A design asks for at most as many seeds per cell as the reference has; more seeds are drawn
 as many times over (the seeds of one cell are nearly repeats, docs/metrics.md).
+
+And a third, free of the reference's own units: **synthetic** experiments from a crossed
+random-effects model fitted to the reference (:func:`fit_crossed`: networks, starts, their
+interaction and the seeds within a cell, each arm's variance and the arms' covariance, on
+the log scale), whose true reduction is known exactly.
 """
 
 from __future__ import annotations
@@ -93,9 +98,13 @@ def reference_cells(res, rates=(0.0, 0.01, 1.0)) -> dict[float, np.ndarray]:
 def read_reference(folder: pathlib.Path, rates=(0.0, 0.01, 1.0)) -> dict[float, np.ndarray]:
     """:func:`reference_cells` of a committed folder's trials.csv (its ``network``,
     ``start_pose``, ``rate``, ``seed``, ``collisions`` and ``failed`` columns; failed trials
-    left out), read with the csv module alone."""
+    left out, and the placebo's fresh rate-0 runs: seeds past those of the other rates),
+    read with the csv module alone."""
     with open(pathlib.Path(folder) / "trials.csv", newline="") as f:
         rows = [r for r in csv.DictReader(f) if r["failed"] == "0"]
+    design_seeds = max((int(r["seed"]) for r in rows if float(r["rate"]) != 0.0), default=None)
+    if design_seeds is not None:
+        rows = [r for r in rows if int(r["seed"]) <= design_seeds]
     if not rows or "network" not in rows[0]:
         raise ValueError(f"{folder}: the reference study must replicate over networks (a network column in trials.csv)")
     networks = list(dict.fromkeys(r["network"] for r in rows))
@@ -154,6 +163,88 @@ def grid_coverage(grids: list[np.ndarray], effect, design: Design, level: float 
     return Coverage(design, level, rate, method, hits / experiments, experiments)
 
 
+class CrossedModel(NamedTuple):
+    """Two arms' collisions in a crossed design, fitted to a reference (:func:`fit_crossed`): a
+    Gaussian copula. Each (network, start) cell has a latent normal score per arm, ``network +
+    start + network x start`` (each effect normal with a (2, 2) covariance over the arms: AR 0
+    and AR r move together from the same network or start); the score's quantile maps it to a
+    cell mean through the reference's own cell means of that arm, and the cell's seeds are
+    that mean plus the seed deviations of the reference cell of the same rank. The marginal
+    of the cell means, and so the true reduction, is the reference's; the arrangement over
+    networks and starts is the fitted one."""
+
+    networks: np.ndarray  # (2, 2) covariance of the normal scores' network effects
+    starts: np.ndarray  # (2, 2)
+    cells: np.ndarray  # (2, 2) the interaction's
+    quantiles: list[np.ndarray]  # per arm, the reference's cell means, sorted
+    deviations: list[list[np.ndarray]]  # per arm, the seed deviations of the cells in that order
+
+    def truth(self) -> float:
+        """The model's reduction: 100 (1 - mean cell mean at AR r / at AR 0), exact."""
+        return float(_reduction(np.array([q.mean() for q in self.quantiles])))
+
+    def draw(self, design: Design, rng: np.random.Generator) -> list[list[np.ndarray]]:
+        """The two arms of one experiment of ``design``: per arm, each (network, start) cell's
+        ``design.seeds`` values, network-major."""
+        normal = lambda cov, n: rng.multivariate_normal(np.zeros(2), cov, n, method="eigh")
+        net, start = normal(self.networks, design.networks), normal(self.starts, design.starts)
+        cell = normal(self.cells, design.networks * design.starts).reshape(design.networks, design.starts, 2)
+        score = (net[:, None] + start[None, :] + cell).reshape(-1, 2) / np.sqrt(np.diag(self.networks + self.starts + self.cells))
+        arms = []
+        for a in range(2):
+            rank = np.minimum((scipy.stats.norm.cdf(score[:, a]) * len(self.quantiles[a])).astype(int), len(self.quantiles[a]) - 1)
+            arms.append([self.quantiles[a][k] + rng.choice(self.deviations[a][k], design.seeds, replace=design.seeds > len(self.deviations[a][k]))
+                         for k in rank])
+        return arms
+
+
+def _psd(m: np.ndarray) -> np.ndarray:
+    """The nearest positive semi-definite matrix (negative eigenvalues set to 0)."""
+    w, v = np.linalg.eigh((m + m.T) / 2.0)
+    return (v * np.maximum(w, 0.0)) @ v.T
+
+
+def fit_crossed(base: np.ndarray, treated: np.ndarray) -> CrossedModel:
+    """:class:`CrossedModel` of two arms' (networks, starts) grids of cells (each cell's seeds;
+    :func:`reference_cells`): the cell means' normal scores (their ranks), and the covariance
+    of their network, start and interaction effects by the method of moments of the two-way
+    random model (Searle, Casella & McCulloch 1992, ch. 4; as
+    :func:`~aspjax.reports.statistics.variance_shares`, the arms' covariance by cross products)."""
+    rows, cols = base.shape
+    if rows < 2 or cols < 2:
+        raise ValueError(f"a crossed model needs >= 2 networks and starts, got {rows} x {cols}")
+    means = np.stack([np.array([[np.mean(c) for c in row] for row in grid]) for grid in (base, treated)], -1)  # (N, S, 2)
+    flat = means.reshape(-1, 2)
+    scores = scipy.stats.norm.ppf((scipy.stats.rankdata(flat, axis=0) - 0.5) / len(flat)).reshape(means.shape)
+    grand = scores.mean((0, 1))
+    row, col = scores.mean(1) - grand, scores.mean(0) - grand
+    inter = scores - grand - row[:, None] - col[None, :]
+    ms_rows = cols * row.T @ row / (rows - 1)
+    ms_cols = rows * col.T @ col / (cols - 1)
+    ms_cells = np.einsum("ija,ijb->ab", inter, inter) / ((rows - 1) * (cols - 1))
+    cells = [np.asarray(c, np.float64) for grid in (base, treated) for c in grid.ravel()]
+    order = [np.argsort(flat[:, a], kind="stable") for a in range(2)]
+    k = len(flat)
+    return CrossedModel(_psd((ms_rows - ms_cells) / cols), _psd((ms_cols - ms_cells) / rows), _psd(ms_cells),
+                        [flat[order[a], a] for a in range(2)], [[cells[a * k + i] - cells[a * k + i].mean() for i in order[a]] for a in range(2)])
+
+
+def synthetic_coverage(reference: dict[float, np.ndarray], design: Design, rate: float = 1.0, level: float = st.VERDICT_CONFIDENCE,
+                       experiments: int = EXPERIMENTS, seed: int = 0) -> Coverage:
+    """The coverage of the ``level`` interval of the AR-``rate`` reduction for ``design`` on
+    synthetic experiments of :func:`fit_crossed` fitted to ``reference``, judged as the engine
+    judges the design; the truth is the model's own (:meth:`CrossedModel.truth`)."""
+    model = fit_crossed(reference[0.0], reference[rate])
+    truth = model.truth()
+    rng = np.random.default_rng([seed, design.networks, design.starts, design.seeds, int(rate * 1e6), int(level * 1e4), 2])
+    crossed = (design.networks, design.starts) if design.networks > 1 else None
+    hits = 0
+    for _ in range(experiments):
+        _, lo, hi = st.cluster_bootstrap(model.draw(design, rng), _reduction, rng, n_resamples=RESAMPLES, level=level, crossed=crossed)
+        hits += bool(lo <= truth <= hi)
+    return Coverage(design, level, rate, "synthetic", hits / experiments, experiments)
+
+
 def enough_units(coverage: Coverage, tolerance: float = COVERAGE_TOLERANCE) -> bool:
     """Whether a verdict may be printed: the measured coverage within ``tolerance`` points of
     the stated level."""
@@ -165,21 +256,29 @@ def too_few_units(coverage_pct: float) -> str:
     return f"{st.TOO_FEW_UNITS} (coverage {coverage_pct:.0f} %)"
 
 
-def coverage_lines(reference: dict[float, np.ndarray], designs: list[tuple[str, Design]], rates=(0.01, 1.0), method: str = "resampling",
-                   experiments: int = EXPERIMENTS) -> list[str]:
+def coverage_lines(reference: dict[float, np.ndarray], designs: list[tuple[str, Design]], rates=(0.01, 1.0),
+                   methods=("resampling", "synthetic"), experiments: int = EXPERIMENTS) -> list[str]:
     """A markdown table of the measured coverage of the verdicts' 99 % interval of each
-    reduction for each named design, with its binomial interval and whether a verdict may
-    be printed; ``reference``: :func:`read_reference` or :func:`reference_cells`."""
+    reduction for each named design, by each of ``methods`` ("subsampling", "resampling":
+    :func:`measured_coverage`; "synthetic": :func:`synthetic_coverage`), with its binomial
+    interval, and whether a verdict may be printed (by the first method, as the reports
+    judge); ``reference``: :func:`read_reference` or :func:`reference_cells`."""
     n_net, n_start = reference[0.0].shape
     seeds = min(len(c) for c in reference[0.0].ravel())
-    lines = [f"Coverage of the 99 % interval of the reductions against AR 0, measured by {method} the reference "
-             f"({Design(n_net, n_start, seeds)}; {experiments} experiments per design; the truth: the reference's own estimate).", "",
-             "| design | units | " + " | ".join(f"AR {r:g}" for r in rates) + " | verdicts |", "|---|---|" + "---|" * len(rates) + "---|"]
+    measure = lambda m, d, r: (synthetic_coverage(reference, d, r, experiments=experiments) if m == "synthetic"
+                               else measured_coverage(reference, d, r, method=m, experiments=experiments))
+    lines = [f"Coverage of the 99 % interval of the reductions against AR 0, measured on the reference ({Design(n_net, n_start, seeds)}) "
+             f"by {' and by '.join(methods)} ({experiments} experiments per design and method; the truth: the reference's own estimate, "
+             "or the synthetic model's, exact). A verdict is printed where the first is within "
+             f"{COVERAGE_TOLERANCE:g} points of 99 % (docs/metrics.md, \"Coverage, measured\").", "",
+             "| design | units | " + " | ".join(f"AR {r:g}, {m}" for r in rates for m in methods) + " | verdicts |",
+             "|---|---|" + "---|" * (len(rates) * len(methods)) + "---|"]
     for name, design in designs:
-        got = [measured_coverage(reference, design, rate, method=method, experiments=experiments) for rate in rates]
-        cells = [f"{100 * c.covered:.1f} % [{100 * c.interval()[0]:.1f}, {100 * c.interval()[1]:.1f}]" for c in got]
-        ok = all(enough_units(c) for c in got)
-        lines.append(f"| {name} | {design} | " + " | ".join(cells) + f" | {'printed' if ok else too_few_units(100 * min(c.covered for c in got))} |")
+        got = {(r, m): measure(m, design, r) for r in rates for m in methods}
+        cells = [f"{100 * c.covered:.1f} % [{100 * c.interval()[0]:.1f}, {100 * c.interval()[1]:.1f}]" for c in got.values()]
+        judged = [got[r, methods[0]] for r in rates]
+        ok = all(enough_units(c) for c in judged)
+        lines.append(f"| {name} | {design} | " + " | ".join(cells) + f" | {'printed' if ok else too_few_units(100 * min(c.covered for c in judged))} |")
     return lines
 
 
