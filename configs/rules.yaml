@@ -31,10 +31,10 @@ variants:
     - {name: asp table1_mirrored, rule: {kind: asp}, sensitivity: table1_mirrored}
     - {name: asp table1_shuffled, rule: {kind: asp}, sensitivity: table1_shuffled}
     - {name: asp_touch_target, rule: {kind: asp_touch_target}}
-    - {name: rescorla_wagner, rule: {kind: rescorla_wagner}, rates: [0.0, 0.003, 0.01, 0.03, 0.1]}
+    - {name: rescorla_wagner, rule: {kind: rescorla_wagner}, rates: [0.0, 0.01, 0.03, 0.1, 0.3]}
     - {name: rescorla_wagner_s, rule: {kind: rescorla_wagner_s}}
     - {name: rescorla_wagner_touch, rule: {kind: rescorla_wagner_touch}}
-    - {name: hebbian, rule: {kind: hebbian}, rates: [0.0, 0.001, 0.003, 0.01, 0.03]}
+    - {name: hebbian, rule: {kind: hebbian}}
     - {name: ico, rule: {kind: ico}}
     - {name: three_factor, rule: {kind: three_factor}}
     - {name: oracle, rule: {kind: oracle}, rates: [0.0, 0.25, 0.5, 0.75, 1.0]}

@@ -45,9 +45,9 @@ folders:
       - >-
         python -m aspjax.commands.contrast sweeps/rules asp@1 asp_touch_target@1 "asp table1_mirrored@0.3"
         "asp table1_shuffled@1" ico@1 three_factor@0.3 rescorla_wagner_touch@1 rescorla_wagner_s@1
-        rescorla_wagner@0.03 hebbian@0.01 --metrics contact_time_s collisions path_length_m --out sweeps/rules/contrasts_vs_asp.md
+        rescorla_wagner@0.1 hebbian@1 --metrics contact_time_s collisions path_length_m --out sweeps/rules/contrasts_vs_asp.md
       - >-
-        python -m aspjax.commands.contrast sweeps/rules rescorla_wagner@0.03 rescorla_wagner_touch@1 rescorla_wagner_s@1
+        python -m aspjax.commands.contrast sweeps/rules rescorla_wagner@0.1 rescorla_wagner_touch@1 rescorla_wagner_s@1
         --metrics contact_time_s collisions path_length_m --out sweeps/rules/contrasts_gating.md
       - >-
         python -m aspjax.commands.contrast sweeps/rules rescorla_wagner_touch@1 rescorla_wagner_s@1

@@ -186,14 +186,14 @@ def test_a_short_run_of_the_study_config_writes_every_output(tmp_path, capsys, r
     names = [n for n, _ in variant_configs(load_config(ROOT / "configs" / "robustness.yaml"))]
     rows = read_csv(out / "variants.csv")
     assert {r["variant"] for r in rows} == set(names) and "world.arena" in rows[0] and "world.corridor_width" in rows[0]
-    assert len(rows) == len(names) * 5 * 4  # AR x (3 starts + all)
+    assert len(rows) == len(names) * 5 * 21  # AR x (20 starts + all)
     claims = read_csv(out / "claims.csv")
     assert {"variant", "claim", "verdict"} <= set(claims[0])
     assert len({c["claim"] for c in claims}) >= 6 and {c["variant"] for c in claims} == set(names)
     text = (out / "claims.md").read_text()
     assert f"of {len(names)}**" in text
     assert (out / "claims.png").stat().st_size > 10_000
-    assert len(read_csv(out / "trials.csv")) == len(names) * 3 * 5 * 1
+    assert len(read_csv(out / "trials.csv")) == len(names) * 5 * 20 * (5 * 1 + 3)  # networks x starts x (ARs x seeds + placebo seeds)
     # resumed: a second run finds every chunk done and writes the same tables
     before = (out / "variants.csv").read_bytes()
     assert sweep_main(argv) == 0

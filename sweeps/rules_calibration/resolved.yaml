@@ -41,6 +41,7 @@ train:
   steps: 4000
   learning_rate: 0.01
   tolerance: 0.05
+networks: 3
 world:
   arena: corridor
   corridor_width: null
