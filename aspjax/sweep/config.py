@@ -84,8 +84,7 @@ class SweepConfig:
         require(len(set(self.rates)) == len(self.rates), "rates", f"repeats a rate: {list(self.rates)}")
         self._check_networks()
         require(1 <= self.seeds < 2**31, "seeds", f"must be in 1..{2**31 - 1} (a uint32 part of each trial's key), got {self.seeds!r}")
-        require(0 <= self.placebo_seeds <= 10_000 and self.seeds + self.placebo_seeds < 2**31, "placebo_seeds",
-                f"must be in 0..10000 (fresh rate-0 runs per unit for the placebo), got {self.placebo_seeds!r}")
+        require(0 <= self.placebo_seeds <= 10_000, "placebo_seeds", f"must be in 0..10000 (fresh rate-0 runs per unit), got {self.placebo_seeds!r}")
         require(self.placebo_seeds == 0 or 0.0 in self.rates, "placebo_seeds", f"are rate-0 runs; rates {list(self.rates)} have no 0")
         require(self.duration > 0, "duration", f"must be > 0 seconds, got {self.duration!r}")
         require(self.total_steps >= 1, "duration", f"is shorter than one control step ({self.control_dt} s): {self.duration!r}")
@@ -127,8 +126,8 @@ class SweepConfig:
             require(0 <= self.train.seed and self.train.seed + n <= 2**31, "networks",
                     f"seeds train.seed .. train.seed + {n - 1} must lie in 0..{2**31 - 1} (each folds into its trials' keys); train.seed is {self.train.seed!r}")
         else:
-            object.__setattr__(self, "networks", tuple(int(s) for s in n))
-            seeds = self.networks
+            seeds = tuple(int(s) for s in n)
+            object.__setattr__(self, "networks", seeds)
             require(len(seeds) > 0, "networks", "must be a non-empty list of training seeds (or a count)")
             require(len(seeds) <= MAX_NETWORKS, "networks", f"names {len(seeds)} networks; at most {MAX_NETWORKS}")
             require(len(set(seeds)) == len(seeds), "networks", f"repeats a training seed: {sorted(s for s in set(seeds) if seeds.count(s) > 1)}")
@@ -142,9 +141,7 @@ class SweepConfig:
         a run of the one network of ``train`` (or ``network``), whose trials' identities and
         keys are those of a run before networks were a factor."""
         n = self.networks
-        if n is None:
-            return None
-        return tuple(self.train.seed + i for i in range(n)) if isinstance(n, int) else n
+        return n if n is None or not isinstance(n, int) else tuple(self.train.seed + i for i in range(n))
 
     @property
     def n_networks(self) -> int:
@@ -168,8 +165,7 @@ class SweepConfig:
 
     @property
     def n_trials(self) -> int:
-        """Trials of one variant (the whole sweep without ``variants``), its placebo's fresh
-        rate-0 runs (``placebo_seeds``) included."""
+        """Trials of one variant (the whole sweep without ``variants``), ``placebo_seeds`` included."""
         return self.n_networks * len(self.pose_numbers) * (len(self.rates) * self.seeds + (self.placebo_seeds if 0.0 in self.rates else 0))
 
     @property
