@@ -129,6 +129,7 @@ def test_placebo_replications_are_independent_with_two_seeds_per_arm_and_rarely_
     design's own tables never see the fresh trials."""
     design = SweepConfig(start_poses=(), random_starts=20, seeds=8)
     cfg = dataclasses.replace(design, placebo_seeds=152)
+    assert cfg.statistics_key() == design.statistics_key() and cfg.fingerprint() != design.fingerprint()  # the design's intervals stay
     res = made_up(noise=0.2, cfg=cfg).design()
     assert len(res.ids) == len(made_up(noise=0.2, cfg=design).ids) and (res.ids.seed < 8).all() and len(res.rate_zero.ids) == 20 * 160
     assert [c.judged for c in claims(res)] == [c.judged for c in claims(made_up(noise=0.2, cfg=design))]

@@ -282,6 +282,16 @@ def coverage_lines(reference: dict[float, np.ndarray], designs: list[tuple[str, 
     return lines
 
 
+def coverage_summary(design: str, values: list[float]) -> str:
+    """One design's measured coverage (in %) over the variants of a study that have it: one
+    value, or the median and range, and in how many it lets a verdict be printed."""
+    ok = sum(abs(v - 100 * st.VERDICT_CONFIDENCE) <= COVERAGE_TOLERANCE for v in values)
+    if len(set(values)) == 1:
+        return f"{design}: {values[0]:.1f} % ({len(values)} variant{'s' if len(values) > 1 else ''})"
+    return (f"{design}: median {np.median(values):.1f} % (from {min(values):.1f} to {max(values):.1f} %) over {len(values)} variants, "
+            f"within {COVERAGE_TOLERANCE:g} points of 99 % in {ok}")
+
+
 #: The committed study over networks and starts that a one-network run's coverage is
 #: measured on (its trials.csv): ``sweeps/paper_starts`` of the working folder where there is
 #: one (a regeneration's workspace makes it first: sweeps/MANIFEST.yaml), else the clone's.

@@ -94,3 +94,20 @@ def false_alarm_lines(placebo: dict[str, list[Placebo]], papers: dict[str, str],
 def placebo_summary(placebo: dict[str, list[Placebo]]) -> dict[str, float]:
     """Claim key -> its false-alarm rate (the fraction of its placebos with a verdict of change)."""
     return {k: (sum(p.verdict in st.FALSE_ALARMS for p in got) / len(got) if got else np.nan) for k, got in placebo.items()}
+
+
+def study_placebo(res, views, verdicts, rule_study: bool) -> dict[str, list[Placebo]]:
+    """Claim key -> its verdicts on the study's placebos: every variant's independent
+    replications (at most ``PLACEBO_SPLITS_STUDY``; :func:`placebo_verdicts`) and, in a
+    study of rules, the ``none`` rule's own verdicts (other trial keys, the same network)."""
+    out: dict[str, list[Placebo]] = {}
+    for view in views:
+        for key, got in placebo_verdicts(view, PLACEBO_SPLITS_STUDY).items():
+            out.setdefault(key, []).extend(got)
+    if rule_study:
+        for cfg, vc in zip(res.configs, verdicts):
+            if cfg.rule.kind == "none":
+                for c in vc:
+                    if c.key in out:
+                        out[c.key].append(Placebo(c.judged, c.high - c.low))
+    return out

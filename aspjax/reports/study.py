@@ -17,7 +17,8 @@ from aspjax.columns import pose_label, rate_str
 from aspjax.reports import figures, tables
 from aspjax.reports import statistics as st
 from aspjax.reports.claims import CLOSE_BOUND, HOLDS, comparisons, claims
-from aspjax.reports.placebo import PLACEBO_SPLITS_STUDY, Placebo, false_alarm_lines, placebo_verdicts
+from aspjax.reports.coverage import coverage_summary
+from aspjax.reports.placebo import PLACEBO_SPLITS_STUDY, false_alarm_lines, study_placebo
 
 
 #: docs/modelling.md, "The paper sweep's arena": the AR-0 criterion and its thresholds.
@@ -90,7 +91,7 @@ def study_files(res) -> dict:
     views = [res.variant(v) for v in range(len(res.names))]
     stats = [tables.group_stats(view) for view in views]
     verdicts = [claims(view, rows) for view, rows in zip(views, stats)]
-    placebo = study_placebo(res, views, keys, verdicts)
+    placebo = study_placebo(res, views, verdicts, varies_rule(keys))
     claim_keys = list(dict.fromkeys(c.key for vc in verdicts for c in vc))
     table = {(name, c.key): c for name, vc in zip(res.names, verdicts) for c in vc}
     # the arena criterion is the robustness study's, with ASP and Table 1
@@ -106,23 +107,6 @@ def study_files(res) -> dict:
     if varies_rule(keys):
         files["rules.png"] = lambda p: _plot_rules(p, res, keys, stats)
     return files
-
-
-def study_placebo(res, views, keys, verdicts) -> dict[str, list[Placebo]]:
-    """Claim key -> its verdicts on the study's placebos: every variant's independent
-    replications (at most ``PLACEBO_SPLITS_STUDY``; :func:`placebo_verdicts`) and, in a
-    study of rules, the ``none`` rule's own verdicts (other trial keys, the same network)."""
-    out: dict[str, list[Placebo]] = {}
-    for view in views:
-        for key, got in placebo_verdicts(view, PLACEBO_SPLITS_STUDY).items():
-            out.setdefault(key, []).extend(got)
-    if varies_rule(keys):
-        for cfg, vc in zip(res.configs, verdicts):
-            if cfg.rule.kind == "none":
-                for c in vc:
-                    if c.key in out:
-                        out[c.key].append(Placebo(c.judged, c.high - c.low))
-    return out
 
 
 def _is_rule_key(key: str) -> bool:
@@ -245,12 +229,16 @@ def _claims_lines(res, views, keys, verdicts, claim_keys, table, baseline, place
     title = (f"# Rule study `{cfg.name}`: the paper's claims under each plasticity rule (docs/rules.md)" if varies_rule(keys) else
              f"# Sensitivity study `{cfg.name}`: the paper's claims under each sensitivity matrix (docs/tune.md)" if "sensitivity" in keys else
              f"# Robustness study `{cfg.name}`: which of the paper's claims survive the details it leaves open")
+    k = len(cfg.pose_numbers)
+    units, method = ((f"{cfg.n_networks} networks x {k} start poses", "pigeonhole bootstrap: networks and starts, crossed, then seeds") if cfg.n_networks > 1
+                     else (f"{k} start poses", "two-stage bootstrap: starts, then seeds"))
+    placebo_runs = f" + {cfg.placebo_seeds} placebo seeds at AR 0" if cfg.placebo_seeds else ""
     lines = [title, "",
-             f"{len(names)} variants x {cfg.n_trials} trials ({len(cfg.pose_numbers)} starts x {len(cfg.rates)} ARs "
-             f"x {cfg.seeds} seeds, {cfg.duration:g} s each) = {len(res.ids):,} trials in {res.timing.programs} compiled "
-             f"program(s). In each variant a claim's verdict reads its effect's 99 % interval over that variant's {len(cfg.pose_numbers)} start "
-             "poses (two-stage bootstrap: starts, then seeds; docs/metrics.md, where the effects, bands and the rule are defined); a claim "
-             f"*holds* when it {' or '.join(HOLDS)}. With {len(cfg.pose_numbers)} starts an interval is wide, and 'inconclusive' is an honest "
+             f"{len(names)} variants x {cfg.n_trials} trials ({f'{cfg.n_networks} networks x ' if cfg.n_networks > 1 else ''}{k} starts x "
+             f"{len(cfg.rates)} ARs x {cfg.seeds} seeds{placebo_runs}, {cfg.duration:g} s each) = {len(res.ids):,} trials in {res.timing.programs} compiled "
+             f"program(s). In each variant a claim's verdict reads its effect's 99 % interval over that variant's {units} "
+             f"({method}; docs/metrics.md, where the effects, bands and the rule are defined); a claim "
+             f"*holds* when it {' or '.join(HOLDS)}. With few units an interval is wide, and 'inconclusive' is an honest "
              "answer; where the interval's coverage, measured for the variant's design (docs/metrics.md, \"Coverage, measured\"), is not within "
              "2 points of 99 %, the verdict is `too few units` (the rule's own verdict in claims.csv). Written by `aspjax-sweep`; per-variant effects and intervals in claims.csv, numbers in variants.csv.", "",
              "| claim | " + " | ".join(st.REPORTED_VERDICTS) + " |", "|---|" + "---|" * len(st.REPORTED_VERDICTS)]
@@ -258,10 +246,11 @@ def _claims_lines(res, views, keys, verdicts, claim_keys, table, baseline, place
     for n, c in zip(names, res.configs):
         measured = [x.coverage for x in verdicts[names.index(n)] if np.isfinite(x.coverage)]
         if measured:
-            coverage.setdefault((f"{c.n_networks} network{'s' if c.n_networks > 1 else ''} x {len(c.pose_numbers)} starts x {c.seeds} seeds", measured[0]), []).append(n)
+            coverage.setdefault(f"{c.n_networks} network{'s' if c.n_networks > 1 else ''} x {len(c.pose_numbers)} starts x {c.seeds} seeds", []).append(measured[0])
     if coverage:
-        lines[-2:-2] = ["Coverage of the verdicts' 99 % intervals, measured for each variant's design (the lower of the two reductions'): "
-                        + "; ".join(f"{design}: {value:.1f} % ({len(ns)} variant{'s' if len(ns) > 1 else ''})" for (design, value), ns in coverage.items()) + ".", ""]
+        lines[-2:-2] = ["Coverage of the verdicts' 99 % intervals, measured for each variant's design (the lower of the two reductions'; over "
+                        "two or more networks on the variant's own cells, a double bootstrap): "
+                        + "; ".join(coverage_summary(design, values) for design, values in coverage.items()) + ".", ""]
     for key in claim_keys:
         got = [table[(n, key)].verdict for n in names if (n, key) in table]
         lines.append(f"| {paper_text[key]} | " + " | ".join((f"**{sum(v == x for v in got)} of {len(got)}**" if x in HOLDS else str(sum(v == x for v in got)))

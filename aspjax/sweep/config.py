@@ -205,9 +205,10 @@ class SweepConfig:
 
     def statistics_key(self) -> str:
         """What seeds a report's bootstrap (:func:`aspjax.reports.statistics.stream`): the
-        fingerprint without the aspjax version, so that a renamed config, or a version whose
-        trials are the same bytes, gives the same intervals."""
-        return hashlib.sha256(json.dumps(self._content(), sort_keys=True).encode()).hexdigest()
+        fingerprint without the aspjax version or ``placebo_seeds``: a renamed config, a version
+        whose trials are the same bytes, more placebo runs give the design the same intervals."""
+        content = {k: v for k, v in self._content().items() if k != "placebo_seeds"}
+        return hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()
 
 
 def default_block(n_trials: int) -> int:
