@@ -9,6 +9,7 @@ rates:
 - 0.1
 - 1.0
 seeds: 4
+placebo_seeds: 12
 duration: 300.0
 conditioned: sonar
 sensitivity: table1

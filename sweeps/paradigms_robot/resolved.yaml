@@ -1,10 +1,10 @@
 # math: portable (XLA capped at AVX; aspjax.numerics)
 name: paradigms_robot
 start_poses: []
-random_starts: 60
+random_starts: 20
 rates:
 - 1.0
-seeds: 2
+seeds: 1
 duration: 300.0
 conditioned: sonar
 sensitivity: table1
@@ -33,6 +33,7 @@ train:
   steps: 4000
   learning_rate: 0.01
   tolerance: 0.05
+networks: 5
 world:
   arena: bay
   corridor_width: 0.9

@@ -1,14 +1,15 @@
 # math: portable (XLA capped at AVX; aspjax.numerics)
 name: rules
 start_poses: []
-random_starts: 60
+random_starts: 20
 rates:
 - 0.0
 - 0.03
 - 0.1
 - 0.3
 - 1.0
-seeds: 2
+seeds: 1
+placebo_seeds: 3
 duration: 300.0
 conditioned: sonar
 sensitivity: table1
@@ -32,6 +33,7 @@ train:
   steps: 4000
   learning_rate: 0.01
   tolerance: 0.05
+networks: 5
 world:
   arena: bay
   corridor_width: 0.9
@@ -68,10 +70,10 @@ variants:
       kind: rescorla_wagner
     rates:
     - 0.0
-    - 0.003
     - 0.01
     - 0.03
     - 0.1
+    - 0.3
   - name: rescorla_wagner_s
     rule:
       kind: rescorla_wagner_s
@@ -81,12 +83,6 @@ variants:
   - name: hebbian
     rule:
       kind: hebbian
-    rates:
-    - 0.0
-    - 0.001
-    - 0.003
-    - 0.01
-    - 0.03
   - name: ico
     rule:
       kind: ico
