@@ -176,8 +176,10 @@ def _plot_rules(path, res, keys, stats) -> None:
     for ax in axes.flat:
         ax.grid(alpha=0.3)
     axes[0, -1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
-    fig.suptitle(f"Plasticity rules on the paper's set-up, {res.config.seeds} seeds x {len(res.config.pose_numbers)} starts per point\n"
-                 "(mean, 95% interval over the starts: two-stage bootstrap)", fontsize=11)
+    nets = res.config.n_networks
+    fig.suptitle(f"Plasticity rules on the paper's set-up, {f'{nets} networks x ' if nets > 1 else ''}{len(res.config.pose_numbers)} starts x "
+                 f"{res.config.seeds} seeds per point\n(mean, 95% interval over the "
+                 + ("networks and starts: pigeonhole bootstrap)" if nets > 1 else "starts: two-stage bootstrap)"), fontsize=11)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 
@@ -305,7 +307,9 @@ def _rule_lines(res, views, keys) -> list[str]:
     lines = ["", "## Per rule and setting", "",
              f"The change in the mean at each of {which} against the same variant's rate 0, "
              "where every rule is the network as trained (the same trials, bit for bit), with its 95 % interval over the units: a setting's "
-             "start poses" + (", and for 'all settings' the (arena, start) pairs of every setting" if pooled else "") + " (two-stage bootstrap). "
+             + ("(network, start) cells, networks and starts drawn independently" if res.config.n_networks > 1 else "start poses")
+             + (", and for 'all settings' the (arena, start) pairs of every setting" if pooled else "")
+             + (" (pigeonhole bootstrap). " if res.config.n_networks > 1 else " (two-stage bootstrap). ") +
              "The `none` rule's changes are chance alone: other trial keys, the same network."]
     change = lambda a: 100.0 * (a[..., 1] / a[..., 0] - 1.0)
     for metric, words in RULE_FIGURE_METRICS:
