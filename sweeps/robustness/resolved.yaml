@@ -1,14 +1,15 @@
 # math: portable (XLA capped at AVX; aspjax.numerics)
 name: robustness
 start_poses: []
-random_starts: 3
+random_starts: 20
 rates:
 - 0.0
 - 0.001
 - 0.01
 - 0.1
 - 1.0
-seeds: 30
+seeds: 1
+placebo_seeds: 3
 duration: 300.0
 conditioned: sonar
 sensitivity: table1
@@ -32,6 +33,7 @@ train:
   steps: 4000
   learning_rate: 0.01
   tolerance: 0.05
+networks: 5
 world:
   arena: corridor
   corridor_width: null
