@@ -15,6 +15,8 @@ import scipy.stats
 
 from aspjax.columns import pose_label, rate_str
 from aspjax.reports import statistics as st
+from aspjax.reports.coverage import design_coverage, enough_units, too_few_units
+from aspjax.reports.coverage import reduction as _reduction
 from aspjax.reports.tables import crossing, find_row, group_stats, start_values, unit_values
 
 #: The paper's reported reductions in collisions against AR 0 (Section 4.2).
@@ -44,8 +46,6 @@ class Claim(NamedTuple):
     @property
     def shown(self) -> str:
         """The verdict as a table prints it: ``too few units (coverage N %)`` where gated."""
-        from aspjax.reports.coverage import too_few_units
-
         return too_few_units(self.coverage) if self.verdict == st.TOO_FEW_UNITS else self.verdict
 
     @property
@@ -86,10 +86,6 @@ OTHER_COLLISION_DEFINITIONS = {
     "collisions_refractory": ("refractory", "collisions = onsets at least 1 s after the last contact"),
     "contact_time_s": ("contact", "collisions = time in contact"),
 }
-
-
-def _reduction(a):
-    return 100.0 * (1.0 - a[..., 1] / a[..., 0])
 
 
 def _worse(a):
@@ -305,8 +301,6 @@ def gated(claim: Claim, res) -> Claim:
     :func:`aspjax.reports.coverage.design_coverage`), its verdict replaced by
     ``too few units`` where that is not within 2 points of the level. "About the same from
     every start" is about the run's own starts (its interval over their seeds): not gated."""
-    from aspjax.reports.coverage import design_coverage, enough_units
-
     coverage = design_coverage(res) if claim.key != "starts_close" else None
     if coverage is None:
         return claim

@@ -18,9 +18,10 @@ A design asks for at most as many seeds per cell as the reference has; more seed
 as many times over (the seeds of one cell are nearly repeats, docs/metrics.md).
 
 And a third, free of the reference's own units: **synthetic** experiments from a crossed
-random-effects model fitted to the reference (:func:`fit_crossed`: networks, starts, their
-interaction and the seeds within a cell, each arm's variance and the arms' covariance, on
-the log scale), whose true reduction is known exactly.
+model fitted to the reference (:func:`fit_crossed`, a Gaussian copula: network, start and
+interaction effects with their covariance over the two arms, fitted to the ranks of the
+reference's cell means, mapped back through those cell means and their seed deviations),
+whose true reduction is known exactly.
 """
 
 from __future__ import annotations
@@ -35,8 +36,8 @@ import scipy.stats
 from aspjax.reports import statistics as st
 from aspjax.reports.tables import crossing, unit_values
 
-def _reduction(a: np.ndarray) -> np.ndarray:
-    """A reduction claim's effect (``claims._reduction``; claims imports this module, not the reverse)."""
+def reduction(a: np.ndarray) -> np.ndarray:
+    """A reduction claim's effect, 100 (1 - AR r / AR 0), of (..., 2) arm means (claims reads it here)."""
     return 100.0 * (1.0 - a[..., 1] / a[..., 0])
 
 
@@ -103,8 +104,7 @@ def read_reference(folder: pathlib.Path, rates=(0.0, 0.01, 1.0)) -> dict[float, 
     with open(pathlib.Path(folder) / "trials.csv", newline="") as f:
         rows = [r for r in csv.DictReader(f) if r["failed"] == "0"]
     design_seeds = max((int(r["seed"]) for r in rows if float(r["rate"]) != 0.0), default=None)
-    if design_seeds is not None:
-        rows = [r for r in rows if int(r["seed"]) <= design_seeds]
+    rows = [r for r in rows if design_seeds is None or int(r["seed"]) <= design_seeds]
     if not rows or "network" not in rows[0]:
         raise ValueError(f"{folder}: the reference study must replicate over networks (a network column in trials.csv)")
     networks = list(dict.fromkeys(r["network"] for r in rows))
@@ -128,7 +128,7 @@ def measured_coverage(reference: dict[float, np.ndarray], design: Design, rate: 
     """The coverage of the ``level`` interval of the AR-``rate`` reduction against AR 0 for
     ``design``, measured on ``reference`` (:func:`reference_cells` or
     :func:`read_reference`) by ``method`` (the module's doc)."""
-    return grid_coverage([reference[0.0], reference[rate]], _reduction, design, level, method, experiments,
+    return grid_coverage([reference[0.0], reference[rate]], reduction, design, level, method, experiments,
                          seed=(seed, int(rate * 1e6)), rate=rate)
 
 
@@ -145,8 +145,8 @@ def grid_coverage(grids: list[np.ndarray], effect, design: Design, level: float 
     if not replace and (design.networks > n_net or design.starts > n_start):
         raise ValueError(f"subsampling needs a design within the reference's {n_net} networks x {n_start} starts, got {design}")
     rng = np.random.default_rng([seed[0], design.networks, design.starts, design.seeds, *seed[1:], int(level * 1e4), replace])
-    hits = 0
-    for _ in range(experiments):
+
+    def experiment():
         nets = rng.choice(n_net, design.networks, replace=replace)
         starts = rng.choice(n_start, design.starts, replace=replace)
 
@@ -155,8 +155,19 @@ def grid_coverage(grids: list[np.ndarray], effect, design: Design, level: float 
             picks = rng.choice(own, design.seeds, replace=False) if design.seeds <= own else rng.integers(0, own, design.seeds)
             return cell[picks]
 
-        arms = [[draw(grid[i, j]) for i in nets for j in starts] for grid in grids]
-        crossed = (design.networks, design.starts) if design.networks > 1 else None
+        return [[draw(grid[i, j]) for i in nets for j in starts] for grid in grids]
+
+    return _coverage(experiment, effect, truth, design, level, rng, experiments, rate, method)
+
+
+def _coverage(experiment, effect, truth: float, design: Design, level: float, rng: np.random.Generator, experiments: int,
+              rate: float, method: str) -> Coverage:
+    """The share of ``experiments`` draws of ``experiment()`` (one experiment's arms) whose ``level``
+    interval of ``effect``, judged as the engine judges ``design``, holds ``truth``."""
+    crossed = (design.networks, design.starts) if design.networks > 1 else None
+    hits = 0
+    for _ in range(experiments):
+        arms = experiment()
         with np.errstate(all="ignore"):
             _, lo, hi = st.cluster_bootstrap(arms, effect, rng, n_resamples=RESAMPLES, level=level, crossed=crossed)
         hits += bool(lo <= truth <= hi)
@@ -181,7 +192,7 @@ class CrossedModel(NamedTuple):
 
     def truth(self) -> float:
         """The model's reduction: 100 (1 - mean cell mean at AR r / at AR 0), exact."""
-        return float(_reduction(np.array([q.mean() for q in self.quantiles])))
+        return float(reduction(np.array([q.mean() for q in self.quantiles])))
 
     def draw(self, design: Design, rng: np.random.Generator) -> list[list[np.ndarray]]:
         """The two arms of one experiment of ``design``: per arm, each (network, start) cell's
@@ -235,20 +246,18 @@ def synthetic_coverage(reference: dict[float, np.ndarray], design: Design, rate:
     synthetic experiments of :func:`fit_crossed` fitted to ``reference``, judged as the engine
     judges the design; the truth is the model's own (:meth:`CrossedModel.truth`)."""
     model = fit_crossed(reference[0.0], reference[rate])
-    truth = model.truth()
     rng = np.random.default_rng([seed, design.networks, design.starts, design.seeds, int(rate * 1e6), int(level * 1e4), 2])
-    crossed = (design.networks, design.starts) if design.networks > 1 else None
-    hits = 0
-    for _ in range(experiments):
-        _, lo, hi = st.cluster_bootstrap(model.draw(design, rng), _reduction, rng, n_resamples=RESAMPLES, level=level, crossed=crossed)
-        hits += bool(lo <= truth <= hi)
-    return Coverage(design, level, rate, "synthetic", hits / experiments, experiments)
+    return _coverage(lambda: model.draw(design, rng), reduction, model.truth(), design, level, rng, experiments, rate, "synthetic")
 
 
 def enough_units(coverage: Coverage, tolerance: float = COVERAGE_TOLERANCE) -> bool:
-    """Whether a verdict may be printed: the measured coverage within ``tolerance`` points of
-    the stated level."""
-    return abs(100.0 * (coverage.covered - coverage.level)) <= tolerance
+    """Whether a verdict may be printed: the measured coverage within ``tolerance`` points of its level."""
+    return within_tolerance(100.0 * coverage.covered, coverage.level, tolerance)
+
+
+def within_tolerance(coverage_pct: float, level: float = st.VERDICT_CONFIDENCE, tolerance: float = COVERAGE_TOLERANCE) -> bool:
+    """Whether a coverage (in %) is within ``tolerance`` points of ``level``."""
+    return abs(coverage_pct - 100.0 * level) <= tolerance
 
 
 def too_few_units(coverage_pct: float) -> str:
@@ -285,7 +294,7 @@ def coverage_lines(reference: dict[float, np.ndarray], designs: list[tuple[str, 
 def coverage_summary(design: str, values: list[float]) -> str:
     """One design's measured coverage (in %) over the variants of a study that have it: one
     value, or the median and range, and in how many it lets a verdict be printed."""
-    ok = sum(abs(v - 100 * st.VERDICT_CONFIDENCE) <= COVERAGE_TOLERANCE for v in values)
+    ok = sum(within_tolerance(v) for v in values)
     if len(set(values)) == 1:
         return f"{design}: {values[0]:.1f} % ({len(values)} variant{'s' if len(values) > 1 else ''})"
     return (f"{design}: median {np.median(values):.1f} % (from {min(values):.1f} to {max(values):.1f} %) over {len(values)} variants, "
@@ -310,8 +319,7 @@ def reference_folder() -> pathlib.Path | None:
 
 def reference_coverage(design: Design, rates=(0.01, 1.0)) -> Coverage | None:
     """The lowest measured coverage, over the reductions at ``rates``, of the verdicts' 99 %
-    interval for ``design``, measured on :func:`reference_folder` by resampling (None: no
-    reference); kept per (reference, design) for the process."""
+    interval for ``design``, on :func:`reference_folder` by resampling (None: no reference)."""
     folder = reference_folder()
     if folder is None:
         return None
@@ -319,7 +327,7 @@ def reference_coverage(design: Design, rates=(0.01, 1.0)) -> Coverage | None:
     return _kept(key, design, rates, lambda: read_reference(folder))
 
 
-def _kept(key, design: Design, rates, cells) -> Coverage:
+def _kept(key, design: Design, rates, cells) -> Coverage:  # measured once per (reference, design, rates)
     if (key, design, rates) not in _MEASURED:
         if key not in _MEASURED:
             _MEASURED[key] = cells()

@@ -13,6 +13,7 @@ import numpy as np
 
 from aspjax.reports import statistics as st
 from aspjax.reports.claims import VERDICTS, comparisons, judge
+from aspjax.reports.coverage import binomial_interval
 from aspjax.reports.tables import crossing, unit_values
 
 PLACEBO_SPLITS = 50  # at most this many placebo replications per claim of a sweep (a study: PLACEBO_SPLITS_STUDY per variant)
@@ -55,8 +56,6 @@ class Placebo(NamedTuple):
 
 def _wilson(hits: int, n: int) -> str:
     """`` [low, high]`` in %, the Wilson 95 % interval of ``hits`` of ``n`` ('' for none)."""
-    from aspjax.reports.coverage import binomial_interval
-
     if not n:
         return ""
     low, high = binomial_interval(hits, n)
