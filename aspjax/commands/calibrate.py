@@ -1,7 +1,8 @@
 """``python -m aspjax.commands.calibrate FOLDER``: each rule's calibrated rate from a
 calibration study's folder (``aspjax-sweep configs/rules_calibration.yaml`` writes it):
 calibration.csv (the fitness curve per rule, with intervals, and the chosen rate),
-calibration.md and calibration.png, from its trials.csv alone
+calibration.md and calibration.png, from its trials.csv alone, and prints each rule's
+chosen rate and its grid in the contest (configs/rules.yaml)
 (:mod:`aspjax.tune.calibration`). Exit 2 for a folder without trials.csv.
 """
 
@@ -21,12 +22,13 @@ def main(argv: list[str] | None = None) -> int:
     folder = pathlib.Path(args.folder)
     if not (folder / "trials.csv").is_file():
         return command_error("aspjax-calibrate", f"{folder} has no trials.csv (run aspjax-sweep configs/rules_calibration.yaml first)")
-    from aspjax.tune.calibration import chosen_rates, write_calibration
+    from aspjax.tune.calibration import chosen_rates, contest_rates, optimum_place, write_calibration
 
     rows = write_calibration(folder)
     print(f"wrote {folder}/: calibration.csv calibration.md calibration.png")
+    grids = contest_rates(rows)
     for rule, rate in chosen_rates(rows).items():
-        print(f"  {rule}: rate {rate:g}")
+        print(f"  {rule}: rate {rate:g} ({optimum_place(rows, rule)}); the contest's rates {[float(r) for r in grids[rule]]}")
     return 0
 
 

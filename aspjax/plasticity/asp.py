@@ -86,7 +86,7 @@ def asp_update(
       u: (p,) unconditioned inputs in [0, 1].
       c: (q,) conditioned inputs in [0, 1].
       sensitivity: (q, p) sensitivity matrix S.
-      rate: association rate alpha (Eq. 2) in [0, 1]; a scalar or (q,).
+      rate: association rate alpha (Eq. 2), bounded in [0, 2] (above 1 a step overshoots w''); a scalar or (q,).
       dissociation_rate: beta in [0, 1] for the CS-without-US term; a scalar or (q,).
 
     Returns:

@@ -27,8 +27,7 @@ The rules (equations and sources: docs/rules.md):
   touches S makes a CS sensitive to) and :func:`asp_touch_target` (Eq. 8 with the touch of
   the moment as its target instead of Eq. 5's w'').
 
-Each builder takes the engine's per-trial rate as its first argument (the sweep's
-``rates``): what it means is the rule's own (:data:`RULES`).
+Each builder takes the engine's per-trial rate (the sweep's ``rates``) first: what it means, and where it is admissible, is the rule's own (:data:`RULES`).
 """
 
 from __future__ import annotations
@@ -45,9 +44,7 @@ Array = jax.Array
 
 
 class Synapses(NamedTuple):
-    """What a rule may read of the trained network; fixed during a trial.
-
-    Shapes: H hidden units, p unconditioned inputs, q conditioned inputs."""
+    """What a rule may read of the trained network, fixed during a trial (H hidden units, p US, q CS)."""
 
     w_us: Array  # (H, p) first-layer weights of the unconditioned inputs (trained)
     w_init: Array  # (H, q) w': the conditioned weights right after training
@@ -263,25 +260,37 @@ def three_factor(learning_rate: Array | float) -> PlasticityRule:
 
 class RuleKind(NamedTuple):
     """A named rule the engine can build: ``build(rate, **parameters) -> PlasticityRule``,
-    what the sweep's per-trial rate means for it, and its parameters' defaults and ranges."""
+    what its rate means, its parameters' (default, low, high), and its admissible rates
+    [0, ``max_rate``] (docs/rules.md: where its equations stay bounded, or the range searched;
+    a rate inside it that diverges is reported by the calibration, not refused)."""
 
     build: Callable[..., PlasticityRule]
     rate_means: str  # the sweep's per-trial rate, in the rule's words
-    parameters: dict[str, tuple[float, float, float]]  # name -> (default, low, high), closed ranges
+    parameters: dict[str, tuple[float, float, float]]
+    max_rate: float = 1.0
+    max_rate_reason: str = "a rule of one's own: rates in [0, 1] unless registered with its own range"
+
+
+#: Where ``w <- w + rate g (target - w)``, gain g in [0, 1], stays bounded (|1 - rate g| <= 1;
+#: above 1 a step overshoots): Eq. 8, the normalised delta rules (normalised LMS), Oja's rule.
+STEP_BOUND = 2.0
+_STEP_REASON = "|1 - rate x gain| <= 1 for a gain in [0, 1]: above 2 a step diverges"
+SEARCH_BOUND = 100.0  # the range searched where the rate bounds nothing (ICO, the clipped three-factor rule)
 
 
 #: The built-in rules by config name (``rule: {kind: ...}``); :func:`register_rule` adds one.
 RULES: dict[str, RuleKind] = {
-    "asp": RuleKind(asp, "association rate alpha (Eq. 2)", {"dissociation_rate": (0.0, 0.0, 1.0)}),
-    "none": RuleKind(no_plasticity, "ignored", {}),
-    "oracle": RuleKind(oracle, "degree a of the fixed association w' + a (w'' - w')", {}),
-    "hebbian": RuleKind(hebbian, "learning rate eta of Oja's rule (h: the unit's whole activity, bias included)", {}),
-    "rescorla_wagner": RuleKind(rescorla_wagner, "learning rate eta of the normalised delta rule", {}),
-    "ico": RuleKind(ico, "learning rate mu of ICO learning", {}),
-    "three_factor": RuleKind(three_factor, "learning rate eta of the touch-modulated Hebbian rule", {}),
-    "rescorla_wagner_touch": RuleKind(rescorla_wagner_touch, "learning rate eta of the touch-gated delta rule", {}),
-    "rescorla_wagner_s": RuleKind(rescorla_wagner_s, "learning rate eta of the S-masked delta rule", {}),
-    "asp_touch_target": RuleKind(asp_touch_target, "association rate alpha of Eq. 8 with the touch as target", {}),
+    "asp": RuleKind(asp, "association rate alpha (Eq. 2)", {"dissociation_rate": (0.0, 0.0, 1.0)}, STEP_BOUND, _STEP_REASON),
+    "none": RuleKind(no_plasticity, "ignored", {}, 1.0, "the rate is ignored"),
+    "oracle": RuleKind(oracle, "degree a of the fixed association w' + a (w'' - w')", {}, 1.0, "a degree: 1 is Eq. 5's w''"),
+    "hebbian": RuleKind(hebbian, "learning rate eta of Oja's rule (h: the unit's whole activity, bias included)", {}, STEP_BOUND, _STEP_REASON),
+    "rescorla_wagner": RuleKind(rescorla_wagner, "learning rate eta of the normalised delta rule", {}, STEP_BOUND, _STEP_REASON),
+    "ico": RuleKind(ico, "learning rate mu of ICO learning", {}, SEARCH_BOUND, "no decay bounds the weights at any rate: the range searched"),
+    "three_factor": RuleKind(three_factor, "learning rate eta of the touch-modulated Hebbian rule", {}, SEARCH_BOUND,
+                             "the clip bounds the weights at any rate: the range searched"),
+    "rescorla_wagner_touch": RuleKind(rescorla_wagner_touch, "learning rate eta of the touch-gated delta rule", {}, STEP_BOUND, _STEP_REASON),
+    "rescorla_wagner_s": RuleKind(rescorla_wagner_s, "learning rate eta of the S-masked delta rule", {}, STEP_BOUND, _STEP_REASON),
+    "asp_touch_target": RuleKind(asp_touch_target, "association rate alpha of Eq. 8 with the touch as target", {}, STEP_BOUND, _STEP_REASON),
 }
 BUILT_IN_RULES = tuple(RULES)
 
@@ -299,18 +308,19 @@ def resolve_parameters(kind: str, given: dict | None = None) -> dict[str, float]
     return {name: float(value) for name, value in {**defaults, **(given or {})}.items()}
 
 
-def register_rule(kind: str, build: Callable[..., PlasticityRule], rate_means: str = "the rule's rate") -> None:
+def register_rule(kind: str, build: Callable[..., PlasticityRule], rate_means: str = "the rule's rate", max_rate: float = 1.0) -> None:
     """Make ``build(rate) -> PlasticityRule`` available to configs as ``rule: {kind: <kind>}``
-    (other hyperparameters: bind them with ``functools.partial`` before registering).
-    A built-in kind cannot be replaced; registering a kind of one's own again replaces it
-    (a notebook cell run twice)."""
+    (other hyperparameters: bind them with ``functools.partial``), rates admissible in [0,
+    ``max_rate``]. A built-in kind cannot be replaced; one's own again replaces it."""
     if not isinstance(kind, str) or not kind.isidentifier():
         raise ValueError(f"a rule's kind is a Python identifier, got {kind!r}")
     if kind in BUILT_IN_RULES:
         raise ValueError(f"rule kind {kind!r} is built in; register yours under another name")
     if not callable(build):
         raise TypeError(f"build must be a function rate -> PlasticityRule, got {build!r}")
-    RULES[kind] = RuleKind(build, rate_means, {})
+    if not (isinstance(max_rate, (int, float)) and 0 < max_rate < float("inf")):
+        raise ValueError(f"max_rate must be a positive finite number, got {max_rate!r}")
+    RULES[kind] = RuleKind(build, rate_means, {}, float(max_rate), "registered with this range")
 
 
 def rule_code(kind: str) -> str:

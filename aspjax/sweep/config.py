@@ -26,7 +26,7 @@ from aspjax.columns import RANDOM_POSE_BASE
 from aspjax.sweep.upgrade import upgrade
 from aspjax.decoding import DATA, OMIT_DEFAULT, ROLE, STRUCTURE, ConfigError, InvalidValue, data_field, decode, field_roles, read_yaml, require, to_plain
 from aspjax.plasticity.config import RuleConfig
-from aspjax.plasticity.rules import rule_code
+from aspjax.plasticity.rules import RULES, rule_code
 from aspjax.sim.env import EnvConfig
 from aspjax.stimulus import STIMULI, BellSchedule, Distractors, SonarPhases, Stimulus
 from aspjax.train.reflex import TrainConfig
@@ -79,8 +79,8 @@ class SweepConfig:
                     + (f"named poses 1..{n_poses}" if n_poses else "no named poses (use random_starts)"))
         require(len(set(self.start_poses)) == len(self.start_poses), "start_poses", f"repeats a pose: {list(self.start_poses)}")
         require(len(self.rates) > 0, "rates", "must be a non-empty list")
-        for r in self.rates:
-            require(0.0 <= r <= 1.0, "rates", f"has value {r!r} outside [0, 1]")
+        for r, kind in ((r, RULES[self.rule.kind]) for r in self.rates):  # each rule's admissible rates (docs/rules.md)
+            require(0.0 <= r <= kind.max_rate, "rates", f"has value {r!r} outside rule {self.rule.kind!r}'s admissible [0, {kind.max_rate:g}] ({kind.max_rate_reason})")
         require(len(set(self.rates)) == len(self.rates), "rates", f"repeats a rate: {list(self.rates)}")
         self._check_networks()
         require(1 <= self.seeds < 2**31, "seeds", f"must be in 1..{2**31 - 1} (a uint32 part of each trial's key), got {self.seeds!r}")
