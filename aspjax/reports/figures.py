@@ -12,6 +12,7 @@ from aspjax.draw import setup_axes
 from aspjax.figure import subplots
 from aspjax.columns import pose_label, rate_str
 from aspjax.reports import statistics as st
+from aspjax.reports import tables
 from aspjax.reports.tables import find_row
 
 #: Colours of the verdicts in claims.png (green holds, amber another size, blue no effect,
@@ -189,5 +190,71 @@ def plot_cells(path, res, base_rate: float = 0.0, rate: float = 1.0):
     ax.set_ylabel(f"mean collisions + 1 at AR {rate_str(rate)}")
     ax.set_title(f"Each (network, start) cell: {n_net} networks x {n_start} starts\nbelow the diagonal ASP lowers collisions, above it raises them", fontsize=9)
     ax.legend(fontsize=7, ncol=2, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+#: The metrics of rules.png and of claims.md's per-rule tables, with their labels (path length
+#: beside the issue's three: a rule can avoid contact by not moving).
+RULE_FIGURE_METRICS = (("collisions", "collisions per run"), ("contact_time_s", "time in contact (s)"), ("explored_area_m2", "explored area (m²)"),
+                       ("confined", "share of trials confined"), ("dead_end_time_s", "time in dead ends (s)"),
+                       ("path_length_m", "path length (m)"), ("rest_time_s", "time at rest (s)"))
+
+
+def plot_rules(path, res, labels: list[tuple[str, str]], stats) -> None:
+    """rules.png: the metrics of :data:`RULE_FIGURE_METRICS` (rows) against the rule's rate,
+    one line per rule, one column per setting (``labels``: each variant's (rule, setting));
+    below them the contact-exploration plane, each rule at each rate (rate 0 black), with
+    both 95 % intervals over the units; pooled over starts."""
+    import matplotlib
+
+    rules = list(dict.fromkeys(r for r, _ in labels))
+    settings = list(dict.fromkeys(s for _, s in labels))
+    rates = list(res.config.rates)
+    shared = all(tuple(c.rates) == tuple(rates) for c in res.configs)  # else each rule's own grid, by position
+    x = np.arange(len(rates))
+    n_rows = len(RULE_FIGURE_METRICS)
+    fig, axes = subplots(n_rows + 1, len(settings), figsize=(max(9.0, 4.2 * len(settings) + 1.6), 3.0 * (n_rows + 1.6)), squeeze=False,
+                         gridspec_kw={"height_ratios": [1] * n_rows + [2.2]})
+    colours = matplotlib.colormaps["tab10" if len(rules) <= 10 else "tab20"]
+    for (rule, setting), rows, cfg in zip(labels, stats, res.configs):
+        col, colour = settings.index(setting), colours(rules.index(rule) % colours.N)
+        for row, (metric, words) in enumerate(RULE_FIGURE_METRICS):
+            pooled = [tables.find_row(rows, r, "all") for r in cfg.rates]
+            mean = np.array([p[metric].mean for p in pooled])
+            err = np.abs(np.array([[p[metric].ci_low for p in pooled], [p[metric].ci_high for p in pooled]]) - mean)
+            ax = axes[row, col]
+            ax.errorbar(x + 0.06 * (rules.index(rule) - len(rules) / 2), mean, yerr=np.nan_to_num(err), color=colour, marker="o", ms=3.5, lw=1.2,
+                        capsize=2, label=rule)
+            ax.set_xticks(x)
+            ax.set_xticklabels([] if row < n_rows - 1 else [rate_str(r) for r in rates] if shared else [str(k + 1) for k in x])
+            ax.set_ylabel(words if col == 0 else "")
+            if metric == "collisions":
+                ax.set_yscale("symlog", linthresh=10)
+            if row == 0:
+                ax.set_title(setting, fontsize=10)
+        plane = axes[n_rows, col]
+        pooled = [tables.find_row(rows, r, "all") for r in cfg.rates]
+        at = {m: (np.array([p[m].mean for p in pooled]), np.array([[p[m].ci_low for p in pooled], [p[m].ci_high for p in pooled]]))
+              for m in ("contact_time_s", "explored_area_m2")}
+        (cx, cerr), (ay, aerr) = at["contact_time_s"], at["explored_area_m2"]
+        plane.errorbar(cx, ay, xerr=np.nan_to_num(np.abs(cerr - cx)), yerr=np.nan_to_num(np.abs(aerr - ay)), color=colour, marker="o", ms=3.5,
+                       lw=0.8, capsize=1.5)
+        if 0.0 in cfg.rates:
+            k = list(cfg.rates).index(0.0)
+            plane.plot([cx[k]], [ay[k]], marker="s", ms=6, color="k", zorder=5)
+    for ax in axes[n_rows - 1]:
+        ax.set_xlabel("the rule's rate (ASP: AR)" if shared else "the rule's rate: position in its own grid (claims.md, variants.csv)")
+    for ax in axes[n_rows]:
+        ax.set_xlabel("time in contact (s)  <- less contact")
+        ax.set_ylabel("explored area (m²)  more exploration ->")
+        ax.set_title("contact and exploration (black square: rate 0, the reflex)", fontsize=9)
+    for ax in axes.flat:
+        ax.grid(alpha=0.3)
+    axes[0, -1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    nets = res.config.n_networks
+    fig.suptitle(f"Plasticity rules on the paper's set-up, {f'{nets} networks x ' if nets > 1 else ''}{len(res.config.pose_numbers)} starts x "
+                 f"{res.config.seeds} seeds per point\n(mean, 95% interval over the "
+                 + ("networks and starts: pigeonhole bootstrap)" if nets > 1 else "starts: two-stage bootstrap)"), fontsize=11)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

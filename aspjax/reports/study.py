@@ -105,7 +105,7 @@ def study_files(res) -> dict:
     if claim_keys:  # none in a study of one rate: the claims compare rates
         files["claims.png"] = lambda p: figures.plot_claims(p, res.names, claim_keys, table, bands)
     if varies_rule(keys):
-        files["rules.png"] = lambda p: _plot_rules(p, res, keys, stats)
+        files["rules.png"] = lambda p: figures.plot_rules(p, res, [_rule_and_setting(c, keys) for c in res.configs], stats)
     return files
 
 
@@ -130,58 +130,6 @@ def _rule_and_setting(cfg, keys: list[str]) -> tuple[str, str]:
     matrix = cfg.sensitivity if "sensitivity" in keys else "table1"
     rule = cfg.rule.label + ("" if matrix == "table1" else f" {matrix}" if isinstance(matrix, str) else f" S of {cfg.name}")
     return rule, rest or "all"
-
-
-#: The metrics of rules.png and of claims.md's per-rule tables, with their labels (path length
-#: beside the issue's three: a rule can avoid contact by not moving).
-RULE_FIGURE_METRICS = (("collisions", "collisions per run"), ("contact_time_s", "time in contact (s)"), ("explored_area_m2", "explored area (m²)"),
-                       ("path_length_m", "path length (m)"), ("rest_time_s", "time at rest (s)"))
-
-
-def _plot_rules(path, res, keys, stats) -> None:
-    """rules.png: collisions, contact time, explored area, path length and rest time (rows) against the rule's rate,
-    one line per rule, one column per setting (e.g. geometry); pooled over starts, mean and
-    its standard error over the trials."""
-    import matplotlib
-
-    from aspjax.figure import subplots
-
-    labels = [_rule_and_setting(c, keys) for c in res.configs]
-    rules = list(dict.fromkeys(r for r, _ in labels))
-    settings = list(dict.fromkeys(s for _, s in labels))
-    rates = list(res.config.rates)
-    shared = all(tuple(c.rates) == tuple(rates) for c in res.configs)  # else each rule's own grid, by position
-    x = np.arange(len(rates))
-    fig, axes = subplots(len(RULE_FIGURE_METRICS), len(settings), figsize=(4.2 * len(settings) + 1.6, 3.0 * len(RULE_FIGURE_METRICS)),
-                             squeeze=False, sharex=True)
-    colours = matplotlib.colormaps["tab10" if len(rules) <= 10 else "tab20"]
-    for (rule, setting), rows, cfg in zip(labels, stats, res.configs):
-        col, colour = settings.index(setting), colours(rules.index(rule) % colours.N)
-        for row, (metric, words) in enumerate(RULE_FIGURE_METRICS):
-            pooled = [tables.find_row(rows, r, "all") for r in cfg.rates]
-            mean = np.array([p[metric].mean for p in pooled])
-            err = np.abs(np.array([[p[metric].ci_low for p in pooled], [p[metric].ci_high for p in pooled]]) - mean)
-            ax = axes[row, col]
-            ax.errorbar(x + 0.06 * (rules.index(rule) - len(rules) / 2), mean, yerr=np.nan_to_num(err), color=colour, marker="o", ms=3.5, lw=1.2,
-                        capsize=2, label=rule)
-            ax.set_ylabel(words if col == 0 else "")
-            if metric == "collisions":
-                ax.set_yscale("symlog", linthresh=10)
-            if row == 0:
-                ax.set_title(setting, fontsize=10)
-    for ax in axes[-1]:
-        ax.set_xticks(x)
-        ax.set_xticklabels([rate_str(r) for r in rates] if shared else [str(k + 1) for k in x])
-        ax.set_xlabel("the rule's rate (ASP: AR)" if shared else "the rule's rate: position in its own grid (claims.md, variants.csv)")
-    for ax in axes.flat:
-        ax.grid(alpha=0.3)
-    axes[0, -1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
-    nets = res.config.n_networks
-    fig.suptitle(f"Plasticity rules on the paper's set-up, {f'{nets} networks x ' if nets > 1 else ''}{len(res.config.pose_numbers)} starts x "
-                 f"{res.config.seeds} seeds per point\n(mean, 95% interval over the "
-                 + ("networks and starts: pigeonhole bootstrap)" if nets > 1 else "starts: two-stage bootstrap)"), fontsize=11)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
 
 
 def _describe(cfg, keys: list[str]) -> dict:
@@ -312,7 +260,7 @@ def _rule_lines(res, views, keys) -> list[str]:
              + (" (pigeonhole bootstrap). " if res.config.n_networks > 1 else " (two-stage bootstrap). ") +
              "The `none` rule's changes are chance alone: other trial keys, the same network."]
     change = lambda a: 100.0 * (a[..., 1] / a[..., 0] - 1.0)
-    for metric, words in RULE_FIGURE_METRICS:
+    for metric, words in figures.RULE_FIGURE_METRICS:
         cells = {}
         for rule in rules:
             members = [v for v, (r_, _) in enumerate(labels) if r_ == rule]
