@@ -177,3 +177,19 @@ def test_the_equivalence_verdict_on_synthetic_cases():
     assert fw.joint_verdict(fw.BETTER, fw.WORSE) == fw.TRADES and fw.joint_verdict(fw.BETTER, fw.EQUIVALENT) == fw.AVOIDS_BETTER
     assert fw.joint_verdict(fw.EQUIVALENT, fw.WORSE) == fw.AVOIDS_WORSE and fw.joint_verdict(fw.EQUIVALENT, fw.EQUIVALENT) == fw.EQUIVALENT
     assert fw.joint_verdict(fw.BETTER, fw.UNCLEAR).startswith(fw.UNCLEAR)
+
+
+def test_a_rate_past_32_bits_of_code_has_its_own_key_and_no_other_key_moves():
+    """Rates of 4.29 and more (ICO's and the three-factor rule's search reaches 100) fold in
+    one more word; below, every key is trial_key's of before."""
+    import jax
+
+    from aspjax.sweep.identity import Identities, rate_code, trial_key
+
+    rates = np.array([0.0, 1.0, 2.0, 4.294967296, 30.0, 100.0])
+    n = len(rates)
+    data = Identities(np.full(n, 101), rates, np.zeros(n, int), np.zeros(n, int), np.zeros(n, int)).key_data(0)
+    for r, row in zip(rates[:3], data[:3]):
+        np.testing.assert_array_equal(row, jax.random.key_data(trial_key(0, 101, rate_code(r), 0, 0)))
+    assert len({tuple(row) for row in data}) == n  # 4.294967296's low word is rate 0's code: still its own key
+    assert rate_code(4.294967296) & 0xFFFFFFFF == rate_code(0.0)

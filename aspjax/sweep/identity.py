@@ -18,19 +18,22 @@ from aspjax.sweep.config import SweepConfig
 
 
 def rate_code(rate: float) -> int:
-    """A rate's integer identity for key derivation (exact for rates given to 1e-9)."""
+    """A rate's integer identity for key derivation (exact for rates given to 1e-9); a rate
+    of 2**32 / 1e9 (about 4.29) or more has a code past 32 bits, folded in as two words
+    (:func:`trial_key`'s ``rate_high``)."""
     return int(round(float(rate) * 1e9))
 
 
-def trial_key(base_seed: int, pose_number, rate_id, seed, network=None) -> jax.Array:
+def trial_key(base_seed: int, pose_number, rate_id, seed, network=None, rate_high=None) -> jax.Array:
     """The key of trial (start pose, rate, seed[, network]), independent of everything else.
 
-    ``rate_id`` is :func:`rate_code` of the rate; ``network`` the training seed of the
-    trial's reflex network, folded in last (None: a run of one network, today's keys); the
-    parts may be traced (vmap over trials).
+    ``rate_id`` is :func:`rate_code` of the rate (its low 32 bits; ``rate_high``, the rest,
+    is folded in after it for a rate whose code needs more, None below: every other key is
+    as before); ``network`` the training seed of the trial's reflex network, folded in last
+    (None: a run of one network); the parts may be traced (vmap over trials).
     """
     key = jax.random.key(base_seed)
-    for part in (pose_number, rate_id, seed) + (() if network is None else (network,)):
+    for part in (pose_number, rate_id) + (() if rate_high is None else (rate_high,)) + (seed,) + (() if network is None else (network,)):
         key = jax.random.fold_in(key, part)
     return key
 
@@ -55,20 +58,21 @@ class Identities:
         """(n, key words) raw data of every trial's :func:`trial_key`. The variant is not part
         of it: the same (network, start, rate, seed) draws the same noise in every variant
         (common random numbers, so variants are compared trial by trial)."""
-        parts = (jnp.asarray(self.pose_number, jnp.uint32), jnp.asarray([rate_code(r) for r in self.rate], jnp.uint32), jnp.asarray(self.seed, jnp.uint32))
-        if self.network is None:
-            return np.asarray(_key_data(base_seed, *parts))
-        return np.asarray(_key_data_networks(base_seed, *parts, jnp.asarray(self.network, jnp.uint32)))
+        codes = np.array([rate_code(r) for r in self.rate], np.uint64)
+        parts = (jnp.asarray(self.pose_number, jnp.uint32), jnp.asarray(codes & 0xFFFFFFFF, jnp.uint32), jnp.asarray(self.seed, jnp.uint32),
+                 None if self.network is None else jnp.asarray(self.network, jnp.uint32))
+        data = np.array(_key_data(base_seed, *parts))
+        high = codes >> 32
+        if high.any():  # rates of 4.29 and more: one more word
+            rows = np.flatnonzero(high)
+            wide = _key_data(base_seed, *(None if p is None else p[rows] for p in parts), jnp.asarray(high[rows], jnp.uint32))
+            data[rows] = np.asarray(wide)
+        return data
 
 
 @functools.partial(jit_small, static_argnums=0)  # one program: eager, the fold-ins cost ~0.5 s a run
-def _key_data(base_seed: int, pose_number, rate_id, seed) -> jax.Array:
-    return jax.random.key_data(jax.vmap(functools.partial(trial_key, base_seed))(pose_number, rate_id, seed))
-
-
-@functools.partial(jit_small, static_argnums=0)
-def _key_data_networks(base_seed: int, pose_number, rate_id, seed, network) -> jax.Array:
-    return jax.random.key_data(jax.vmap(functools.partial(trial_key, base_seed))(pose_number, rate_id, seed, network))
+def _key_data(base_seed: int, pose_number, rate_id, seed, network=None, rate_high=None) -> jax.Array:
+    return jax.random.key_data(jax.vmap(functools.partial(trial_key, base_seed))(pose_number, rate_id, seed, network, rate_high))
 
 
 def concatenate(parts: list["Identities"], order: np.ndarray | None = None) -> Identities:
