@@ -39,19 +39,10 @@ folders:
       - aspjax-sweep configs/rules_calibration.yaml
       - python -m aspjax.commands.calibrate sweeps/rules_calibration
   rules:
-    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
+    reads: [paper_starts]  # its claims' coverage is measured on it; its grids and family come from rules_calibration through the configs (tests/test_contest.py)
     commands:
       - aspjax-sweep configs/rules.yaml
-      - >-
-        python -m aspjax.commands.contrast sweeps/rules asp@1 asp_touch_target@1 "asp table1_mirrored@0.3"
-        "asp table1_shuffled@1" ico@1 three_factor@0.3 rescorla_wagner_touch@1 rescorla_wagner_s@1
-        rescorla_wagner@0.1 hebbian@1 --metrics contact_time_s collisions path_length_m --out sweeps/rules/contrasts_vs_asp.md
-      - >-
-        python -m aspjax.commands.contrast sweeps/rules rescorla_wagner@0.1 rescorla_wagner_touch@1 rescorla_wagner_s@1
-        --metrics contact_time_s collisions path_length_m --out sweeps/rules/contrasts_gating.md
-      - >-
-        python -m aspjax.commands.contrast sweeps/rules rescorla_wagner_touch@1 rescorla_wagner_s@1
-        --metrics contact_time_s collisions path_length_m --out sweeps/rules/contrasts_s_mask.md
+      - python -m aspjax.commands.contrast sweeps/rules --family configs/rules_contrasts.yaml --out sweeps/rules/contrasts.md
   paradigms_robot:
     reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
     commands:

@@ -4,10 +4,6 @@ start_poses: []
 random_starts: 10
 rates:
 - 0.0
-- 1.0e-06
-- 3.0e-06
-- 1.0e-05
-- 3.0e-05
 - 0.0001
 - 0.0003
 - 0.001
@@ -17,8 +13,9 @@ rates:
 - 0.1
 - 0.3
 - 1.0
+- 2.0
 seeds: 1
-duration: 60.0
+duration: 300.0
 conditioned: sonar
 sensitivity: table1
 bell:
@@ -60,220 +57,346 @@ block_trials: null
 variants:
   named:
   - name: asp @ corridor w=0.55 d=0.3
-    rule: &id001
+    rule:
       kind: asp
     world.arena: corridor
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: asp @ corridor w=0.9 d=0.1
-    rule: *id001
+    rule:
+      kind: asp
     world.arena: corridor
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: asp @ horseshoe w=0.55 d=0.3
-    rule: *id001
+    rule:
+      kind: asp
     world.arena: horseshoe
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: asp @ horseshoe w=0.9 d=0.1
-    rule: *id001
+    rule:
+      kind: asp
     world.arena: horseshoe
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: asp table1_mirrored @ corridor w=0.55 d=0.3
-    rule: &id002
+    rule:
       kind: asp
     sensitivity: table1_mirrored
     world.arena: corridor
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: asp table1_mirrored @ corridor w=0.9 d=0.1
-    rule: *id002
+    rule:
+      kind: asp
     sensitivity: table1_mirrored
     world.arena: corridor
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: asp table1_mirrored @ horseshoe w=0.55 d=0.3
-    rule: *id002
+    rule:
+      kind: asp
     sensitivity: table1_mirrored
     world.arena: horseshoe
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: asp table1_mirrored @ horseshoe w=0.9 d=0.1
-    rule: *id002
+    rule:
+      kind: asp
     sensitivity: table1_mirrored
     world.arena: horseshoe
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: asp table1_shuffled @ corridor w=0.55 d=0.3
-    rule: &id003
+    rule:
       kind: asp
     sensitivity: table1_shuffled
     world.arena: corridor
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: asp table1_shuffled @ corridor w=0.9 d=0.1
-    rule: *id003
+    rule:
+      kind: asp
     sensitivity: table1_shuffled
     world.arena: corridor
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: asp table1_shuffled @ horseshoe w=0.55 d=0.3
-    rule: *id003
+    rule:
+      kind: asp
     sensitivity: table1_shuffled
     world.arena: horseshoe
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: asp table1_shuffled @ horseshoe w=0.9 d=0.1
-    rule: *id003
+    rule:
+      kind: asp
     sensitivity: table1_shuffled
     world.arena: horseshoe
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: asp_touch_target @ corridor w=0.55 d=0.3
-    rule: &id004
+    rule:
       kind: asp_touch_target
     world.arena: corridor
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: asp_touch_target @ corridor w=0.9 d=0.1
-    rule: *id004
+    rule:
+      kind: asp_touch_target
     world.arena: corridor
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: asp_touch_target @ horseshoe w=0.55 d=0.3
-    rule: *id004
+    rule:
+      kind: asp_touch_target
     world.arena: horseshoe
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: asp_touch_target @ horseshoe w=0.9 d=0.1
-    rule: *id004
+    rule:
+      kind: asp_touch_target
     world.arena: horseshoe
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: rescorla_wagner @ corridor w=0.55 d=0.3
-    rule: &id005
+    rule:
       kind: rescorla_wagner
     world.arena: corridor
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: rescorla_wagner @ corridor w=0.9 d=0.1
-    rule: *id005
+    rule:
+      kind: rescorla_wagner
     world.arena: corridor
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: rescorla_wagner @ horseshoe w=0.55 d=0.3
-    rule: *id005
+    rule:
+      kind: rescorla_wagner
     world.arena: horseshoe
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: rescorla_wagner @ horseshoe w=0.9 d=0.1
-    rule: *id005
+    rule:
+      kind: rescorla_wagner
     world.arena: horseshoe
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: rescorla_wagner_s @ corridor w=0.55 d=0.3
-    rule: &id006
+    rule:
       kind: rescorla_wagner_s
     world.arena: corridor
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: rescorla_wagner_s @ corridor w=0.9 d=0.1
-    rule: *id006
+    rule:
+      kind: rescorla_wagner_s
     world.arena: corridor
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: rescorla_wagner_s @ horseshoe w=0.55 d=0.3
-    rule: *id006
+    rule:
+      kind: rescorla_wagner_s
     world.arena: horseshoe
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: rescorla_wagner_s @ horseshoe w=0.9 d=0.1
-    rule: *id006
+    rule:
+      kind: rescorla_wagner_s
     world.arena: horseshoe
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: rescorla_wagner_touch @ corridor w=0.55 d=0.3
-    rule: &id007
+    rule:
       kind: rescorla_wagner_touch
     world.arena: corridor
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: rescorla_wagner_touch @ corridor w=0.9 d=0.1
-    rule: *id007
+    rule:
+      kind: rescorla_wagner_touch
     world.arena: corridor
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: rescorla_wagner_touch @ horseshoe w=0.55 d=0.3
-    rule: *id007
+    rule:
+      kind: rescorla_wagner_touch
     world.arena: horseshoe
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: rescorla_wagner_touch @ horseshoe w=0.9 d=0.1
-    rule: *id007
+    rule:
+      kind: rescorla_wagner_touch
     world.arena: horseshoe
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: hebbian @ corridor w=0.55 d=0.3
-    rule: &id008
+    rule:
       kind: hebbian
     world.arena: corridor
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: hebbian @ corridor w=0.9 d=0.1
-    rule: *id008
+    rule:
+      kind: hebbian
     world.arena: corridor
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: hebbian @ horseshoe w=0.55 d=0.3
-    rule: *id008
+    rule:
+      kind: hebbian
     world.arena: horseshoe
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: hebbian @ horseshoe w=0.9 d=0.1
-    rule: *id008
+    rule:
+      kind: hebbian
     world.arena: horseshoe
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: ico @ corridor w=0.55 d=0.3
-    rule: &id009
+    rule:
       kind: ico
+    rates:
+    - 0.0
+    - 0.003
+    - 0.01
+    - 0.03
+    - 0.1
+    - 0.3
+    - 1.0
+    - 3.0
+    - 10.0
+    - 30.0
+    - 100.0
     world.arena: corridor
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: ico @ corridor w=0.9 d=0.1
-    rule: *id009
+    rule:
+      kind: ico
+    rates:
+    - 0.0
+    - 0.003
+    - 0.01
+    - 0.03
+    - 0.1
+    - 0.3
+    - 1.0
+    - 3.0
+    - 10.0
+    - 30.0
+    - 100.0
     world.arena: corridor
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: ico @ horseshoe w=0.55 d=0.3
-    rule: *id009
+    rule:
+      kind: ico
+    rates:
+    - 0.0
+    - 0.003
+    - 0.01
+    - 0.03
+    - 0.1
+    - 0.3
+    - 1.0
+    - 3.0
+    - 10.0
+    - 30.0
+    - 100.0
     world.arena: horseshoe
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: ico @ horseshoe w=0.9 d=0.1
-    rule: *id009
+    rule:
+      kind: ico
+    rates:
+    - 0.0
+    - 0.003
+    - 0.01
+    - 0.03
+    - 0.1
+    - 0.3
+    - 1.0
+    - 3.0
+    - 10.0
+    - 30.0
+    - 100.0
     world.arena: horseshoe
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: three_factor @ corridor w=0.55 d=0.3
-    rule: &id010
+    rule:
       kind: three_factor
+    rates:
+    - 0.0
+    - 0.003
+    - 0.01
+    - 0.03
+    - 0.1
+    - 0.3
+    - 1.0
+    - 3.0
+    - 10.0
+    - 30.0
+    - 100.0
     world.arena: corridor
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: three_factor @ corridor w=0.9 d=0.1
-    rule: *id010
+    rule:
+      kind: three_factor
+    rates:
+    - 0.0
+    - 0.003
+    - 0.01
+    - 0.03
+    - 0.1
+    - 0.3
+    - 1.0
+    - 3.0
+    - 10.0
+    - 30.0
+    - 100.0
     world.arena: corridor
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
   - name: three_factor @ horseshoe w=0.55 d=0.3
-    rule: *id010
+    rule:
+      kind: three_factor
+    rates:
+    - 0.0
+    - 0.003
+    - 0.01
+    - 0.03
+    - 0.1
+    - 0.3
+    - 1.0
+    - 3.0
+    - 10.0
+    - 30.0
+    - 100.0
     world.arena: horseshoe
     world.corridor_width: 0.55
     world.dead_end_depth: 0.3
   - name: three_factor @ horseshoe w=0.9 d=0.1
-    rule: *id010
+    rule:
+      kind: three_factor
+    rates:
+    - 0.0
+    - 0.003
+    - 0.01
+    - 0.03
+    - 0.1
+    - 0.3
+    - 1.0
+    - 3.0
+    - 10.0
+    - 30.0
+    - 100.0
     world.arena: horseshoe
     world.corridor_width: 0.9
     world.dead_end_depth: 0.1
