@@ -4,8 +4,9 @@
 # inhibition (every sonar reads in the first 150 s but the rule is given no touch, a CS
 # pre-exposure; the test: every sonar's degree of association; control: no sonar in the
 # first 150 s, and no touch to the rule either). ASP and the touch-gated delta rule (the
-# rule of the battery that shows blocking), each at its calibrated rate
-# (sweeps/rules_calibration: 1 for both), on the rules study's held-out bay from 5 reflex
+# rule of the battery that shows blocking), each at rate 1, their rate in the 60-s
+# calibration of 2026-12-23 (the 300-s one of 2026-12-24 chooses 2 for ASP and 1 for the
+# touch-gated delta rule; the battery's issue remakes this), on the rules study's held-out bay from 5 reflex
 # networks (training seeds 0-4) crossed with 20 seeded random starts (the independent
 # units) x 1 seed x 300 s, the studies' design (configs/robustness.yaml, sized by
 # `python configs/power_starts.py --studies`, issue 52). Chosen before it was run.

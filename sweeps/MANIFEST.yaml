@@ -43,6 +43,7 @@ folders:
     commands:
       - aspjax-sweep configs/rules.yaml
       - python -m aspjax.commands.contrast sweeps/rules --family configs/rules_contrasts.yaml --out sweeps/rules/contrasts.md
+      - python -m aspjax.commands.contrast sweeps/rules --family configs/rules_contrasts_ends.yaml --out sweeps/rules/contrasts_flat_ends.md
   paradigms_robot:
     reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
     commands:

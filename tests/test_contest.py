@@ -131,8 +131,8 @@ def test_the_committed_contest_runs_the_grids_the_calibration_gives(root):
         if v["name"] in grids:
             assert ran[v["name"]] == grids[v["name"]], v["name"]
     assert set(grids) <= set(ran)
-    family = yaml.safe_load((root / "configs" / "rules_contrasts.yaml").read_text())
-    for con in family["contrasts"]:
+    contrasts = [c for f in ("rules_contrasts.yaml", "rules_contrasts_ends.yaml") for c in yaml.safe_load((root / "configs" / f).read_text())["contrasts"]]
+    for con in contrasts:
         for arm in (con["other"], con["base"]):
             name, _, rate = arm.rpartition("@")
             assert float(rate) in ran[name], arm
