@@ -21,6 +21,6 @@ contrasts:
   - {other: asp table1_mirrored@2, base: asp@2, reads: 'Table 1 mirrored, at ASP''s rate'}
   - {other: asp table1_shuffled@0.3, base: asp@2, reads: 'Table 1 shuffled, each at its own rate'}
   - {other: asp table1_shuffled@2, base: asp@2, reads: 'Table 1 shuffled, at ASP''s rate'}
-  - {other: rescorla_wagner_touch@1, base: rescorla_wagner@1, reads: 'touch gating, at one rate (the same calibrated rate)'}
+  - {other: rescorla_wagner_touch@1, base: rescorla_wagner@1, reads: 'touch gating, at one rate, both rules'' calibrated one'}
   - {other: rescorla_wagner_s@2, base: rescorla_wagner_touch@1, reads: 'the S mask, each at its own rate'}
   - {other: rescorla_wagner_s@1, base: rescorla_wagner_touch@1, reads: 'the S mask, at the touch-gated rule''s rate'}

@@ -174,24 +174,28 @@ def write_family(out: pathlib.Path, res, rows: list[dict], c: float) -> None:
              for g in _by_contrast(rows)]
     if not all(a and b for a, b in pairs):
         return
+    import numpy as np
+
     from aspjax.figure import subplots
 
-    fig, ax = subplots(figsize=(9, 7))
+    fig, ax = subplots(figsize=(11.5, 10.5))
+    ratio = lambda change: 1.0 + np.asarray(change, np.float64) / 100.0  # a change of the mean as the ratio of the means
     bx, by = pairs[0][0]["bound"], pairs[0][1]["bound"]
-    ax.fill_between([-bx, bx], -by, by, color="0.85", label="equivalence bounds")
-    ax.axhline(0, color="k", lw=0.8)
-    ax.axvline(0, color="k", lw=0.8)
+    ax.fill_between(ratio([-bx, bx]), ratio(-by), ratio(by), color="0.85", label="equivalence bounds")
+    ax.axhline(1, color="k", lw=0.8)
+    ax.axvline(1, color="k", lw=0.8)
     for k, (contact, area) in enumerate(pairs):
-        err = lambda r: [[r["point"] - r["low"]], [r["high"] - r["point"]]]
-        bar = ax.errorbar([contact["point"]], [area["point"]], xerr=err(contact), yerr=err(area), marker="o", ms=5, capsize=3, lw=1.2,
+        err = lambda r: [[ratio(r["point"]) - ratio(max(r["low"], -99.0))], [ratio(r["high"]) - ratio(r["point"])]]
+        bar = ax.errorbar([ratio(contact["point"])], [ratio(area["point"])], xerr=err(contact), yerr=err(area), marker="o", ms=5, capsize=3, lw=1.2,
                           label=f"{k + 1}: {contact['contrast']}" + (f" ({contact['reads']})" if contact["reads"] else ""))
-        ax.annotate(str(k + 1), (contact["point"], area["point"]), textcoords="offset points", xytext=(5, 5), fontsize=8, color=bar[0].get_color())
-    ax.set_xscale("symlog", linthresh=100)
-    ax.set_xlabel("time in contact: change of the mean (%)  <- less contact")
-    ax.set_ylabel("explored area: change of the mean (%)  more exploration ->")
-    ax.set_title(f"The contest's contrasts in the contact-exploration plane\n(simultaneous 95 % intervals over {_units_words(res).split(' (')[0]})", fontsize=10)
-    ax.legend(fontsize=6.5, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    ax.grid(alpha=0.3)
+        ax.annotate(str(k + 1), (ratio(contact["point"]), ratio(area["point"])), textcoords="offset points", xytext=(5, 5), fontsize=9,
+                    color=bar[0].get_color())
+    ax.set_xscale("log")
+    ax.set_xlabel("time in contact: ratio of the means (other / base)  <- less contact")
+    ax.set_ylabel("explored area: ratio of the means (other / base)  more exploration ->")
+    ax.set_title(f"The contrasts in the contact-exploration plane: simultaneous 95 % intervals\nover {_units_words(res).split(' (')[0]}", fontsize=10)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=2)
+    ax.grid(alpha=0.3, which="both")
     fig.tight_layout()
     fig.savefig(out.with_suffix(".png"), dpi=110)
 

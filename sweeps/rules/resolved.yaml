@@ -1,13 +1,13 @@
 # math: portable (XLA capped at AVX; aspjax.numerics)
 name: rules
 start_poses: []
-random_starts: 20
+random_starts: 30
 rates:
 - 0.0
-- 0.03
 - 0.1
 - 0.3
 - 1.0
+- 2.0
 seeds: 1
 placebo_seeds: 3
 duration: 300.0
@@ -62,33 +62,69 @@ variants:
     rule:
       kind: asp
     sensitivity: table1_shuffled
+    rates:
+    - 0.0
+    - 0.03
+    - 0.3
+    - 1.0
+    - 2.0
   - name: asp_touch_target
     rule:
       kind: asp_touch_target
+    rates:
+    - 0.0
+    - 0.003
+    - 0.3
+    - 1.0
+    - 2.0
   - name: rescorla_wagner
     rule:
       kind: rescorla_wagner
     rates:
     - 0.0
-    - 0.01
-    - 0.03
-    - 0.1
+    - 0.001
     - 0.3
+    - 1.0
+    - 2.0
   - name: rescorla_wagner_s
     rule:
       kind: rescorla_wagner_s
   - name: rescorla_wagner_touch
     rule:
       kind: rescorla_wagner_touch
+    rates:
+    - 0.0
+    - 0.03
+    - 0.3
+    - 1.0
+    - 2.0
   - name: hebbian
     rule:
       kind: hebbian
+    rates:
+    - 0.0
+    - 0.003
+    - 0.03
+    - 0.1
+    - 2.0
   - name: ico
     rule:
       kind: ico
+    rates:
+    - 0.0
+    - 0.1
+    - 0.3
+    - 1.0
+    - 10.0
   - name: three_factor
     rule:
       kind: three_factor
+    rates:
+    - 0.0
+    - 0.01
+    - 3.0
+    - 10.0
+    - 30.0
   - name: oracle
     rule:
       kind: oracle
