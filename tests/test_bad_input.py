@@ -42,7 +42,7 @@ NUMERIC_KEYS = {
 FLOAT_KEYS = {"duration", "chunk_seconds", "blind_after", "rule.dissociation_rate", "train.learning_rate", "train.tolerance",
               "world.control_dt", "world.slip_noise", "world.sonar_noise", "world.max_wheel_speed",
               "bell.phase_seconds", "bell.period", "bell.pressed"}
-LIST_KEYS = {"rates": ([-0.1], [1.5], [INF], [NAN]), "start_poses": ([0], [4], [10**12]),
+LIST_KEYS = {"rates": ([-0.1], [2.5], [INF], [NAN]), "start_poses": ([0], [4], [10**12]),
              "sensitivity": ([[INF] * 5] * 16, [[NAN] * 5] * 16, [[1e39] * 5] * 16)}
 
 CONFIG_CASES = [(k, v) for k, values in NUMERIC_KEYS.items() for v in values + (BAD_FLOATS if k in FLOAT_KEYS else ())]

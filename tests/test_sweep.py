@@ -183,7 +183,7 @@ def test_other_config_in_same_folder_refused_unless_fresh(tmp_path, capsys, smok
 BAD = {
     "unknown key": ({"colour": "red"}, "colour"),
     "wrong type": ({"seeds": "many"}, "seeds"),
-    "rate above 1": ({"rates": [0.0, 1.5]}, "1.5"),
+    "rate above the rule's range": ({"rates": [0.0, 2.5]}, "admissible [0, 2]"),
     "negative rate": ({"rates": [-0.1]}, "-0.1"),
     "sensitivity shape": ({"sensitivity": [[0.2, 0.4]]}, "sensitivity"),
     "negative sensitivity": ({"sensitivity": [[-1.0] * 5] * 16}, "sensitivity"),
@@ -262,7 +262,7 @@ def test_resolved_config_round_trips(root, tmp_path):
     from aspjax.sweep import dump_config
 
     for path in sorted((root / "configs").glob("*.yaml")):
-        if path.name.startswith("tune_") or path.name == "paradigms.yaml":  # aspjax-tune's (tests/test_tune.py), aspjax-paradigms' (tests/test_paradigms.py)
+        if path.name.startswith(("tune_", "rules_contrasts")) or path.name == "paradigms.yaml":  # aspjax-tune's (tests/test_tune.py), aspjax-paradigms' (tests/test_paradigms.py), aspjax-contrast's families (tests/test_contest.py)
             continue
         config = load_config(path)
         (tmp_path / "r.yaml").write_text(dump_config(config))
