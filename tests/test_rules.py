@@ -262,3 +262,31 @@ def test_every_built_in_rule_runs_in_the_engine_with_the_same_rate_0_trials(root
             np.testing.assert_array_equal(values[rows], values[first], err_msg=f"{metric} of {name} at rate 0")
     moved = res.metrics["mean_conditioned_weight"][(res.ids.rate > 0)]
     assert np.all(np.isfinite(moved))
+
+
+def test_asp_is_a_moving_average_of_each_cs_reading_taken_at_touch_steps(x64):
+    """Eq. 8 (beta = 0) in closed form (docs/rules.md, "ASP in closed form"):
+    ``w <- (1 - g) w + g (c w'' + (1 - c) w')`` with ``g = alpha sum_k s'_jk u_k`` per CS j:
+    against asp_update on random weights, inputs, matrices and rates to rounding; and at AR
+    1 with Table 1 a single-bumper sonar's weight is ``c w'' + (1 - c) w'`` of the last
+    touch, whatever it was before (a sample-and-hold)."""
+    from aspjax.plasticity.asp import normalized_sensitivity
+
+    rng = np.random.default_rng(11)
+    for _ in range(50):
+        H, p, q = 4, 5, 16
+        s = rng.uniform(0, 1, (q, p)) * (rng.uniform(0, 1, (q, p)) < 0.5)
+        w, w_init, w_target = rng.normal(0, 1, (3, H, q))
+        u, c, rate = (rng.uniform(0, 1, p) < 0.5) * rng.uniform(0, 1, p), rng.uniform(0, 1, q), rng.uniform(0, 2)
+        g = rate * (np.asarray(normalized_sensitivity(s)) @ u)  # (q,)
+        closed = (1 - g) * w + g * (c * w_target + (1 - c) * w_init)
+        np.testing.assert_allclose(np.asarray(asp_update(w, w_init, w_target, u, c, s, rate)), closed, rtol=1e-12, atol=1e-13)
+    s = np.asarray(TABLE_1_SENSITIVITY, np.float64)
+    single = np.flatnonzero((s > 0).sum(axis=1) == 1)
+    assert len(single) == 12 and ((s > 0).sum(axis=1) > 0).sum() == 14  # 12 of Table 1's 14 sensitised sonars
+    w, w_init, w_target = rng.normal(0, 1, (3, 4, 16))
+    c = rng.uniform(0, 1, 16)
+    for k in range(5):
+        mine = [j for j in single if s[j, k] > 0]
+        new = np.asarray(asp_update(w, w_init, w_target, np.eye(5)[k], c, s, 1.0))
+        np.testing.assert_allclose(new[:, mine], (c * w_target + (1 - c) * w_init)[:, mine], rtol=1e-12, atol=1e-13)
