@@ -160,12 +160,13 @@ def family_lines(res, rows: list[dict], c: float) -> list[str]:
     return lines
 
 
-def write_family(out: pathlib.Path, res, rows: list[dict], c: float) -> None:
-    """``out`` (the table), its .csv and, with contact and explored area in the family, its
-    .png: each contrast in the contact-exploration plane with both simultaneous intervals."""
+def write_family(out: pathlib.Path, text: str, res, rows: list[dict]) -> None:
+    """``out`` (``text``, the table of :func:`family_lines`), its .csv and, with contact and
+    explored area in the family, its .png: each contrast in the contact-exploration plane
+    with both simultaneous intervals."""
     import csv
 
-    out.write_text("\n".join(family_lines(res, rows, c)) + "\n")
+    out.write_text(text)
     with open(out.with_suffix(".csv"), "w", newline="") as f:
         writer = csv.DictWriter(f, ["contrast", "reads", "metric", "point", "low", "high", "bound", "verdict", "joint"], lineterminator="\n")
         writer.writeheader()
@@ -227,7 +228,7 @@ def main(argv: list[str] | None = None) -> int:
     text = "\n".join(lines) + "\n"
     print(text, end="")
     if args.out and family:
-        write_family(pathlib.Path(args.out), res, rows, c)
+        write_family(pathlib.Path(args.out), text, res, rows)
     elif args.out:
         pathlib.Path(args.out).write_text(text)
     return 0

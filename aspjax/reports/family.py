@@ -90,10 +90,10 @@ def simultaneous_intervals(members: Sequence[tuple[Sequence[np.ndarray], Sequenc
         shares = np.array([m[2] for m in members])
         logs = ~shares & ~np.isin(np.arange(len(members)), linear)
         to_change = lambda x: np.where(logs, 100.0 * np.expm1(x), 100.0 * x)
-        points = np.where(ok | (np.isfinite(theta) & (sd == 0)), to_change(theta), np.nan)
+        exact = np.isfinite(theta) & (sd == 0)  # no variation at all: the interval is the point
+        points = np.where(ok | exact, to_change(theta), np.nan)
         lows, highs = np.where(ok, to_change(low), np.nan), np.where(ok, to_change(high), np.nan)
         lows = np.where(shares, lows, np.maximum(lows, -100.0))  # a mean cannot fall below 0
-        exact = np.isfinite(theta) & (sd == 0)  # no variation at all: the interval is the point
         lows, highs = np.where(exact, points, lows), np.where(exact, points, highs)
     return points, lows, highs, c
 

@@ -219,8 +219,8 @@ def plot_rules(path, res, labels: list[tuple[str, str]], stats) -> None:
     colours = matplotlib.colormaps["tab10" if len(rules) <= 10 else "tab20"]
     for (rule, setting), rows, cfg in zip(labels, stats, res.configs):
         col, colour = settings.index(setting), colours(rules.index(rule) % colours.N)
+        pooled = [tables.find_row(rows, r, "all") for r in cfg.rates]
         for row, (metric, words) in enumerate(RULE_FIGURE_METRICS):
-            pooled = [tables.find_row(rows, r, "all") for r in cfg.rates]
             mean = np.array([p[metric].mean for p in pooled])
             err = np.abs(np.array([[p[metric].ci_low for p in pooled], [p[metric].ci_high for p in pooled]]) - mean)
             ax = axes[row, col]
@@ -234,7 +234,6 @@ def plot_rules(path, res, labels: list[tuple[str, str]], stats) -> None:
             if row == 0:
                 ax.set_title(setting, fontsize=10)
         plane = axes[n_rows, col]
-        pooled = [tables.find_row(rows, r, "all") for r in cfg.rates]
         at = {m: (np.array([p[m].mean for p in pooled]), np.array([[p[m].ci_low for p in pooled], [p[m].ci_high for p in pooled]]))
               for m in ("contact_time_s", "explored_area_m2")}
         (cx, cerr), (ay, aerr) = at["contact_time_s"], at["explored_area_m2"]

@@ -1,7 +1,5 @@
 """The sweep configuration: one frozen dataclass with its range checks, read from YAML by
-the one decoder of :mod:`aspjax.decoding`.
-
-Its sections are the other packages' own config classes: ``train`` is
+the one decoder of :mod:`aspjax.decoding`. Its sections are the other packages' own config classes: ``train`` is
 :class:`aspjax.train.TrainConfig`, ``world`` is :class:`aspjax.sim.EnvConfig` (the one
 description of a world: geometry, noise, drive, bumpers), ``bell`` is
 :class:`aspjax.stimulus.BellSchedule`, ``rule`` is :class:`aspjax.plasticity.config.RuleConfig`. Which keys a study may vary, as
@@ -79,7 +77,8 @@ class SweepConfig:
                     + (f"named poses 1..{n_poses}" if n_poses else "no named poses (use random_starts)"))
         require(len(set(self.start_poses)) == len(self.start_poses), "start_poses", f"repeats a pose: {list(self.start_poses)}")
         require(len(self.rates) > 0, "rates", "must be a non-empty list")
-        for r, kind in ((r, RULES[self.rule.kind]) for r in self.rates):  # each rule's admissible rates (docs/rules.md)
+        kind = RULES[self.rule.kind]  # each rule's admissible rates (docs/rules.md)
+        for r in self.rates:
             require(0.0 <= r <= kind.max_rate, "rates", f"has value {r!r} outside rule {self.rule.kind!r}'s admissible [0, {kind.max_rate:g}] ({kind.max_rate_reason})")
         require(len(set(self.rates)) == len(self.rates), "rates", f"repeats a rate: {list(self.rates)}")
         self._check_networks()
