@@ -11,7 +11,6 @@ import pytest
 import yaml
 
 from aspjax.paradigms import PARADIGMS, schedule
-from aspjax.paradigms.schedules import phase_bounds
 from aspjax.reports.paradigms import read_csv, report_lines, effect_rows
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -57,13 +56,18 @@ def test_no_plasticity_shows_no_phenomenon(small_battery):
     _, out = small_battery
     rows = [r for r in read_csv(out / "results.csv") if r["rule"] == "none"]
     assert rows and {float(r["response"]) for r in rows} == {0.0}  # no weight moves: no CR at all
-    assert {r["verdict"] for r in read_csv(out / "effects.csv") if r["rule"] == "none"} == {"absent"}
+    verdicts = {r["paradigm"]: r["verdict"] for r in read_csv(out / "effects.csv") if r["rule"] == "none"}
+    assert {v for p, v in verdicts.items() if PARADIGMS[p].requires is None} == {"absent"}
+    assert {v for p, v in verdicts.items() if PARADIGMS[p].requires is not None} <= {"n/a (A not acquired)", "n/a (B not acquired)",
+                                                                                     "n/a (no extinction)"}
 
 
 def test_each_paradigms_control_differs_from_its_experimental_group_only_where_it_says():
-    """The groups have phases of equal length; the phases a paradigm does not declare as
-    differing are the same trials and the same draws (common random numbers); the declared
-    ones differ in what is given (the placebo: in its draws alone)."""
+    """The groups have phases of as many trials; the phases a paradigm does not declare as
+    differing are the same steps, draws included; the declared ones differ in what is
+    given (the placebo: in its draws alone), and where their trials line up one to one they
+    share their draws too (common random numbers): a stimulus or US given to both groups at
+    a step comes at the same intensity."""
     for name, p in PARADIGMS.items():
         exp, ctrl = p.experimental, p.control
         assert len(exp) == len(ctrl), name
@@ -74,13 +78,74 @@ def test_each_paradigms_control_differs_from_its_experimental_group_only_where_i
             else:
                 assert sorted(a) == sorted(b), (name, i)
         for network, seed in ((0, 0), (0, 1), (1, 0)):
-            (c_e, u_e), (c_c, u_c) = schedule(p, "experimental", network, seed), schedule(p, "control", network, seed)
-            bounds = [0, *phase_bounds(exp), sum(n for phase in exp for n, _ in phase)]
+            e, c = schedule(p, "experimental", network, seed), schedule(p, "control", network, seed)
+            starts = lambda s: [0, *(s.phase_end[:-1] + 1)]
             for i in range(len(exp)):
-                steps = slice(2 * bounds[i], 2 * bounds[i + 1])
-                same = np.array_equal(c_e[steps], c_c[steps]) and np.array_equal(u_e[steps], u_c[steps])
-                assert same == (i not in p.differs), (name, i, network, seed)
-        assert np.all(u_e[1::2] == 0) and np.all(c_e[1::2] == 0), f"{name}: every trial's second step is blank"
+                se, sc = (slice(starts(s)[i], s.phase_end[i] + 1) for s in (e, c))
+                if i not in p.differs:
+                    assert np.array_equal(e.cs[se], c.cs[sc]) and np.array_equal(e.us[se], c.us[sc]), (name, i)
+                    continue
+                assert not (np.array_equal(e.cs[se], c.cs[sc]) and np.array_equal(e.us[se], c.us[sc])), (name, i)
+                if p.shares_draws(i):
+                    both = (e.cs[se] > 0) & (c.cs[sc] > 0)
+                    assert np.array_equal(e.cs[se][both], c.cs[sc][both]), (name, i)
+                    us = (e.us[se] > 0) & (c.us[sc] > 0)
+                    assert np.array_equal(e.us[se][us], c.us[sc][us]), (name, i)
+                elif name == "placebo":
+                    assert not np.array_equal(e.us[se], c.us[sc]), name  # its own draws
+            for s in (e, c):
+                assert np.all(s.cs[s.trial_end] == 0) and np.all(s.us[s.trial_end] == 0), f"{name}: every trial ends with a blank step"
+                assert s.trial_end.sum() == sum(n for phase in (exp if s is e else ctrl) for n, _ in phase), name
+    assert [PARADIGMS[n].shares_draws(0) for n in ("conditioned_inhibition", "acquisition", "placebo")] == [True, True, False]
+    assert not PARADIGMS["second_order"].shares_draws(1)  # 5 B>A- and 5 blank against 5 B- and 5 A-: the trials do not line up
+
+
+def test_a_trial_of_several_steps_puts_the_us_on_its_last_step():
+    """The serial, delay and trace trials (schedules.parse_trial): in trace conditioning the
+    CS has gone when the US comes, in delay conditioning it is still there."""
+    from aspjax.paradigms.schedules import parse_trial
+
+    assert parse_trial("A+") == (("A", True),) and parse_trial("-") == (("", False),)
+    assert parse_trial("B>A-") == (("B", False), ("A", False))
+    assert parse_trial("A>_+") == (("A", False), ("", True)) and parse_trial("A>A+") == (("A", False), ("A", True))
+    for bad in ("A", "A>+", "C+", ">A+"):
+        with pytest.raises(ValueError, match="a trial is steps"):
+            parse_trial(bad)
+    trace, delay = (schedule(PARADIGMS["trace"], group, 0, 0, jitter=0.0) for group in ("experimental", "control"))
+    for s, cs_at_us in ((trace, 0.0), (delay, 1.0)):
+        at_us = s.us > 0
+        assert at_us.sum() == 30 and np.all(s.cs[at_us, 0] == cs_at_us) and np.all(s.cs[np.roll(at_us, -1), 0] == 1.0)
+
+
+@pytest.mark.xdist_group("paradigms")
+def test_a_weight_the_equations_leave_unchanged_gives_exactly_no_effect(small_battery):
+    """ASP in conditioned inhibition: Eq. 8 moves no weight without the US, so AX- and X-
+    trials change nothing, and the A+ and B+ trials are the same draws in both groups
+    (common random numbers): every row's CR equals its control's, bit for bit, and the
+    effect and its interval are exactly 0."""
+    _, out = small_battery
+    rows = [r for r in read_csv(out / "results.csv") if r["rule"] == "asp" and r["paradigm"] == "conditioned_inhibition"]
+    pairs = {}
+    for r in rows:
+        pairs.setdefault((r["network"], r["seed"]), {})[r["group"]] = r["response"]
+    assert len(pairs) == 6 and all(p["experimental"] == p["control"] for p in pairs.values())
+    cell = _verdicts(out)["asp", 0.1, "conditioned_inhibition"]
+    assert [float(cell[k]) for k in ("effect", "low", "high", "low99", "high99")] == [0.0] * 5 and cell["verdict"] == "absent"
+    assert float(cell["requirement"]) > 20  # B is an excitor: the summation test can show inhibition
+
+
+@pytest.mark.xdist_group("paradigms")
+def test_savings_is_not_applicable_where_nothing_extinguished(small_battery):
+    """Savings presupposes an extinction: ASP (Eq. 8 moves nothing without the US) leaves A
+    where it was, so its savings is n/a; the delta rule extinguishes and is judged; the
+    rule that learns nothing has no acquisition to extinguish or to block with."""
+    _, out = small_battery
+    verdicts = _verdicts(out)
+    assert verdicts["asp", 0.1, "savings"]["verdict"] == "n/a (no extinction)"
+    assert float(verdicts["asp", 0.1, "savings"]["requirement"]) == 0.0
+    assert not verdicts["rescorla_wagner", 0.1, "savings"]["verdict"].startswith("n/a")
+    assert float(verdicts["rescorla_wagner", 0.1, "savings"]["requirement_high99"]) < -20
+    assert {verdicts["none", 0.0, p]["verdict"] for p in ("extinction", "blocking", "reversal")} == {"n/a (A not acquired)"}
 
 
 @pytest.mark.xdist_group("paradigms")

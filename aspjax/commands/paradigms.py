@@ -23,6 +23,7 @@ import pathlib
 import sys
 import time
 
+import numpy as np
 import yaml
 
 from aspjax.commands.common import (CliParser, OutputTaken, add_compile_arguments, claim_output, command_error, from_compile_arguments,
@@ -37,13 +38,15 @@ def _log(quiet: bool, message: str) -> None:
 
 
 def write_rows(out: pathlib.Path, config, rows) -> None:
-    """results.csv (every row's CR to its test stimulus after its last step) and curves.csv
-    (the figure rules' mean curves, at their reported rate, after each trial)."""
+    """results.csv (every row's CR to its test stimulus after its last step, and the measure
+    of its paradigm's requirement) and curves.csv (the figure rules' mean curves, at their
+    reported rate, after each trial)."""
     from aspjax.reports.paradigms import CURVE_COLUMNS, RESULT_COLUMNS, write_csv
 
     c, final = rows.columns, rows.final
+    requirement = ("" if np.isnan(v) else f"{v:.4f}" for v in rows.requirement)
     write_csv(out / "results.csv", RESULT_COLUMNS, zip(c["rule"], (f"{r:g}" for r in c["rate"]), c["paradigm"], c["group"], c["network"],
-                                                       c["seed"], (f"{v:.4f}" for v in final)))
+                                                       c["seed"], (f"{v:.4f}" for v in final), requirement))
     curve_rows = []
     for entry in config.entries:
         if entry.name not in config.figure_rules:
@@ -52,8 +55,8 @@ def write_rows(out: pathlib.Path, config, rows) -> None:
         for p in config.paradigms:
             for group in ("experimental", "control"):
                 mask = (c["rule"] == entry.name) & (c["rate"] == rate) & (c["paradigm"] == p) & (c["group"] == group)
-                steps = int(rows.steps[mask][0])
-                mean = rows.curves[mask][:, 1:steps:2].mean(axis=0)  # after each trial's blank step
+                # after each trial's last (blank) step; a row's trials may differ in length (serial compounds)
+                mean = np.stack([curve[ends] for curve, ends in zip(rows.curves[mask], rows.trial_end[mask])]).mean(axis=0)
                 curve_rows += [(entry.name, f"{rate:g}", p, group, t + 1, f"{v:.3f}") for t, v in enumerate(mean)]
     write_csv(out / "curves.csv", CURVE_COLUMNS, curve_rows)
 

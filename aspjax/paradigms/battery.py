@@ -26,7 +26,7 @@ import optax
 
 from aspjax.decoding import ConfigError, decode, read_yaml, require, to_plain
 from aspjax.numerics import jit_small, matvec
-from aspjax.paradigms.schedules import PARADIGMS, STIMULI, schedule, stimulus_vector
+from aspjax.paradigms.schedules import ACQUIRED, PARADIGMS, STIMULI, schedule, stimulus_vector
 from aspjax.plasticity import RULES, Synapses, clamp_net, net_bounds, target_weights
 from aspjax.plasticity.rules import resolve_parameters
 from aspjax.train.network import Params, extend_inputs, hidden_activity, init_params, output
@@ -167,10 +167,10 @@ def response(net: Params, w: jax.Array, c: jax.Array, u: jax.Array, lo: jax.Arra
     return output(net, hidden_response(net, w, c, u, lo, hi))[0]
 
 
-def run_row(kind: str, parameters: dict, net: Params, rate, cs, us, active, probe):
+def run_row(kind: str, parameters: dict, net: Params, rate, cs, us, active, probes):
     """One row: the rule ``kind`` at ``rate`` through one group's steps (``cs`` (T, q),
     ``us`` (T,), ``active`` (T,): False for the padding after its last step). Returns the
-    CR to ``probe`` (q,) after each step (T,), in % of the unconditioned response."""
+    CR to each of ``probes`` (P, q) after each step (T, P), in % of the unconditioned response."""
     q = len(STIMULI)
     sensitivity = jnp.ones((q, 1))
     w_us, w_init = net.w1[:, :1], net.w1[:, 1:]
@@ -180,13 +180,14 @@ def run_row(kind: str, parameters: dict, net: Params, rate, cs, us, active, prob
     baseline = response(net, w_init, nothing, jnp.zeros(1), lo, hi)
     unconditioned = response(net, w_init, nothing, food, lo, hi) - baseline
     rule = RULES[kind].build(rate, **parameters)
+    probed = jax.vmap(lambda w, probe: response(net, w, probe, jnp.zeros(1), lo, hi), in_axes=(None, 0))
 
     def step(state, inputs):
         c, u, on = inputs
         u = u[None]
         new = rule.update(state, u, c, hidden_response(net, state.w, c, u, lo, hi), synapses)
         state = jax.tree_util.tree_map(lambda a, b: jnp.where(on, a, b), new, state)
-        return state, 100.0 * (response(net, state.w, probe, jnp.zeros(1), lo, hi) - baseline) / unconditioned
+        return state, 100.0 * (probed(state.w, probes) - baseline) / unconditioned
 
     _, curve = jax.lax.scan(step, rule.init(synapses), (cs, us, active))
     return curve
@@ -199,6 +200,8 @@ class BatteryRows:
     columns: dict[str, np.ndarray]  # rule, rate, paradigm, group, network, seed: (rows,)
     curves: np.ndarray  # (rows, T): the CR to the paradigm's test stimulus after each step
     steps: np.ndarray  # (rows,): each row's own step count (the rest of its curve is padding)
+    trial_end: np.ndarray  # (rows, T): True at each trial's last step
+    requirement: np.ndarray  # (rows,): the measure of the paradigm's Requirement (NaN: none)
 
     @property
     def final(self) -> np.ndarray:
@@ -208,25 +211,44 @@ class BatteryRows:
     def results(self) -> list[dict]:
         """results.csv's rows as dicts (what :func:`aspjax.reports.paradigms.effect_rows` reads)."""
         names = list(self.columns)
-        return [{**dict(zip(names, values)), "response": float(v)} for *values, v in zip(*self.columns.values(), self.final)]
+        return [{**dict(zip(names, values)), "response": float(v), "requirement": float(r)}
+                for *values, v, r in zip(*self.columns.values(), self.final, self.requirement)]
+
+
+def requirement_measure(paradigm: str, curve: np.ndarray, phase_end: np.ndarray) -> float:
+    """The measure of ``paradigm``'s :class:`~aspjax.paradigms.schedules.Requirement` from one
+    row's CR to its stimulus after each step (``curve``) and its phases' last steps: the CR
+    at the end of the phase (``acquired``), or its change over the phase (``lowered``); NaN
+    for a paradigm without one."""
+    need = PARADIGMS[paradigm].requires
+    if need is None:
+        return float("nan")
+    at_end = float(curve[phase_end[need.phase]])
+    return at_end if need.change == ACQUIRED else at_end - float(curve[phase_end[need.phase - 1]])
 
 
 def battery_rows(config: BatteryConfig) -> tuple[dict[str, np.ndarray], np.ndarray, dict[str, np.ndarray]]:
     """The rows' identity columns (rules in the config's order), each row's index into the
     schedule table, and the table: every (paradigm, group, network, seed)'s steps, padded
-    to the longest, once (``cs``, ``us``, ``active``, and ``probe``, its test stimulus)."""
+    to the longest, once (``cs``, ``us``, ``active``; ``probes``, its test stimulus and its
+    Requirement's; on the host ``trial_end`` and ``phase_end``)."""
     groups = ("experimental", "control")
     keys = [(p, g, n, s) for p in config.paradigms for g in groups for n in range(config.networks) for s in range(config.seeds)]
     steps = [schedule(PARADIGMS[p], g, n, s, config.base_seed, config.jitter, config.phase_length, config.blank_steps) for p, g, n, s in keys]
-    length = max(len(u) for _, u in steps)
-    table = {"cs": np.stack([np.pad(cs, ((0, length - len(us)), (0, 0))) for cs, us in steps]),
-             "us": np.stack([np.pad(us, (0, length - len(us))) for _, us in steps]),
-             "active": np.stack([np.arange(length) < len(us) for _, us in steps]),
-             "probe": np.stack([stimulus_vector(PARADIGMS[p].test, dict(PARADIGMS[p].salience)) for p, *_ in keys])}
+    length = max(len(s.us) for s in steps)
+    pad = lambda x: np.pad(x, [(0, length - len(x))] + [(0, 0)] * (x.ndim - 1))
+    probe = lambda p: [stimulus_vector(PARADIGMS[p].test, dict(PARADIGMS[p].salience)),
+                       stimulus_vector(PARADIGMS[p].requires.stimulus if PARADIGMS[p].requires else "", dict(PARADIGMS[p].salience))]
+    phases = max(len(s.phase_end) for s in steps)
+    table = {"cs": np.stack([pad(s.cs) for s in steps]), "us": np.stack([pad(s.us) for s in steps]),
+             "active": np.stack([np.arange(length) < len(s.us) for s in steps]),
+             "probes": np.stack([np.stack(probe(p)) for p, *_ in keys]),
+             "trial_end": np.stack([pad(s.trial_end) for s in steps]),
+             "phase_end": np.stack([np.pad(s.phase_end, (0, phases - len(s.phase_end))) for s in steps])}
     rows = [(entry.name, rate, k, i) for entry in config.entries for rate in entry.rates for i, k in enumerate(keys)]
     columns = {"rule": np.array([r[0] for r in rows]), "rate": np.array([r[1] for r in rows]),
                **{name: np.array([r[2][j] for r in rows]) for j, name in enumerate(("paradigm", "group", "network", "seed"))},
-               "steps": np.array([len(steps[r[3]][1]) for r in rows])}
+               "steps": np.array([len(steps[r[3]].us) for r in rows])}
     return columns, np.array([r[3] for r in rows], np.int32), table
 
 
@@ -240,31 +262,36 @@ def battery_program(config: BatteryConfig):
         curves = []
         for (kind, parameters), rate, net_index, index in zip(kinds, rates, network_index, schedule_index):
             nets = jax.tree_util.tree_map(lambda x: x[net_index], networks)
-            rows = [table[k][index] for k in ("cs", "us", "active", "probe")]
+            rows = [table[k][index] for k in ("cs", "us", "active", "probes")]
             curves.append(jax.vmap(lambda n, r, *a: run_row(kind, parameters, n, r, *a))(nets, rate, *rows))
         return tuple(curves)
 
     return jax.jit(program)
 
 
-def battery_inputs(config: BatteryConfig) -> tuple[dict[str, np.ndarray], tuple]:
-    """The rows' identity columns and the program's arguments (networks trained)."""
+def battery_inputs(config: BatteryConfig) -> tuple[dict[str, np.ndarray], tuple, np.ndarray, dict[str, np.ndarray]]:
+    """The rows' identity columns, the program's arguments (networks trained), each row's
+    index into the schedule table and the table's host part (``trial_end``, ``phase_end``)."""
     columns, schedule_index, table = battery_rows(config)
+    host = {k: table.pop(k) for k in ("trial_end", "phase_end")}
     per_rule = lambda x: tuple(jnp.asarray(x[columns["rule"] == entry.name]) for entry in config.entries)
     args = (trained_networks(config), {k: jnp.asarray(v) for k, v in table.items()}, per_rule(columns["rate"].astype(np.float32)),
             per_rule(columns["network"].astype(np.int32)), per_rule(schedule_index))
-    return columns, args
+    return columns, args, schedule_index, host
 
 
 def run_battery(config: BatteryConfig, on_stage=lambda stage: None) -> BatteryRows:
     """Train the networks, run every row as one program, return the rows with their curves
     (``on_stage(text)`` after each stage: the progress lines of ``aspjax-paradigms``)."""
-    columns, args = battery_inputs(config)
+    columns, args, schedule_index, host = battery_inputs(config)
     on_stage(f"trained {config.networks} networks")
     compiled = battery_program(config).lower(*args).compile()
     on_stage("compiled")
-    curves = compiled(*args)
+    curves = np.concatenate([np.asarray(c) for c in compiled(*args)])  # (rows, T, 2): the test stimulus, the Requirement's
     steps = columns.pop("steps")
-    rows = BatteryRows(columns=columns, curves=np.concatenate([np.asarray(c) for c in curves]), steps=steps)
+    requirement = np.array([requirement_measure(p, curve, host["phase_end"][i])
+                            for p, curve, i in zip(columns["paradigm"], curves[:, :, 1], schedule_index)])
+    rows = BatteryRows(columns=columns, curves=curves[:, :, 0], steps=steps, trial_end=host["trial_end"][schedule_index],
+                       requirement=requirement)
     on_stage(f"ran {len(steps)} rows")
     return rows

@@ -12,7 +12,16 @@ The verdict reads the 99 % interval, as every verdict of the house does
 - shown: the interval lies on the literature's side of 0 and |effect| >= the margin;
 - opposite: it lies on the other side and |effect| >= the margin;
 - absent: the interval lies within +-margin;
-- unclear: anything else.
+- unclear: anything else;
+- n/a: the paradigm's measure presupposes an earlier phase's effect in the experimental
+  group (:class:`~aspjax.paradigms.schedules.Requirement`: A acquired, or A extinguished
+  before reacquisition) and that effect is not shown by the same rule (its 99 % interval
+  on its side of 0, at least the margin): savings without an extinction is the absence of
+  extinction, not savings.
+
+The groups' rows are paired by network and seed (the phases given alike, and the
+differing ones whose trials line up, share their draws: common random numbers), so the
+effect is resampled as the paired differences: networks, then the seeds of each.
 """
 
 from __future__ import annotations
@@ -24,15 +33,16 @@ import numpy as np
 
 from aspjax.columns import rate_str
 from aspjax.figure import subplots
-from aspjax.paradigms.schedules import ABSENT, OPPOSITE, PARADIGMS, SHOWN, phase_bounds
+from aspjax.paradigms.schedules import ABSENT, ACQUIRED, NOT_MODELLED, OPPOSITE, PARADIGMS, SHOWN, phase_bounds
 from aspjax.reports.statistics import (CONFIDENCE, NO_EFFECT_MARGIN, RESAMPLES, VERDICT_CONFIDENCE, percentile_interval,
                                       pooled_statistic, resample_arms, stream)
 
-RESULT_COLUMNS = ("rule", "rate", "paradigm", "group", "network", "seed", "response")
+RESULT_COLUMNS = ("rule", "rate", "paradigm", "group", "network", "seed", "response", "requirement")
 CURVE_COLUMNS = ("rule", "rate", "paradigm", "group", "trial", "response")
-EFFECT_COLUMNS = ("rule", "rate", "paradigm", "experimental", "control", "effect", "low", "high", "low99", "high99", "verdict")
-UNCLEAR = "unclear"
-SYMBOL = {SHOWN: "✓", ABSENT: "·", OPPOSITE: "✗", UNCLEAR: "?"}
+EFFECT_COLUMNS = ("rule", "rate", "paradigm", "experimental", "control", "effect", "low", "high", "low99", "high99",
+                  "requirement", "requirement_low99", "requirement_high99", "verdict")
+UNCLEAR, NOT_APPLICABLE = "unclear", "n/a"
+SYMBOL = {SHOWN: "✓", ABSENT: "·", OPPOSITE: "✗", UNCLEAR: "?", NOT_MODELLED: "–", NOT_APPLICABLE: "n/a"}
 UNIT = "trained networks (two-stage bootstrap: networks, then seeds)"
 
 
@@ -63,91 +73,50 @@ def paradigm_verdict(expected: int, point: float, low: float, high: float, margi
     return ABSENT if -margin <= low and high <= margin else UNCLEAR
 
 
+def symbol(verdict: str) -> str:
+    """A verdict's symbol in the tables (``n/a (why)`` -> ``n/a``)."""
+    return SYMBOL.get(verdict.split(" (")[0], "")
+
+
+def gated_verdict(row: dict, margin: float) -> str:
+    """A row of :func:`effect_rows`' verdict at ``margin``: ``n/a (why)`` where its paradigm's
+    requirement is not shown (module doc), else :func:`paradigm_verdict`."""
+    need = PARADIGMS[row["paradigm"]].requires
+    if need is not None:
+        side = +1 if need.change == ACQUIRED else -1
+        if paradigm_verdict(side, row["requirement"], row["requirement_low99"], row["requirement_high99"], margin) != SHOWN:
+            return f"{NOT_APPLICABLE} ({need.missing})"
+    return paradigm_verdict(PARADIGMS[row["paradigm"]].expected, row["effect"], row["low99"], row["high99"], margin)
+
+
 def effect_rows(results: list[dict], base_seed: int, margin: float, n_resamples: int = RESAMPLES) -> list[dict]:
-    """One row per (rule, rate, paradigm) of results.csv's rows, in their order."""
-    groups: dict[tuple, dict[str, dict[int, list[float]]]] = {}
+    """One row per (rule, rate, paradigm) of results.csv's rows, in their order: the effect
+    (paired by network and seed) and the requirement's measure (experimental group), each
+    with its intervals over the networks, and the verdict (:func:`gated_verdict`)."""
+    groups: dict[tuple, dict[str, dict[tuple[int, int], dict]]] = {}
     for r in results:
         arms = groups.setdefault((r["rule"], float(r["rate"]), r["paradigm"]), {"experimental": {}, "control": {}})
-        arms[r["group"]].setdefault(int(r["network"]), []).append(float(r["response"]))
+        arms[r["group"]][int(r["network"]), int(r["seed"])] = r
     rows = []
     for (rule, rate, paradigm), arms in groups.items():
-        networks = sorted(arms["experimental"])
-        values = [[np.asarray(arms[g][n]) for n in networks] for g in ("experimental", "control")]
-        means = [float(m) for m in pooled_statistic(values)]
-        point = means[0] - means[1]
-        replicates = resample_arms(values, stream(base_seed, "paradigms", rule, rate, paradigm), n_resamples)
-        effect = replicates[:, 0] - replicates[:, 1]
+        cells = sorted(arms["experimental"])
+        networks = sorted({n for n, _ in cells})
+        per_network = lambda value: [np.array([value(n, s) for m, s in cells if m == n], np.float64) for n in networks]
+        response = lambda g: lambda n, s: float(arms[g][n, s]["response"])
+        means = [float(pooled_statistic([per_network(response(g))])[0]) for g in ("experimental", "control")]
+        differences = per_network(lambda n, s: response("experimental")(n, s) - response("control")(n, s))
+        effect = resample_arms([differences], stream(base_seed, "paradigms", rule, rate, paradigm), n_resamples)[:, 0]
         (low, high), (low99, high99) = percentile_interval(effect, CONFIDENCE), percentile_interval(effect, VERDICT_CONFIDENCE)
-        rows.append({"rule": rule, "rate": rate, "paradigm": paradigm, "experimental": means[0], "control": means[1], "effect": point,
-                     "low": low, "high": high, "low99": low99, "high99": high99,
-                     "verdict": paradigm_verdict(PARADIGMS[paradigm].expected, point, low99, high99, margin)})
+        row = {"rule": rule, "rate": rate, "paradigm": paradigm, "experimental": means[0], "control": means[1],
+               "effect": float(pooled_statistic([differences])[0]), "low": low, "high": high, "low99": low99, "high99": high99,
+               "requirement": np.nan, "requirement_low99": np.nan, "requirement_high99": np.nan}
+        if PARADIGMS[paradigm].requires is not None:
+            measure = per_network(lambda n, s: float(arms["experimental"][n, s]["requirement"]))
+            replicates = resample_arms([measure], stream(base_seed, "paradigms requirement", rule, rate, paradigm), n_resamples)[:, 0]
+            row["requirement"] = float(pooled_statistic([measure])[0])
+            row["requirement_low99"], row["requirement_high99"] = percentile_interval(replicates, VERDICT_CONFIDENCE)
+        rows.append({**row, "verdict": gated_verdict(row, margin)})
     return rows
-
-
-def _change(e, c):
-    """Experimental against control, in % of the control's (inf where only the control is 0)."""
-    return np.where(c > 0, 100.0 * (e / np.where(c > 0, c, 1.0) - 1.0), np.where(e > 0, np.inf, 0.0))
-
-
-def robot_rows(trials: list[dict], base_seed: int, n_resamples: int = RESAMPLES) -> list[dict]:
-    """The robot analogues (a study whose variants are named "<rule> <paradigm> <group>",
-    configs/paradigms_robot.yaml): per rule and paradigm, the change of the test sonars'
-    mean degree of association, experimental against control, in % of the control's, with
-    its intervals over the units: the (network, start) cells, networks and starts crossed
-    (pigeonhole bootstrap), or the start poses of one network (two-stage); both groups have
-    the same units and seeds, so the bootstrap draws the same units for both. The verdict's
-    margin is the house's for a change in % (:data:`~aspjax.reports.statistics.NO_EFFECT_MARGIN`);
-    it is printed only where the 99 % interval's coverage, measured for the design
-    (:func:`aspjax.reports.coverage.grid_coverage` on the rows' own cells over two or more
-    networks, else on the reference study), is within 2 points of 99 %."""
-    from aspjax.reports import coverage as cov
-
-    values: dict[tuple[str, str], dict[str, dict[tuple[int, str], list[float]]]] = {}
-    for r in trials:
-        rule, paradigm, group = r["variant"].rsplit(" ", 2)
-        arms = values.setdefault((rule, paradigm), {"experimental": {}, "control": {}})
-        arms[group].setdefault((int(r.get("network") or 0), r["start_pose"]), []).append(float(r["degree_of_association"]))
-    rows = []
-    for (rule, paradigm), arms in values.items():
-        cells = sorted(arms["experimental"])  # network-major
-        n_net, n_start = len({n for n, _ in cells}), len({p for _, p in cells})
-        crossed = (n_net, n_start) if n_net > 1 else None
-        data = [[np.asarray(arms[g][u]) for u in cells] for g in ("experimental", "control")]
-        means = [float(m) for m in pooled_statistic(data)]
-        point = float(_change(np.float64(means[0]), np.float64(means[1])))
-        replicates = resample_arms(data, stream(base_seed, "paradigms robot", rule, paradigm), n_resamples, crossed=crossed)
-        effect = _change(replicates[:, 0], replicates[:, 1])
-        (low, high), (low99, high99) = percentile_interval(effect, CONFIDENCE), percentile_interval(effect, VERDICT_CONFIDENCE)
-        verdict = paradigm_verdict(PARADIGMS[paradigm].expected, point, low99, high99, NO_EFFECT_MARGIN)
-        design = cov.Design(n_net, n_start, min(len(v) for v in data[0]))
-        if n_net > 1:
-            grids = [np.empty((n_net, n_start), object) for _ in data]
-            for grid, arm in zip(grids, data):
-                grid.ravel()[:] = arm
-            measured = cov.grid_coverage(grids, lambda a: _change(a[..., 0], a[..., 1]), design, seed=(base_seed,))
-        else:
-            measured = cov.reference_coverage(design)
-        pct = np.nan if measured is None else 100.0 * measured.covered
-        shown = verdict if measured is None or cov.enough_units(measured) else cov.too_few_units(pct)
-        rows.append({"rule": rule, "paradigm": paradigm, "experimental": means[0], "control": means[1], "effect": point, "low": low,
-                     "high": high, "units": str(design), "coverage_pct": pct, "rule_verdict": verdict, "verdict": shown})
-    return rows
-
-
-def robot_lines(rows: list[dict], folder: str) -> list[str]:
-    """paradigms.md's section on the robot analogues."""
-    out = ["## The robot analogues", "",
-           f"Two paradigms in the arena, through aspjax.sweep ({folder}, configs/paradigms_robot.yaml; docs/paradigms.md): each rule at its "
-           "calibrated rate, the change of the test sonars' mean degree of association at the end of the trial, experimental group "
-           f"against control, in % of the control's, with its 95 % interval over the units ({rows[0]['units'] if rows else '-'}; networks and "
-           f"starts crossed, the pigeonhole bootstrap; one network: starts, then seeds); the verdict reads the 99 % interval with the margin "
-           f"{NO_EFFECT_MARGIN:g} %, printed where that interval's coverage, measured for the design (on the rows' own cells: a double "
-           f"bootstrap), is within 2 points of 99 % (docs/metrics.md, \"Coverage, measured\").", "",
-           "| paradigm | rule | experimental | control | change [95 %] | coverage of the 99 % interval | verdict |", "|---|---|---|---|---|---|---|"]
-    for r in rows:
-        out.append(f"| {PARADIGMS[r['paradigm']].title} | {r['rule']} | {r['experimental']:.3g} | {r['control']:.3g} | "
-                   f"{r['effect']:+.0f} % [{r['low']:+.0f}, {r['high']:+.0f}] | {r['coverage_pct']:.1f} % | {SYMBOL.get(r['verdict'], '')} {r['verdict']} |")
-    return out
 
 
 SENSITIVITY_COLUMNS = ("changes", "rule", "rate", "paradigm", "effect", "low99", "high99", "verdict")
@@ -181,7 +150,8 @@ def _reported(rows: list[dict], report_rate: int) -> dict[tuple[str, str], dict]
 
 
 def _cell(r: dict) -> str:
-    return f"{SYMBOL[r['verdict']]} {r['effect']:+.0f} [{r['low']:+.0f}, {r['high']:+.0f}]"
+    mark = r["verdict"] if r["verdict"].startswith(NOT_APPLICABLE) else symbol(r["verdict"])
+    return f"{mark} {r['effect']:+.0f} [{r['low']:+.0f}, {r['high']:+.0f}]"
 
 
 def glance_table(rows: list[dict], report_rate: int) -> list[str]:
@@ -195,7 +165,7 @@ def glance_table(rows: list[dict], report_rate: int) -> list[str]:
     lines.append("| *Rescorla-Wagner (literature)* | " + " | ".join(SYMBOL[PARADIGMS[p].rescorla_wagner] for p in paradigms) + " |")
     for rule in rules:
         rate = reported[rule, paradigms[0]]["rate"]
-        lines.append(f"| {rule} ({rate_str(rate)}) | " + " | ".join(SYMBOL[reported[rule, p]["verdict"]] for p in paradigms) + " |")
+        lines.append(f"| {rule} ({rate_str(rate)}) | " + " | ".join(symbol(reported[rule, p]["verdict"]) for p in paradigms) + " |")
     return lines
 
 
@@ -203,16 +173,27 @@ def _phases(phases) -> str:
     return " → ".join(" / ".join(f"{n} {token}" for n, token in phase) for phase in phases)
 
 
+def _requirement(name: str) -> str:
+    need = PARADIGMS[name].requires
+    if need is None:
+        return "-"
+    return (f"{need.stimulus} acquired by the end of phase {need.phase + 1}" if need.change == ACQUIRED
+            else f"{need.stimulus} lowered over phase {need.phase + 1}")
+
+
 def definition_lines(paradigms: list[str]) -> list[str]:
     """The paradigms as run (aspjax/paradigms/schedules.py), with their sources (docs/paradigms.md)."""
-    out = ["## The paradigms", "", "Phases in order (→), the trial types of a phase intermixed (/); each trial one presentation step and one "
-           "blank step.", "", "| paradigm | experimental | control | test | animals | Rescorla-Wagner | source |", "|---|---|---|---|---|---|---|"]
+    out = ["## The paradigms", "", "Phases in order (→), the trial types of a phase intermixed (/); each trial one presentation step "
+           "(`B>A-`: B, then A at the next step; `_` a step with nothing; the US on the last step) and one blank step. \"Presupposes\": "
+           "what must have happened in the experimental group for the measure to mean what its name says (else n/a).", "",
+           "| paradigm | experimental | control | test | animals | Rescorla-Wagner | presupposes | source |", "|---|---|---|---|---|---|---|---|"]
     for name in paradigms:
         d = PARADIGMS[name]
         extra = "".join([f"; salience {', '.join(f'{k} {v:g}' for k, v in d.salience)}" if d.salience else "",
                          f"; {d.context} on every trial (the context)" if d.context else ""])
         animals = {1: "CR up", -1: "CR down", 0: "none"}[d.expected]
-        out.append(f"| {d.title} | {_phases(d.experimental)} | {_phases(d.control)} | {d.test}{extra} | {animals} | {d.rescorla_wagner} | {d.source} |")
+        out.append(f"| {d.title} | {_phases(d.experimental)} | {_phases(d.control)} | {d.test}{extra} | {animals} | {d.rescorla_wagner} | "
+                   f"{_requirement(name)} | {d.source} |")
     return out + [""]
 
 
@@ -227,7 +208,8 @@ def report_lines(rows: list[dict], margin: float, report_rate: int, networks: in
            "A cell is the verdict, then the effect: the conditioned response (CR) to the test stimulus, experimental group minus "
            f"control, in % of the unconditioned response, with its 95 % interval over the {UNIT}. "
            f"{SYMBOL[SHOWN]} shown (the 99 % interval on the animals' side of 0, |effect| >= {margin:g}), {SYMBOL[OPPOSITE]} opposite, "
-           f"{SYMBOL[ABSENT]} absent (the 99 % interval within +-{margin:g}), {SYMBOL[UNCLEAR]} unclear. "
+           f"{SYMBOL[ABSENT]} absent (the 99 % interval within +-{margin:g}), {SYMBOL[UNCLEAR]} unclear, n/a where the measure "
+           "presupposes an earlier phase's effect that the rule did not show (the effect is kept). "
            "Each rule at its reported rate (the middle of its grid); every rate: effects.csv and the last table.", "",
            "## At a glance", "", *glance_table(rows, report_rate), "", *definition_lines(paradigms)]
     robot_rules = list(dict.fromkeys(r["rule"] for r in robot or []))
@@ -250,19 +232,25 @@ def report_lines(rows: list[dict], margin: float, report_rate: int, networks: in
                 f"{alarms} of its {len(placebo)} verdicts (every rule at every rate) say a change, a false-alarm rate of "
                 f"{100 * alarms / len(placebo):.1f} %. Without the margin (a 99 % interval clear of 0 alone): "
                 f"{sum(r['low99'] > 0 or r['high99'] < 0 for r in placebo)} of {len(placebo)}."]
+    na = [r for r in rows if r["verdict"].startswith(NOT_APPLICABLE)]
+    out += ["", f"**n/a.** {len(na)} of the {len(rows)} verdicts are n/a: the paradigm's measure presupposes an earlier phase's effect "
+            "in the experimental group that the rule did not show (the paradigm table's \"presupposes\" column); the cell keeps the "
+            "effect as measured."]
     out += ["", f"**The margin.** How many of the {len(rows)} verdicts (every rule, rate and paradigm) change when the margin changes:"]
     for other in (margin / 2, margin * 2):
-        changed = sum(paradigm_verdict(PARADIGMS[r["paradigm"]].expected, r["effect"], r["low99"], r["high99"], other) != r["verdict"] for r in rows)
+        changed = sum(gated_verdict(r, other) != r["verdict"] for r in rows)
         out.append(f"- margin {other:g} instead of {margin:g}: {changed} change.")
     if varied:
         out += ["", *sensitivity_lines(rows, varied)]
     if robot:
+        from aspjax.reports.robot_paradigms import robot_lines
+
         out += ["", *robot_lines(robot, robot_folder)]
     out += ["", "## Every rate", "", "| rule | rate | " + " | ".join(p.replace("_", " ") for p in paradigms) + " |", "|---|---|" + "---|" * len(paradigms)]
     by_key = {(r["rule"], r["rate"], r["paradigm"]): r for r in rows}
     for rule in rules:
         for rate in sorted({r["rate"] for r in rows if r["rule"] == rule}):
-            out.append(f"| {rule} | {rate_str(rate)} | " + " | ".join(f"{SYMBOL[by_key[rule, rate, p]['verdict']]} {by_key[rule, rate, p]['effect']:+.0f}" for p in paradigms) + " |")
+            out.append(f"| {rule} | {rate_str(rate)} | " + " | ".join(f"{symbol(by_key[rule, rate, p]['verdict'])} {by_key[rule, rate, p]['effect']:+.0f}" for p in paradigms) + " |")
     return out + [""]
 
 
@@ -306,6 +294,8 @@ def write_report(folder: str | pathlib.Path, base_seed: int, margin: float, repo
     write_csv(folder / "effects.csv", EFFECT_COLUMNS, ([r[c] if isinstance(r[c], str) else f"{r[c]:.4g}" for c in EFFECT_COLUMNS] for r in rows))
     robot = None
     if robot_folder and (pathlib.Path(robot_folder) / "trials.csv").is_file():
+        from aspjax.reports.robot_paradigms import robot_rows
+
         robot = robot_rows(read_csv(pathlib.Path(robot_folder) / "trials.csv"), base_seed)
         columns = ("rule", "paradigm", "experimental", "control", "effect", "low", "high", "units", "coverage_pct", "rule_verdict", "verdict")
         write_csv(folder / "robot.csv", columns, ([r[c] if isinstance(r[c], (str, int)) else f"{r[c]:.4g}" for c in columns] for r in robot))
