@@ -24,6 +24,10 @@ METRIC_COLUMNS = (
     "free_time_s",
 )
 
+#: trials.csv's columns over a paradigm's second phase (after ``phases``' boundary:
+#: ``first_seconds`` or ``swap_after``), written only where the sonar's phases have one.
+PHASE_COLUMNS = ("collisions_second_phase", "contact_time_second_phase_s")
+
 #: Random start pose i (1-based) has pose number RANDOM_POSE_BASE + i (named poses are 1..k);
 #: the number is part of the trial's key, its label (``r1``) is what every file and flag shows.
 RANDOM_POSE_BASE = 100

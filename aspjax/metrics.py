@@ -50,6 +50,8 @@ class Metrics:
     collisions_refractory: jax.Array  # int32: onsets more than REFRACTORY_SECONDS after the last contact
     last_touch_step: jax.Array  # int32: the last step with a bumper touching
     rest_steps: jax.Array  # int32: steps at rest (not moving, not turning, not touching)
+    first_collisions: jax.Array  # int32: collisions up to the phases' boundary (Sonar.boundary_step; 0 without phases)
+    first_contact_steps: jax.Array  # int32: contact steps up to the boundary
 
 
 def body_centre(pose: jax.Array) -> jax.Array:
@@ -94,14 +96,17 @@ def init_metrics(pose: jax.Array) -> Metrics:
         collisions_refractory=jnp.int32(0),
         last_touch_step=jnp.int32(-(2**30)),
         rest_steps=jnp.int32(0),
+        first_collisions=jnp.int32(0),
+        first_contact_steps=jnp.int32(0),
     )
 
 
-def accumulate(m: Metrics, record, dead_end_zones: jax.Array, control_dt: float) -> Metrics:
+def accumulate(m: Metrics, record, dead_end_zones: jax.Array, control_dt: float, boundary_step: int = 0) -> Metrics:
     """``m`` with one step's :class:`aspjax.trial.StepRecord` added.
 
     ``dead_end_zones`` (z, 4) boxes x_min, y_min, x_max, y_max of the arena (empty boxes
-    pad the table); ``control_dt`` the step in seconds (the time thresholds are in seconds).
+    pad the table); ``control_dt`` the step in seconds (the time thresholds are in seconds);
+    ``boundary_step`` where a paradigm's second phase begins (the first phase's counts stop).
     """
     trap_steps = int(round(TRAP_SECONDS / control_dt))
     refractory_steps = int(round(REFRACTORY_SECONDS / control_dt))
@@ -122,6 +127,7 @@ def accumulate(m: Metrics, record, dead_end_zones: jax.Array, control_dt: float)
     finite = jnp.all(jnp.isfinite(pose)) & jnp.all(jnp.isfinite(record.weights))
     moved = record.moved
     at_rest = ~touching & (moved < REST_SPEED * control_dt) & (record.turned < REST_TURN_RATE * control_dt)
+    first = t <= boundary_step
     return Metrics(
         collisions=m.collisions + onset.astype(jnp.int32),
         contact_steps=m.contact_steps + touching.astype(jnp.int32),
@@ -139,6 +145,8 @@ def accumulate(m: Metrics, record, dead_end_zones: jax.Array, control_dt: float)
         collisions_refractory=m.collisions_refractory + separate.astype(jnp.int32),
         last_touch_step=jnp.where(touching, t - 1, m.last_touch_step),
         rest_steps=m.rest_steps + at_rest.astype(jnp.int32),
+        first_collisions=m.first_collisions + (onset & first).astype(jnp.int32),
+        first_contact_steps=m.first_contact_steps + (touching & first).astype(jnp.int32),
     )
 
 
@@ -180,10 +188,12 @@ def explored_area(visited: np.ndarray) -> np.ndarray:
     return swept.sum(axis=(-2, -1)) * GRID_CELL**2
 
 
-def trial_columns(m: Metrics, w: np.ndarray, w_init, w_target, hidden, control_dt: float, duration: float) -> dict[str, np.ndarray]:
+def trial_columns(m: Metrics, w: np.ndarray, w_init, w_target, hidden, control_dt: float, duration: float,
+                  phases: bool = False) -> dict[str, np.ndarray]:
     """The :data:`METRIC_COLUMNS` of trials (host arrays with a leading trial axis) from
     their final accumulators ``m``, conditioned weights ``w`` (n, H, q), w' and w'' (n, H, q)
-    and own hidden units ``hidden`` (n,) (rows past them are padding)."""
+    and own hidden units ``hidden`` (n,) (rows past them are padding); with ``phases`` the
+    :data:`~aspjax.columns.PHASE_COLUMNS` too (a paradigm's second phase)."""
     dt = control_dt
     association = jit_small(jax.vmap(degree_of_association))(w, w_init, w_target)
     w = np.asarray(w).astype(np.float64)
@@ -208,4 +218,7 @@ def trial_columns(m: Metrics, w: np.ndarray, w_init, w_target, hidden, control_d
         # the rest of the trial: neither touching nor at rest
         "free_time_s": (int(round(duration / dt)) - np.asarray(m.contact_steps) - np.asarray(m.rest_steps)) * dt,
     }
+    if phases:
+        columns["collisions_second_phase"] = (np.asarray(m.collisions) - np.asarray(m.first_collisions)).astype(np.int64)
+        columns["contact_time_second_phase_s"] = (np.asarray(m.contact_steps) - np.asarray(m.first_contact_steps)) * dt
     return columns

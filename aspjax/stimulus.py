@@ -100,23 +100,43 @@ class SonarPhases:
     ``first_touch_teaches`` false, the rule is given no touch (the reflex still is: a CS
     pre-exposure); after it, every sonar reads and touch teaches. trials.csv's
     ``degree_of_association`` is taken over the sonars of ``test_sonars`` (the test
-    stimulus). Each field changes the compiled program."""
+    stimulus). From ``swap_after`` seconds on, the sonars' wiring is swapped left/right:
+    sonar ds_j's input reads what its mirror image ds_(15-j) senses (aspjax.sim.robot's
+    layout), so that what was learned is now wrong (reversal learning). With
+    ``first_network_blind`` the network's conditioned input reads 0 in the first phase
+    while the rule still reads the sonars: the first phase's behaviour, and so its touch,
+    is the reflex's alone whatever is learned (blocking with the exposure matched to a
+    control without sonars). The phases'
+    boundary (``first_seconds``, or ``swap_after``) splits the trial for trials.csv's
+    second-phase columns (:data:`aspjax.columns.PHASE_COLUMNS`). Each field changes the
+    compiled program."""
 
     first_seconds: float = structure_field(0.0)  # 0: no first phase
     first_sonars: str = structure_field("all")
     first_touch_teaches: bool = structure_field(True)
     test_sonars: str = structure_field("all")
+    swap_after: float | None = structure_field(None)  # None: the wiring is never swapped
+    first_network_blind: bool = structure_field(False)  # True: the network's conditioned input is 0 in the first phase
 
     def __post_init__(self):
         require(self.first_seconds >= 0, "first_seconds", f"must be >= 0 seconds, got {self.first_seconds!r}")
         for key in ("first_sonars", "test_sonars"):
             require(getattr(self, key) in SONAR_GROUPS, key, f"has unknown group {getattr(self, key)!r}; known: {', '.join(SONAR_GROUPS)}")
         require(self.test_sonars != "none", "test_sonars", "must name some sonars (their association is the test)")
+        require(self.swap_after is None or self.swap_after > 0, "swap_after", f"must be > 0 seconds (or absent), got {self.swap_after!r}")
+        require(not self.first_network_blind or self.first_seconds > 0, "first_network_blind", "needs a first phase (first_seconds > 0)")
+        require(self.swap_after is None or self.first_seconds in (0, self.swap_after), "swap_after",
+                f"must be first_seconds ({self.first_seconds:g}) where both are set: the phases have one boundary")
 
     @property
     def active(self) -> bool:
-        """Whether the phases change anything: a first phase, or only some sonars tested."""
-        return self.first_seconds > 0 or self.test_sonars != "all"
+        """Whether the phases change anything: a first phase, a swap, or only some sonars tested."""
+        return self.first_seconds > 0 or self.test_sonars != "all" or self.swap_after is not None
+
+    @property
+    def boundary_seconds(self) -> float:
+        """Where the second phase begins (0: no phases)."""
+        return self.swap_after if self.swap_after is not None else self.first_seconds
 
     def in_first(self, step: jax.Array, control_dt: float) -> jax.Array:
         """True while ``step`` lies in the first phase."""
@@ -179,11 +199,24 @@ class Sonar:
         c = sonar / robot.SONAR_MAX_RESPONSE
         if self.blind_after is not None:
             c = jnp.where(step >= int(round(self.blind_after / control_dt)), 0.0, c)
+        if self.phases.swap_after is not None:  # ds_j <- ds_(15 - j): the left and right sonars' wiring swapped
+            c = jnp.where(step >= int(round(self.phases.swap_after / control_dt)), c[::-1], c)
         if self.phases.first_seconds > 0 and self.phases.first_sonars != "all":
             seen = np.isin(np.arange(N_SONAR), SONAR_GROUPS[self.phases.first_sonars]).astype(np.float32)
             c = jnp.where(self.phases.in_first(step, control_dt), c * seen, c)
         if self.distractors.count:
             c = jnp.concatenate([c, self.distractors.read(step, control_dt, key)])
+        return c
+
+    def boundary_step(self, control_dt: float) -> int:
+        """The control step at which the phases' second phase begins (0: no phases)."""
+        return int(round(self.phases.boundary_seconds / control_dt))
+
+    def network_view(self, step: jax.Array, control_dt: float, c: jax.Array) -> jax.Array:
+        """The conditioned inputs the network is given at ``step`` (Eq. 1): ``c``, or 0 in a
+        first phase the network is blind to (:attr:`SonarPhases.first_network_blind`)."""
+        if self.phases.first_seconds > 0 and self.phases.first_network_blind:
+            return jnp.where(self.phases.in_first(step, control_dt), 0.0, c)
         return c
 
     def taught_touch(self, step: jax.Array, control_dt: float, touch: jax.Array) -> jax.Array:
@@ -252,6 +285,14 @@ class Bell:
     def read(self, step: jax.Array, control_dt: float, touch: jax.Array, sonar: jax.Array, key: jax.Array) -> jax.Array:
         """c (1,): 1 while the key is pressed."""
         return self.schedule.bell(step * control_dt, jnp.any(touch > 0))[None]
+
+    def boundary_step(self, control_dt: float) -> int:
+        """0: the bell has no phases."""
+        return 0
+
+    def network_view(self, step: jax.Array, control_dt: float, c: jax.Array) -> jax.Array:
+        """The network is given the bell as read."""
+        return c
 
     def taught_touch(self, step: jax.Array, control_dt: float, touch: jax.Array) -> jax.Array:
         """The touch the rule is taught: the touch itself (no pre-exposure phase)."""

@@ -202,7 +202,8 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus:
         draws = draw(key, state.step, p) if draws is None else draws
         touch, sonar = env.sense(state.sim, None, p.world, normal=draws.sonar_normals)
         c = stimulus.read(state.step, dt, touch, sonar, key)
-        net_in = matvec(w_us, touch) + matvec(state.w, c) + net.b1  # Eq. 1 with the current conditioned weights
+        seen = stimulus.network_view(state.step, dt, c)  # c itself, but in a paradigm's first phase the network is blind to
+        net_in = matvec(w_us, touch) + matvec(state.w, seen) + net.b1  # Eq. 1 with the current conditioned weights
         if clamp:
             net_in = clamp_net(net_in, p.lo, p.hi)  # Eq. 9
         hidden = hidden_activity(net_in)
@@ -217,7 +218,7 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus:
         return TrialState(sim=sim, plasticity=plasticity, step=t), record
 
     def meter(metrics: Metrics, record: StepRecord, p: TrialParams) -> Metrics:
-        return accumulate(metrics, record, p.world.dead_end_zones, dt)
+        return accumulate(metrics, record, p.world.dead_end_zones, dt, stimulus.boundary_step(dt))
 
     return Trial(init=init, step=step, init_metrics=init_metrics, accumulate=meter, draw=draw, params=params, stimulus=stimulus,
                  description=_description(env, params, clamp, stimulus, rule))

@@ -10,22 +10,27 @@ import pathlib
 
 import numpy as np
 
-from aspjax.columns import METRIC_COLUMNS, pose_label, rate_str
+from aspjax.columns import METRIC_COLUMNS, PHASE_COLUMNS, pose_label, rate_str
 
 #: Metrics summarised per group (the *_at_s times are undefined for most trials).
 SUMMARY_METRICS = [m for m in METRIC_COLUMNS if not m.endswith("_at_s")]
 INTEGER_COLUMNS = ("collisions", "confined", "trapped", "collisions_refractory")
+COUNTS_OR_EMPTY = ("collisions_second_phase",)  # an integer, or empty for a trial without phases in a study with them
 
 
 def metric_cell(metric: str, value) -> int | str:
     """A metric's trials.csv cell: integers as such, other numbers to 6 digits, NaN empty."""
+    if metric in COUNTS_OR_EMPTY:
+        return "" if np.isnan(value) else int(value)
     return int(value) if metric in INTEGER_COLUMNS else ("" if np.isnan(value) else f"{float(value):.6g}")
 
 
-def trials_header(study: bool, networks: bool = False) -> list[str]:
+def trials_header(study: bool, networks: bool = False, phases: bool = False) -> list[str]:
     """trials.csv's columns: a study's start with ``variant``; a run over several networks
-    (``networks:``) has ``network`` (its training seed) before ``start_pose``; nothing else differs."""
-    return (["variant"] if study else []) + ["trial"] + (["network"] if networks else []) + ["start_pose", "rate", "seed", *METRIC_COLUMNS, "failed", "failed_step"]
+    (``networks:``) has ``network`` (its training seed) before ``start_pose``; a run with a
+    paradigm's phases has the :data:`~aspjax.columns.PHASE_COLUMNS` after the metrics."""
+    return ((["variant"] if study else []) + ["trial"] + (["network"] if networks else []) + ["start_pose", "rate", "seed", *METRIC_COLUMNS]
+            + (list(PHASE_COLUMNS) if phases else []) + ["failed", "failed_step"])
 
 
 def write_trials_csv(path: pathlib.Path, res) -> None:
@@ -33,14 +38,15 @@ def write_trials_csv(path: pathlib.Path, res) -> None:
     network's training seed (a run over networks), its start label (``1`` named, ``r1``
     random), rate and seed, every metric of :data:`METRIC_COLUMNS`, and its failure."""
     networks = res.ids.network is not None
+    metrics = [*METRIC_COLUMNS, *(m for m in PHASE_COLUMNS if m in res.metrics)]
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(trials_header(res.is_study, networks))
+        w.writerow(trials_header(res.is_study, networks, len(metrics) > len(METRIC_COLUMNS)))
         for i in range(len(res.ids)):
             row = [res.names[res.ids.variant[i]]] if res.is_study else []
             row += [i] + ([int(res.ids.network[i])] if networks else [])
             row += [pose_label(int(res.ids.pose_number[i])), rate_str(res.ids.rate[i]), int(res.ids.seed[i])]
-            row += [metric_cell(m, res.metrics[m][i]) for m in METRIC_COLUMNS]
+            row += [metric_cell(m, res.metrics[m][i]) for m in metrics]
             row += [int(res.failed[i]), int(res.failed_step[i])]
             w.writerow(row)
 

@@ -88,7 +88,8 @@ def run(
         mine = [(order >= lo) & (order < lo + len(p.ids)) for p, lo in zip(parts, offsets)]
         traces = _RowTraces(len(order), [(p.traces, np.flatnonzero(m), order[m] - lo) for p, lo, m in zip(parts, offsets, mine) if m.any()])
     failed_step = cat([p.failed_step for p in parts])
-    metrics = {m: cat([p.metrics[m] for p in parts]) for m in parts[0].metrics}
+    names_of = dict.fromkeys(m for p in parts for m in p.metrics)  # a program without phases has no second-phase columns: NaN there
+    metrics = {m: cat([p.metrics[m] if m in p.metrics else np.full(len(p.ids), np.nan) for p in parts]) for m in names_of}
     by_variant = {i: [b.network for b in program.built[k * len(program.built) // len(program.members):(k + 1) * len(program.built) // len(program.members)]]
                   for program in programs for k, i in enumerate(program.members)}
     timing = RunTiming.of([p.timing for p in parts], config.n_trials * len(configs), len(programs), len(all_ids), time.perf_counter() - t_start)
@@ -186,7 +187,8 @@ class FinishedRows:
         """A finished wave's rows (from its final ``(state, metrics)`` and its trials' params on the host), at ``lo``."""
         state, metrics = final
         w_target = config.stimulus.measured_target(params.w_init, params.w_target)  # the test sonars' alone in a paradigm's analogue
-        columns = trial_columns(metrics, state.w, params.w_init, w_target, params.hidden, config.control_dt, config.duration)
+        columns = trial_columns(metrics, state.w, params.w_init, w_target, params.hidden, config.control_dt, config.duration,
+                                phases=config.stimulus.boundary_step(config.control_dt) > 0)
         columns["failed_step"] = np.asarray(metrics.failed_step).astype(np.int64)
         for name, values in columns.items():
             self.columns.setdefault(name, np.zeros(self.n, values.dtype))[lo:lo + len(values)] = values
