@@ -24,6 +24,7 @@ rules:
   - {kind: rescorla_wagner_s}
   - {kind: asp_touch_target}
 robot: sweeps/paradigms_robot  # the robot analogues (aspjax-sweep configs/paradigms_robot.yaml first)
+reversal: sweeps/reversal_robot  # reversal in the arena (aspjax-sweep configs/reversal_robot.yaml first)
 sensitivity:       # the details the literature leaves open, each changed alone (chosen with the defaults)
   - {phase_length: 0.5}
   - {phase_length: 2.0}

@@ -48,8 +48,12 @@ folders:
     reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
     commands:
       - aspjax-sweep configs/paradigms_robot.yaml
+  reversal_robot:
+    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
+    commands:
+      - aspjax-sweep configs/reversal_robot.yaml
   paradigms:
-    reads: [paradigms_robot]  # configs/paradigms.yaml's robot: sweeps/paradigms_robot
+    reads: [paradigms_robot, reversal_robot]  # configs/paradigms.yaml's robot: and reversal: folders
     commands:
       - aspjax-paradigms configs/paradigms.yaml
   tune:

@@ -10,7 +10,8 @@ rate, paradigm, group, network and seed), curves.csv (the figure's mean curves),
 effects.csv, paradigms.md and paradigms.png (aspjax.reports.paradigms), and an
 uncommitted run.txt (processor and timings). Where the config's ``robot`` folder holds
 the robot analogues' study (``aspjax-sweep configs/paradigms_robot.yaml``), their
-effects are robot.csv and a column of paradigms.md. The config's ``sensitivity`` runs
+effects are robot.csv and a column of paradigms.md, with the arena's reversal study
+(``reversal``: ``aspjax-sweep configs/reversal_robot.yaml``) in a section. The config's ``sensitivity`` runs
 (each a battery with one detail changed) go to sensitivity.csv and a section of
 paradigms.md. ``--report-only`` rewrites the report from results.csv, curves.csv and
 sensitivity.csv. Exit 2 on bad input, also while another run holds the folder or it holds another
@@ -117,7 +118,7 @@ def _run(out: pathlib.Path, config, resolved: str, args) -> None:
 def _report(out: pathlib.Path, config) -> None:
     from aspjax.reports.paradigms import write_report
 
-    write_report(out, config.base_seed, config.margin, config.report_rate, config.networks, config.seeds, config.robot)
+    write_report(out, config.base_seed, config.margin, config.report_rate, config.networks, config.seeds, config.robot, config.reversal)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -75,6 +75,7 @@ class BatteryConfig:
     report_rate: int = 1  # which of each rule's rates the main table shows (0-based; clipped to the grid)
     figure_rules: tuple[str, ...] = ("asp", "rescorla_wagner", "ico")
     robot: str = ""  # the robot analogues' study folder (configs/paradigms_robot.yaml), reported beside the battery
+    reversal: str = ""  # the arena's reversal study folder (configs/reversal_robot.yaml), reported beside the battery
     sensitivity: Any = None  # a list of mappings of changes (e.g. {jitter: 0.0}): each a battery of its own, its verdicts compared
     base_seed: int = 0
 

@@ -198,7 +198,7 @@ def definition_lines(paradigms: list[str]) -> list[str]:
 
 
 def report_lines(rows: list[dict], margin: float, report_rate: int, networks: int, seeds: int, robot: list[dict] | None = None,
-                 robot_folder: str = "", varied: list[dict] | None = None) -> list[str]:
+                 robot_folder: str = "", varied: list[dict] | None = None, reversal_folder: str = "") -> list[str]:
     """paradigms.md."""
     reported = _reported(rows, report_rate)
     rules = list(dict.fromkeys(r["rule"] for r in rows))
@@ -212,8 +212,9 @@ def report_lines(rows: list[dict], margin: float, report_rate: int, networks: in
            "presupposes an earlier phase's effect that the rule did not show (the effect is kept). "
            "Each rule at its reported rate (the middle of its grid); every rate: effects.csv and the last table.", "",
            "## At a glance", "", *glance_table(rows, report_rate), "", *definition_lines(paradigms)]
-    robot_rules = list(dict.fromkeys(r["rule"] for r in robot or []))
-    in_robot = {(r["rule"], r["paradigm"]): r for r in robot or []}
+    in_table = [r for r in robot or [] if r["paradigm"] in paradigms and r["metric"] == "degree_of_association"]
+    robot_rules = list(dict.fromkeys(r["rule"] for r in in_table))
+    in_robot = {(r["rule"], r["paradigm"]): r for r in in_table}
     robot_cell = lambda rule, p: (f"{SYMBOL.get(in_robot[rule, p]['verdict'], '')} {in_robot[rule, p]['effect']:+.0f} % "
                                   f"[{in_robot[rule, p]['low']:+.0f}, {in_robot[rule, p]['high']:+.0f}]") if (rule, p) in in_robot else "—"
     head = rules + [f"robot: {rule}" for rule in robot_rules]
@@ -224,7 +225,7 @@ def report_lines(rows: list[dict], margin: float, report_rate: int, networks: in
         out.append(f"| {d.title} | {d.test} | {animals} | {d.rescorla_wagner} | " + " | ".join(
             [_cell(reported[r, p]) for r in rules] + [robot_cell(rule, p) for rule in robot_rules]) + " |")
     if robot:
-        out += ["", f"The robot columns: the change of the test sonars' degree of association in the arena, in % (next section)."]
+        out += ["", "The robot columns: the change of the test sonars' degree of association in the arena, in % (section \"The robot analogues\")."]
     placebo = [r for r in rows if r["paradigm"] == "placebo"]
     if placebo:
         alarms = sum(r["verdict"] in (SHOWN, OPPOSITE) for r in placebo)
@@ -243,9 +244,11 @@ def report_lines(rows: list[dict], margin: float, report_rate: int, networks: in
     if varied:
         out += ["", *sensitivity_lines(rows, varied)]
     if robot:
-        from aspjax.reports.robot_paradigms import robot_lines
+        from aspjax.reports.robot_paradigms import reversal_lines, robot_lines
 
         out += ["", *robot_lines(robot, robot_folder)]
+        if any(r["paradigm"] == "reversal" for r in robot):
+            out += ["", *reversal_lines(robot, reversal_folder)]
     out += ["", "## Every rate", "", "| rule | rate | " + " | ".join(p.replace("_", " ") for p in paradigms) + " |", "|---|---|" + "---|" * len(paradigms)]
     by_key = {(r["rule"], r["rate"], r["paradigm"]): r for r in rows}
     for rule in rules:
@@ -285,21 +288,24 @@ def plot_curves(curves: list[dict], path: pathlib.Path) -> None:
 
 
 def write_report(folder: str | pathlib.Path, base_seed: int, margin: float, report_rate: int, networks: int, seeds: int,
-                 robot_folder: str = "") -> list[dict]:
+                 robot_folder: str = "", reversal_folder: str = "") -> list[dict]:
     """effects.csv, paradigms.md and paradigms.png of ``folder`` from its results.csv,
-    curves.csv and (where present) sensitivity.csv, and robot.csv from the robot analogues'
-    trials.csv in ``robot_folder`` (where given and present); returns the effect rows."""
+    curves.csv and (where present) sensitivity.csv, and robot.csv from the arena studies'
+    trials.csv in ``robot_folder`` and ``reversal_folder`` (where given and present);
+    returns the effect rows."""
     folder = pathlib.Path(folder)
     rows = effect_rows(read_csv(folder / "results.csv"), base_seed, margin)
     write_csv(folder / "effects.csv", EFFECT_COLUMNS, ([r[c] if isinstance(r[c], str) else f"{r[c]:.4g}" for c in EFFECT_COLUMNS] for r in rows))
+    studies = [pathlib.Path(f) / "trials.csv" for f in (robot_folder, reversal_folder) if f and (pathlib.Path(f) / "trials.csv").is_file()]
     robot = None
-    if robot_folder and (pathlib.Path(robot_folder) / "trials.csv").is_file():
-        from aspjax.reports.robot_paradigms import robot_rows
+    if studies:
+        from aspjax.reports.robot_paradigms import ROBOT_COLUMNS, robot_rows
 
-        robot = robot_rows(read_csv(pathlib.Path(robot_folder) / "trials.csv"), base_seed)
-        columns = ("rule", "paradigm", "experimental", "control", "effect", "low", "high", "units", "coverage_pct", "rule_verdict", "verdict")
-        write_csv(folder / "robot.csv", columns, ([r[c] if isinstance(r[c], (str, int)) else f"{r[c]:.4g}" for c in columns] for r in robot))
+        robot = [row for path in studies for row in robot_rows(read_csv(path), base_seed)]
+        cell = lambda v: v if isinstance(v, (str, int)) else "" if v is None else f"{v:.4g}"
+        write_csv(folder / "robot.csv", ROBOT_COLUMNS, ([cell(r.get(c)) for c in ROBOT_COLUMNS] for r in robot))
     varied = read_csv(folder / "sensitivity.csv") if (folder / "sensitivity.csv").is_file() else None
-    (folder / "paradigms.md").write_text("\n".join(report_lines(rows, margin, report_rate, networks, seeds, robot, robot_folder, varied)))
+    (folder / "paradigms.md").write_text("\n".join(report_lines(rows, margin, report_rate, networks, seeds, robot, robot_folder, varied,
+                                                                reversal_folder)))
     plot_curves(read_csv(folder / "curves.csv"), folder / "paradigms.png")
     return rows
