@@ -182,7 +182,7 @@ def test_the_table_is_the_configs_output_and_bad_input_is_one_line(small_battery
 
 def test_the_committed_report_is_its_results_output(tmp_path):
     """sweeps/paradigms' paradigms.md, effects.csv and robot.csv are what the report writes
-    from the committed results.csv, curves.csv and the robot analogues' trials.csv."""
+    from the committed results.csv, curves.csv and the arena studies' trials.csv."""
     from aspjax.reports.paradigms import write_report
 
     committed = ROOT / "sweeps" / "paradigms"
@@ -190,7 +190,7 @@ def test_the_committed_report_is_its_results_output(tmp_path):
     for name in ("results.csv", "curves.csv", "sensitivity.csv"):
         shutil.copy(committed / name, tmp_path / name)
     write_report(tmp_path, config["base_seed"], config["margin"], config["report_rate"], config["networks"], config["seeds"],
-                 str(ROOT / config["robot"]))
+                 str(ROOT / config["robot"]), str(ROOT / config["reversal"]))
     for name in ("paradigms.md", "effects.csv", "robot.csv"):
         mine = (tmp_path / name).read_text().replace(str(ROOT) + "/", "")
         assert mine == (committed / name).read_text(), name
@@ -273,3 +273,76 @@ def test_a_sonar_phase_shows_its_group_and_withholds_the_touch_only_in_the_first
     w_init, w_target = np.zeros((2, 16)), np.ones((2, 16))
     measured = phased.measured_target(w_init, w_target)
     assert np.all(measured[:, 1::2] == 1) and np.all(measured[:, ::2] == 0)  # only the odd sonars keep a span to measure
+
+
+def test_the_swap_mirrors_the_sonars_and_a_blind_network_sees_nothing_of_the_first_phase():
+    """Reversal's swap (SonarPhases.swap_after): from its step on, ds_j reads what ds_(15-j)
+    senses; blocking_matched's blind network (first_network_blind): in the first phase the
+    network is given 0 while the rule reads the sonars, after it both read them."""
+    import jax.numpy as jnp
+
+    from aspjax.decoding import ConfigError
+    from aspjax.stimulus import Sonar, SonarPhases
+
+    dt, touch, sonar = 0.032, jnp.zeros(5), jnp.arange(16.0) * 64.0
+    swapped = Sonar(phases=SonarPhases(first_seconds=3.2, swap_after=3.2))
+    before, after = jnp.int32(99), jnp.int32(100)
+    assert np.array_equal(swapped.read(before, dt, touch, sonar, None), np.arange(16.0) / 16.0)
+    assert np.array_equal(swapped.read(after, dt, touch, sonar, None), np.arange(15.0, -1.0, -1.0) / 16.0)
+    assert swapped.boundary_step(dt) == 100 and Sonar().boundary_step(dt) == 0
+    blind = Sonar(phases=SonarPhases(first_seconds=3.2, first_sonars="even", first_network_blind=True))
+    c = blind.read(before, dt, touch, sonar, None)
+    assert np.any(np.asarray(c) > 0) and np.all(np.asarray(blind.network_view(before, dt, c)) == 0)
+    assert np.array_equal(blind.network_view(after, dt, c), c) and Sonar().network_view(before, dt, c) is c
+    for bad, message in (({"first_network_blind": True}, "needs a first phase"), ({"first_seconds": 10.0, "swap_after": 5.0}, "one boundary"),
+                         ({"swap_after": 0.0}, "must be > 0")):
+        with pytest.raises(ConfigError, match=message):
+            SonarPhases(**bad)
+
+
+def test_the_second_phase_columns_count_only_after_the_boundary():
+    """trials.csv's collisions and contact over a paradigm's second phase: a contact before
+    the boundary counts in the whole trial's columns alone, one after it in both."""
+    import jax.numpy as jnp
+
+    from aspjax.metrics import accumulate, init_metrics, trial_columns
+    from aspjax.trial import StepRecord
+
+    m = init_metrics(jnp.zeros(3))
+    touches = [0, 1, 1, 0, 0, 1, 0]  # an onset at step 2 (before the boundary at 4), one at step 6
+    for t, on in enumerate(touches, start=1):
+        record = StepRecord(step=jnp.int32(t), pose=jnp.zeros(3), moved=jnp.float32(0.0), turned=jnp.float32(0.0),
+                            touch=jnp.full(5, float(on)), speeds=jnp.zeros(2), conditioned=jnp.zeros(16), weights=jnp.zeros((2, 16)))
+        m = accumulate(m, record, jnp.zeros((0, 4)), 1.0, boundary_step=4)
+    batched = jax_tree_batch(m)
+    columns = trial_columns(batched, np.zeros((1, 2, 16)), np.zeros((1, 2, 16)), np.ones((1, 2, 16)), np.array([2]), 1.0, 7.0, phases=True)
+    assert int(columns["collisions"][0]) == 2 and int(columns["collisions_second_phase"][0]) == 1
+    assert float(columns["contact_time_s"][0]) == 3.0 and float(columns["contact_time_second_phase_s"][0]) == 1.0
+    assert "collisions_second_phase" not in trial_columns(batched, np.zeros((1, 2, 16)), np.zeros((1, 2, 16)), np.ones((1, 2, 16)),
+                                                          np.array([2]), 1.0, 7.0)
+
+
+def jax_tree_batch(tree):
+    """A pytree with a leading axis of one (one trial)."""
+    import jax
+
+    return jax.tree_util.tree_map(lambda x: np.asarray(x)[None], tree)
+
+
+def test_the_committed_robot_columns_are_tests_or_say_they_are_not():
+    """The committed arena analogues: the touch-gated rules' latent-inhibition groups are the
+    same trials (identical by construction), Oja's are not; blocking_matched's first phase
+    is the control's, touch for touch; the reversal study holds every rule of its config."""
+    from aspjax.reports.robot_paradigms import IDENTICAL
+
+    rows = read_csv(ROOT / "sweeps" / "paradigms" / "robot.csv")
+    verdict = {(r["rule"], r["paradigm"], r["metric"]): r["verdict"] for r in rows}
+    assert verdict["asp", "latent_inhibition", "degree_of_association"] == IDENTICAL
+    assert verdict["rescorla_wagner_touch", "latent_inhibition", "degree_of_association"] == IDENTICAL
+    assert verdict["hebbian", "latent_inhibition", "degree_of_association"] != IDENTICAL
+    for r in rows:
+        if r["paradigm"] == "blocking_matched":
+            assert r["contact_first_experimental"] == r["contact_first_control"], r
+    reversal = yaml.safe_load((ROOT / "configs" / "reversal_robot.yaml").read_text())
+    rules = {v["name"].split(" ")[0] for v in reversal["variants"]["named"]}
+    assert {r["rule"] for r in rows if r["paradigm"] == "reversal"} == rules and len(rules) == 6
