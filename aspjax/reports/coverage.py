@@ -152,6 +152,8 @@ def grid_coverage(grids: list[np.ndarray], effect, design: Design, level: float 
 
         def draw(cell):
             own = len(cell)
+            if own == design.seeds == 1:  # what rng.choice(1, 1, replace=False) returns, drawing nothing: the same numbers, faster
+                return cell
             picks = rng.choice(own, design.seeds, replace=False) if design.seeds <= own else rng.integers(0, own, design.seeds)
             return cell[picks]
 

@@ -18,6 +18,7 @@ touch-gated rule given no touch learns nothing), so the paradigm is no test of i
 
 from __future__ import annotations
 
+import os
 from typing import NamedTuple
 
 import numpy as np
@@ -61,8 +62,10 @@ def _change(e, c):
     return np.where(c > 0, 100.0 * (e / np.where(c > 0, c, 1.0) - 1.0), np.where(e > 0, np.inf, 0.0))
 
 
-def _effect(data: list[list[np.ndarray]], n_net: int, n_start: int, names: tuple, expected: int, base_seed: int, n_resamples: int) -> dict:
-    """One metric's change with its intervals, verdict and measured coverage (the module's doc)."""
+def _effect(data: list[list[np.ndarray]], n_net: int, n_start: int, names: tuple, expected: int, base_seed: int, n_resamples: int,
+            identical: bool = False) -> dict:
+    """One metric's change with its intervals, verdict and measured coverage (the module's
+    doc); ``identical`` groups get :data:`IDENTICAL` and no coverage."""
     from aspjax.reports import coverage as cov
 
     means = [float(m) for m in pooled_statistic(data)]
@@ -72,6 +75,9 @@ def _effect(data: list[list[np.ndarray]], n_net: int, n_start: int, names: tuple
     (low, high), (low99, high99) = percentile_interval(effect, CONFIDENCE), percentile_interval(effect, VERDICT_CONFIDENCE)
     verdict = paradigm_verdict(expected, point, low99, high99, NO_EFFECT_MARGIN)
     design = cov.Design(n_net, n_start, min(len(v) for v in data[0]))
+    if identical:
+        return {"experimental": means[0], "control": means[1], "effect": point, "low": low, "high": high, "units": str(design),
+                "coverage_pct": np.nan, "rule_verdict": IDENTICAL, "verdict": IDENTICAL}
     if n_net > 1:
         grids = [np.empty((n_net, n_start), object) for _ in data]
         for grid, arm in zip(grids, data):
@@ -85,38 +91,47 @@ def _effect(data: list[list[np.ndarray]], n_net: int, n_start: int, names: tuple
             "coverage_pct": pct, "rule_verdict": verdict, "verdict": shown}
 
 
-def robot_rows(trials: list[dict], base_seed: int, n_resamples: int = RESAMPLES) -> list[dict]:
+def robot_rows(trials: list[dict], base_seed: int, n_resamples: int = RESAMPLES, workers: int | None = None) -> list[dict]:
     """Per rule, paradigm and metric of :data:`ROBOT_PARADIGMS`: the change, experimental
     against control (the module's doc), with each group's contact time in the first phase
-    and in the second (the touch exposure)."""
+    and in the second (the touch exposure). The (rule, paradigm) pairs are measured in
+    ``workers`` processes (default: one per core; 1: in this one): the same numbers, each
+    pair from its own stream."""
     groups: dict[tuple[str, str, str], dict[tuple[int, str], list[dict]]] = {}
     for r in trials:
         rule, paradigm, group = r["variant"].rsplit(" ", 2)
         groups.setdefault((rule, paradigm, group), {}).setdefault((int(r.get("network") or 0), r["start_pose"]), []).append(r)
-    rows = []
-    for (rule, paradigm, group), experimental in groups.items():
-        if group != "experimental" or paradigm not in ROBOT_PARADIGMS:
-            continue
-        analogue = ROBOT_PARADIGMS[paradigm]
-        control = groups[rule, analogue.control_of or paradigm, "control"]
-        cells = sorted(experimental)  # network-major
-        n_net, n_start = len({n for n, _ in cells}), len({p for _, p in cells})
-        arms = [[arm[u] for u in cells] for arm in (experimental, control)]
-        values = lambda metric: [[np.array([float(t[metric]) for t in unit]) for unit in arm] for arm in arms]
-        same = all(float(a[m]) == float(b[m]) for ua, ub in zip(*arms) for a, b in zip(ua, ub) for m in SAME_TRIAL)
-        second = values("contact_time_second_phase_s") if "contact_time_second_phase_s" in trials[0] else None
-        exposure = {}
-        if second is not None:
-            whole = [float(pooled_statistic([arm])[0]) for arm in values("contact_time_s")]
-            later = [float(pooled_statistic([arm])[0]) for arm in second]
-            exposure = {"contact_first_experimental": whole[0] - later[0], "contact_first_control": whole[1] - later[1],
-                        "contact_second_experimental": later[0], "contact_second_control": later[1]}
-        for metric in analogue.metrics:
-            row = _effect(values(metric), n_net, n_start, ("paradigms robot", rule, paradigm, metric), analogue.expected, base_seed, n_resamples)
-            if same:
-                row = {**row, "coverage_pct": np.nan, "rule_verdict": IDENTICAL, "verdict": IDENTICAL}
-            rows.append({"rule": rule, "paradigm": paradigm, "metric": metric, **row, **exposure})
-    return rows
+    jobs = [(rule, paradigm, experimental, groups[rule, ROBOT_PARADIGMS[paradigm].control_of or paradigm, "control"], base_seed, n_resamples)
+            for (rule, paradigm, group), experimental in groups.items() if group == "experimental" and paradigm in ROBOT_PARADIGMS]
+    workers = min(len(jobs), workers or os.cpu_count() or 1)
+    if workers <= 1:
+        return [row for job in jobs for row in _pair_rows(job)]
+    import concurrent.futures
+    import multiprocessing
+
+    # spawned, not forked: the calling process may hold JAX's threads (aspjax-paradigms)
+    with concurrent.futures.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        return [row for rows in pool.map(_pair_rows, jobs) for row in rows]
+
+
+def _pair_rows(job: tuple) -> list[dict]:
+    """:func:`robot_rows`' rows of one (rule, paradigm): its groups' trials by (network, start) cell."""
+    rule, paradigm, experimental, control, base_seed, n_resamples = job
+    analogue = ROBOT_PARADIGMS[paradigm]
+    cells = sorted(experimental)  # network-major
+    n_net, n_start = len({n for n, _ in cells}), len({p for _, p in cells})
+    arms = [[arm[u] for u in cells] for arm in (experimental, control)]
+    values = lambda metric: [[np.array([float(t[metric]) for t in unit]) for unit in arm] for arm in arms]
+    same = all(float(a[m]) == float(b[m]) for ua, ub in zip(*arms) for a, b in zip(ua, ub) for m in SAME_TRIAL)
+    exposure = {}
+    if "contact_time_second_phase_s" in experimental[cells[0]][0]:
+        whole = [float(pooled_statistic([arm])[0]) for arm in values("contact_time_s")]
+        later = [float(pooled_statistic([arm])[0]) for arm in values("contact_time_second_phase_s")]
+        exposure = {"contact_first_experimental": whole[0] - later[0], "contact_first_control": whole[1] - later[1],
+                    "contact_second_experimental": later[0], "contact_second_control": later[1]}
+    return [{"rule": rule, "paradigm": paradigm, "metric": metric,
+             **_effect(values(metric), n_net, n_start, ("paradigms robot", rule, paradigm, metric), analogue.expected, base_seed, n_resamples,
+                       identical=same), **exposure} for metric in analogue.metrics]
 
 
 def _fmt(r: dict, key: str) -> str:

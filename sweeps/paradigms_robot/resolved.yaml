@@ -22,6 +22,8 @@ phases:
   first_sonars: all
   first_touch_teaches: true
   test_sonars: all
+  swap_after: null
+  first_network_blind: false
 rule:
   kind: asp
   dissociation_rate: null
@@ -54,26 +56,48 @@ variants:
   - name: asp blocking experimental
     rule:
       kind: asp
+    rates:
+    - 2.0
     phases.first_sonars: even
+    phases.test_sonars: odd
+  - name: asp blocking_matched experimental
+    rule:
+      kind: asp
+    rates:
+    - 2.0
+    phases.first_sonars: even
+    phases.first_network_blind: true
     phases.test_sonars: odd
   - name: asp blocking control
     rule:
       kind: asp
+    rates:
+    - 2.0
     phases.first_sonars: none
     phases.test_sonars: odd
   - name: asp latent_inhibition experimental
     rule:
       kind: asp
+    rates:
+    - 2.0
     phases.first_touch_teaches: false
   - name: asp latent_inhibition control
     rule:
       kind: asp
+    rates:
+    - 2.0
     phases.first_sonars: none
     phases.first_touch_teaches: false
   - name: rescorla_wagner_touch blocking experimental
     rule:
       kind: rescorla_wagner_touch
     phases.first_sonars: even
+    phases.test_sonars: odd
+  - name: rescorla_wagner_touch blocking_matched experimental
+    rule:
+      kind: rescorla_wagner_touch
+    phases.first_sonars: even
+    phases.first_network_blind: true
     phases.test_sonars: odd
   - name: rescorla_wagner_touch blocking control
     rule:
@@ -87,5 +111,18 @@ variants:
   - name: rescorla_wagner_touch latent_inhibition control
     rule:
       kind: rescorla_wagner_touch
+    phases.first_sonars: none
+    phases.first_touch_teaches: false
+  - name: hebbian latent_inhibition experimental
+    rule:
+      kind: hebbian
+    rates:
+    - 0.03
+    phases.first_touch_teaches: false
+  - name: hebbian latent_inhibition control
+    rule:
+      kind: hebbian
+    rates:
+    - 0.03
     phases.first_sonars: none
     phases.first_touch_teaches: false
