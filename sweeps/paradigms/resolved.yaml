@@ -85,8 +85,12 @@ paradigms:
 - conditioned_inhibition
 - contingency_degradation
 - second_order
+- simultaneous_pairing
+- trace
 - overexpectation
+- overexpectation_blocked
 - partial_reinforcement
+- reversal
 - placebo
 networks: 8
 seeds: 4
@@ -104,6 +108,7 @@ figure_rules:
 - ico
 - hebbian
 robot: sweeps/paradigms_robot
+reversal: sweeps/reversal_robot
 sensitivity:
 - phase_length: 0.5
 - phase_length: 2.0
