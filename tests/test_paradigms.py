@@ -346,3 +346,22 @@ def test_the_committed_robot_columns_are_tests_or_say_they_are_not():
     reversal = yaml.safe_load((ROOT / "configs" / "reversal_robot.yaml").read_text())
     rules = {v["name"].split(" ")[0] for v in reversal["variants"]["named"]}
     assert {r["rule"] for r in rows if r["paradigm"] == "reversal"} == rules and len(rules) == 6
+
+
+def test_the_rules_said_identical_by_construction_learn_nothing_without_touch_from_w_prime_zero():
+    """docs/paradigms.md's claim behind the arena's latent-inhibition verdicts: with no touch
+    and w = w' = 0 (the trained network's distance weights), ASP, the touch-gated and the
+    ungated delta rule leave every weight exactly where it is, whatever the sonars read;
+    Oja's rule does not (it is the test)."""
+    import jax.numpy as jnp
+
+    from aspjax.plasticity import RULES, TABLE_1_SENSITIVITY, Synapses
+
+    w_us = jnp.asarray(np.random.default_rng(0).normal(size=(10, 5)), jnp.float32)
+    zeros = jnp.zeros((10, 16))
+    synapses = Synapses(w_us=w_us, w_init=zeros, w_target=zeros + 0.3, sensitivity=jnp.asarray(TABLE_1_SENSITIVITY))
+    c, h, no_touch = jnp.linspace(0.1, 1.0, 16), jnp.tanh(jnp.linspace(-1.0, 1.0, 10)), jnp.zeros(5)
+    for kind, rate in (("asp", 2.0), ("rescorla_wagner_touch", 1.0), ("rescorla_wagner", 1.0), ("hebbian", 0.03)):
+        rule = RULES[kind].build(rate)
+        moved = rule.update(rule.init(synapses), no_touch, c, h, synapses).w
+        assert np.array_equal(np.asarray(moved), np.zeros((10, 16))) == (kind != "hebbian"), kind

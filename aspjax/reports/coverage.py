@@ -137,8 +137,7 @@ def grid_coverage(grids: list[np.ndarray], effect, design: Design, level: float 
     """The coverage of the ``level`` interval of ``effect`` (of the arms' pooled means: (B,
     arms) -> (B,)) for ``design``, measured on ``grids``: one (networks, starts) object array
     of each cell's values per arm, the cells aligned, by ``method`` (the module's doc). The
-    truth is ``effect`` of the grids' own pooled means. ``seed``: the draws' (first, then
-    after the design's sizes)."""
+    truth is ``effect`` of the grids' own pooled means. ``seed``: the draws' (first, then after the design's sizes)."""
     truth = float(effect(np.array([[np.concatenate(list(g.ravel())).mean() for g in grids]]))[0])
     n_net, n_start = grids[0].shape
     replace = method == "resampling"
@@ -152,10 +151,9 @@ def grid_coverage(grids: list[np.ndarray], effect, design: Design, level: float 
 
         def draw(cell):
             own = len(cell)
-            if own == design.seeds == 1:  # what rng.choice(1, 1, replace=False) returns, drawing nothing: the same numbers, faster
+            if own == design.seeds == 1:  # rng.choice(1, 1, replace=False) draws nothing: the same numbers, faster
                 return cell
-            picks = rng.choice(own, design.seeds, replace=False) if design.seeds <= own else rng.integers(0, own, design.seeds)
-            return cell[picks]
+            return cell[rng.choice(own, design.seeds, replace=False) if design.seeds <= own else rng.integers(0, own, design.seeds)]
 
         return [[draw(grid[i, j]) for i in nets for j in starts] for grid in grids]
 

@@ -33,16 +33,15 @@ import numpy as np
 
 from aspjax.columns import rate_str
 from aspjax.figure import subplots
-from aspjax.paradigms.schedules import ABSENT, ACQUIRED, NOT_MODELLED, OPPOSITE, PARADIGMS, SHOWN, phase_bounds
-from aspjax.reports.statistics import (CONFIDENCE, NO_EFFECT_MARGIN, RESAMPLES, VERDICT_CONFIDENCE, percentile_interval,
+from aspjax.paradigms.schedules import ABSENT, ACQUIRED, OPPOSITE, PARADIGMS, SHOWN, phase_bounds
+from aspjax.reports.statistics import (CONFIDENCE, RESAMPLES, VERDICT_CONFIDENCE, percentile_interval,
                                       pooled_statistic, resample_arms, stream)
+from aspjax.reports.verdicts import NOT_APPLICABLE, SYMBOL, UNCLEAR, paradigm_verdict, symbol
 
 RESULT_COLUMNS = ("rule", "rate", "paradigm", "group", "network", "seed", "response", "requirement")
 CURVE_COLUMNS = ("rule", "rate", "paradigm", "group", "trial", "response")
 EFFECT_COLUMNS = ("rule", "rate", "paradigm", "experimental", "control", "effect", "low", "high", "low99", "high99",
                   "requirement", "requirement_low99", "requirement_high99", "verdict")
-UNCLEAR, NOT_APPLICABLE = "unclear", "n/a"
-SYMBOL = {SHOWN: "✓", ABSENT: "·", OPPOSITE: "✗", UNCLEAR: "?", NOT_MODELLED: "–", NOT_APPLICABLE: "n/a"}
 UNIT = "trained networks (two-stage bootstrap: networks, then seeds)"
 
 
@@ -58,24 +57,6 @@ def read_csv(path: pathlib.Path) -> list[dict]:
     """A CSV file's rows as dicts of strings."""
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
-
-
-def paradigm_verdict(expected: int, point: float, low: float, high: float, margin: float) -> str:
-    """The verdict from the effect and its 99 % interval (the module's rule); ``expected``
-    0 (the placebo) counts a change of either sign as shown."""
-    if not (np.isfinite(low) and np.isfinite(high)):
-        return UNCLEAR
-    side = expected or (1 if point >= 0 else -1)
-    if abs(point) >= margin and (low > 0 if side > 0 else high < 0):
-        return SHOWN
-    if abs(point) >= margin and (high < 0 if side > 0 else low > 0):
-        return OPPOSITE
-    return ABSENT if -margin <= low and high <= margin else UNCLEAR
-
-
-def symbol(verdict: str) -> str:
-    """A verdict's symbol in the tables (``n/a (why)`` -> ``n/a``)."""
-    return SYMBOL.get(verdict.split(" (")[0], "")
 
 
 def gated_verdict(row: dict, margin: float) -> str:

@@ -23,7 +23,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from aspjax.reports.paradigms import SYMBOL, paradigm_verdict
+from aspjax.reports.verdicts import SYMBOL, paradigm_verdict
 from aspjax.reports.statistics import (CONFIDENCE, NO_EFFECT_MARGIN, RESAMPLES, VERDICT_CONFIDENCE, percentile_interval,
                                       pooled_statistic, resample_arms, stream)
 
