@@ -131,7 +131,10 @@ def _reported(rows: list[dict], report_rate: int) -> dict[tuple[str, str], dict]
 
 
 def _cell(r: dict) -> str:
-    mark = r["verdict"] if r["verdict"].startswith(NOT_APPLICABLE) else symbol(r["verdict"])
+    mark = symbol(r["verdict"])
+    if r["verdict"].startswith(NOT_APPLICABLE):  # with the requirement's measure and its 99 % interval
+        mark = (f"{r['verdict'][:-1]}: {r['requirement']:+.0f}, 99 % [{r['requirement_low99']:+.0f}, "
+                f"{r['requirement_high99']:+.0f}])")
     return f"{mark} {r['effect']:+.0f} [{r['low']:+.0f}, {r['high']:+.0f}]"
 
 
