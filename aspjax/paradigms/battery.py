@@ -16,6 +16,7 @@ Each rule runs every row (paradigm, group, rate, network, seed) under ``jax.vmap
 from __future__ import annotations
 
 import dataclasses
+import functools
 import pathlib
 from typing import Any
 
@@ -152,9 +153,16 @@ def train_response_network(key: jax.Array, hidden: int, steps: int) -> Params:
 
 
 def trained_networks(config: BatteryConfig) -> Params:
-    """The config's networks, stacked (leading axis: network)."""
-    keys = jax.vmap(lambda n: jax.random.fold_in(jax.random.key(config.base_seed), n))(jnp.arange(config.networks))
-    return jit_small(jax.vmap(lambda k: train_response_network(k, config.hidden, config.train_steps)))(keys)
+    """The config's networks, stacked (leading axis: network); trained once per process for
+    each (base seed, count, hidden units, steps): the sensitivity runs that change nothing
+    of the networks share them."""
+    return _trained(config.base_seed, config.networks, config.hidden, config.train_steps)
+
+
+@functools.lru_cache(maxsize=4)
+def _trained(base_seed: int, networks: int, hidden: int, steps: int) -> Params:
+    keys = jax.vmap(lambda n: jax.random.fold_in(jax.random.key(base_seed), n))(jnp.arange(networks))
+    return jit_small(jax.vmap(lambda k: train_response_network(k, hidden, steps)))(keys)
 
 
 def hidden_response(net: Params, w: jax.Array, c: jax.Array, u: jax.Array, lo: jax.Array, hi: jax.Array) -> jax.Array:
@@ -256,8 +264,18 @@ def battery_rows(config: BatteryConfig) -> tuple[dict[str, np.ndarray], np.ndarr
 def battery_program(config: BatteryConfig):
     """``program(networks, table, rates, network_index, schedule_index) -> curves``: every
     rule's rows (the last three arguments are tuples, one entry per rule; a row's network
-    and schedule are gathered from ``networks`` and ``table`` by index) as one jitted program."""
-    kinds = [(entry.kind, resolve_parameters(entry.kind, entry.parameters)) for entry in config.entries]
+    and schedule are gathered from ``networks`` and ``table`` by index) as one jitted program,
+    one per process for each list of rules (a sensitivity run of the same shapes reuses its
+    compiled form)."""
+    return _program(tuple((entry.kind, RULES[entry.kind].build, tuple(sorted(resolve_parameters(entry.kind, entry.parameters).items())))
+                          for entry in config.entries))
+
+
+@functools.lru_cache(maxsize=8)
+def _program(rules: tuple):
+    """:func:`battery_program` of (kind, its build function, its parameters) per rule: a rule
+    registered again under its name is another program."""
+    kinds = [(kind, dict(parameters)) for kind, _, parameters in rules]
 
     def program(networks, table, rates, network_index, schedule_index):
         curves = []
@@ -281,12 +299,20 @@ def battery_inputs(config: BatteryConfig) -> tuple[dict[str, np.ndarray], tuple,
     return columns, args, schedule_index, host
 
 
+_COMPILED: dict = {}  # the last battery's executable, by program and argument shapes
+
+
 def run_battery(config: BatteryConfig, on_stage=lambda stage: None) -> BatteryRows:
     """Train the networks, run every row as one program, return the rows with their curves
     (``on_stage(text)`` after each stage: the progress lines of ``aspjax-paradigms``)."""
     columns, args, schedule_index, host = battery_inputs(config)
     on_stage(f"trained {config.networks} networks")
-    compiled = battery_program(config).lower(*args).compile()
+    program = battery_program(config)
+    shapes = tuple((x.shape, str(x.dtype)) for x in jax.tree_util.tree_leaves(args))
+    if (program, shapes) not in _COMPILED:  # a sensitivity run of the same shapes (jitter) runs the same executable
+        _COMPILED.clear()
+        _COMPILED[program, shapes] = program.lower(*args).compile()
+    compiled = _COMPILED[program, shapes]
     on_stage("compiled")
     curves = np.concatenate([np.asarray(c) for c in compiled(*args)])  # (rows, T, 2): the test stimulus, the Requirement's
     steps = columns.pop("steps")
