@@ -127,7 +127,12 @@ def accumulate(m: Metrics, record, dead_end_zones: jax.Array, control_dt: float,
     finite = jnp.all(jnp.isfinite(pose)) & jnp.all(jnp.isfinite(record.weights))
     moved = record.moved
     at_rest = ~touching & (moved < REST_SPEED * control_dt) & (record.turned < REST_TURN_RATE * control_dt)
-    first = t <= boundary_step
+    if boundary_step > 0:  # a static int: without phases the per-step code counts nothing more
+        first = t <= boundary_step
+        first_collisions = m.first_collisions + (onset & first).astype(jnp.int32)
+        first_contact_steps = m.first_contact_steps + (touching & first).astype(jnp.int32)
+    else:
+        first_collisions, first_contact_steps = m.first_collisions, m.first_contact_steps
     return Metrics(
         collisions=m.collisions + onset.astype(jnp.int32),
         contact_steps=m.contact_steps + touching.astype(jnp.int32),
@@ -145,8 +150,8 @@ def accumulate(m: Metrics, record, dead_end_zones: jax.Array, control_dt: float,
         collisions_refractory=m.collisions_refractory + separate.astype(jnp.int32),
         last_touch_step=jnp.where(touching, t - 1, m.last_touch_step),
         rest_steps=m.rest_steps + at_rest.astype(jnp.int32),
-        first_collisions=m.first_collisions + (onset & first).astype(jnp.int32),
-        first_contact_steps=m.first_contact_steps + (touching & first).astype(jnp.int32),
+        first_collisions=first_collisions,
+        first_contact_steps=first_contact_steps,
     )
 
 

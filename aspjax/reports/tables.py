@@ -14,15 +14,15 @@ from aspjax.columns import METRIC_COLUMNS, PHASE_COLUMNS, pose_label, rate_str
 
 #: Metrics summarised per group (the *_at_s times are undefined for most trials).
 SUMMARY_METRICS = [m for m in METRIC_COLUMNS if not m.endswith("_at_s")]
-INTEGER_COLUMNS = ("collisions", "confined", "trapped", "collisions_refractory")
-COUNTS_OR_EMPTY = ("collisions_second_phase",)  # an integer, or empty for a trial without phases in a study with them
+INTEGER_COLUMNS = ("collisions", "confined", "trapped", "collisions_refractory", "collisions_second_phase")
 
 
 def metric_cell(metric: str, value) -> int | str:
-    """A metric's trials.csv cell: integers as such, other numbers to 6 digits, NaN empty."""
-    if metric in COUNTS_OR_EMPTY:
-        return "" if np.isnan(value) else int(value)
-    return int(value) if metric in INTEGER_COLUMNS else ("" if np.isnan(value) else f"{float(value):.6g}")
+    """A metric's trials.csv cell: integers as such, other numbers to 6 digits, NaN empty
+    (a second-phase count of a trial without phases, in a study with them)."""
+    if np.isnan(value):
+        return ""
+    return int(value) if metric in INTEGER_COLUMNS else f"{float(value):.6g}"
 
 
 def trials_header(study: bool, networks: bool = False, phases: bool = False) -> list[str]:
