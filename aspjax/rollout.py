@@ -39,6 +39,7 @@ def trace_sample(params: TrialParams, record: StepRecord, metrics: Metrics, stim
             "collisions": metrics.collisions,  # so far
             "association": degree_of_association(record.weights, params.w_init, params.w_target),
             "speed_sum": record.speeds[0] + record.speeds[1],  # left + right commanded (rad/s)
+            "turn": record.speeds[0] - record.speeds[1],  # left - right commanded (rad/s)
             "conditioned": record.conditioned.mean(),  # the bell, or mean sonar / 1024
             "touching": jnp.any(record.touch > 0)}
 

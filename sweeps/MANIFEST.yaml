@@ -57,21 +57,7 @@ folders:
     commands:
       - aspjax-paradigms configs/paradigms.yaml
   tune:
-    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
-    commands:
-      - aspjax-tune configs/tune_sensitivity.yaml
-  tune_long:
-    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
-    commands:
-      - aspjax-tune configs/tune_sensitivity.yaml --generations 120 --out sweeps/tune_long
-  tune_no_distractors:
-    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
-    commands:
-      - aspjax-tune configs/tune_no_distractors.yaml
-  tune_seed1:
-    reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
-    commands:
-      - aspjax-tune configs/tune_seed1.yaml
+    - aspjax-tune configs/tune_sensitivity.yaml
   robustness:
     reads: [paper_starts]  # its claims' coverage is measured on it (aspjax/reports/coverage.py)
     commands:

@@ -253,14 +253,26 @@ def free_space_mask(arena: Arena, cell: float = 0.02) -> tuple[np.ndarray, np.nd
     return xy.reshape(-1, 2), reached.reshape(-1)
 
 
+_FREE_CENTRES: dict = {}
+
+
+def _free_centres(arena: Arena) -> np.ndarray:
+    """The reachable cells' centres of :func:`free_space_mask`, kept per geometry: the tune
+    draws new starts every generation."""
+    key = (arena.label, np.asarray(arena.walls).tobytes(), tuple(arena.open_point))
+    if key not in _FREE_CENTRES:
+        centres, free = free_space_mask(arena)
+        _FREE_CENTRES[key] = centres[free]
+    return _FREE_CENTRES[key]
+
+
 def random_start_poses(arena: Arena, n: int, seed: int) -> np.ndarray:
     """``n`` start poses (x, y, yaw) drawn uniformly over the free space the robot can reach
     and uniformly in heading, each with body and bumpers at least START_CLEARANCE from every
     wall; seeded by ``seed`` and the arena's geometry (``label``), so every variant of the
     same geometry starts from the same poses and none is hand-picked."""
     rng = np.random.default_rng([seed & 0xFFFFFFFF, (seed >> 32) & 0xFFFFFFFF, zlib.crc32(arena.label.encode())])
-    centres, free = free_space_mask(arena)
-    centres = centres[free]
+    centres = _free_centres(arena)
     cell = 0.02
     poses = []
     for _ in range(100_000):

@@ -31,6 +31,8 @@ TUNE_OWNS = ("sensitivity", "variants", "name")
 GEOMETRY_KEYS = ("arena", "corridor_width", "dead_end_depth")
 #: Built-in rules that never read the sensitivity matrix: tuning it would change nothing.
 RULES_WITHOUT_S = ("none", "hebbian", "rescorla_wagner")
+#: Independent searches one tune may run (search k's streams fold k into 12 bits: aspjax.tune.search).
+MAX_SEARCHES = 4000
 #: Training trials' seed numbers start here, so that they never draw the held-out trials'
 #: noise (those have seeds 0 .. experiment.seeds - 1).
 TRAINING_SEED_BASE = 1_000_000
@@ -67,18 +69,21 @@ class Geometry:
 @dataclasses.dataclass(frozen=True)
 class Training:
     """The trials every candidate matrix is scored on, each generation: ``geometries`` x
-    the experiment's starts x ``seeds``, ``duration`` s each, at association rate ``rate``;
-    new seeds every generation, the same for every candidate (common random numbers)."""
+    ``starts`` random starts x ``seeds``, ``duration`` s each, at association rate ``rate``;
+    new starts and seeds every generation and for every search, the same for every
+    candidate of a search's generation (common random numbers)."""
 
     geometries: tuple[Geometry, ...] = (Geometry("corridor", 0.55, 0.3), Geometry("corridor", 0.9, 0.1),
                                         Geometry("horseshoe", 0.55, 0.3), Geometry("horseshoe", 0.9, 0.1))
+    starts: int = 3  # random starts per geometry, drawn anew every generation and for every search
     seeds: int = 1
     duration: float = 60.0
     rate: float = 0.1
-    contact_weight: float = 1.0  # fitness: (collisions + contact_weight * contact seconds) per metre driven
+    contact_weight: float = 1.0  # fitness: log((1 + collisions + contact_weight * contact s) / metres driven), per trial (aspjax.tune.fitness)
 
     def __post_init__(self):
         require(len(self.geometries) > 0, "geometries", "must be a non-empty list")
+        require(1 <= self.starts <= 1000, "starts", f"must be in 1..1000, got {self.starts!r}")
         require(1 <= self.seeds <= 1000, "seeds", f"must be in 1..1000, got {self.seeds!r}")
         require(self.duration > 0, "duration", f"must be > 0 seconds, got {self.duration!r}")
         require(0.0 < self.rate <= 1.0, "rate", f"must be in (0, 1] (at 0 no matrix changes anything), got {self.rate!r}")
@@ -87,11 +92,12 @@ class Training:
 
 @dataclasses.dataclass(frozen=True)
 class Search:
-    """The evolution strategy (evosax) over the sensitivity matrix's q x 5 entries, each
-    the clip of its gene to [0, 1]; with ``search_rate`` one more gene, log10 of the
-    association rate, clipped to [-3, 0]."""
+    """``searches`` independent runs of the evolution strategy (evosax) over the sensitivity
+    matrix's q x 5 entries, each the clip of its gene to [0, 1]; with ``search_rate`` one
+    more gene, log10 of the association rate, clipped to [-3, 0]."""
 
     strategy: Literal["sep_cma_es", "cma_es", "snes"] = "sep_cma_es"
+    searches: int = 8  # independent searches, run side by side (the units of the held-out verdict)
     population: int = 32
     generations: int = 40
     sigma: float = 0.2  # initial step size, in units of a sensitivity entry
@@ -99,6 +105,7 @@ class Search:
     search_rate: bool = False
 
     def __post_init__(self):
+        require(1 <= self.searches <= MAX_SEARCHES, "searches", f"must be in 1..{MAX_SEARCHES}, got {self.searches!r}")
         require(4 <= self.population <= 4096, "population", f"must be in 4..4096, got {self.population!r}")
         require(1 <= self.generations <= 100_000, "generations", f"must be in 1..100000, got {self.generations!r}")
         require(0 < self.sigma <= 10, "sigma", f"must be in (0, 10], got {self.sigma!r}")
