@@ -1,4 +1,4 @@
-"""The tune's per-metre fitness, which the rules' calibration builds on (its exploration
+"""The per-metre fitness, which the rules' calibration builds on (its exploration
 term, divergence and flat set: tests/test_contest.py), and paired contrasts between a
 study's variants."""
 
@@ -9,12 +9,9 @@ import numpy as np
 from aspjax.tune.fitness import per_metre_fitness
 
 
-def test_the_per_metre_fitness_is_the_tunes():
-    from aspjax.tune.search import fitness_of
-
+def test_the_per_metre_fitness_sums_over_a_groups_trials():
     columns = {"collisions": np.array([1.0, 2.0, 3.0]), "contact_time_s": np.array([0.5, 0.0, 1.0]), "path_length_m": np.array([2.0, 1.0, 0.0])}
     group = np.array([0, 0, 1])
-    np.testing.assert_array_equal(per_metre_fitness(columns, group, 2, 2.0), fitness_of(columns, group, 2, 2.0))
     np.testing.assert_allclose(per_metre_fitness(columns, group, 2, 2.0), [(1 + 1 + 2) / 3.0, (3 + 2) / 1e-3])
 
 

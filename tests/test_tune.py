@@ -87,36 +87,62 @@ def test_search_resumes_bitwise_and_extends(smoke_tune, tmp_path, capsys):
 
 @pytest.mark.xdist_group("tune")  # one search program: compiled once (tests/shapes.py)
 def test_tune_end_to_end(smoke_tune):
-    """The smoke tune: a learned matrix in [0, 1], the evolution's history, and the held-out
-    study with rows learned, table1, uniform, ar0; rate-0 trials identical under every
-    matrix (no matrix acts at AR 0); Table 1's zero rows never associate the distractors,
-    the uniform matrix does."""
+    """The smoke tune (2 searches): each search's learned matrix in [0, 1] and history; the
+    held-out study of learned, zeroed, Table 1, uniform and AR 0 over networks x starts;
+    the verdicts over searches; zero distractor rows never associate the distractors, the
+    uniform matrix does; aspjax-report rewrites the summary to the same bytes."""
     out = smoke_tune
-    for name in ("resolved.yaml", "learned.csv", "fitness.csv", "fitness.png", "matrices.png", "heldout.csv", "heldout.md",
-                 "heldout/trials.csv", "heldout/claims.md", "heldout/config.yaml"):
+    for name in ("resolved.yaml", "learned.csv", "fitness.csv", "training.csv", "stability.csv", "fitness.png", "matrices.png", "searches.csv",
+                 "heldout.md", "heldout/trials.csv", "heldout/distractors.csv", "heldout/config.yaml"):
         assert (out / name).exists(), name
-    learned = np.array([[float(v) for k, v in r.items() if k != "input"] for r in _rows(out / "learned.csv")])
-    assert learned.shape == (18, 5) and learned.min() >= 0 and learned.max() <= 1
+    learned = _rows(out / "learned.csv")
+    assert sorted({r["search"] for r in learned}) == ["0", "1"] and len(learned) == 2 * 18
+    values = np.array([[float(v) for k, v in r.items() if k.startswith("u")] for r in learned])
+    assert values.min() >= 0 and values.max() <= 1
     history = _rows(out / "fitness.csv")
-    assert [int(r["generation"]) for r in history] == [0, 1, 2]
+    assert [(int(r["search"]), int(r["generation"])) for r in history] == [(k, g) for k in (0, 1) for g in range(3)]
     assert all(float(r["best"]) <= float(r["mean"]) <= float(r["worst"]) for r in history)
-    rows = _rows(out / "heldout.csv")
-    assert {r["matrix"] for r in rows} == {"learned", "table1", "uniform", "ar0"}
-    pooled = {r["matrix"]: r for r in rows if r["geometry"] == "all"}
-    assert float(pooled["table1"]["distractor_weight"]) == 0.0 and float(pooled["ar0"]["distractor_weight"]) == 0.0
-    assert float(pooled["uniform"]["distractor_weight"]) > 0.0
-    assert pooled["ar0"]["claims_held"] == "" and "/" in pooled["learned"]["claims_held"]
     trials = _rows(out / "heldout" / "trials.csv")
-    metrics = ("collisions", "contact_time_s", "path_length_m", "explored_area_m2")
-    at_zero = {}
-    for t in trials:
-        if float(t["rate"]) == 0.0:
-            at_zero.setdefault((t["variant"].split(" ", 1)[1], t["start_pose"], t["seed"]), set()).add(tuple(t[m] for m in metrics))
-    assert at_zero and all(len(v) == 1 for v in at_zero.values())
-    # the three matrices and the geometry are per-trial data: one compiled program
-    assert "in 1 compiled program(s)" in (out / "heldout" / "claims.md").read_text()
-    # the held-out study is an ordinary sweep config: aspjax-sweep reruns it
+    matrices = {t["variant"].split(" ", 1)[0] for t in trials}
+    assert matrices == {"learned0", "learned1", "zeroed0", "zeroed1", "table1", "uniform", "ar0"}
+    assert {t["network"] for t in trials} == {"0", "1"}
+    assert {t["rate"] for t in trials if t["variant"].startswith("ar0")} == {"0"}
+    weights = {}
+    for r in _rows(out / "heldout" / "distractors.csv"):
+        weights.setdefault(r["variant"].split(" ", 1)[0], []).append(float(r["distractor_weight"]))
+    assert all(w == 0.0 for m in ("zeroed0", "zeroed1", "table1", "ar0") for w in weights[m])
+    assert max(weights["uniform"]) > 0.0
+    text = (out / "heldout.md").read_text()
+    for what in ("learned against Table 1", "superstition: learned minus zeroed, contact", "Rank stability"):
+        assert what in text, what
+    assert len(_rows(out / "searches.csv")) == 2
+    before = {n: (out / n).read_bytes() for n in ("searches.csv", "heldout.md")}
+    from aspjax.commands.report import rewrite_tune_folder
+
+    rewrite_tune_folder(out)
+    assert {n: (out / n).read_bytes() for n in before} == before
     assert load_tune_config(out / "resolved.yaml").fingerprint() == load_tune_config(SMOKE).fingerprint()
+
+
+@pytest.mark.xdist_group("tune")  # one search program: compiled once (tests/shapes.py)
+def test_a_search_alone_is_bitwise_the_same_search_among_others(smoke_tune):
+    """Search 1 run alone (a batch of its candidates only) has the history and final mean it
+    has beside search 0 in the smoke tune (one batch of both): a search is a function of
+    (config, index) alone."""
+    from aspjax.tune.search import run_search
+
+    tune = load_tune_config(SMOKE)
+    alone = run_search(tune, None, only=(1,))
+    both = _rows(smoke_tune / "fitness.csv")
+    assert [f"{v:.9g}" for v in alone.histories[0]["mean"]] == [r["mean"] for r in both if r["search"] == "1"]
+    learned = [r for r in _rows(smoke_tune / "learned.csv") if r["search"] == "1"]
+    from aspjax.tune.search import learned_matrices
+
+    matrix = learned_matrices(tune, alone.means)[0][0]
+    assert [[f"{v:.6f}" for v in row] for row in matrix] == [[r[f"u{k + 1}"] for k in range(5)] for r in learned]
+    together = run_search(tune, None, only=(0, 1), stop_after=1)
+    again = run_search(tune, None, only=(1, 0), stop_after=1)  # the order of the searches in the batch does not matter
+    assert np.array_equal(together.means[1], again.means[0])
 
 
 def test_tune_configs_round_trip_through_resolved_yaml(tmp_path):

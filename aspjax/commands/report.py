@@ -8,9 +8,9 @@ never written; :func:`load_results` reads a finished run back). What reads the p
 traces (association.png, trajectories.png, a stimulus's figures and its summary.md section)
 is kept as it is: those do not depend on the statistics, and the committed folders do not
 hold their traces. An ``aspjax-tune`` folder (``learned.csv`` beside ``heldout/``,
-:func:`rewrite_tune_folder`): its held-out study, then heldout.csv and heldout.md (the
-training-arena fitness and the superstition columns, which need the search's check and
-the traces, are carried over). ``aspjax-sweep CONFIG --report-only`` does the same for
+:func:`rewrite_tune_folder`): its searches.csv and heldout.md from its held-out trials and
+their distractor measures (heldout/distractors.csv, which the traces gave), the training
+check and rank stability read from training.csv and stability.csv. ``aspjax-sweep CONFIG --report-only`` does the same for
 its folder.
 
 ``aspjax-report --coverage FOLDER ...`` rewrites nothing: it prints how often the verdicts'
@@ -100,39 +100,24 @@ def rewrite_folder(folder: str | pathlib.Path) -> list[pathlib.Path]:
 
 
 def rewrite_tune_folder(folder: str | pathlib.Path) -> list[pathlib.Path]:
-    """An aspjax-tune folder's held-out study (``heldout/``) rewritten, then heldout.csv and
-    heldout.md; the training-arena fitness and the superstition columns (traces) carried over
-    from the previous heldout.md / heldout.csv."""
+    """An aspjax-tune folder's searches.csv and heldout.md rewritten from its held-out trials
+    (heldout/trials.csv, heldout/distractors.csv) and the training check and rank stability
+    the run wrote (training.csv, stability.csv)."""
+    from aspjax.commands.tune import read_learned, write_summary
     from aspjax.tune.config import load_tune_config
-    from aspjax.tune.heldout import heldout_lines, heldout_rows, read_training_lines, report_rate, write_heldout_csv
+    from aspjax.tune.heldout import read_distractors_csv, report_rate
+    from aspjax.tune.summary import read_rows
 
     folder = pathlib.Path(folder)
     try:
         tune = load_tune_config(folder / "resolved.yaml")
     except ConfigError as err:
         raise FolderError(f"{folder / 'resolved.yaml'}: {err}") from None
-    written = rewrite_folder(folder / "heldout")
     res = load_results(folder / "heldout")
-    learned_rate = tune.training.rate
-    with open(folder / "learned.csv", newline="") as f:
-        for row in csv.reader(f):
-            if row and row[0] == "rate":
-                learned_rate = float(row[1])
-    rate = report_rate(tune, learned_rate)
-    old = {}
-    if (folder / "heldout.csv").exists():
-        with open(folder / "heldout.csv", newline="") as f:
-            old = {(r["matrix"], r["geometry"]): r for r in csv.DictReader(f)}
-    rows = heldout_rows(tune, res, folder / "heldout" / "claims.csv", rate)
-    for r in rows:  # what the traces gave, as the run wrote it
-        for key in ("distractor_weight", "distractor_speed_change"):
-            value = old.get((r["matrix"], r["geometry"]), {}).get(key, "")
-            if value != "":
-                r[key] = float(value)
-    write_heldout_csv(folder / "heldout.csv", rows)
-    training = read_training_lines(folder / "heldout.md")
-    (folder / "heldout.md").write_text("\n".join(heldout_lines(tune, rows, rate, training)) + "\n")
-    return written + [folder / "heldout.csv", folder / "heldout.md"]
+    searches, _, rates = read_learned(folder / "learned.csv")
+    rate = report_rate(tune, rates if rates is not None else [tune.training.rate])
+    return write_summary(folder, tune, res, read_distractors_csv(folder / "heldout" / "distractors.csv"), searches, rate,
+                         read_rows(folder / "training.csv"), read_rows(folder / "stability.csv"))
 
 
 def report(folder: str | pathlib.Path) -> list[pathlib.Path]:
