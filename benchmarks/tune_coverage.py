@@ -74,8 +74,8 @@ def main() -> int:
     half = 1.96 * np.sqrt(covered / n * (1 - covered / n) / n)
     print(f"{args.contrast}: {k} searches x {r} networks x {c} starts; variance components "
           + ", ".join(f"{name} {v:.4g}" for name, v in var.items()))
-    print(f"coverage of the {100 * FAMILY_LEVEL:g} % interval: {100 * covered / n:.1f} % [{100 * (covered / n - half):.1f}, "
-          f"{100 * (covered / n + half):.1f}] over {n} replications; false alarms at no effect {100 * alarms / n:.1f} %")
+    print(f"coverage of the {100 * FAMILY_LEVEL:g} % interval: {100 * covered / n:.1f} % [{100 * max(0.0, covered / n - half):.1f}, "
+          f"{100 * min(1.0, covered / n + half):.1f}] over {n} replications; false alarms at no effect {100 * alarms / n:.1f} %")
     return 0
 
 

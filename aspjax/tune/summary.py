@@ -25,7 +25,7 @@ import numpy as np
 from aspjax.columns import rate_str
 from aspjax.tune.config import TuneConfig
 from aspjax.tune.fitness import log_cost
-from aspjax.tune.population import population_verdict
+from aspjax.tune.population import BETTER, WORSE, population_verdict
 
 #: (name, what, per-trial value, the other matrix, margin, how it prints)
 CONTRASTS = (("learned_vs_table1", "learned against Table 1 (cost ratio)", "log_cost", "table1", float(np.log(1.2)), "ratio"),
@@ -114,6 +114,12 @@ def write_searches_csv(path: pathlib.Path, searches, verdicts: dict, training: l
             w.writerow([k] + cells_ + [f"{check.get(f'learned{k}', np.nan):.6g}", f"{rho.get(k, np.nan):.6g}"])
 
 
+def verdict_word(verdict: str, kind: str) -> str:
+    """A verdict as its contrast reads: a ratio's below/above 1 is better/worse, a
+    difference's (a superstition's) below/above 0 is lower/higher."""
+    return {BETTER: "lower", WORSE: "higher"}.get(verdict, verdict) if kind == "difference" else verdict
+
+
 def _shown(value: float, kind: str) -> str:
     return f"{np.exp(value):.3f}" if kind == "ratio" else f"{value:+.3f}"
 
@@ -131,14 +137,14 @@ def heldout_lines(tune: TuneConfig, searches, verdicts: dict, table: list[dict],
              f"Each contrast's median search, with its {100 * FAMILY_LEVEL:g} % interval (family-wise 95 % over the {len(verdicts)} contrasts) "
              "over searches, then networks and starts (each drawn with replacement, crossed); then how many searches' own intervals "
              "(over networks and starts) lie below or above no difference. Cost ratios are exp of mean log-cost differences "
-             "(below 1: the first matrix collides less per metre). Verdict: the interval below no difference `better`, above `worse`, "
-             "within the margin `equivalent`, else `unclear`.", "",
+             "(below 1: the first matrix collides less per metre). Verdict: the interval below no difference `better` (a ratio) or "
+             "`lower` (a difference), above `worse` or `higher`, within the margin `equivalent`, else `unclear`.", "",
              "| contrast | median search [interval] | searches below / across / above | margin | verdict |", "|---|---|---|---|---|"]
     for v, (name, what, _, _, margin, kind) in verdicts.values():
         across = len(searches) - v.below - v.above
         m = f"x{np.exp(margin):.2f}" if kind == "ratio" else f"±{margin:g}"
         lines.append(f"| {what} | {_shown(v.median, kind)} [{_shown(v.low, kind)}, {_shown(v.high, kind)}] | {v.below} / {across} / {v.above} "
-                     f"| {m} | {v.verdict} |")
+                     f"| {m} | {verdict_word(v.verdict, kind)} |")
     lines += ["", "## The matrices on the held-out trials", "",
               "Pooled over trials (the searches' matrices together); cost: the geometric mean of (1 + collisions + contact s) / m.", "",
               "| matrix | AR | trials | cost | collisions mean (median) | contact s mean (median) | path m | area m² | distractor weight |",

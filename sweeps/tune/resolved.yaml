@@ -2,14 +2,11 @@
 name: tune
 experiment:
   start_poses: []
-  random_starts: 3
+  random_starts: 20
   rates:
   - 0.0
-  - 0.001
-  - 0.01
   - 0.1
-  - 1.0
-  seeds: 30
+  seeds: 1
   duration: 300.0
   conditioned: sonar
   bell:
@@ -32,6 +29,7 @@ experiment:
     steps: 4000
     learning_rate: 0.01
     tolerance: 0.05
+  networks: 5
   world:
     control_dt: 0.032
     substeps: 1
@@ -58,13 +56,15 @@ training:
   - arena: horseshoe
     corridor_width: 0.9
     dead_end_depth: 0.1
+  starts: 6
   seeds: 1
   duration: 60.0
   rate: 0.1
   contact_weight: 1.0
 search:
   strategy: sep_cma_es
-  population: 32
+  searches: 8
+  population: 16
   generations: 40
   sigma: 0.2
   initial: 0.5
