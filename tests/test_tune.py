@@ -71,11 +71,12 @@ def smoke_tune(tmp_path_factory):
 
 @pytest.mark.xdist_group("tune")  # one search program: compiled once (tests/shapes.py)
 def test_search_resumes_bitwise_and_extends(smoke_tune, tmp_path, capsys):
-    """One generation, then the search extended to three (a resume), write the learned.csv
-    and fitness.csv of the three generations run in one go, byte for byte."""
+    """One generation of the smoke tune's two searches, then both extended to three (a
+    resume), write the learned.csv and fitness.csv of the three generations run in one go,
+    byte for byte."""
     parts = tmp_path / "parts"
     assert tune_main([str(SMOKE), "--generations", "1", "--out", str(parts), "--skip-heldout", "--quiet"]) == 0
-    assert len(_rows(parts / "fitness.csv")) == 1
+    assert [(r["search"], r["generation"]) for r in _rows(parts / "fitness.csv")] == [("0", "0"), ("1", "0")]
     assert tune_main([str(SMOKE), "--generations", "3", "--out", str(parts), "--skip-heldout", "--quiet"]) == 0
     for name in ("learned.csv", "fitness.csv"):
         assert (smoke_tune / name).read_bytes() == (parts / name).read_bytes(), name

@@ -92,7 +92,10 @@ def population_verdict(values: np.ndarray, rng: np.random.Generator, margin: flo
 
 
 def rank_stability(first: np.ndarray, second: np.ndarray) -> float:
-    """Spearman's rank correlation of one population's fitness on two independent draws."""
+    """Spearman's rank correlation of one population's fitness on two independent draws (NaN
+    where either scoring is constant: no ranking to compare)."""
     import scipy.stats
 
+    if np.ptp(first) == 0 or np.ptp(second) == 0:
+        return float("nan")
     return float(scipy.stats.spearmanr(first, second)[0])
