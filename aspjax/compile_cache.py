@@ -19,6 +19,11 @@ structure of every variant and a digest of the constants it closes over), the ar
 shapes, dtypes and shardings, the static arguments, the device count and the compile
 options. Anything else that changed is a new key, so a stale trace is never used
 (tests/test_traced.py checks a run from the stored trace bit for bit against a fresh one).
+
+Users share cache folders on clusters, so nothing read from one is executed as Python: the
+stored results' and traces' tree structures are plain JSON (:mod:`aspjax.tree_codec`),
+the arrays NumPy's without pickle, the programs ``jax.export``'s own serialization (a
+program XLA runs, no Python), and a corrupted or foreign file reads as "not stored".
 """
 
 from __future__ import annotations
@@ -27,14 +32,16 @@ import hashlib
 import json
 import os
 import pathlib
-import pickle
 import platform
 import sys
 from typing import Any, Callable
 
+from aspjax import tree_codec
 from aspjax.processor import processor_model_and_flags
 
 _ENABLED: dict = {}  # "folder": the cache folder enable() switched on
+#: A stored trace's first bytes: its output structure as plain data (aspjax.tree_codec), never a pickle.
+TRACE_MAGIC = b"ASPJAX-TRACE-2\n"
 
 
 def default_cache_dir() -> pathlib.Path:
@@ -138,15 +145,19 @@ def stored_result(name: str, description: Any, compute: Callable[[], Any]):
     path = folder / "results" / f"{name}-{key[:40]}.npz"
     try:
         with np.load(path, allow_pickle=False) as stored:
-            tree = pickle.loads(stored["tree"].tobytes())
+            tree = tree_codec.decode(stored["tree_json"].tobytes())
             return jax.tree_util.tree_unflatten(tree, [jax.numpy.asarray(stored[f"leaf{i}"]) for i in range(tree.num_leaves)])
-    except (OSError, KeyError, ValueError, pickle.UnpicklingError, EOFError):
-        pass  # not stored yet, or unreadable: computed and stored again
+    except Exception:  # not stored yet, unreadable or foreign (never executed): computed and stored again
+        pass
     result = compute()
     leaves, tree = jax.tree_util.tree_flatten(result)
+    try:
+        tree_json = tree_codec.encode(tree)
+    except (TypeError, ValueError):
+        return result  # a structure without a plain form: not stored
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(f".tmp{os.getpid()}.npz")
-    np.savez(tmp, tree=np.frombuffer(pickle.dumps(tree), np.uint8), **{f"leaf{i}": np.asarray(x) for i, x in enumerate(leaves)})
+    np.savez(tmp, tree_json=np.frombuffer(tree_json, np.uint8), **{f"leaf{i}": np.asarray(x) for i, x in enumerate(leaves)})
     os.replace(tmp, path)
     return result
 
@@ -205,11 +216,14 @@ def compile_traced(fn: Callable, args: tuple, static: dict | None = None, *, nam
     if path is not None:
         try:
             blob = path.read_bytes()
-            size = int.from_bytes(blob[:8], "little")
-            out_tree, exported = pickle.loads(blob[8:8 + size]), export.deserialize(bytearray(blob[8 + size:]))
+            if not blob.startswith(TRACE_MAGIC):
+                raise ValueError("not a stored trace of this format")
+            size = int.from_bytes(blob[len(TRACE_MAGIC):len(TRACE_MAGIC) + 8], "little")
+            start = len(TRACE_MAGIC) + 8
+            out_tree, exported = tree_codec.decode(blob[start:start + size]), export.deserialize(bytearray(blob[start + size:]))
         except FileNotFoundError:
             pass
-        except Exception:  # unreadable (truncated, another format): traced again and replaced
+        except Exception:  # unreadable (truncated, another format, foreign): never executed, traced again and replaced
             exported = None
     if exported is None:
         box, raw = {}, getattr(fn, "__wrapped__", fn)
@@ -221,11 +235,14 @@ def compile_traced(fn: Callable, args: tuple, static: dict | None = None, *, nam
 
         exported = export.export(jax.jit(flat))(*leaves)
         out_tree = box["tree"]
-        if path is not None:
-            tree_bytes = pickle.dumps(out_tree)
+        try:
+            tree_bytes = None if path is None else tree_codec.encode(out_tree)
+        except (TypeError, ValueError):
+            tree_bytes = None  # a structure without a plain form: traced every time
+        if tree_bytes is not None:
             folder.mkdir(parents=True, exist_ok=True)
             tmp = path.with_suffix(f".tmp{os.getpid()}")
-            tmp.write_bytes(len(tree_bytes).to_bytes(8, "little") + tree_bytes + bytes(exported.serialize()))
+            tmp.write_bytes(TRACE_MAGIC + len(tree_bytes).to_bytes(8, "little") + tree_bytes + bytes(exported.serialize()))
             os.replace(tmp, path)  # atomic: a reader sees the old file or the whole new one
     n_out = out_tree.num_leaves
     shardings = out_shardings if out_shardings is None or not isinstance(out_shardings, jax.sharding.Sharding) else [out_shardings] * n_out

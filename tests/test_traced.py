@@ -2,7 +2,9 @@
 compiles what it ran before, gives the bits of a freshly traced run, and a stored trace is
 never used for another program."""
 
+import json
 import os
+import pathlib
 
 import jax
 import numpy as np
@@ -100,3 +102,69 @@ def test_stored_result_is_read_back_bit_for_bit_and_keyed_by_xla_flags(monkeypat
     monkeypatch.setenv("XLA_FLAGS", os.environ.get("XLA_FLAGS", "") + " --xla_cpu_max_isa=SSE4_2")  # other flags than this process's
     compile_cache.stored_result("thing", {"seed": 0}, compute)
     assert len(calls) == 3
+
+
+class _Payload:
+    """A pickle that, if ever loaded, creates the file ``marker``: what a writer of a shared
+    cache folder could plant."""
+
+    def __init__(self, marker):
+        self.marker = str(marker)
+
+    def __reduce__(self):
+        return (pathlib.Path.touch, (pathlib.Path(self.marker),))
+
+
+def test_a_planted_pickle_in_the_cache_is_never_executed(monkeypatch, tmp_path):
+    """Stored results and traces keep their tree structure as plain data
+    (aspjax.tree_codec): a malicious pickle written over either, in the old layout or
+    inside the new one, is read as not stored, recomputed and replaced, and never run."""
+    import pickle
+
+    cache = tmp_path / "cache"
+    monkeypatch.setitem(compile_cache._ENABLED, "folder", cache)
+    marker = tmp_path / "executed"
+    payload = pickle.dumps(_Payload(marker))
+    calls = []
+    compute = lambda: calls.append(1) or {"w": jax.numpy.arange(6.0).reshape(3, 2), "b": (jax.numpy.ones(2), None)}
+    first = compile_cache.stored_result("thing", {"seed": 0}, compute)
+    (stored,) = (cache / "results").iterdir()
+    for planted in ({"tree": np.frombuffer(payload, np.uint8)}, {"tree_json": np.frombuffer(payload, np.uint8)}):
+        with open(stored, "wb") as f:
+            np.savez(f, **planted, leaf0=np.zeros(2), leaf1=np.zeros(6))
+        again = compile_cache.stored_result("thing", {"seed": 0}, compute)
+        assert not marker.exists()
+        assert jax.tree_util.tree_structure(again) == jax.tree_util.tree_structure(first)
+        assert np.asarray(again["w"]).tobytes() == np.asarray(first["w"]).tobytes()
+    assert len(calls) == 3  # recomputed after each planting
+
+    fn = jax.jit(lambda x: {"s": jax.numpy.sin(x), "c": (jax.numpy.cos(x),)})
+    x = jax.numpy.linspace(0.0, 1.0, 5)
+    call, _, _ = compile_cache.compile_traced(fn, (x,), name="toy", description="toy")
+    reference = np.asarray(call(x)["s"])
+    (path,) = (cache / "traced").iterdir()
+    whole = path.read_bytes()
+    start = len(compile_cache.TRACE_MAGIC) + 8
+    size = int.from_bytes(whole[start - 8:start], "little")
+    assert whole.startswith(compile_cache.TRACE_MAGIC) and json.loads(whole[start:start + size])["type"] == "builtins:dict"  # plain data
+    exported = whole[start + size:]
+    for planted in (len(payload).to_bytes(8, "little") + payload + exported,  # the old layout: size, pickle, export
+                    compile_cache.TRACE_MAGIC + len(payload).to_bytes(8, "little") + payload + exported):  # a pickle where the plain data goes
+        path.write_bytes(planted)
+        call, trace_s, _ = compile_cache.compile_traced(fn, (x,), name="toy", description="toy")
+        assert not marker.exists()
+        assert np.asarray(call(x)["s"]).tobytes() == reference.tobytes()
+        assert path.read_bytes()[:start + size] == whole[:start + size]  # traced again, replaced in the plain-data layout
+
+
+def test_a_stored_tree_names_only_the_packages_classes():
+    from aspjax import tree_codec
+
+    tree = jax.tree_util.tree_structure({"a": (1, [2, None])})
+    text = tree_codec.encode(tree)
+    assert tree_codec.decode(text) == tree
+    foreign = text.replace(b"builtins:dict", b"os:system")
+    with pytest.raises(ValueError, match="module 'os'"):
+        tree_codec.decode(foreign)
+    with pytest.raises(TypeError, match="no plain-data form"):
+        tree_codec.encode(jax.tree_util.tree_structure(jax.tree_util.Partial(print)))
