@@ -24,6 +24,7 @@ import jax.numpy as jnp
 from aspjax.metrics import Metrics, accumulate, distance, init_metrics
 from aspjax.numerics import jit_small, matvec
 from aspjax.plasticity import RULES, Synapses, clamp_net, target_weights
+from aspjax.plasticity.checks import check_arguments
 from aspjax.plasticity.rules import resolve_parameters
 from aspjax.sim.env import Env, State, World, slip_uniforms, sonar_normals
 from aspjax.stimulus import Sonar, Stimulus
@@ -180,6 +181,12 @@ def make_trial(env: Env, net: Params, sensitivity, clamp: bool = True, stimulus:
     :class:`StepDraws` (``draw(key, state.step, params)``, drawn ahead). ``hidden`` pads the network of
     ``Trial.params`` to that many hidden units (a program shared with larger networks).
     """
+    q = stimulus.n_inputs
+    sizes = check_arguments("make_trial", [("net.w1", net.w1, [("H", "n_in")], "float"), ("net.b1", net.b1, [("H",)], "float"),
+                                           ("net.w2", net.w2, [(2, "H"), (1, "H")], "float"), ("net.b2", net.b2, [(2,), (1,)], "float"),
+                                           ("sensitivity", sensitivity, [(q, N_TOUCH)], "real")])
+    if sizes["n_in"] < N_TOUCH:
+        raise ValueError(f"make_trial: argument 'net.w1' must have at least {N_TOUCH} input columns (the bumpers), got shape {tuple(net.w1.shape)}")
     parameters = resolve_parameters(rule, rule_parameters)
     kind = RULES[rule]
     params = trial_params(env, net, sensitivity, stimulus, hidden, rule_parameters=parameters)

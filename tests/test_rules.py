@@ -170,13 +170,14 @@ def test_the_rules_bounds():
     syn, _ = case(rng)
     w_us, w1, _, _ = syn
     oja, w = hebbian(0.5), np.zeros((1, 1))
+    one = Synapses(np.zeros((1, 5)), np.zeros((1, 1)), np.zeros((1, 1)), np.ones((1, 5)))  # one unit, one CS
     for _ in range(3000):  # a weakly active unit: w -> c / h = 10
-        w = np.asarray(oja.update(WeightState(w), None, np.ones(1), np.full(1, 0.1), syn).w)
+        w = np.asarray(oja.update(WeightState(w), np.zeros(5), np.ones(1), np.full(1, 0.1), one).w)
     np.testing.assert_allclose(w, 10.0, rtol=1e-3)
     bound = np.abs(w_us).max(axis=1, keepdims=True)
     state, rule = WeightState(np.asarray(w1)), three_factor(1.0)
     for _ in range(50):
-        state = rule.update(state, (rng.uniform(0, 1, 5) > 0.5).astype(float), rng.uniform(0, 1, 16), None, syn)
+        state = rule.update(state, (rng.uniform(0, 1, 5) > 0.5).astype(float), rng.uniform(0, 1, 16), np.zeros(len(syn.w_us)), syn)
     learned = np.abs(np.asarray(state.w) - np.asarray(w1))
     assert np.all(learned <= bound + 1e-6) and np.any(np.isclose(learned, bound))
     rw = rescorla_wagner(1.0)
@@ -185,7 +186,7 @@ def test_the_rules_bounds():
     error = lambda w: np.abs(w_us @ u - w @ c)
     before = error(state.w)
     for _ in range(3):
-        state = rw.update(state, u, c, None, syn)
+        state = rw.update(state, u, c, np.zeros(len(syn.w_us)), syn)
         after = error(np.asarray(state.w))
         assert np.all(after <= before + 1e-6)  # shrinks, never past zero with the opposite sign
         before = after
@@ -236,7 +237,7 @@ def test_ico_learns_at_touch_onsets_only(x64):
     press, free = np.array([1.0, 0, 0, 0, 0]), np.zeros(5)
     weights = []
     for u in (free, press, press, press, free, free):
-        state = rule.update(state, u, c, None, syn)
+        state = rule.update(state, u, c, np.zeros(len(syn.w_us)), syn)
         weights.append(np.asarray(state.w))
     changed = [not np.array_equal(a, b) for a, b in zip([np.asarray(syn.w_init)] + weights, weights)]
     assert changed == [False, True, False, False, False, False]

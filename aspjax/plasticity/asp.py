@@ -15,6 +15,7 @@ import jax
 import jax.numpy as jnp
 
 from aspjax.numerics import matvec
+from aspjax.plasticity.checks import check_arguments
 
 Array = jax.Array
 
@@ -91,7 +92,14 @@ def asp_update(
 
     Returns:
       (H, q) updated weights w(t + 1) = w(t) + dw(t).
+
+    Raises:
+      ValueError: an argument of another shape or a non-real dtype (checked when traced).
     """
+    check_arguments("asp_update", [("w", w, [("H", "q")], "float"), ("w_init", w_init, [("H", "q")], "float"),
+                                   ("w_target", w_target, [("H", "q")], "float"), ("u", u, [("p",)], "real"), ("c", c, [("q",)], "real"),
+                                   ("sensitivity", sensitivity, [("q", "p")], "real"), ("rate", rate, [(), ("q",)], "real"),
+                                   ("dissociation_rate", dissociation_rate, [(), ("q",)], "real")])
     c = jnp.asarray(c)
     drive = association_drive(u, sensitivity)  # (q,)
     delta = c * (w_target - w) - (w - w_init) * (1.0 - c)  # (H, q), columns j

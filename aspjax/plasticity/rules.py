@@ -32,39 +32,16 @@ Each builder takes the engine's per-trial rate (the sweep's ``rates``) first: wh
 
 from __future__ import annotations
 
-from typing import Any, Callable, NamedTuple
+from typing import Callable, NamedTuple
 
 import jax
 import jax.numpy as jnp
 
 from aspjax.numerics import matvec
 from aspjax.plasticity.asp import association_drive, asp_update
+from aspjax.plasticity.interface import PlasticityRule, Synapses, WeightState
 
 Array = jax.Array
-
-
-class Synapses(NamedTuple):
-    """What a rule may read of the trained network, fixed during a trial (H hidden units, p US, q CS)."""
-
-    w_us: Array  # (H, p) first-layer weights of the unconditioned inputs (trained)
-    w_init: Array  # (H, q) w': the conditioned weights right after training
-    w_target: Array  # (H, q) w'' of Eq. 5 (target_weights(w_us, S))
-    sensitivity: Array  # (q, p) S of Eq. 5
-
-
-class WeightState(NamedTuple):
-    """The state of a rule that keeps nothing but the conditioned weights."""
-
-    w: Array  # (H, q)
-
-
-class PlasticityRule(NamedTuple):
-    """``init(synapses) -> state``; ``update(state, u, c, h, synapses) -> state``. The
-    state has a field ``w``, the (H, q) conditioned weights; ``u`` (p,), ``c`` (q,) and
-    ``h`` (H,) are one step's US, CS and hidden activity (tanh of Eq. 1's net input)."""
-
-    init: Callable[[Synapses], Any]
-    update: Callable[..., Any]
 
 
 def _start_at_w_init(synapses: Synapses) -> WeightState:

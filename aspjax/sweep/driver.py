@@ -63,7 +63,13 @@ def run(
     the caller built it already (the CLI, for its memory plan). With the kinematic drive results do not
     depend on the device or process count, the wave size, the chunking or resumes
     (:mod:`aspjax.rollout`); the dynamic drive's last bits depend on the layout
-    (docs/reproducibility.md)."""
+    (docs/reproducibility.md). An argument of the wrong type or range is one ValueError
+    naming it, before anything runs."""
+    if not isinstance(config, SweepConfig):
+        raise ValueError(f"run: argument 'config' must be a SweepConfig (aspjax.sweep.load_config or from_dict), got {type(config).__name__}")
+    for name, value, low in (("wave_trials", wave_trials, 1), ("stop_after_chunks", stop_after_chunks, 0), ("devices", devices, 1)):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low):
+            raise ValueError(f"run: argument '{name}' must be an integer >= {low}{'' if name == 'wave_trials' else ' or None'}, got {value!r}")
     t_start = time.perf_counter()
     names, configs, programs = planned or planned_programs(config)
     parts: list[ProgramRun] = []
