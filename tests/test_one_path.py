@@ -36,19 +36,25 @@ def _wall_geoms(model) -> dict[str, np.ndarray]:
 
 
 def test_replay_of_another_geometry_draws_the_sweeps_own_walls(tmp_path):
-    from aspjax.replay.frames import TopView, scene_model
+    import mujoco
+
+    from aspjax.replay.frames import TopView
+    from aspjax.replay.scene import scene_xml
     from aspjax.replay.simulate import find_trial, load_sweep, replay_trial
 
     (tmp_path / "resolved.yaml").write_text(dump_config(from_dict(dict(BAY, name="bay"))))
     config = load_sweep(tmp_path)
     replay = replay_trial(config, find_trial(config, 101, 1.0, 0))
     swept = build(config).env
-    got, want = _wall_geoms(scene_model(replay)), _wall_geoms(swept.mj_model)
-    for field in want:  # the 3-D view's walls are the sweep's
-        np.testing.assert_array_equal(got[field], want[field], err_msg=field)
-    default = _wall_geoms(build(SweepConfig()).env.mj_model)
-    assert any(got[f].shape != default[f].shape or not np.array_equal(got[f], default[f]) for f in got)  # and not the default corridor's
-    np.testing.assert_array_equal(replay.arena.walls, swept.arena.walls)  # the top view's too
+    np.testing.assert_array_equal(replay.arena.walls, swept.arena.walls)  # the top view's walls are the sweep's
+    scene = mujoco.MjModel.from_xml_string(scene_xml(replay.arena))  # and so are the 3-D view's: a box along each
+    boxes = {int(name[4:]): scene.geom_pos[i] for i in range(scene.ngeom) if (name := mujoco.mj_id2name(scene, mujoco.mjtObj.mjOBJ_GEOM, i) or "").startswith("wall")}
+    walls = np.asarray(swept.arena.walls)
+    assert boxes and sorted(boxes) == [i for i, w in enumerate(walls) if np.hypot(w[2] - w[0], w[3] - w[1]) > 1e-6]
+    for i, pos in boxes.items():
+        np.testing.assert_allclose(pos[:2], (walls[i, :2] + walls[i, 2:]) / 2, atol=1e-5)
+    default = build(SweepConfig()).env.arena.walls
+    assert walls.shape != np.shape(default) or not np.array_equal(walls, default)  # and not the default corridor's
     view = TopView(replay, 64)
     try:
         assert view.frame(0).shape == (64, 64, 3)
@@ -64,7 +70,7 @@ def test_the_3d_frames_of_two_geometries_differ(tmp_path):
 
     script = f"""
 import numpy as np
-from aspjax.replay.frames import MujocoView
+from aspjax.replay.scene import SceneView
 from aspjax.replay.simulate import TrialReplay
 from aspjax.sweep import build, from_dict
 frames = []
@@ -72,9 +78,9 @@ for width, depth in ((0.55, 0.1), (0.9, 0.3)):
     raw = {BAY!r}
     raw["world"] = dict(raw["world"], corridor_width=width, dead_end_depth=depth)
     built = build(from_dict(raw))
-    pose = built.start_poses[:1].astype(np.float64)
+    pose = np.zeros((1, 3))  # the same pose in both: only the walls differ
     replay = TrialReplay(built.config, 0, pose[0], pose, np.zeros((1, 5)), np.zeros((1, 16)), np.zeros(1), np.zeros(1), np.zeros(1), built.env)
-    view = MujocoView(replay, 96)
+    view = SceneView(replay, 96, "overview")
     frames.append(view.frame(0))
     view.close()
 print("differ", int((frames[0] != frames[1]).any(axis=-1).sum()))

@@ -158,3 +158,74 @@ def test_replay_says_when_its_numbers_differ_from_the_sweeps(sweep_dir, tmp_path
     assert out[-1].startswith(f"note: the sweep recorded {cells[4]} collisions") and "docs/reproducibility.md" in out[-1]
     assert replay_main([str(sweep_dir)] + args[1:]) == 0  # the sweep's own numbers: no note
     assert not capsys.readouterr().out.splitlines()[-1].startswith("note:")
+
+
+_SCENE_SCRIPT = """
+import json, sys
+import numpy as np
+from aspjax.replay.scene import SceneView
+from aspjax.replay.simulate import find_trial, load_sweep, replay_trial
+config = load_sweep(sys.argv[1])
+replay = replay_trial(config, find_trial(config, 2, 1.0, 0))
+view = SceneView(replay, 240, "follow")
+walls, radius = np.asarray(replay.arena.walls), replay.arena.wall_radius
+
+def clearance(p):
+    a, b = walls[:, :2], walls[:, 2:]
+    t = np.clip(((p - a) * (b - a)).sum(1) / np.maximum(((b - a) ** 2).sum(1), 1e-12), 0, 1)
+    return float(np.min(np.linalg.norm(a + t[:, None] * (b - a) - p, axis=1)) - radius)
+
+def patch(image, column, row, half=2):
+    c, r = int(round(column)), int(round(row))
+    return image[max(r - half, 0):r + half + 1, max(c - half, 0):c + half + 1].reshape(-1, 3).astype(float)
+
+out = {"floor": [], "ray": []}
+for step in range(0, config.total_steps, 25):
+    pose = replay.pose[step]
+    trail = np.concatenate([replay.start_pose[None, :2], replay.pose[:step + 1, :2]])
+    floor = None
+    for dx in (0.0, -0.3, 0.3):  # on the camera's side of the robot (azimuth 90: the camera looks north)
+        point = pose[:2] + np.array([dx, -0.4])
+        # clear of the walls and of the line of sight over them (walls 0.25 m high seen from 38 degrees: 0.35 m toward
+        # the camera), and off the trail
+        if (min(clearance(point + np.array([0.0, -d])) for d in np.linspace(0.0, 0.35, 8)) >= 0.1
+                and np.min(np.linalg.norm(trail - point, axis=1)) > 0.08):
+            floor = point
+            break
+    if floor is None:
+        continue
+    image = view.frame(step)
+    grey = patch(image, *view.project([*floor, 0.0]))
+    out["floor"].append(float(np.mean((grey.max(1) - grey.min(1) < 30) & (grey.mean(1) > 90))))
+    origins, ends, colours = view.rays(step)
+    toward = np.flatnonzero(ends[:, 1] - origins[:, 1] < -0.1)  # rays pointing at the camera: nothing in front of them
+    k = toward[np.argmax(np.linalg.norm(ends - origins, axis=1)[toward])]
+    along = patch(image, *view.project((origins[k] + ends[k]) / 2), half=1)
+    target = 255 * colours[k, :3]
+    out["ray"].append(float(np.max(along @ target / (np.linalg.norm(along, axis=1) * np.linalg.norm(target) + 1e-9))))
+    if len(out["floor"]) == 3:
+        break
+first, last = view.frame(0), view.frame(config.total_steps - 1)
+out["times_differ"] = int((first != last).any(axis=-1).sum())
+out["shape"] = list(first.shape)
+view.close()
+print(json.dumps(out))
+"""
+
+
+def test_3d_frames_show_the_floor_the_rays_and_the_time(sweep_dir):
+    """The 3-D view (aspjax.replay.scene): beside the robot, on the camera's side, the floor's
+    grey checker (low saturation, bright); at the middle of the longest sonar ray that
+    points at the camera, the ray's own colour (the top view's colormap); and the first and
+    last frames differ."""
+    import json
+
+    res = subprocess.run([sys.executable, "-c", _SCENE_SCRIPT, str(sweep_dir)], capture_output=True, text=True, timeout=600,
+                         env={**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")})
+    assert res.returncode == 0, res.stderr[-2000:]
+    out = json.loads(res.stdout.strip().splitlines()[-1])
+    assert out["shape"] == [240, 240, 3] and out["floor"], out
+    # most of the patch is the checker's greys (a ray or the trail may cross it), not a wall's tan, the robot's red or the sky
+    assert all(share >= 0.5 for share in out["floor"]), out
+    assert all(cosine > 0.99 for cosine in out["ray"]), out  # the ray's own colour (the light scales it, no hue shift)
+    assert out["times_differ"] > 500, out

@@ -1,12 +1,15 @@
 """``aspjax-replay``: any trial of a sweep as a video.
 
     aspjax-replay SWEEP_DIR --start P --rate A --seed S [--network N] [--from T0] [--seconds T] [--fps F]
-        [--view top|3d] [--size PX] --out FILE.gif|FILE.mp4
+        [--view top|3d|both] [--camera follow|overview] [--size PX] --out FILE.gif|FILE.mp4
 
 Re-simulates the trial from the folder's resolved.yaml and the trial's key, with the rest
 of its block as the sweep ran it, so the video shows exactly the trial behind its row of
 trials.csv. ``--fps`` frames per second of simulated time (played in real time);
-``--view 3d`` uses MuJoCo's renderer (headless: ``MUJOCO_GL=egl``). Exit codes: 0 done,
+``--view 3d`` draws the scene with MuJoCo's renderer (floor, walls, the robot, its rays, the
+trail; ``aspjax.replay.scene``; headless: ``MUJOCO_GL=egl``), its camera following the robot
+or (``--camera overview``) over the arena; ``--view both`` puts the top view and the 3-D
+view side by side in one frame. Exit codes: 0 done,
 2 bad input (unknown trial, no resolved.yaml, a time window outside the trial, an
 unwritable output, no OpenGL for --view 3d).
 """
@@ -66,7 +69,8 @@ def _parser() -> CliParser:
     parser.add_argument("--from", dest="start_s", type=float, default=0.0, help="first second of the trial to show (default 0)")
     parser.add_argument("--seconds", type=float, help="seconds to show (default: to the end of the trial)")
     parser.add_argument("--fps", type=float, default=10.0, help="frames per second of simulated time (default 10)")
-    parser.add_argument("--view", choices=("top", "3d"), default="top")
+    parser.add_argument("--view", choices=("top", "3d", "both"), default="top", help="top (default), 3d, or both side by side")
+    parser.add_argument("--camera", choices=("follow", "overview"), default="follow", help="the 3-D view's camera (default: follow the robot)")
     parser.add_argument("--size", type=int, default=480, help="frame width and height in pixels (default 480)")
     parser.add_argument("--out", required=True, help="video file, .gif or .mp4")
     add_compile_arguments(parser)
@@ -81,14 +85,15 @@ def _window_problem(args, config) -> str | None:
         return f"the window --from {args.start_s:g} --seconds {seconds:g} lies outside the trial (0..{duration:g} s)"
     if not 0 < args.fps <= 1 / config.control_dt:
         return f"--fps must be in (0, {1 / config.control_dt:g}] (one frame per control step at most), got {args.fps:g}"
-    return _check_renderer() if args.view == "3d" else None
+    return _check_renderer() if args.view != "top" else None
 
 
 def _write(args, config, index: int, out: pathlib.Path, t_start: float) -> None:
     """Re-simulate the trial, draw its frames, write the video and say what it shows."""
     import numpy as np
 
-    from aspjax.replay.frames import MujocoView, TopView
+    from aspjax.replay.frames import BothViews, TopView
+    from aspjax.replay.scene import SceneView
     from aspjax.replay.simulate import recorded_row, replay_trial
     from aspjax.replay.video import write_video
 
@@ -97,7 +102,11 @@ def _write(args, config, index: int, out: pathlib.Path, t_start: float) -> None:
     t_sim = time.perf_counter()
     times = args.start_s + (np.arange(int(round(seconds * args.fps))) + 1) / args.fps
     steps = np.clip(np.round(times / config.control_dt).astype(int) - 1, 0, config.total_steps - 1)
-    view = (TopView if args.view == "top" else MujocoView)(replay, args.size)
+    if args.view == "top":
+        view = TopView(replay, args.size)
+    else:
+        scene = SceneView(replay, args.size, args.camera)
+        view = scene if args.view == "3d" else BothViews(TopView(replay, args.size), scene)
     try:
         with warnings.catch_warnings():  # the encoder is started with fork + exec at once
             warnings.filterwarnings("ignore", message="os.fork", category=RuntimeWarning)
@@ -117,7 +126,7 @@ def main(argv: list[str] | None = None) -> int:
     """The command (the module's doc): its exit code."""
     args = _parser().parse_args(argv)
     t_start = time.perf_counter()
-    if args.view == "3d" and "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
+    if args.view != "top" and "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
         os.environ["MUJOCO_GL"] = "egl"  # headless; read when mujoco is first imported
 
     try:

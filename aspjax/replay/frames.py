@@ -1,5 +1,6 @@
 """Video frames of a replayed trial: the top view (matplotlib, one figure whose artists are
-updated and blitted over a static background) and the 3-D view (MuJoCo's renderer)."""
+updated and blitted over a static background), and both views side by side (the 3-D view
+is :mod:`aspjax.replay.scene`'s)."""
 
 from __future__ import annotations
 
@@ -77,36 +78,15 @@ class TopView:
         self.fig.clear()  # no pyplot registry to leave
 
 
-def scene_model(replay):
-    """The MuJoCo model a 3-D frame of ``replay`` draws: the MJCF of the world its trial ran
-    in (its own walls, as the sweep built them)."""
-    return replay.env.mj_model
+class BothViews:
+    """The top view and the 3-D view side by side in one frame (``--view both``)."""
 
-
-class MujocoView:
-    """Frames from MuJoCo's own renderer on the MJCF of the world the trial ran in (its own
-    walls: the sweep's env, built by :func:`aspjax.sweep.build`), a camera above and behind
-    the arena's centre. Needs an OpenGL backend (headless: ``MUJOCO_GL=egl``)."""
-
-    def __init__(self, replay, size_px: int = 480):
-        import mujoco
-
-        self.model = scene_model(replay)
-        self.data = mujoco.MjData(self.model)
-        self.renderer = mujoco.Renderer(self.model, size_px, size_px)
-        self.camera = mujoco.MjvCamera()
-        self.camera.lookat[:] = (0.0, 0.0, 0.0)
-        self.camera.distance, self.camera.elevation, self.camera.azimuth = 3.6, -55.0, 90.0
-        self.options = mujoco.MjvOption()
-        self.options.flags[mujoco.mjtVisFlag.mjVIS_RANGEFINDER] = False  # MuJoCo draws them unbounded, not to 0.5 m
-        self.r = replay
-        self.mujoco = mujoco
+    def __init__(self, *views):
+        self.views = views
 
     def frame(self, step: int) -> np.ndarray:
-        self.data.qpos[:] = self.r.pose[step]
-        self.mujoco.mj_forward(self.model, self.data)
-        self.renderer.update_scene(self.data, self.camera, self.options)
-        return self.renderer.render().copy()
+        return np.concatenate([v.frame(step) for v in self.views], axis=1)
 
     def close(self) -> None:
-        self.renderer.close()
+        for v in self.views:
+            v.close()
