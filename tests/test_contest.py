@@ -46,7 +46,7 @@ def test_the_step_bound_is_where_the_bounded_rules_stop_diverging():
             gap = lambda w: np.abs(target - w).max() if target is not None else np.abs(w_us @ u - w @ c).max()  # the delta rule's error
             first = gap(np.asarray(w.w))
             for _ in range(60):
-                w = rule.update(w, u, c, None, syn)
+                w = rule.update(w, u, c, np.zeros(3), syn)  # h: neither rule reads it
             assert (gap(np.asarray(w.w)) > 10 * first) == grows, (build.__name__, rate)
 
 
