@@ -22,7 +22,7 @@ import numpy as np
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
 
 from aspjax.tune.population import BETTER, WORSE, population_verdict  # noqa: E402
-from aspjax.tune.summary import CONTRASTS, FAMILY_LEVEL, contrasts  # noqa: E402
+from aspjax.tune.summary import CONTRASTS, FAMILY_LEVEL, contrast_values, trial_values  # noqa: E402
 
 
 def components(values: np.ndarray) -> dict[str, float]:
@@ -51,15 +51,9 @@ def main() -> int:
     tune = load_tune_config(folder / "resolved.yaml")
     res = load_results(folder / "heldout")
     searches, _, _ = read_learned(folder / "learned.csv")
-    found = contrasts(tune, res, read_distractors_csv(folder / "heldout" / "distractors.csv"), searches, tune.training.rate)
-    verdict, row = found[args.contrast]
-    # the contrast's cells again, to estimate its variance components
-    from aspjax.tune.summary import cells, trial_values
-
+    row = next(r for r in CONTRASTS if r[0] == args.contrast)
     values = trial_values(tune, res, read_distractors_csv(folder / "heldout" / "distractors.csv"))
-    value, other, first = row[2], row[3], "zeroed" if row[0].startswith("zeroed") else "learned"
-    data = np.stack([cells(res, values[value], f"{first}{k}", tune.training.rate)
-                     - cells(res, values[value], other if other != "zeroed" else f"zeroed{k}", tune.training.rate) for k in searches])
+    data = contrast_values(res, values, searches, tune.training.rate, row)  # the cells heldout.md's verdict reads
     var = components(data)
     k, r, c = data.shape
     rng = np.random.default_rng(20261224)

@@ -170,7 +170,7 @@ def _batches(evaluator, genes, draws, batch: int):
 
 
 def _training_check(tune, evaluator, result) -> list[dict]:
-    """The final matrices (each search's learned one, Table 1, uniform) on CHECK_DRAWS fresh
+    """The final matrices (each search's learned one, Table 1, uniform) on CHECK_GENERATIONS fresh
     training draws (never searched on), the same draws for every matrix."""
     import numpy as np
 
@@ -217,7 +217,7 @@ def _heldout(out: pathlib.Path, tune, searches, learned, learned_rates, training
     from aspjax import numerics
     from aspjax.reports import report, tables
     from aspjax.sweep import driver
-    from aspjax.sweep.config import dump_config, from_dict
+    from aspjax.sweep.config import dump_config, from_dict, variant_configs
     from aspjax.tune import heldout
 
     folder = out / "heldout"
@@ -226,7 +226,7 @@ def _heldout(out: pathlib.Path, tune, searches, learned, learned_rates, training
     (folder / "config.yaml").write_text("# the held-out study of aspjax-tune (aspjax-sweep reruns it)\n" + yaml.safe_dump(raw, sort_keys=False))
     config = from_dict(raw, str(folder / "config.yaml"))
     (folder / "resolved.yaml").write_text(f"# {numerics.math_line()}\n" + dump_config(config))
-    n = sum(c.n_trials for _, c in _variant_configs(config))
+    n = sum(c.n_trials for _, c in variant_configs(config))
     _say(args.quiet, f"aspjax-tune: held-out test: {n:,} trials ({len(heldout.matrix_names(searches))} matrices x {len(tune.heldout.geometries)} "
                      f"geometries x {config.n_networks} networks x {len(config.pose_numbers)} starts x {config.seeds} seed(s), and AR 0), "
                      f"{config.duration:g} s each, in {folder}")
@@ -245,12 +245,6 @@ def _heldout(out: pathlib.Path, tune, searches, learned, learned_rates, training
     _say(args.quiet, f"aspjax-tune: held-out test done: simulate {t.compute_s:.1f} s at {t.env_steps_per_s:,.0f} env-steps/s, "
                      f"compile {t.compile_s:.1f} s")
     return ["searches.csv", "heldout.md", "heldout/"]
-
-
-def _variant_configs(config):
-    from aspjax.sweep.config import variant_configs
-
-    return variant_configs(config)
 
 
 def write_summary(out: pathlib.Path, tune, res, distractors, searches, rate, training, stability) -> list[pathlib.Path]:

@@ -15,6 +15,24 @@ from aspjax.figure import figure
 from aspjax.sim import geometry, robot, sonar_distances
 
 
+def sonar_rays(replay, step: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The 16 sonar rays after control step ``step``, as both views draw them: (16, 2) origins
+    and ends (each to its first hit, at most the sonar's range) and (16,) levels in [0, 1]
+    (the stimulus's reading, coloured by the views' colormap)."""
+    pose = replay.pose[step].astype(np.float64)
+    origins = geometry.to_world(pose, robot.SONAR_XY, xp=np)
+    length = np.minimum(sonar_distances(replay.arena, pose, xp=np), robot.SONAR_RANGE)
+    ends = origins + length[:, None] * geometry.directions(pose, robot.SONAR_ANGLE, xp=np)
+    return origins, ends, np.clip(replay.config.stimulus.ray_levels(replay.conditioned[step]), 0, 1)
+
+
+def caption(replay, step: int) -> str:
+    """Both views' caption after control step ``step``: time, collisions so far, degree of association, the stimulus's part."""
+    t = (step + 1) * replay.config.control_dt
+    text = f"{t:5.1f} s  {int(replay.collisions[step]):4d} collisions  association {float(replay.association[step]):.2f}"
+    return text + replay.config.stimulus.caption(replay.conditioned[step])
+
+
 class TopView:
     """Top-down frames: arena, body and heading, the five bumpers lit while touching, the 16
     sonar rays coloured by their reading, the trail, and a caption (time, collisions so far,
@@ -57,21 +75,15 @@ class TopView:
             patch.center = centre
             patch.set_facecolor("tab:orange" if pressed else "tab:blue")
             patch.set_alpha(0.9 if pressed else 0.35)
-        origins = geometry.to_world(pose, robot.SONAR_XY, xp=np)
-        dirs = geometry.directions(pose, robot.SONAR_ANGLE, xp=np)
-        length = np.minimum(sonar_distances(r.arena, pose, xp=np), robot.SONAR_RANGE)
-        self.rays.set_segments(np.stack([origins, origins + length[:, None] * dirs], axis=1))
-        stimulus = r.config.stimulus
-        self.rays.set_color(self.cmap(0.15 + 0.85 * np.clip(stimulus.ray_levels(r.conditioned[step]), 0, 1)))
+        origins, ends, levels = sonar_rays(r, step)
+        self.rays.set_segments(np.stack([origins, ends], axis=1))
+        self.rays.set_color(self.cmap(0.15 + 0.85 * levels))
         canvas = self.fig.canvas
         canvas.restore_region(self.background)
         for artist in self.dynamic:
             self.fig.draw_artist(artist)
         image = Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3])
-        t = (step + 1) * r.config.control_dt
-        caption = f"{t:5.1f} s  {int(r.collisions[step]):4d} collisions  association {float(r.association[step]):.2f}"
-        caption += stimulus.caption(r.conditioned[step])
-        ImageDraw.Draw(image).text((image.width // 2, image.height * 0.04), caption, fill=(0, 0, 0), font=self.font, anchor="mm")
+        ImageDraw.Draw(image).text((image.width // 2, image.height * 0.04), caption(r, step), fill=(0, 0, 0), font=self.font, anchor="mm")
         return np.asarray(image)
 
     def close(self) -> None:

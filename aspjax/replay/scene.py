@@ -11,7 +11,8 @@ from __future__ import annotations
 import matplotlib
 import numpy as np
 
-from aspjax.sim import geometry, robot, sonar_distances
+from aspjax.replay.frames import caption, sonar_rays
+from aspjax.sim import robot
 
 #: Drawn heights (m): the view's choice (the walls' height does not enter the simulation).
 WALL_HEIGHT, BODY_HEIGHT = 0.25, 0.18  # the body below the sonars (0.209 m), so that their rays show over it
@@ -101,14 +102,11 @@ class SceneView:
             self.camera.distance, self.camera.elevation, self.camera.azimuth = 3.3, -58.0, 90.0
 
     def rays(self, step: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The sonar rays after step ``step``: (16, 3) origins, (16, 3) ends and (16, 4) colours (the top view's)."""
-        pose = self.r.pose[step].astype(np.float64)
-        origins = geometry.to_world(pose, robot.SONAR_XY, xp=np)
-        length = np.minimum(sonar_distances(self.r.arena, pose, xp=np), robot.SONAR_RANGE)
-        ends = origins + length[:, None] * geometry.directions(pose, robot.SONAR_ANGLE, xp=np)
+        """The sonar rays after step ``step`` (:func:`aspjax.replay.frames.sonar_rays`) at the
+        sonars' height: (16, 3) origins, (16, 3) ends and (16, 4) colours (the top view's)."""
+        origins, ends, levels = sonar_rays(self.r, step)
         lift = lambda xy: np.concatenate([xy, np.full((len(xy), 1), robot.SONAR_HEIGHT)], axis=1)
-        colours = self.cmap(0.15 + 0.85 * np.clip(self.r.config.stimulus.ray_levels(self.r.conditioned[step]), 0, 1))
-        return lift(origins), lift(ends), colours
+        return lift(origins), lift(ends), self.cmap(0.15 + 0.85 * levels)
 
     def _connector(self, a, b, width: float, rgba) -> None:
         scene = self.renderer.scene
@@ -158,15 +156,12 @@ class SceneView:
         """The RGB image (H, W, 3) after control step ``step``: the scene and its caption."""
         from PIL import Image, ImageDraw
 
-        r = self.r
         image = Image.fromarray(self.render(step))
-        t = (step + 1) * r.config.control_dt
-        caption = f"{t:5.1f} s  {int(r.collisions[step]):4d} collisions  association {float(r.association[step]):.2f}"
-        caption += r.config.stimulus.caption(r.conditioned[step])
+        text = caption(self.r, step)
         draw = ImageDraw.Draw(image)
-        box = draw.textbbox((image.width // 2, image.height * 0.04), caption, font=self.font, anchor="mm")
+        box = draw.textbbox((image.width // 2, image.height * 0.04), text, font=self.font, anchor="mm")
         draw.rectangle((box[0] - 4, box[1] - 2, box[2] + 4, box[3] + 2), fill=(255, 255, 255))
-        draw.text((image.width // 2, image.height * 0.04), caption, fill=(0, 0, 0), font=self.font, anchor="mm")
+        draw.text((image.width // 2, image.height * 0.04), text, fill=(0, 0, 0), font=self.font, anchor="mm")
         return np.asarray(image)
 
     def close(self) -> None:

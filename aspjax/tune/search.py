@@ -22,7 +22,6 @@ tune is bitwise the one that never stopped.
 from __future__ import annotations
 
 import dataclasses
-import functools
 import pathlib
 import time
 from typing import Callable, NamedTuple, Sequence
@@ -67,7 +66,7 @@ def genes_to_rates(genes: np.ndarray, q: int, rate: float, search_rate: bool) ->
     return (10.0 ** np.clip(np.asarray(genes, np.float64)[:, q * N_TOUCH], -3.0, 0.0)).astype(np.float32)
 
 
-@functools.partial(jit_small)
+@jit_small
 def _fold_stream(key_data, stream):
     """Each trial's key with its draw stream (the search) folded in."""
     fold = lambda d, k: jax.random.key_data(jax.random.fold_in(jax.random.wrap_key_data(d), k))
@@ -105,17 +104,11 @@ class Evaluator:
         self.geometry, self.start, self.seed = (np.array(x, np.int64) for x in zip(*grid))
         self.sharding = trial_sharding(devices)
         self.compiled = None
-        self._poses: dict = {}
 
     def poses(self, search: int, generation: int) -> np.ndarray:
         """(geometries, starts, 3) the training starts of search ``search``'s generation ``generation``."""
-        key = (search, generation)
-        if key not in self._poses:
-            seed = self.configs[0].base_seed | (((search << 20) | generation) << 32)
-            self._poses[key] = np.stack([random_start_poses(a, self.tune.training.starts, seed) for a in self.arenas])
-            if len(self._poses) > 4 * MAX_SEARCHES:
-                self._poses.pop(next(iter(self._poses)))
-        return self._poses[key]
+        seed = self.configs[0].base_seed | (((search << 20) | generation) << 32)
+        return np.stack([random_start_poses(a, self.tune.training.starts, seed) for a in self.arenas])
 
     def _matrix_arrays(self, matrices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(C, q, 5) S -> their (C, H, q) w'' and S as the builder computes them (:func:`aspjax.trial.trial_params`)."""

@@ -66,20 +66,21 @@ def cells(res, value: np.ndarray, matrix: str, rate: float) -> np.ndarray:
     return out
 
 
+def contrast_values(res, values: dict, searches: tuple[int, ...], rate: float, row: tuple) -> np.ndarray:
+    """(searches, networks, starts) the contrast ``row`` of :data:`CONTRASTS`: each cell's
+    value under search k's matrix minus under the reference (Table 1, or search k's zeroed matrix)."""
+    name, _, value, other, _, _ = row
+    first = "zeroed" if name.startswith("zeroed") else "learned"
+    return np.stack([cells(res, values[value], f"{first}{k}", rate) - cells(res, values[value], other if other != "zeroed" else f"zeroed{k}", rate)
+                     for k in searches])
+
+
 def contrasts(tune: TuneConfig, res, distractors: dict, searches: tuple[int, ...], rate: float) -> dict:
     """name -> (PopulationVerdict, the CONTRASTS row) of every contrast whose values exist."""
     values = trial_values(tune, res, distractors)
     rng = np.random.default_rng([tune.sweep().base_seed, 0x7E55])
-    out = {}
-    for row in CONTRASTS:
-        name, _, value, other, margin, _ = row
-        if value not in values:
-            continue
-        first = "zeroed" if name.startswith("zeroed") else "learned"
-        diff = np.stack([cells(res, values[value], f"{first}{k}", rate)
-                         - cells(res, values[value], other if other != "zeroed" else f"zeroed{k}", rate) for k in searches])
-        out[name] = (population_verdict(diff, rng, margin, FAMILY_LEVEL), row)
-    return out
+    return {row[0]: (population_verdict(contrast_values(res, values, searches, rate, row), rng, row[4], FAMILY_LEVEL), row)
+            for row in CONTRASTS if row[2] in values}
 
 
 def described(tune: TuneConfig, res, distractors: dict, searches: tuple[int, ...], rate: float) -> list[dict]:
