@@ -162,6 +162,34 @@ def stored_result(name: str, description: Any, compute: Callable[[], Any]):
     return result
 
 
+def stored_numbers(name: str, description: Any, compute: Callable[[], list]) -> list:
+    """``compute()`` (a list of plain numbers that is a pure function of ``description``,
+    plain data, the package's source and NumPy's version), stored as JSON in ``numbers/``
+    of the cache folder and read back by later runs (floats round-trip exactly); computed
+    every time while no cache is on. Imports no JAX: for the reports' measured coverages,
+    the same 1.8 s of bootstrap on every run of the same design."""
+    import numpy as np
+
+    folder = _ENABLED.get("folder")
+    if folder is None:
+        return compute()
+    parts = {"name": name, "description": description, "source": source_digest(), "numpy": np.__version__}
+    key = hashlib.sha256(json.dumps(parts, sort_keys=True, default=_stable).encode()).hexdigest()
+    path = folder / "numbers" / f"{name}-{key[:40]}.json"
+    try:
+        stored = json.loads(path.read_text())
+        if isinstance(stored, list) and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in stored):
+            return stored
+    except (OSError, ValueError):  # not stored yet, or unreadable: computed and stored again
+        pass
+    result = compute()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(f".tmp{os.getpid()}")
+    tmp.write_text(json.dumps(result))
+    os.replace(tmp, path)
+    return result
+
+
 def _stable(value) -> str:
     """A text of ``value`` that is the same in every process: arrays (also those MJX keeps
     as static pytree data) by their bytes, never an object's address."""

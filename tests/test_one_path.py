@@ -307,6 +307,7 @@ def test_the_readmes_first_screen_says_what_how_and_the_result():
 #: What the reports may import: NumPy, SciPy, matplotlib, the standard library, and these
 #: JAX-free parts of aspjax (tests/test_one_path.py checks the import too, in a fresh process).
 REPORT_IMPORTS = {"aspjax.columns", "aspjax.figure", "aspjax.draw", "aspjax.draw.world", "aspjax.sim", "aspjax.sim.robot", "aspjax.sim.arenas", "aspjax.processor",
+                  "aspjax.compile_cache", "aspjax.tree_codec",
                   "aspjax.paradigms", "aspjax.paradigms.schedules"}
 
 

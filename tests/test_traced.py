@@ -104,6 +104,22 @@ def test_stored_result_is_read_back_bit_for_bit_and_keyed_by_xla_flags(monkeypat
     assert len(calls) == 3
 
 
+def test_stored_numbers_are_read_back_exactly_and_a_damaged_file_is_measured_again(monkeypatch, tmp_path):
+    """The reports' measured coverages: read back as the same floats, keyed by the
+    description; a damaged file is measured again, never trusted; no cache, no file."""
+    calls = []
+    compute = lambda: calls.append(1) or [0.9925, 1 / 3, 400]
+    assert compile_cache.stored_numbers("coverage", {"design": [1, 3, 30]}, compute) == [0.9925, 1 / 3, 400] and not list(tmp_path.iterdir())
+    monkeypatch.setitem(compile_cache._ENABLED, "folder", tmp_path)
+    first = compile_cache.stored_numbers("coverage", {"design": [1, 3, 30]}, compute)
+    assert compile_cache.stored_numbers("coverage", {"design": [1, 3, 30]}, compute) == first == [0.9925, 1 / 3, 400] and len(calls) == 2
+    compile_cache.stored_numbers("coverage", {"design": [1, 6, 30]}, compute)
+    assert len(calls) == 3
+    for path in (tmp_path / "numbers").iterdir():
+        path.write_text('["not a number"]')
+    assert compile_cache.stored_numbers("coverage", {"design": [1, 3, 30]}, compute) == first and len(calls) == 4
+
+
 class _Payload:
     """A pickle that, if ever loaded, creates the file ``marker``: what a writer of a shared
     cache folder could plant."""

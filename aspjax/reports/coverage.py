@@ -27,18 +27,17 @@ whose true reduction is known exactly.
 from __future__ import annotations
 
 import csv
+import hashlib
 import pathlib
 from typing import NamedTuple
 
 import numpy as np
 import scipy.stats
 
+from aspjax.compile_cache import stored_numbers
 from aspjax.reports import statistics as st
+from aspjax.reports.copula import CrossedModel, fit_crossed, reduction  # noqa: F401 (the coverage's names)
 from aspjax.reports.tables import crossing, unit_values
-
-def reduction(a: np.ndarray) -> np.ndarray:
-    """A reduction claim's effect, 100 (1 - AR r / AR 0), of (..., 2) arm means (claims reads it here)."""
-    return 100.0 * (1.0 - a[..., 1] / a[..., 0])
 
 
 #: A verdict is printed only where its interval's measured coverage is within this many
@@ -174,72 +173,6 @@ def _coverage(experiment, effect, truth: float, design: Design, level: float, rn
     return Coverage(design, level, rate, method, hits / experiments, experiments)
 
 
-class CrossedModel(NamedTuple):
-    """Two arms' collisions in a crossed design, fitted to a reference (:func:`fit_crossed`): a
-    Gaussian copula. Each (network, start) cell has a latent normal score per arm, ``network +
-    start + network x start`` (each effect normal with a (2, 2) covariance over the arms: AR 0
-    and AR r move together from the same network or start); the score's quantile maps it to a
-    cell mean through the reference's own cell means of that arm, and the cell's seeds are
-    that mean plus the seed deviations of the reference cell of the same rank. The marginal
-    of the cell means, and so the true reduction, is the reference's; the arrangement over
-    networks and starts is the fitted one."""
-
-    networks: np.ndarray  # (2, 2) covariance of the normal scores' network effects
-    starts: np.ndarray  # (2, 2)
-    cells: np.ndarray  # (2, 2) the interaction's
-    quantiles: list[np.ndarray]  # per arm, the reference's cell means, sorted
-    deviations: list[list[np.ndarray]]  # per arm, the seed deviations of the cells in that order
-
-    def truth(self) -> float:
-        """The model's reduction: 100 (1 - mean cell mean at AR r / at AR 0), exact."""
-        return float(reduction(np.array([q.mean() for q in self.quantiles])))
-
-    def draw(self, design: Design, rng: np.random.Generator) -> list[list[np.ndarray]]:
-        """The two arms of one experiment of ``design``: per arm, each (network, start) cell's
-        ``design.seeds`` values, network-major."""
-        normal = lambda cov, n: rng.multivariate_normal(np.zeros(2), cov, n, method="eigh")
-        net, start = normal(self.networks, design.networks), normal(self.starts, design.starts)
-        cell = normal(self.cells, design.networks * design.starts).reshape(design.networks, design.starts, 2)
-        score = (net[:, None] + start[None, :] + cell).reshape(-1, 2) / np.sqrt(np.diag(self.networks + self.starts + self.cells))
-        arms = []
-        for a in range(2):
-            rank = np.minimum((scipy.stats.norm.cdf(score[:, a]) * len(self.quantiles[a])).astype(int), len(self.quantiles[a]) - 1)
-            arms.append([self.quantiles[a][k] + rng.choice(self.deviations[a][k], design.seeds, replace=design.seeds > len(self.deviations[a][k]))
-                         for k in rank])
-        return arms
-
-
-def _psd(m: np.ndarray) -> np.ndarray:
-    """The nearest positive semi-definite matrix (negative eigenvalues set to 0)."""
-    w, v = np.linalg.eigh((m + m.T) / 2.0)
-    return (v * np.maximum(w, 0.0)) @ v.T
-
-
-def fit_crossed(base: np.ndarray, treated: np.ndarray) -> CrossedModel:
-    """:class:`CrossedModel` of two arms' (networks, starts) grids of cells (each cell's seeds;
-    :func:`reference_cells`): the cell means' normal scores (their ranks), and the covariance
-    of their network, start and interaction effects by the method of moments of the two-way
-    random model (Searle, Casella & McCulloch 1992, ch. 4; as
-    :func:`~aspjax.reports.statistics.variance_shares`, the arms' covariance by cross products)."""
-    rows, cols = base.shape
-    if rows < 2 or cols < 2:
-        raise ValueError(f"a crossed model needs >= 2 networks and starts, got {rows} x {cols}")
-    means = np.stack([np.array([[np.mean(c) for c in row] for row in grid]) for grid in (base, treated)], -1)  # (N, S, 2)
-    flat = means.reshape(-1, 2)
-    scores = scipy.stats.norm.ppf((scipy.stats.rankdata(flat, axis=0) - 0.5) / len(flat)).reshape(means.shape)
-    grand = scores.mean((0, 1))
-    row, col = scores.mean(1) - grand, scores.mean(0) - grand
-    inter = scores - grand - row[:, None] - col[None, :]
-    ms_rows = cols * row.T @ row / (rows - 1)
-    ms_cols = rows * col.T @ col / (cols - 1)
-    ms_cells = np.einsum("ija,ijb->ab", inter, inter) / ((rows - 1) * (cols - 1))
-    cells = [np.asarray(c, np.float64) for grid in (base, treated) for c in grid.ravel()]
-    order = [np.argsort(flat[:, a], kind="stable") for a in range(2)]
-    k = len(flat)
-    return CrossedModel(_psd((ms_rows - ms_cells) / cols), _psd((ms_cols - ms_cells) / rows), _psd(ms_cells),
-                        [flat[order[a], a] for a in range(2)], [[cells[a * k + i] - cells[a * k + i].mean() for i in order[a]] for a in range(2)])
-
-
 def synthetic_coverage(reference: dict[float, np.ndarray], design: Design, rate: float = 1.0, level: float = st.VERDICT_CONFIDENCE,
                        experiments: int = EXPERIMENTS, seed: int = 0) -> Coverage:
     """The coverage of the ``level`` interval of the AR-``rate`` reduction for ``design`` on
@@ -323,8 +256,19 @@ def reference_coverage(design: Design, rates=(0.01, 1.0)) -> Coverage | None:
     folder = reference_folder()
     if folder is None:
         return None
-    key = ("reference", str(folder), (folder / "trials.csv").stat().st_mtime_ns)
-    return _kept(key, design, rates, lambda: read_reference(folder))
+    trials = (folder / "trials.csv").read_bytes()
+    key = ("reference", hashlib.sha256(trials).hexdigest())
+    # the same reference and design measure the same coverage on every run: kept in the
+    # CLIs' cache folder too (compile_cache.stored_numbers), 1.8 s of a warm paper sweep
+    description = {"reference": key[1], "design": list(design), "rates": list(rates), "level": st.VERDICT_CONFIDENCE,
+                   "experiments": EXPERIMENTS, "resamples": RESAMPLES}
+
+    def measure() -> list:
+        found = _kept(key, design, rates, lambda: read_reference(folder))
+        return [found.level, found.rate, found.covered, found.experiments]
+
+    level, rate, covered, experiments = stored_numbers("coverage", description, measure)
+    return Coverage(design, level, rate, "resampling", covered, int(experiments))
 
 
 def _kept(key, design: Design, rates, cells) -> Coverage:  # measured once per (reference, design, rates)

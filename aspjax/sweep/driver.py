@@ -238,7 +238,8 @@ def run_program(
     next starts, and each chunk's traces are written into their slice of the
     :class:`TraceStore` (``out_dir/traces/*.npy``) as it finishes, so memory does not grow
     with the number of trials or chunks and a checkpoint's cost does not grow with the
-    chunks done. With ``out_dir`` a checkpoint is written there after each chunk and an
+    chunks done. With ``out_dir`` a checkpoint is written there after each chunk (while the
+    next chunk runs: a chunk's traces and checkpoint are the host's work during the next) and an
     existing one of the same fingerprint is resumed (one process: whatever the device count;
     several: with the same layout; an unreadable one is moved aside and ``on_note`` told).
     ``on_progress`` is called after compiling and after each chunk."""
@@ -276,30 +277,46 @@ def run_program(
     compute_s, steps_this_run, chunks_run, finished_trials = 0.0, 0, 0, start.wave * waves.size
     report = on_progress or (lambda progress: None)
     report(Progress(steps_done / n, config.total_steps, 0, 0.0, n))
+
+    def finish(w: int, c: int, chunk_traces, after: Wave) -> None:
+        """Chunk ``c`` of wave ``w``'s host work: its traces written, the checkpoint of its
+        carry (``after``), the progress. Done while the next chunk runs (dispatch is asynchronous)."""
+        nonlocal compute_s, steps_this_run
+        t0 = time.perf_counter()
+        new = after.layout.gather(chunk_traces)  # waits for the chunk
+        compute_s += time.perf_counter() - t0
+        if store is not None:
+            store.write(after.lo, new, int(record_at[c]))
+        steps_this_run += (after.hi - after.lo) * steps_of[c]
+        if ckpt is not None:
+            checkpoints.save_checkpoint(ckpt, w * len(plan) + c + 1, fingerprint, after.layout.checkpoint_rows,
+                                        after.layout.local_rows(after.carry), {}, rows.columns, wave_blocks=per_wave,
+                                        keep_previous=not after.layout.single)
+        report(Progress((steps_done + steps_this_run) / n, config.total_steps, steps_this_run / n, compute_s, n))
+
     for w in range(start.wave, waves.count):
         if w > start.wave:
             wave = waves.open(w)
+        pending = None  # the chunk dispatched last, whose host work waits for the next dispatch
         for c in range(start.chunk if w == start.wave else 0, len(plan)):
             if stop_after_chunks is not None and chunks_run >= stop_after_chunks:
                 break
             t0 = time.perf_counter()
             carry, chunk_traces = waves.compiled.chunk(plan[c], wave.carry, wave.rates, wave.keys, wave.params)
-            new = wave.layout.gather(chunk_traces)
-            wave = wave._replace(carry=carry)
             compute_s += time.perf_counter() - t0
-            if store is not None:
-                store.write(wave.lo, new, int(record_at[c]))
-            steps_this_run += (wave.hi - wave.lo) * steps_of[c]
+            wave = wave._replace(carry=carry)
             chunks_run += 1
-            if ckpt is not None:
-                checkpoints.save_checkpoint(ckpt, w * len(plan) + c + 1, fingerprint, wave.layout.checkpoint_rows,
-                                            wave.layout.local_rows(wave.carry), {}, rows.columns, wave_blocks=per_wave,
-                                            keep_previous=not wave.layout.single)
-            report(Progress((steps_done + steps_this_run) / n, config.total_steps, steps_this_run / n, compute_s, n))
+            if pending is not None:
+                finish(*pending)
+            pending = (w, c, chunk_traces, wave)
         else:  # every chunk of the wave done: keep its rows
+            if pending is not None:
+                finish(*pending)
             rows.add(waves.params(wave.lo, wave.hi), config, wave.layout.gather(wave.carry), wave.lo)
             finished_trials = wave.hi
             continue
+        if pending is not None:
+            finish(*pending)
         break  # stopped inside the wave
 
     kept = {k: v[:finished_trials] for k, v in (store.arrays if store is not None else {}).items()}
