@@ -28,6 +28,7 @@ program XLA runs, no Python), and a corrupted or foreign file reads as "not stor
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -95,6 +96,7 @@ def source_digest() -> str:
     return _SOURCE["digest"]
 
 
+@functools.cache  # importlib.metadata parses every installed package's METADATA: 0.2 s a warm run
 def _versions() -> dict:
     from importlib import metadata
 

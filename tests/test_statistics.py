@@ -160,3 +160,19 @@ def test_a_folder_read_back_counts_its_programs_as_the_run_did(root):
     for name in ("robustness", "rules"):
         said = re.search(r"in (\d+) compiled program\(s\)", (root / "sweeps" / name / "claims.md").read_text()).group(1)
         assert load_results(root / "sweeps" / name).timing.programs == int(said), name
+
+
+@pytest.mark.parametrize("statistic", ["mean", "median", "iqm", "std"])
+def test_the_bootstrap_in_slices_draws_and_gives_the_same_bits(statistic, monkeypatch):
+    """resample_arms holds at most SLICE_ELEMENTS values at once (memory flat in the trials):
+    slices of any size give the one-batch replicates bit for bit, ragged units (a failed
+    trial) and per-unit statistics included."""
+    rng = np.random.default_rng(3)
+    arms = [[rng.normal(size=(30 - 5 * (u == 1),)) for u in range(6)] for _ in range(3)]
+    several = [[rng.normal(size=(30 - 3 * (u == 2), 4)) for u in range(6)] for _ in range(2)]
+    whole = lambda **kw: [st.resample_arms(arms, np.random.default_rng(7), 500, statistic=statistic, crossed=(2, 3), **kw) for kw in ({}, {"per_unit": True})]
+    both = lambda: whole() + ([st.resample_arms(several, np.random.default_rng(7), 500, crossed=(2, 3))] if statistic == "mean" else [])
+    reference = both()
+    for size in (1000, 37):
+        monkeypatch.setattr(st, "SLICE_ELEMENTS", size)
+        assert all(a.tobytes() == b.tobytes() for a, b in zip(reference, both()))

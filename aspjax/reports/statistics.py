@@ -37,6 +37,7 @@ CONFIDENCE = 0.95  # the level of the tables' intervals
 #: for every claim; at 99 % it is 2.5 %).
 VERDICT_CONFIDENCE = 0.99
 RESAMPLES = 10_000  # bootstrap resamples of an interval that is printed
+SLICE_ELEMENTS = 1_000_000  # values a bootstrap holds at once (resample_arms; scipy's BCa half of it: its jackknife and resamples hold copies)
 PLACEBO_RESAMPLES = 2_000  # of each placebo split's interval (it is judged, not printed)
 
 #: The verdicts of a claim, from its effect's interval (:func:`verdict`).
@@ -68,21 +69,22 @@ def iqm(x, axis=-1):
     return scipy.stats.trim_mean(x, 0.25, axis=axis)
 
 
-def _sorted_rows_stat(rows: np.ndarray, kind: str) -> np.ndarray:
+def _sorted_rows_stat(rows: np.ndarray, kind: str, absent: bool | None = None) -> np.ndarray:
     """``kind`` ("mean", "std", "median", "iqm") of each row of (B, m), NaN meaning absent
-    (a row with nothing present: NaN)."""
+    (a row with nothing present: NaN). ``absent``: whether to take the path for absent
+    values (default: where any value is NaN), so that slices of one batch agree with it."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # rows of absent values (a start whose trials all failed)
-        return _rows_stat(rows, kind)
+        return _rows_stat(rows, kind, bool(np.isnan(rows).any()) if absent is None else absent)
 
 
-def _rows_stat(rows: np.ndarray, kind: str) -> np.ndarray:
+def _rows_stat(rows: np.ndarray, kind: str, absent: bool) -> np.ndarray:
     if kind == "mean":
-        return np.nanmean(rows, axis=1) if np.isnan(rows).any() else rows.mean(axis=1)
+        return np.nanmean(rows, axis=1) if absent else rows.mean(axis=1)
     if kind == "std":  # the sample std
-        return np.nanstd(rows, axis=1, ddof=1) if np.isnan(rows).any() else rows.std(axis=1, ddof=1)
+        return np.nanstd(rows, axis=1, ddof=1) if absent else rows.std(axis=1, ddof=1)
     valid = ~np.isnan(rows)
-    if valid.all():
+    if not absent:
         return np.median(rows, axis=1) if kind == "median" else iqm(rows, axis=1)
     if kind == "median":
         return np.nanmedian(rows, axis=1)
@@ -125,7 +127,7 @@ def seed_intervals(rows: Sequence[np.ndarray], rng: np.random.Generator | int, s
                 warnings.simplefilter("ignore")  # degenerate BCa rows warn; they fall back below
                 ci = scipy.stats.bootstrap((data[vary],), lambda x, axis: fn(x, axis=axis), vectorized=True, axis=-1, n_resamples=RESAMPLES,
                                            confidence_level=CONFIDENCE, method="BCa", rng=np.random.default_rng(seed),
-                                           batch=max(1, 2_000_000 // max(1, vary.sum() * n))).confidence_interval
+                                           batch=max(1, SLICE_ELEMENTS // 2 // max(1, vary.sum() * n))).confidence_interval
             lo[vary], hi[vary] = ci.low, ci.high
         lo = np.where(np.all(np.isfinite(data), axis=1), lo, np.nan)
         hi = np.where(np.all(np.isfinite(data), axis=1), hi, np.nan)
@@ -192,33 +194,34 @@ def resample_arms(arms: Sequence[Sequence[np.ndarray]], rng: np.random.Generator
         sizes = np.array([len(u) for u in arm])
         n_max = max(1, int(sizes.max()))
         extra = np.asarray(arm[0]).shape[1:]
+        if extra and (statistic != "mean" or per_unit):
+            raise ValueError("several metrics at once: the pooled mean only")
         padded = np.full((k, n_max) + extra, np.nan)
         for u, values in enumerate(arm):
             padded[u, :len(values)] = values
         chosen = sizes[units]  # (B, k)
-        pick = (rng.random((n_resamples, k, n_max)) * chosen[..., None]).astype(np.int64)
         ragged = bool((sizes != n_max).any())
-        if extra:  # the mean of M metrics, in slices of replicates (memory)
-            if statistic != "mean" or per_unit:
-                raise ValueError("several metrics at once: the pooled mean only")
-            step = max(1, 4_000_000 // (k * n_max * int(np.prod(extra))))
-            parts = []
-            for lo in range(0, n_resamples, step):
-                values = padded[units[lo:lo + step, :, None], pick[lo:lo + step]]
-                if ragged:
-                    values[np.arange(n_max) >= chosen[lo:lo + step, :, None]] = np.nan
+        absent = ragged or bool(np.isnan(padded).any())  # one path for the whole batch, whatever its slices hold
+        # in slices of replicates, so that memory does not grow with the trials; the slices
+        # draw the same numbers, in the same order, as one draw of all the replicates would
+        step = max(1, SLICE_ELEMENTS // (k * n_max * int(np.prod(extra))))
+        parts = []
+        for lo in range(0, n_resamples, step):
+            part = chosen[lo:lo + step]
+            pick = rng.random(part.shape + (n_max,))
+            pick *= part[..., None]
+            values = padded[units[lo:lo + step, :, None], pick.astype(np.int64)]
+            if ragged:
+                values[np.arange(n_max) >= part[..., None]] = np.nan
+            if extra:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore", RuntimeWarning)  # a start whose trials all failed
                     parts.append(np.nanmean(values, axis=(1, 2)) if ragged else values.mean(axis=(1, 2)))
-            out.append(np.concatenate(parts))
-            continue
-        values = padded[units[..., None], pick]
-        if ragged:
-            values[np.arange(n_max) >= chosen[..., None]] = np.nan
-        if per_unit:
-            out.append(_sorted_rows_stat(values.reshape(-1, n_max), statistic).reshape(n_resamples, k))
-        else:
-            out.append(_sorted_rows_stat(values.reshape(n_resamples, -1), statistic))
+            elif per_unit:
+                parts.append(_sorted_rows_stat(values.reshape(-1, n_max), statistic, absent).reshape(len(part), k))
+            else:
+                parts.append(_sorted_rows_stat(values.reshape(len(part), -1), statistic, absent))
+        out.append(np.concatenate(parts))
     return np.stack(out, axis=1)
 
 
