@@ -2,12 +2,13 @@
 programs), memory plan, trace and lower (or the stored trace), compile (or the cache),
 simulate, gather, checkpoints, each table and each figure.
 
-    python benchmarks/warm_phases.py [--config configs/paper.yaml] [--rounds 3] [--duration S]
+    python benchmarks/warm_phases.py [--config configs/paper.yaml] [--rounds 3] [--one-step]
 
 Each round is a fresh process that runs the CLI's ``main`` (``--fresh --quiet``, its own
 output folder, the default caches) with timers wrapped around the functions of each phase;
 the imports are done first, one package at a time, so their seconds are the import's and
-not the phase that would import them. One unmeasured round warms the caches. Prints each
+not the phase that would import them. ``--one-step``: the config with one control step per
+trial and a record every step (the fixed cost alone). One unmeasured round warms the caches. Prints each
 phase's median over the rounds (seconds of wall, nested phases indented and inside their
 parent) and the median ``done:`` line's wall. A phase's timer adds microseconds per call.
 """
@@ -114,16 +115,23 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--config", default="configs/paper.yaml")
     parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--duration", type=float, help="seconds per trial (the CLI's --duration)")
+    parser.add_argument("--one-step", action="store_true", help="one control step per trial, a record every step")
     args = parser.parse_args()
-    extra = ["--duration", str(args.duration)] if args.duration else []
+    extra, label = [], args.config
     with tempfile.TemporaryDirectory(prefix="warm_phases_") as tmp:
+        if args.one_step:  # the same config, one step long: the CLI's --duration alone would leave record_every above it
+            import yaml
+
+            raw = yaml.safe_load((ROOT / args.config).read_text())
+            raw.update(duration=raw.get("world", {}).get("control_dt", 0.032), record_every=1)
+            args.config = str(pathlib.Path(tmp) / "one_step.yaml")
+            pathlib.Path(args.config).write_text(yaml.safe_dump(raw))
         print("warm-up round (not measured):")
         one_round(args.config, pathlib.Path(tmp) / "out", extra)
         print(f"{args.rounds} measured rounds:")
         rounds = [one_round(args.config, pathlib.Path(tmp) / "out", extra) for _ in range(args.rounds)]
     names = list(rounds[0])
-    print(f"\nmedian over {args.rounds} rounds, seconds of wall ({args.config}{' --duration ' + str(args.duration) if args.duration else ''}):")
+    print(f"\nmedian over {args.rounds} rounds, seconds of wall ({label}{', one step' if args.one_step else ''}):")
     for name in names:
         values = [r.get(name, 0.0) for r in rounds]
         print(f"  {statistics.median(values):7.3f}  {name}")
