@@ -202,8 +202,7 @@ def resample_arms(arms: Sequence[Sequence[np.ndarray]], rng: np.random.Generator
         chosen = sizes[units]  # (B, k)
         ragged = bool((sizes != n_max).any())
         absent = ragged or bool(np.isnan(padded).any())  # one path for the whole batch, whatever its slices hold
-        # in slices of replicates, so that memory does not grow with the trials; the slices
-        # draw the same numbers, in the same order, as one draw of all the replicates would
+        # in slices of replicates (memory flat in the trials), drawing what one draw of all would
         step = max(1, SLICE_ELEMENTS // (k * n_max * int(np.prod(extra))))
         parts = []
         for lo in range(0, n_resamples, step):
