@@ -35,7 +35,6 @@ import os
 import pathlib
 import platform
 import sys
-import threading  # the temporary files' names: a run warms the next program's caches in a thread (aspjax/sweep/warm.py)
 from typing import Any, Callable
 
 from aspjax import tree_codec
@@ -159,7 +158,7 @@ def stored_result(name: str, description: Any, compute: Callable[[], Any]):
     except (TypeError, ValueError):
         return result  # a structure without a plain form: not stored
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(f".tmp{os.getpid()}-{threading.get_ident()}.npz")
+    tmp = path.with_suffix(f".tmp{os.getpid()}.npz")
     np.savez(tmp, tree_json=np.frombuffer(tree_json, np.uint8), **{f"leaf{i}": np.asarray(x) for i, x in enumerate(leaves)})
     os.replace(tmp, path)
     return result
@@ -187,7 +186,7 @@ def stored_numbers(name: str, description: Any, compute: Callable[[], list]) -> 
         pass
     result = compute()
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(f".tmp{os.getpid()}-{threading.get_ident()}")
+    tmp = path.with_suffix(f".tmp{os.getpid()}")
     tmp.write_text(json.dumps(result))
     os.replace(tmp, path)
     return result
@@ -272,7 +271,7 @@ def compile_traced(fn: Callable, args: tuple, static: dict | None = None, *, nam
             tree_bytes = None  # a structure without a plain form: traced every time
         if tree_bytes is not None:
             folder.mkdir(parents=True, exist_ok=True)
-            tmp = path.with_suffix(f".tmp{os.getpid()}-{threading.get_ident()}")
+            tmp = path.with_suffix(f".tmp{os.getpid()}")
             tmp.write_bytes(TRACE_MAGIC + len(tree_bytes).to_bytes(8, "little") + tree_bytes + bytes(exported.serialize()))
             os.replace(tmp, path)  # atomic: a reader sees the old file or the whole new one
     n_out = out_tree.num_leaves

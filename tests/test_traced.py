@@ -184,26 +184,3 @@ def test_a_stored_tree_names_only_the_packages_classes():
         tree_codec.decode(foreign)
     with pytest.raises(TypeError, match="no plain-data form"):
         tree_codec.encode(jax.tree_util.tree_structure(jax.tree_util.Partial(print)))
-
-
-@pytest.mark.slow  # two programs traced and compiled (~40 s here)
-def test_the_next_program_is_compiled_ahead_with_the_same_bits(monkeypatch, tmp_path):
-    """With the caches on, a study's program k + 1 is traced and compiled in a thread while
-    program k runs (aspjax/sweep/warm.py), and the run then reads it from the caches: the
-    trials are bit for bit those of a run without caches, which compiles them in turn."""
-    from aspjax.sweep import driver
-    from aspjax.sweep.config import from_dict
-    from shapes import short
-
-    config = from_dict(short(name="ahead", variants={"named": [{"name": "asp"}, {"name": "hebbian", "rule": {"kind": "hebbian"}}]}))
-    prepared, real = [], driver._prepare
-    monkeypatch.setattr(driver, "_prepare", lambda program, *a: prepared.append(program.members) or real(program, *a))
-    monkeypatch.setitem(compile_cache._ENABLED, "folder", tmp_path)  # nothing stored yet
-    ahead = run(config)
-    assert prepared == [(1,)] and ahead.timing.programs == 2
-    assert sorted(p.name.split("-")[0] for p in compile_cache.traced_folder().iterdir()) == ["chunk", "chunk", "init", "init"]
-    monkeypatch.setitem(compile_cache._ENABLED, "folder", None)
-    prepared.clear()
-    fresh = run(config)
-    assert prepared == []
-    _assert_same(_bits(ahead), _bits(fresh))

@@ -27,7 +27,6 @@ from aspjax.sweep.plan import Plan, planned_programs, program_fingerprint, progr
 from aspjax.sweep.processes import TrialLayout, trial_sharding
 from aspjax.sweep.program import WAVE_TRIALS, Program, chunk_plan, program_description, trace_records, wave_blocks
 from aspjax.sweep.results import Results, RunTiming, TraceStore, _RowTraces
-from aspjax.sweep.warm import Ahead
 from aspjax.trial import TrialParams
 
 
@@ -56,9 +55,7 @@ def run(
     return them as one :class:`Results`, variant-major.
 
     Variants that share their structure run as ONE batched rollout (:func:`run_program`),
-    their differences per-trial data; with the CLIs' caches on, program k + 1 is traced and
-    compiled in a thread while program k runs (:class:`aspjax.sweep.warm.Ahead`; unless
-    ``stop_after_chunks``). Each program checkpoints in
+    their differences per-trial data; each program checkpoints in
     :func:`program_folder` of ``out_dir`` and resumes from there. ``on_program(k, n,
     names)`` is told before program ``k`` of ``n`` starts. ``stop_after_chunks`` stops
     after that many chunks in all (for tests of resuming); the Results then hold the trials
@@ -77,20 +74,15 @@ def run(
     names, configs, programs = planned or planned_programs(config)
     parts: list[ProgramRun] = []
     budget = stop_after_chunks
-    ahead = Ahead(len(programs) if budget is None else 1, lambda k: _prepare(programs[k], [configs[i] for i in programs[k].members], devices, wave_trials))
-    try:
-        for k, program in enumerate(programs):
-            if budget is not None and budget <= 0 and parts:
-                break
-            on_program(k, len(programs), [names[i] for i in program.members])
-            ahead.starting(k)
-            group = [configs[i] for i in program.members]
-            parts.append(run_program(program, group, program_folder(out_dir, k, len(programs)), on_progress=on_progress,
-                                     stop_after_chunks=budget, devices=devices, on_note=on_note, wave_trials=wave_trials))
-            if budget is not None:
-                budget -= parts[-1].timing.chunks_run
-    finally:
-        ahead.close()
+    for k, program in enumerate(programs):
+        if budget is not None and budget <= 0 and parts:
+            break
+        on_program(k, len(programs), [names[i] for i in program.members])
+        group = [configs[i] for i in program.members]
+        parts.append(run_program(program, group, program_folder(out_dir, k, len(programs)), on_progress=on_progress,
+                                 stop_after_chunks=budget, devices=devices, on_note=on_note, wave_trials=wave_trials))
+        if budget is not None:
+            budget -= parts[-1].timing.chunks_run
     # variant-major order over the programs (a program holds any variants of the run)
     order = np.argsort(np.concatenate([p.ids.variant for p in parts]), kind="stable")
     cat = lambda xs: np.concatenate(xs)[order]
@@ -109,17 +101,6 @@ def run(
     timing = RunTiming.of([p.timing for p in parts], config.n_trials * len(configs), len(programs), len(all_ids), time.perf_counter() - t_start)
     return Results(config, names, configs, all_ids, metrics, traces, failed_step >= 0, failed_step, timing,
                    [by_variant[i] for i in sorted(by_variant)], cat([p.start_poses for p in parts]), numerics.math_line())
-
-
-def _prepare(program: Program, configs: list[SweepConfig], devices: int | None, wave_trials: int) -> None:
-    """Program ``program``'s init and chunks traced and compiled into the caches for a fresh
-    run's first wave, as :func:`run_program` compiles them (:class:`aspjax.sweep.warm.Ahead`)."""
-    config = configs[0]
-    ids = trial_identities(config, program.members, configs)
-    waves = Waves(program, config, ids, trial_sharding(devices), wave_blocks(len(ids), config.trials_per_block, wave_trials),
-                  program_description(program, configs))
-    wave = waves.open(0)
-    waves.compiled.prepare(sorted(set(chunk_plan(config))), wave.carry, wave.rates, wave.keys, wave.params)
 
 
 class ProgramTiming(NamedTuple):
