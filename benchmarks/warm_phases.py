@@ -99,9 +99,9 @@ PHASES = [
 ]
 
 
-def one_round(config: str, out: pathlib.Path, extra: list[str]) -> dict[str, float]:
+def one_round(config: str, out: pathlib.Path) -> dict[str, float]:
     child = CHILD.replace("__PHASES__", repr(PHASES))
-    cmd = [sys.executable, "-c", child, config, "--out", str(out), "--fresh", "--quiet", *extra]
+    cmd = [sys.executable, "-c", child, config, "--out", str(out), "--fresh", "--quiet"]
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     found = [line for line in proc.stdout.splitlines() if line.startswith("PHASES ")]
     if proc.returncode != 0 or not found:
@@ -117,7 +117,7 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--one-step", action="store_true", help="one control step per trial, a record every step")
     args = parser.parse_args()
-    extra, label = [], args.config
+    label = args.config
     with tempfile.TemporaryDirectory(prefix="warm_phases_") as tmp:
         if args.one_step:  # the same config, one step long: the CLI's --duration alone would leave record_every above it
             import yaml
@@ -127,9 +127,9 @@ def main() -> None:
             args.config = str(pathlib.Path(tmp) / "one_step.yaml")
             pathlib.Path(args.config).write_text(yaml.safe_dump(raw))
         print("warm-up round (not measured):")
-        one_round(args.config, pathlib.Path(tmp) / "out", extra)
+        one_round(args.config, pathlib.Path(tmp) / "out")
         print(f"{args.rounds} measured rounds:")
-        rounds = [one_round(args.config, pathlib.Path(tmp) / "out", extra) for _ in range(args.rounds)]
+        rounds = [one_round(args.config, pathlib.Path(tmp) / "out") for _ in range(args.rounds)]
     names = list(rounds[0])
     print(f"\nmedian over {args.rounds} rounds, seconds of wall ({label}{', one step' if args.one_step else ''}):")
     for name in names:

@@ -16,7 +16,6 @@ def reduction(a: np.ndarray) -> np.ndarray:
     return 100.0 * (1.0 - a[..., 1] / a[..., 0])
 
 
-
 class CrossedModel(NamedTuple):
     """Two arms' collisions in a crossed design, fitted to a reference (:func:`fit_crossed`): a
     Gaussian copula. Each (network, start) cell has a latent normal score per arm, ``network +
@@ -37,8 +36,8 @@ class CrossedModel(NamedTuple):
         """The model's reduction: 100 (1 - mean cell mean at AR r / at AR 0), exact."""
         return float(reduction(np.array([q.mean() for q in self.quantiles])))
 
-    def draw(self, design: Design, rng: np.random.Generator) -> list[list[np.ndarray]]:
-        """The two arms of one experiment of ``design``: per arm, each (network, start) cell's
+    def draw(self, design, rng: np.random.Generator) -> list[list[np.ndarray]]:
+        """The two arms of one experiment of ``design`` (an :class:`aspjax.reports.coverage.Design`): per arm, each (network, start) cell's
         ``design.seeds`` values, network-major."""
         normal = lambda cov, n: rng.multivariate_normal(np.zeros(2), cov, n, method="eigh")
         net, start = normal(self.networks, design.networks), normal(self.starts, design.starts)
@@ -60,7 +59,7 @@ def _psd(m: np.ndarray) -> np.ndarray:
 
 def fit_crossed(base: np.ndarray, treated: np.ndarray) -> CrossedModel:
     """:class:`CrossedModel` of two arms' (networks, starts) grids of cells (each cell's seeds;
-    :func:`reference_cells`): the cell means' normal scores (their ranks), and the covariance
+    :func:`aspjax.reports.coverage.reference_cells`): the cell means' normal scores (their ranks), and the covariance
     of their network, start and interaction effects by the method of moments of the two-way
     random model (Searle, Casella & McCulloch 1992, ch. 4; as
     :func:`~aspjax.reports.statistics.variance_shares`, the arms' covariance by cross products)."""

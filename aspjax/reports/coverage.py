@@ -256,8 +256,11 @@ def reference_coverage(design: Design, rates=(0.01, 1.0)) -> Coverage | None:
     folder = reference_folder()
     if folder is None:
         return None
-    trials = (folder / "trials.csv").read_bytes()
-    key = ("reference", hashlib.sha256(trials).hexdigest())
+    stat = (folder / "trials.csv").stat()
+    version = ("digest", str(folder), stat.st_mtime_ns, stat.st_size)
+    if version not in _MEASURED:  # read and hashed once per version of the file, not once per claim
+        _MEASURED[version] = hashlib.sha256((folder / "trials.csv").read_bytes()).hexdigest()
+    key = ("reference", _MEASURED[version])
     # the same reference and design measure the same coverage on every run: kept in the
     # CLIs' cache folder too (compile_cache.stored_numbers), 1.8 s of a warm paper sweep
     description = {"reference": key[1], "design": list(design), "rates": list(rates), "level": st.VERDICT_CONFIDENCE,

@@ -297,9 +297,10 @@ def run_program(
     for w in range(start.wave, waves.count):
         if w > start.wave:
             wave = waves.open(w)
-        pending = None  # the chunk dispatched last, whose host work waits for the next dispatch
+        pending, stopped = None, False  # pending: the chunk dispatched last, whose host work waits for the next dispatch
         for c in range(start.chunk if w == start.wave else 0, len(plan)):
             if stop_after_chunks is not None and chunks_run >= stop_after_chunks:
+                stopped = True
                 break
             t0 = time.perf_counter()
             carry, chunk_traces = waves.compiled.chunk(plan[c], wave.carry, wave.rates, wave.keys, wave.params)
@@ -309,15 +310,12 @@ def run_program(
             if pending is not None:
                 finish(*pending)
             pending = (w, c, chunk_traces, wave)
-        else:  # every chunk of the wave done: keep its rows
-            if pending is not None:
-                finish(*pending)
-            rows.add(waves.params(wave.lo, wave.hi), config, wave.layout.gather(wave.carry), wave.lo)
-            finished_trials = wave.hi
-            continue
         if pending is not None:
             finish(*pending)
-        break  # stopped inside the wave
+        if stopped:
+            break  # stopped inside the wave
+        rows.add(waves.params(wave.lo, wave.hi), config, wave.layout.gather(wave.carry), wave.lo)  # every chunk of the wave done: keep its rows
+        finished_trials = wave.hi
 
     kept = {k: v[:finished_trials] for k, v in (store.arrays if store is not None else {}).items()}
     timing = ProgramTiming(wave.layout.n_devices, wave.layout.block, wave.layout.n_padded * waves.count, waves.count, waves.size,
