@@ -104,9 +104,12 @@ def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding, shared:
     (``Trial.draw`` vmapped over the chunk's steps), and fed to the steps: the same bits as
     each step drawing its own, without four small threefry loops a step (docs/speed.md).
 
-    The time loops run over the block's vmapped step (scan of vmap), not over one trial's
-    step under vmap: the same program after batching, but vmap of a scan batches the
-    scan's body again at every nesting level, and tracing the chunk took ~2 s longer."""
+    The chunk is ONE scan over its steps, with the block's step in it once: a step that ends
+    a record writes its sample under ``lax.cond``. Two loops (the unrecorded steps, then the
+    record's own) held two copies of the step, which XLA compiled each on its own (compile
+    0.56-0.65x with one: docs/speed.md). The loop runs over the block's vmapped step (scan of
+    vmap), not over one trial's step under vmap: the same program after batching, but vmap
+    of a scan batches the scan's body again, and tracing the chunk took ~2 s longer."""
     def chunk(carry, rates, raw_keys, params, records: int, tail: int):
         def run_block(c, r, k, p):
             keys = jax.vmap(jax.random.wrap_key_data)(k)
@@ -118,22 +121,26 @@ def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding, shared:
                 draw_block = lambda k, s, _: jax.vmap(lambda k, s: jax.vmap(lambda s: trial.draw(k, s, shared))(s))(k, s)
             # the chunk's random numbers in one batch (block, steps, ...), then time-major: the
             # same bits as each step drawing its own, without a step's four small threefry loops
-            steps = c[0].step[:, None] + jnp.arange(records * record_every + tail, dtype=c[0].step.dtype)
+            n_steps = records * record_every + tail
+            steps = c[0].step[:, None] + jnp.arange(n_steps, dtype=c[0].step.dtype)
             draws = jax.tree_util.tree_map(lambda x: jnp.moveaxis(x, 1, 0), draw_block(keys, steps, p))
-            recorded = jax.tree_util.tree_map(lambda x: x[:records * record_every].reshape(records, record_every, *x.shape[1:]), draws)
-            advance = lambda c, d: (step_block(c, r, keys, p, d)[0], None)
+            sample_of = lambda c, last: jax.vmap(lambda p, r, m: sample(p, r, m, trial.stimulus))(p, last, c[1])
+            shapes = jax.eval_shape(lambda c, d: sample_of(*step_block(c, r, keys, p, d)), c, jax.tree_util.tree_map(lambda x: x[0], draws))
+            samples = jax.tree_util.tree_map(lambda s: jnp.zeros((records,) + s.shape, s.dtype), shapes)
 
-            def keep(c, d):
-                # only the last step's record is kept: the others are never stacked (a scan's
-                # stacked outputs are not pruned; for long record_every they cost GiBs)
-                if record_every > 1:
-                    c = jax.lax.scan(advance, c, jax.tree_util.tree_map(lambda x: x[:-1], d))[0]
-                c, last = step_block(c, r, keys, p, jax.tree_util.tree_map(lambda x: x[-1], d))
-                return c, jax.vmap(lambda p, r, m: sample(p, r, m, trial.stimulus))(p, last, c[1])
+            def body(state, xs):
+                # ONE copy of the step: a record's sample is written under lax.cond where a step
+                # ends one (XLA compiles each copy of the step on its own, docs/speed.md)
+                (c, samples), (i, d) = state, xs
+                c, last = step_block(c, r, keys, p, d)
+                if records:
+                    write = lambda t: jax.tree_util.tree_map(lambda t, x: jax.lax.dynamic_update_index_in_dim(t, x, i // record_every, 0),
+                                                             t, sample_of(c, last))
+                    ends_record = (i % record_every == record_every - 1) & (i < records * record_every)
+                    samples = jax.lax.cond(ends_record, write, lambda t: t, samples)
+                return (c, samples), None
 
-            c, samples = jax.lax.scan(keep, c, recorded, length=records)
-            if tail:
-                c = jax.lax.scan(advance, c, jax.tree_util.tree_map(lambda x: x[records * record_every:], draws))[0]
+            (c, samples), _ = jax.lax.scan(body, (c, samples), (jnp.arange(n_steps), draws))
             return c, jax.tree_util.tree_map(lambda x: jnp.moveaxis(x, 0, 1), samples)  # (block, records, ...)
 
         return blockwise(run_block, block, sharding)(carry, rates, raw_keys, params)

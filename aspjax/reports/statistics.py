@@ -14,8 +14,7 @@ study pooled over arenas, the (arena, start) pairs). Two kinds of interval:
   every arm's trials inside the same chosen units, so the pairing by start is kept.
   Percentile intervals.
 
-Robust aggregates: the median and the interquartile mean (IQM, rliable's, Agarwal et al.
-2021: the mean of the middle 50 %, ``scipy.stats.trim_mean(x, 0.25)``).
+Robust aggregates: the median and the IQM (rliable's, Agarwal et al. 2021: ``trim_mean(x, 0.25)``).
 
 Every generator is seeded from the config's ``base_seed`` and the names of what it
 estimates (:func:`stream`), so an interval does not depend on which others are computed.
@@ -139,7 +138,8 @@ def seed_contrast_interval(effect: Callable[..., np.ndarray], samples: Sequence[
                            level: float = CONFIDENCE) -> tuple[float, float]:
     """BCa interval (at ``level``) of a contrast between independent samples of one start (e.g. a
     reduction: rate x's seeds against rate 0's), ``effect(*means) -> value``, by
-    ``scipy.stats.bootstrap`` with each sample resampled on its own. Where BCa is
+    ``scipy.stats.bootstrap`` with each sample resampled on its own, in batches of SLICE_ELEMENTS / 2
+    values (memory flat; to 50 seeds a sample one batch, the unbatched draw). Where BCa is
     undefined (constant samples) the point value twice."""
     samples = [np.asarray(s, np.float64) for s in samples]
     with np.errstate(all="ignore"):
@@ -150,8 +150,8 @@ def seed_contrast_interval(effect: Callable[..., np.ndarray], samples: Sequence[
     with warnings.catch_warnings(), np.errstate(all="ignore"):
         warnings.simplefilter("ignore")
         ci = scipy.stats.bootstrap(samples, lambda *xs, axis: effect(*(x.mean(axis=axis) for x in xs)), vectorized=True, axis=-1,
-                                   n_resamples=RESAMPLES, confidence_level=level, method="BCa",
-                                   rng=np.random.default_rng(seed)).confidence_interval
+                                   n_resamples=RESAMPLES, confidence_level=level, method="BCa", rng=np.random.default_rng(seed),
+                                   batch=max(1, SLICE_ELEMENTS // 2 // sum(len(s) for s in samples))).confidence_interval
     lo, hi = float(ci.low), float(ci.high)
     return (lo, hi) if np.isfinite(lo) and np.isfinite(hi) else (point, point) if np.isfinite(point) else (np.nan, np.nan)
 
