@@ -33,6 +33,24 @@ def test_per_start_interval_is_scipys():
     assert st.seed_contrast_interval(effect, [a, b], 9) == pytest.approx((want.low, want.high), rel=1e-12)
 
 
+
+def test_a_contrast_of_many_seeds_is_drawn_in_batches_and_estimates_the_same_interval(monkeypatch):
+    """300 seeds a sample: the replicates in batches of SLICE_ELEMENTS values, scipy's
+    own batched draw, and within Monte Carlo error of the one-batch interval."""
+    rng = np.random.default_rng(3)
+    a, b = rng.normal(10, 1, 300), rng.normal(20, 2, 300)
+    effect = lambda x, y: 100 * (1 - x / y)
+    seen = []
+    bootstrap = scipy.stats.bootstrap
+    monkeypatch.setattr(st.scipy.stats, "bootstrap", lambda *a, **k: seen.append(k.get("batch")) or bootstrap(*a, **k))
+    got = st.seed_contrast_interval(effect, [a, b], 9)
+    assert seen == [st.SLICE_ELEMENTS // 600] and seen[0] < st.RESAMPLES
+    whole = scipy.stats.bootstrap((a, b), lambda x, y, axis: effect(x.mean(axis), y.mean(axis)), n_resamples=st.RESAMPLES,
+                                  confidence_level=st.CONFIDENCE, rng=np.random.default_rng(9)).confidence_interval
+    assert got != pytest.approx((whole.low, whole.high), rel=1e-12)  # another draw ...
+    width = whole.high - whole.low
+    assert abs(got[0] - whole.low) < 0.05 * width and abs(got[1] - whole.high) < 0.05 * width  # ... of the same interval
+
 def _two_level(rng, units=20, seeds=10):
     """Units with effects N(0, 1), seeds nearly repeats within them (N(0, 0.1)): true mean 0."""
     return [rng.normal(0.0, 1.0) + rng.normal(0.0, 0.1, seeds) for _ in range(units)]

@@ -138,7 +138,7 @@ def seed_contrast_interval(effect: Callable[..., np.ndarray], samples: Sequence[
                            level: float = CONFIDENCE) -> tuple[float, float]:
     """BCa interval (at ``level``) of a contrast between independent samples of one start (e.g. a
     reduction: rate x's seeds against rate 0's), ``effect(*means) -> value``, by
-    ``scipy.stats.bootstrap`` with each sample resampled on its own, in batches of SLICE_ELEMENTS / 2
+    ``scipy.stats.bootstrap`` with each sample resampled on its own, in batches of SLICE_ELEMENTS
     values (memory flat; to 50 seeds a sample one batch, the unbatched draw). Where BCa is
     undefined (constant samples) the point value twice."""
     samples = [np.asarray(s, np.float64) for s in samples]
@@ -151,7 +151,7 @@ def seed_contrast_interval(effect: Callable[..., np.ndarray], samples: Sequence[
         warnings.simplefilter("ignore")
         ci = scipy.stats.bootstrap(samples, lambda *xs, axis: effect(*(x.mean(axis=axis) for x in xs)), vectorized=True, axis=-1,
                                    n_resamples=RESAMPLES, confidence_level=level, method="BCa", rng=np.random.default_rng(seed),
-                                   batch=max(1, SLICE_ELEMENTS // 2 // sum(len(s) for s in samples))).confidence_interval
+                                   batch=max(1, SLICE_ELEMENTS // sum(len(s) for s in samples))).confidence_interval
     lo, hi = float(ci.low), float(ci.high)
     return (lo, hi) if np.isfinite(lo) and np.isfinite(hi) else (point, point) if np.isfinite(point) else (np.nan, np.nan)
 
