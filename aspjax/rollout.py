@@ -25,7 +25,7 @@ import numpy as np
 from aspjax import compile_cache, numerics
 from aspjax.metrics import Metrics, degree_of_association
 from aspjax.stimulus import Stimulus
-from aspjax.trial import StepRecord, Trial, TrialParams, make_trial, measured_step
+from aspjax.trial import StepRecord, Trial, TrialParams, blank_record, make_trial, measured_step
 
 #: ``sample(params, record, metrics, stimulus) -> pytree``: what a chunk keeps of a recorded step.
 Sample = Callable[[TrialParams, StepRecord, Metrics, Stimulus], Any]
@@ -106,10 +106,11 @@ def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding, shared:
 
     The chunk is ONE scan over its steps, with the block's step in it once: a step that ends
     a record writes its sample under ``lax.cond``. Two loops (the unrecorded steps, then the
-    record's own) held two copies of the step, which XLA compiled each on its own (compile
-    0.56-0.65x with one: docs/speed.md). The loop runs over the block's vmapped step (scan of
-    vmap), not over one trial's step under vmap: the same program after batching, but vmap
-    of a scan batches the scan's body again, and tracing the chunk took ~2 s longer."""
+    record's own) held two copies of the step, which XLA compiled each on its own (one
+    compiles in 0.73-0.78x the time, to the same bits: docs/speed.md). The loop runs over
+    the block's vmapped step (scan of vmap), not over one trial's step under vmap: the same
+    program after batching, but vmap of a scan batches the scan's body again, and tracing
+    the chunk took ~2 s longer."""
     def chunk(carry, rates, raw_keys, params, records: int, tail: int):
         def run_block(c, r, k, p):
             keys = jax.vmap(jax.random.wrap_key_data)(k)
@@ -125,7 +126,8 @@ def make_chunk_fn(trial: Trial, record_every: int, block: int, sharding, shared:
             steps = c[0].step[:, None] + jnp.arange(n_steps, dtype=c[0].step.dtype)
             draws = jax.tree_util.tree_map(lambda x: jnp.moveaxis(x, 1, 0), draw_block(keys, steps, p))
             sample_of = lambda c, last: jax.vmap(lambda p, r, m: sample(p, r, m, trial.stimulus))(p, last, c[1])
-            shapes = jax.eval_shape(lambda c, d: sample_of(*step_block(c, r, keys, p, d)), c, jax.tree_util.tree_map(lambda x: x[0], draws))
+            # the samples' shapes from a blank record: tracing the step for them costs ~1 s of MJX tracing
+            shapes = jax.eval_shape(lambda c: sample_of(c, jax.vmap(blank_record)(c[0])), c)
             samples = jax.tree_util.tree_map(lambda s: jnp.zeros((records,) + s.shape, s.dtype), shapes)
 
             def body(state, xs):
