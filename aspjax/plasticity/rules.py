@@ -37,7 +37,7 @@ from typing import Callable, NamedTuple
 import jax
 import jax.numpy as jnp
 
-from aspjax.numerics import matvec
+from aspjax.numerics import matvec, ordered_sum
 from aspjax.plasticity.asp import association_drive, asp_update
 from aspjax.plasticity.interface import PlasticityRule, Synapses, WeightState
 
@@ -125,7 +125,9 @@ def _delta_rule(state, u, c, synapses: Synapses, learning_rate, gate):
     [0, 1] (``None``: the plain rule, no scaling)."""
     c = jnp.asarray(c)
     error = matvec(synapses.w_us, u) - matvec(state.w, c)  # (H,)
-    power = jnp.maximum(1.0, jnp.sum(c * c))
+    # a fixed order: XLA vectorises a plain sum differently in each program, so two programs
+    # of the same inputs (a paradigm's groups) would round it otherwise (docs/paradigms.md)
+    power = jnp.maximum(1.0, ordered_sum(c * c))
     return WeightState(state.w + (jnp.asarray(learning_rate) / power) * error[:, None] * (c if gate is None else gate * c)[None, :])
 
 
