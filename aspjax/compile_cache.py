@@ -221,7 +221,8 @@ def _tree_text(tree) -> str:
 
 
 def compile_traced(fn: Callable, args: tuple, static: dict | None = None, *, name: str, description: Any,
-                   out_shardings=None, compiler_options: dict | None = None) -> tuple[Callable, float, float]:
+                   out_shardings=None, compiler_options: dict | None = None,
+                   before_compile: Callable[[], None] | None = None) -> tuple[Callable, float, float]:
     """``fn`` (a Python function, or a jitted one: its Python function is traced) compiled
     for ``args`` and the ``static`` keyword arguments, traced at most once per key
     (:func:`trace_key`): with a cache on (:func:`enable`), the trace is exported to
@@ -229,7 +230,8 @@ def compile_traced(fn: Callable, args: tuple, static: dict | None = None, *, nam
     then skips compiling too). Without a cache the program is traced and exported all the
     same, not stored: what XLA compiles is the exported program either way, so results do
     not depend on whether a cache is on. ``out_shardings`` and ``compiler_options``: how
-    the exported program is compiled. Returns ``(call, trace_s, compile_s)``:
+    the exported program is compiled. ``before_compile()`` is called once the program is
+    traced, just before XLA compiles it (or reads it from the cache). Returns ``(call, trace_s, compile_s)``:
     ``call(*args)`` runs the compiled program (same pytrees in and out), and the seconds
     spent tracing (about 0 when the stored trace was used) and compiling."""
     import time
@@ -277,6 +279,8 @@ def compile_traced(fn: Callable, args: tuple, static: dict | None = None, *, nam
     n_out = out_tree.num_leaves
     shardings = out_shardings if out_shardings is None or not isinstance(out_shardings, jax.sharding.Sharding) else [out_shardings] * n_out
     lowered = jax.jit(exported.call, out_shardings=shardings, compiler_options=compiler_options).lower(*leaves)
+    if before_compile is not None:
+        before_compile()
     t1 = time.perf_counter()
     compiled = lowered.compile()
     call = lambda *xs: jax.tree_util.tree_unflatten(out_tree, compiled(*jax.tree_util.tree_leaves(xs)))

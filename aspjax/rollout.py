@@ -176,23 +176,29 @@ class CompiledProgram:
     ``description``: what the program's trace depends on besides its arguments' shapes and
     the code (``Trial.description`` and more); None: traced and compiled every time, never
     stored. ``name``: the stored traces' prefix. ``trace_s`` and ``compile_s`` add up the
-    seconds spent tracing and compiling."""
+    seconds spent tracing and compiling. ``before_compile()``: called before each chunk
+    program is compiled, once it is traced (XLA compiles without Python's lock, on one
+    core: a caller's own work can run meanwhile)."""
 
     def __init__(self, trial: Trial, block: int, sharding, description: dict | None, *, name: str = "", record_every: int = 1,
-                 params: TrialParams | None = None, sample: Sample = trace_sample):
-        self.sharding, self.description, self.name = sharding, description, name
+                 params: TrialParams | None = None, sample: Sample = trace_sample, before_compile: Callable[[], None] | None = None):
+        self.sharding, self.description, self.name, self.before_compile = sharding, description, name, before_compile
         self.init_fn, self.chunk_fn = program_functions(trial, block, sharding, record_every=record_every, params=params, sample=sample)
         self.inits, self.chunks = {}, {}
         self.trace_s = self.compile_s = 0.0
 
-    def _compile(self, fn, args, static, what: str, options: dict):
+    def _compile(self, fn, args, static, what: str, options: dict, before_compile=None):
         if self.description is None:
             t0 = time.perf_counter()
-            call = jax.jit(fn, static_argnames=tuple(static), out_shardings=self.sharding, compiler_options=options).lower(*args, **static).compile()
+            lowered = jax.jit(fn, static_argnames=tuple(static), out_shardings=self.sharding, compiler_options=options).lower(*args, **static)
+            if before_compile is not None:
+                before_compile()
+            call = lowered.compile()
             self.compile_s += time.perf_counter() - t0
             return lambda *a: call(*a)
         call, t_trace, t_compile = compile_cache.compile_traced(fn, args, static, name=f"{self.name}{what}", description=self.description,
-                                                                out_shardings=self.sharding, compiler_options=options)
+                                                                out_shardings=self.sharding, compiler_options=options,
+                                                                before_compile=before_compile)
         self.trace_s, self.compile_s = self.trace_s + t_trace, self.compile_s + t_compile
         return call
 
@@ -212,7 +218,7 @@ class CompiledProgram:
         key = shape, tuple(np.shape(x) for x in jax.tree_util.tree_leaves(args))
         if key not in self.chunks:
             self.chunks[key] = self._compile(self.chunk_fn, args, {"records": shape[0], "tail": shape[1]}, "chunk",
-                                             numerics.rollout_options(self.sharding))
+                                             numerics.rollout_options(self.sharding), self.before_compile)
         return self.chunks[key]
 
     def chunk(self, shape: tuple[int, int], carry, rates, keys, params):

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import pathlib
 import statistics
 import subprocess
@@ -99,10 +100,15 @@ PHASES = [
 ]
 
 
-def one_round(config: str, out: pathlib.Path) -> dict[str, float]:
+def one_round(config: str, out: pathlib.Path, cold: bool = False) -> dict[str, float]:
     child = CHILD.replace("__PHASES__", repr(PHASES))
     cmd = [sys.executable, "-c", child, config, "--out", str(out), "--fresh", "--quiet"]
-    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    env = dict(os.environ)
+    with tempfile.TemporaryDirectory(prefix="warm_phases_cache_") as cache:
+        if cold:  # a first run: no compilation cache, stored trace, stored numbers or matplotlib font cache
+            env.update(XDG_CACHE_HOME=cache, MPLCONFIGDIR=cache + "/matplotlib")
+            env.pop("JAX_COMPILATION_CACHE_DIR", None)
+        proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, env=env)
     found = [line for line in proc.stdout.splitlines() if line.startswith("PHASES ")]
     if proc.returncode != 0 or not found:
         raise SystemExit(f"warm_phases: the run failed (exit {proc.returncode}): {proc.stderr.strip()[-600:]}")
@@ -116,6 +122,7 @@ def main() -> None:
     parser.add_argument("--config", default="configs/paper.yaml")
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--one-step", action="store_true", help="one control step per trial, a record every step")
+    parser.add_argument("--cold", action="store_true", help="every round a first run: fresh caches (no warm-up round)")
     args = parser.parse_args()
     label = args.config
     with tempfile.TemporaryDirectory(prefix="warm_phases_") as tmp:
@@ -126,12 +133,13 @@ def main() -> None:
             raw.update(duration=raw.get("world", {}).get("control_dt", 0.032), record_every=1)
             args.config = str(pathlib.Path(tmp) / "one_step.yaml")
             pathlib.Path(args.config).write_text(yaml.safe_dump(raw))
-        print("warm-up round (not measured):")
-        one_round(args.config, pathlib.Path(tmp) / "out")
-        print(f"{args.rounds} measured rounds:")
-        rounds = [one_round(args.config, pathlib.Path(tmp) / "out") for _ in range(args.rounds)]
+        if not args.cold:
+            print("warm-up round (not measured):")
+            one_round(args.config, pathlib.Path(tmp) / "out")
+        print(f"{args.rounds} measured rounds{' (cold)' if args.cold else ''}:")
+        rounds = [one_round(args.config, pathlib.Path(tmp) / "out", args.cold) for _ in range(args.rounds)]
     names = list(rounds[0])
-    print(f"\nmedian over {args.rounds} rounds, seconds of wall ({label}{', one step' if args.one_step else ''}):")
+    print(f"\nmedian over {args.rounds} rounds, seconds of wall ({label}{', one step' if args.one_step else ''}{', cold' if args.cold else ''}):")
     for name in names:
         values = [r.get(name, 0.0) for r in rounds]
         print(f"  {statistics.median(values):7.3f}  {name}")

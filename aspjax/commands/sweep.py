@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import pathlib
 import sys
+import threading
 import time
 
 from aspjax.commands.common import (RUN_FILE, CliParser, OutputTaken, ProgressBar, add_compile_arguments, available_memory, claim_output,
@@ -205,7 +206,36 @@ def _clear_checkpoints(out: pathlib.Path) -> None:
             path.unlink(missing_ok=True)
 
 
-def _simulate(out: pathlib.Path, config, planned, args, quiet: bool):
+class _ReportAhead:
+    """:func:`aspjax.reports.report.prepare` of the run's variants in a thread, started when
+    the run's first program is traced and XLA compiles it (on one core, without Python's
+    lock; on a warm cache: while it is read and the run simulates), joined before the
+    report is written: 3 s of a first run's report (its imports, fonts and measured
+    coverage) done meanwhile (docs/speed.md). Whatever fails there is left to the report,
+    which does the same work again and says what went wrong."""
+
+    def __init__(self, configs):
+        self.configs, self.thread = configs, None
+
+    def start(self) -> None:
+        if self.thread is None:
+            self.thread = threading.Thread(target=self._prepare, name="aspjax-report-ahead", daemon=True)
+            self.thread.start()
+
+    def _prepare(self) -> None:
+        try:
+            from aspjax.reports import report
+
+            report.prepare(self.configs)
+        except Exception:  # noqa: BLE001 (the report redoes this work in the main thread and raises there)
+            pass
+
+    def join(self) -> None:
+        if self.thread is not None:
+            self.thread.join()
+
+
+def _simulate(out: pathlib.Path, config, planned, args, quiet: bool, before_compile=None):
     """The run, with its progress bar: ``(Results, None)``, or ``(None, exit code)``."""
     from aspjax.sweep import driver
     from aspjax.train.io import ParamsFileError
@@ -220,7 +250,8 @@ def _simulate(out: pathlib.Path, config, planned, args, quiet: bool):
 
     note = lambda message: print(f"aspjax-sweep: note: {message}", file=sys.stderr)
     try:
-        return driver.run(config, out, on_progress=bar.update, devices=args.devices, on_note=note, on_program=on_program, planned=planned), None
+        return driver.run(config, out, on_progress=bar.update, devices=args.devices, on_note=note, on_program=on_program, planned=planned,
+                          before_compile=before_compile), None
     except (ParamsFileError, ValueError) as err:  # ValueError: e.g. a checkpoint of another process layout
         return None, _error(err)
     except Exception as err:  # an allocation that failed despite the estimate: the checkpoints so far stay
@@ -253,10 +284,12 @@ def _run_in(out: pathlib.Path, config, planned, args, lead: bool, sharding, lock
     out.mkdir(parents=True, exist_ok=True)
     if lead:
         (out / "resolved.yaml").write_text(f"# {numerics.math_line()}\n" + dump_config(config))
-    res, code = _simulate(out, config, planned, args, args.quiet or not lead)
+    ahead = _ReportAhead(planned.configs) if lead else None
+    res, code = _simulate(out, config, planned, args, args.quiet or not lead, None if ahead is None else ahead.start)
     if res is None:
         return code
     if lead:
+        ahead.join()
         from aspjax.reports import report
 
         written = [out / "resolved.yaml"] + report.write_outputs(out, res)

@@ -57,7 +57,12 @@ class Design(NamedTuple):
     @classmethod
     def of(cls, res) -> "Design":
         """The design of a run (one variant's :class:`~aspjax.sweep.results.Results`)."""
-        return cls(res.config.n_networks, len(res.config.pose_numbers), res.config.seeds)
+        return cls.of_config(res.config)
+
+    @classmethod
+    def of_config(cls, config) -> "Design":
+        """The design of a run of ``config`` (one variant's :class:`~aspjax.sweep.config.SweepConfig`)."""
+        return cls(config.n_networks, len(config.pose_numbers), config.seeds)
 
     def __str__(self) -> str:
         return f"{self.networks} network{'s' if self.networks > 1 else ''} x {self.starts} starts x {self.seeds} seeds"
@@ -289,9 +294,26 @@ def design_coverage(res, rates=(0.01, 1.0)) -> Coverage | None:
     resampling where it replicates over two or more networks (a double bootstrap of its own
     networks and starts), else on :func:`reference_folder`; None where there is no reference to
     measure on. Kept per (reference, design) for the process: a study's variants share it."""
-    rates = tuple(r for r in rates if r in res.config.rates and 0.0 in res.config.rates)
+    rates = _judged_rates(res.config, rates)
     if not rates:
         return None
-    if res.config.network_seeds is None or res.config.n_networks == 1:
+    if _on_reference(res.config):
         return reference_coverage(Design.of(res), rates)
     return _kept(("own", res.config.statistics_key(), len(res.ids)), Design.of(res), rates, lambda: reference_cells(res, (0.0, *rates)))
+
+
+def measure_ahead(config, rates=(0.01, 1.0)) -> None:
+    """What :func:`design_coverage` will read from the reference folder for a run of
+    ``config``, measured now (kept as it keeps it): nothing where it would measure on the
+    run itself or measure nothing. For work done ahead (:func:`aspjax.reports.report.prepare`)."""
+    rates = _judged_rates(config, rates)
+    if rates and _on_reference(config):
+        reference_coverage(Design.of_config(config), rates)
+
+
+def _judged_rates(config, rates) -> tuple:  # the reductions judged: rates of the run, against its rate 0
+    return tuple(r for r in rates if r in config.rates and 0.0 in config.rates)
+
+
+def _on_reference(config) -> bool:  # one network: its coverage is measured on the reference folder
+    return config.network_seeds is None or config.n_networks == 1

@@ -185,6 +185,19 @@ def sweep_files(res, name: str) -> dict[str, Callable[[pathlib.Path], None]]:
     return files
 
 
+def prepare(configs) -> None:
+    """The work a report of a run of the variants ``configs`` does whatever the run's
+    results, done ahead: this module's imports (SciPy's statistics, matplotlib and its
+    fonts) and the measured coverage of the claims' designs on the reference folder
+    (:func:`aspjax.reports.coverage.measure_ahead`; a plain sweep has claims in the paper's
+    setup only, a study's variants each). The CLI runs it in a thread while XLA compiles the
+    run, which leaves a core idle; the report reads what it finds done."""
+    from aspjax.reports import coverage
+
+    for config in configs if len(configs) > 1 else [c for c in configs if is_paper_setup(c)]:
+        coverage.measure_ahead(config)
+
+
 def as_written(res):
     """``res`` with its metrics as trials.csv holds them (integers, or 6 significant
     digits), so that a report computed in the run and one rewritten from trials.csv

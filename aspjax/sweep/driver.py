@@ -50,6 +50,7 @@ def run(
     wave_trials: int = WAVE_TRIALS,
     on_program: Callable[[int, int, list[str]], None] = lambda k, n, names: None,
     planned: Plan | None = None,
+    before_compile: Callable[[], None] | None = None,
 ) -> Results:
     """Run every trial of every variant of ``config`` (a plain sweep: one variant) and
     return them as one :class:`Results`, variant-major.
@@ -60,7 +61,10 @@ def run(
     names)`` is told before program ``k`` of ``n`` starts. ``stop_after_chunks`` stops
     after that many chunks in all (for tests of resuming); the Results then hold the trials
     finished. ``planned``: :func:`aspjax.sweep.plan.planned_programs` of ``config``, when
-    the caller built it already (the CLI, for its memory plan). With the kinematic drive results do not
+    the caller built it already (the CLI, for its memory plan). ``before_compile()`` is called
+    before each chunk program is compiled (or read from the cache), once it is traced: XLA
+    compiles on one core without Python's lock, so a caller's own work (the CLI's report
+    preparation) can run in a thread meanwhile. With the kinematic drive results do not
     depend on the device or process count, the wave size, the chunking or resumes
     (:mod:`aspjax.rollout`); the dynamic drive's last bits depend on the layout
     (docs/reproducibility.md). An argument of the wrong type or range is one ValueError
@@ -80,7 +84,8 @@ def run(
         on_program(k, len(programs), [names[i] for i in program.members])
         group = [configs[i] for i in program.members]
         parts.append(run_program(program, group, program_folder(out_dir, k, len(programs)), on_progress=on_progress,
-                                 stop_after_chunks=budget, devices=devices, on_note=on_note, wave_trials=wave_trials))
+                                 stop_after_chunks=budget, devices=devices, on_note=on_note, wave_trials=wave_trials,
+                                 before_compile=before_compile))
         if budget is not None:
             budget -= parts[-1].timing.chunks_run
     # variant-major order over the programs (a program holds any variants of the run)
@@ -160,14 +165,15 @@ class Waves:
     """The program's trials cut into waves of whole blocks, each wave put on the devices with
     its first carry; every wave's programs compiled once (:class:`aspjax.rollout.CompiledProgram`)."""
 
-    def __init__(self, program: Program, config: SweepConfig, ids: Identities, sharding, per_wave: int, description: dict):
+    def __init__(self, program: Program, config: SweepConfig, ids: Identities, sharding, per_wave: int, description: dict,
+                 before_compile: Callable[[], None] | None = None):
         self.program, self.config, self.ids, self.sharding = program, config, ids, sharding
         self.size = per_wave * config.trials_per_block
         self.count = -(-len(ids) // self.size)
         self.key_data = ids.key_data(config.base_seed)
         self.start_poses = program.trial_starts(config, ids)
         self.compiled = CompiledProgram(program.trial, config.trials_per_block, sharding, description,
-                                        record_every=config.record_every, params=program.params)
+                                        record_every=config.record_every, params=program.params, before_compile=before_compile)
 
     def params(self, lo: int, hi: int) -> TrialParams:
         """The :class:`TrialParams` of the program's trials ``lo:hi``, on the host."""
@@ -224,6 +230,7 @@ def run_program(
     devices: int | None = None,
     on_note: Callable[[str], None] = lambda message: None,
     wave_trials: int = WAVE_TRIALS,
+    before_compile: Callable[[], None] | None = None,
 ) -> ProgramRun:
     """Run the trials of one compiled program (its variants ``configs``, which share their
     poses, rates and seeds), wave by wave, as one batched rollout.
@@ -242,7 +249,7 @@ def run_program(
     next chunk runs: a chunk's traces and checkpoint are the host's work during the next) and an
     existing one of the same fingerprint is resumed (one process: whatever the device count;
     several: with the same layout; an unreadable one is moved aside and ``on_note`` told).
-    ``on_progress`` is called after compiling and after each chunk."""
+    ``on_progress`` is called after compiling and after each chunk; ``before_compile`` as in :func:`run`."""
     t_start = time.perf_counter()
     config = configs[0]
     ids = trial_identities(config, program.members, configs)
@@ -255,7 +262,7 @@ def run_program(
         ckpt = pathlib.Path(out_dir) / checkpoints.checkpoint_name()
     store = TraceStore(None if out_dir is None else pathlib.Path(out_dir) / "traces", n, trace_records(config)) if jax.process_index() == 0 else None
     done_chunks, resume_from, per_wave = _resume(ckpt, fingerprint, sharding, store, wave_trials, n, config, on_note)
-    waves = Waves(program, config, ids, sharding, per_wave, program_description(program, configs))
+    waves = Waves(program, config, ids, sharding, per_wave, program_description(program, configs), before_compile)
     plan = chunk_plan(config)
     steps_of = [r * config.record_every + t for r, t in plan]
     record_at = np.cumsum([0] + [r for r, _ in plan])  # each chunk's first trace record

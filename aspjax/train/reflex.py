@@ -46,8 +46,9 @@ def train_touch_network(config: TrainConfig = TrainConfig()) -> Params:
     """Backprop (Adam, MSE, full batch) on the 32 touch patterns with the 5 touch inputs
     only, then extended with 16 zero-weight distance inputs (w' = 0). Deterministic, and the
     same bits on AVX-512 and AVX2 processors (:func:`aspjax.numerics.jit_small`)."""
-    params = init_params(jax.random.key(config.seed), config.hidden, N_TOUCH)
-    return extend_inputs(jit_small(lambda p: _train(p, config))(params))
+    # each step one small program (eager ops would compile one program apiece: ~1 s of a first run)
+    params = jit_small(lambda key: init_params(key, config.hidden, N_TOUCH))(jax.random.key(config.seed))
+    return jit_small(lambda p: extend_inputs(_train(p, config)))(params)
 
 
 def train_touch_networks(config: TrainConfig, seeds) -> Params:
