@@ -293,3 +293,28 @@ def test_synthetic_coverage_tells_three_starts_from_the_committed_design(pilot_c
 
     three = synthetic_coverage(pilot_cells, Design(1, 3, 4), rate=1.0, experiments=100)
     assert three.method == "synthetic" and not enough_units(three) and three.covered < 0.9, three
+
+
+def test_a_report_prepared_ahead_leaves_the_claims_coverage_measured(monkeypatch, root):
+    """report.prepare (the CLI runs it while XLA compiles) measures the coverage that the
+    paper setup's claims read from the reference folder; the claims then measure nothing
+    and read the same numbers. A setup without claims has nothing measured ahead."""
+    import types
+
+    from aspjax.reports import coverage, report
+    from aspjax.sweep import load_config
+
+    calls = []
+    measure = coverage.measured_coverage
+    # fewer draws (the test is of what is measured when, not of the numbers)
+    monkeypatch.setattr(coverage, "measured_coverage", lambda *a, **k: calls.append(a[1]) or measure(*a, **{**k, "experiments": 20}))
+    monkeypatch.setattr(coverage, "_MEASURED", {})
+    monkeypatch.setattr(coverage, "RESAMPLES", 100)
+    paper = load_config(root / "configs" / "paper.yaml")
+    report.prepare([load_config(root / "configs" / "bell.yaml")])  # not the paper's setup: no claims
+    assert calls == []
+    report.prepare([paper])
+    assert calls and set(calls) == {coverage.Design(1, 3, 30)}
+    ahead = len(calls)
+    found = coverage.design_coverage(types.SimpleNamespace(config=paper))
+    assert len(calls) == ahead and found.design == coverage.Design(1, 3, 30)

@@ -99,7 +99,9 @@ def test_batch_independence_over_30_seconds(smoke):
 @pytest.mark.xdist_group("short")  # tests/shapes.py
 def test_resume_after_stop_equals_uninterrupted(tmp_path, smoke):
     config = from_dict(dict(yaml.safe_load(smoke.read_text()), seeds=1, duration=0.96, chunk_seconds=0.32))  # 3 chunks
-    full = run(config, tmp_path / "full")
+    told = []
+    full = run(config, tmp_path / "full", before_compile=lambda: told.append(1))
+    assert told == [1]  # 3 chunks of one shape: one program, told once before it compiles
     part = run(config, tmp_path / "resumed", stop_after_chunks=1)
     assert part.timing.steps_done < config.total_steps
     resumed = run(config, tmp_path / "resumed")
