@@ -230,8 +230,9 @@ def compile_traced(fn: Callable, args: tuple, static: dict | None = None, *, nam
     then skips compiling too). Without a cache the program is traced and exported all the
     same, not stored: what XLA compiles is the exported program either way, so results do
     not depend on whether a cache is on. ``out_shardings`` and ``compiler_options``: how
-    the exported program is compiled. ``before_compile()`` is called once the program is
-    traced, just before XLA compiles it (or reads it from the cache). Returns ``(call, trace_s, compile_s)``:
+    the exported program is compiled. ``before_compile()`` is called just before XLA
+    compiles a program traced in this call (not one of a stored trace, which the
+    compilation cache almost surely holds too). Returns ``(call, trace_s, compile_s)``:
     ``call(*args)`` runs the compiled program (same pytrees in and out), and the seconds
     spent tracing (about 0 when the stored trace was used) and compiling."""
     import time
@@ -257,7 +258,8 @@ def compile_traced(fn: Callable, args: tuple, static: dict | None = None, *, nam
             pass
         except Exception:  # unreadable (truncated, another format, foreign): never executed, traced again and replaced
             exported = None
-    if exported is None:
+    traced_now = exported is None
+    if traced_now:
         box, raw = {}, getattr(fn, "__wrapped__", fn)
 
         def flat(*xs):
@@ -279,7 +281,7 @@ def compile_traced(fn: Callable, args: tuple, static: dict | None = None, *, nam
     n_out = out_tree.num_leaves
     shardings = out_shardings if out_shardings is None or not isinstance(out_shardings, jax.sharding.Sharding) else [out_shardings] * n_out
     lowered = jax.jit(exported.call, out_shardings=shardings, compiler_options=compiler_options).lower(*leaves)
-    if before_compile is not None:
+    if before_compile is not None and traced_now:
         before_compile()
     t1 = time.perf_counter()
     compiled = lowered.compile()

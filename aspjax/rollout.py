@@ -177,8 +177,8 @@ class CompiledProgram:
     the code (``Trial.description`` and more); None: traced and compiled every time, never
     stored. ``name``: the stored traces' prefix. ``trace_s`` and ``compile_s`` add up the
     seconds spent tracing and compiling. ``before_compile()``: called before each chunk
-    program is compiled, once it is traced (XLA compiles without Python's lock, on one
-    core: a caller's own work can run meanwhile)."""
+    program traced anew (not read from a stored trace) is compiled: XLA compiles for
+    seconds without Python's lock, on one core, and a caller's own work can run meanwhile."""
 
     def __init__(self, trial: Trial, block: int, sharding, description: dict | None, *, name: str = "", record_every: int = 1,
                  params: TrialParams | None = None, sample: Sample = trace_sample, before_compile: Callable[[], None] | None = None):

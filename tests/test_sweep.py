@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 import yaml
 
+from aspjax import compile_cache
 from aspjax.sweep import checkpoints, load_config, run
 from aspjax.reports.claims import VERDICTS, claims
 from aspjax.reports.statistics import REPORTED_VERDICTS
@@ -97,11 +98,14 @@ def test_batch_independence_over_30_seconds(smoke):
 
 
 @pytest.mark.xdist_group("short")  # tests/shapes.py
-def test_resume_after_stop_equals_uninterrupted(tmp_path, smoke):
+def test_resume_after_stop_equals_uninterrupted(tmp_path, smoke, monkeypatch):
     config = from_dict(dict(yaml.safe_load(smoke.read_text()), seeds=1, duration=0.96, chunk_seconds=0.32))  # 3 chunks
+    monkeypatch.setattr(compile_cache, "traced_folder", lambda: tmp_path / "traced")  # no trace stored yet
     told = []
     full = run(config, tmp_path / "full", before_compile=lambda: told.append(1))
-    assert told == [1]  # 3 chunks of one shape: one program, told once before it compiles
+    assert told == [1]  # 3 chunks of one shape: one program traced anew, told once before it compiles
+    run(config, tmp_path / "again", before_compile=lambda: told.append(2))
+    assert told == [1]  # its stored trace read back: the compilation cache has it, nothing to wait for
     part = run(config, tmp_path / "resumed", stop_after_chunks=1)
     assert part.timing.steps_done < config.total_steps
     resumed = run(config, tmp_path / "resumed")

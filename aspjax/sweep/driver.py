@@ -62,9 +62,9 @@ def run(
     after that many chunks in all (for tests of resuming); the Results then hold the trials
     finished. ``planned``: :func:`aspjax.sweep.plan.planned_programs` of ``config``, when
     the caller built it already (the CLI, for its memory plan). ``before_compile()`` is called
-    before each chunk program is compiled (or read from the cache), once it is traced: XLA
-    compiles on one core without Python's lock, so a caller's own work (the CLI's report
-    preparation) can run in a thread meanwhile. With the kinematic drive results do not
+    before each chunk program traced anew (a first run: not read from a stored trace) is
+    compiled: XLA compiles for seconds on one core without Python's lock, so a caller's own
+    work (the CLI's report preparation) can run in a thread meanwhile. With the kinematic drive results do not
     depend on the device or process count, the wave size, the chunking or resumes
     (:mod:`aspjax.rollout`); the dynamic drive's last bits depend on the layout
     (docs/reproducibility.md). An argument of the wrong type or range is one ValueError
