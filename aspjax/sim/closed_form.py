@@ -23,9 +23,10 @@ the solver has a short closed form:
 
 The result is MuJoCo's step to float32 rounding, not bit for bit: the closed forms round
 otherwise than the tree's quaternions and frames (tests/test_closed_form.py bounds the
-difference on states in and out of contact). ``EnvConfig.physics`` chooses it; it applies
-to the kinematic drive only (the dynamic drive's friction cone stays with MJX's step).
-docs/modelling.md ("Physics") gives the choice and its measured agreement.
+difference on states in and out of contact). It is the kinematic drive's step
+(``env.kinematic_physics_step``); the dynamic drive's frictional contacts stay with MJX's
+(``env.physics_step``). docs/modelling.md ("Physics") gives the choice, its measured
+agreement and its cost.
 """
 
 from __future__ import annotations
