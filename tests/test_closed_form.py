@@ -1,6 +1,6 @@
 """The kinematic drive's physics in closed form (aspjax/sim/closed_form.py) against MJX's
 generic step: the next state agrees to float32 rounding in and out of contact, with one
-colliding sphere and with six, and models it does not describe are refused by name."""
+colliding sphere and with six, with every pair kept (4 walls) and the deepest 4 of 240, and models it does not describe are refused by name."""
 
 import jax
 import jax.numpy as jnp
@@ -44,8 +44,10 @@ def _states_near_walls(env, n: int, seed: int = 0):
     return jnp.asarray(np.array(poses), jnp.float32), jnp.asarray(rng.uniform(-10, 10, (n, 2)), jnp.float32)
 
 
-@pytest.mark.parametrize("arena, bumper_colliders", [("bay", False), ("horseshoe", True)])
-def test_the_closed_form_is_mjx_step_to_float32_rounding(arena, bumper_colliders):
+# (arena, bumper colliders, the most simultaneous contacts the sample must reach): the open
+# box's corners are rarely touched by the sampler, its four walls all kept as MJX keeps them
+@pytest.mark.parametrize("arena, bumper_colliders, most", [("bay", False, 2), ("horseshoe", True, 2), ("openbox", False, 1)])
+def test_the_closed_form_is_mjx_step_to_float32_rounding(arena, bumper_colliders, most):
     env = make_env(arena, bumper_colliders=bumper_colliders)
     assert len(closed_form.planar_body(env.mjx_model).spheres) == (6 if bumper_colliders else 1)
     poses, speeds = _states_near_walls(env, STATES)
@@ -60,7 +62,7 @@ def test_the_closed_form_is_mjx_step_to_float32_rounding(arena, bumper_colliders
 
     qpos, qpos_mjx, qvel, qvel_mjx, active, deepest = (np.asarray(x) for x in jax.jit(jax.vmap(both))(poses, speeds))
     # the sample holds every number of simultaneous contacts MJX's solver sees, and free states
-    assert set(np.unique(active)) >= {0, 1, 2}, np.bincount(active)
+    assert set(np.unique(active)) >= set(range(most + 1)), np.bincount(active)
     assert deepest.min() < -0.005  # and states well into the walls
     # float32 rounding of one step: a few ulps of a 1-m position, of a 1-m/s contact velocity
     np.testing.assert_allclose(qpos, qpos_mjx, rtol=0, atol=1e-5)

@@ -37,7 +37,8 @@ import jax
 import jax.numpy as jnp
 import mujoco
 import numpy as np
-from mujoco.mjx._src import constraint, math, solver
+from mujoco.mjx._src import collision_driver, constraint, math, solver
+from mujoco.mjx._src.types import GeomType
 
 from aspjax.sim import lean_stages, small_linalg
 
@@ -50,13 +51,13 @@ class PlanarBody:
     """What the closed form needs of a compiled model, read from it (:func:`planar_body`)."""
 
     mass: float  # kg
-    com_x: float  # m, centre of mass ahead of the axle centre (on the robot's x axis)
+    com_x: float  # m, the centre of mass on the robot's x axis from the axle centre (negative: behind it)
     inertia: float  # kg m^2, about the vertical through the centre of mass
     invweight: float  # MuJoCo's body_invweight0 (translation), the contact rows' weight
     spheres: tuple[int, ...]  # the robot's colliding geoms (spheres), read from the model at each step
     solref: np.ndarray  # (2,) the robot-wall contacts' (equal for every pair here)
     solimp: np.ndarray  # (5,)
-    max_contacts: int  # the deepest pairs kept (the model's max_contact_points)
+    max_contacts: int  # the deepest pairs kept (the model's max_contact_points, at most every pair)
     timestep: float  # s
     n_walls: int  # the world body's capsules, the model's first geoms
 
@@ -66,10 +67,15 @@ def planar_body(mjx_model) -> PlanarBody:
     slides and a hinge, its colliding geoms spheres, the world's capsules first, a limit on
     the contacts); a ValueError names what does not fit."""
     m = mjx_model
-    group = lean_stages.lean_group(m)
+    groups = collision_driver._geom_groups(m)
     n_walls = lean_stages.world_geoms(m)
-    if group is None or n_walls is None:
-        raise ValueError("the closed form needs the world's capsules first, the robot's spheres after, and max_contact_points")
+    (key, pairs), = groups.items() if len(groups) == 1 else ((None, ()),)
+    if key is None or n_walls is None or tuple(int(t) for t in key.types) != (int(GeomType.SPHERE), int(GeomType.CAPSULE)):
+        raise ValueError("the closed form needs the world's capsules first and the robot's spheres after, as the only colliding pairs")
+    if any(pair[2] != -1 for pair in pairs) or collision_driver._numeric(m, "max_geom_pairs") > -1:
+        raise ValueError("the closed form needs every sphere-capsule pair tested (no explicit pairs, no max_geom_pairs)")
+    limit = collision_driver._numeric(m, "max_contact_points")  # MJX keeps the deepest `limit` pairs, or all of them
+    max_contacts = len(pairs) if limit < 0 else min(limit, len(pairs))
     geom_type, bodyid = np.asarray(m.geom_type), np.asarray(m.geom_bodyid)
     contype, conaffinity = np.asarray(m.geom_contype), np.asarray(m.geom_conaffinity)
     if m.nbody != 2 or m.nv != 3 or tuple(np.asarray(m.jnt_type)) != (2, 2, 3):
@@ -96,7 +102,7 @@ def planar_body(mjx_model) -> PlanarBody:
     spheres = tuple(int(i) for i in np.flatnonzero(colliding))
     return PlanarBody(mass=float(np.asarray(m.body_mass)[1]), com_x=float(ipos[0]), inertia=float(inertia[2]),
                       invweight=float(np.asarray(m.body_invweight0)[1, 0]), spheres=spheres, solref=solref[0],
-                      solimp=solimp[0], max_contacts=int(group[2]), timestep=float(m.opt.timestep), n_walls=n_walls)
+                      solimp=solimp[0], max_contacts=max_contacts, timestep=float(m.opt.timestep), n_walls=n_walls)
 
 
 def mass_matrix_and_bias(body: PlanarBody, yaw: jax.Array, yaw_rate: jax.Array):
