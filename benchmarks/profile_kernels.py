@@ -38,7 +38,7 @@ STAGES = (("mujoco/mjx/_src/collision", "mjx collision"), ("mujoco/mjx/_src/cons
           ("mujoco/mjx/_src/solver", "mjx solver"), ("mujoco/mjx/_src/smooth", "mjx smooth dynamics"),
           ("mujoco/mjx/_src/forward", "mjx forward (velocity, actuation, Euler)"), ("mujoco/mjx", "mjx other"),
           ("aspjax/sim/small_linalg", "mjx smooth dynamics"),
-          ("aspjax/sim/lean_stages", "mjx collision"), ("aspjax/sim/geometry", "sensing (sonar rays, bumpers)"),
+          ("aspjax/sim/lean_stages", "mjx collision"), ("aspjax/sim/closed_form", "physics in closed form (kinematic drive)"), ("aspjax/sim/geometry", "sensing (sonar rays, bumpers)"),
           ("aspjax/sim/env", "env step (drive, noise)"), ("aspjax/sim/drive", "env step (drive, noise)"),
           ("aspjax/train/network", "network"), ("aspjax/plasticity", "rule (Eq. 8, Eq. 9)"), ("aspjax/metrics", "metrics"),
           ("aspjax/stimulus", "sensing (sonar rays, bumpers)"), ("aspjax/trial", "trial step (glue)"),

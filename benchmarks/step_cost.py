@@ -4,8 +4,8 @@
 
 Compiles one block-step of the paper sweep (``vmap`` of ``aspjax.trial.measured_step`` over
 ``--block`` trials, as the chunk program runs it, with the engine's compiler options and
-its unrolled small Cholesky), and the physics alone (``Env.step``) and ``mjx.step`` alone
-the same way, and prints XLA's own cost analysis of each optimized program per env-step:
+its unrolled small Cholesky), and the physics alone (``Env.step``), the kinematic drive's
+closed form alone (aspjax/sim/closed_form.py) and ``mjx.step`` alone the same way, and prints XLA's own cost analysis of each optimized program per env-step:
 floating-point operations, transcendental functions and bytes read and written; and the
 sensors alone (``Env.sense``). Beside the
 measured cost of a step (core-microseconds, benchmarks/profile_step.py and the sweep's
@@ -46,6 +46,7 @@ def main() -> None:
     from mujoco import mjx
 
     from aspjax import numerics
+    from aspjax.sim import closed_form
     from aspjax.processor import model_number, processor
     from aspjax.sweep import build, load_config
     from aspjax.sweep.identity import trial_identities
@@ -65,7 +66,8 @@ def main() -> None:
     state = carry[0]
     programs = {
         "whole measured step (trial.step + metrics)": (lambda c: jax.vmap(lambda c, r, k: measured_step(trial, c, r, k)[0])(c, rates, keys), carry),
-        "Env.step (drive, slip noise, mjx.step)": (lambda s: jax.vmap(lambda s, k: env.step(s, jnp.full(2, 3.0), k))(s, keys), state.sim),
+        "Env.step (drive, slip noise, physics)": (lambda s: jax.vmap(lambda s, k: env.step(s, jnp.full(2, 3.0), k))(s, keys), state.sim),
+        "the kinematic step's closed form alone": (lambda d: jax.vmap(lambda d: closed_form.physics_step(env.mjx_model, d))(d), state.sim.data),
         "mjx.step alone": (lambda d: jax.vmap(lambda d: mjx.step(env.mjx_model, d))(d), state.sim.data),
         "Env.sense (16 sonar rays, 5 bumpers, noise)": (lambda s: jax.vmap(env.sense)(s, keys), state.sim),
     }

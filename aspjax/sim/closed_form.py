@@ -23,10 +23,11 @@ the solver has a short closed form:
 
 The result is MuJoCo's step to float32 rounding, not bit for bit: the closed forms round
 otherwise than the tree's quaternions and frames (tests/test_closed_form.py bounds the
-difference on states in and out of contact). It is the kinematic drive's step
-(``env.kinematic_physics_step``); the dynamic drive's frictional contacts stay with MJX's
-(``env.physics_step``). docs/modelling.md ("Physics") gives the choice, its measured
-agreement and its cost.
+difference on states in and out of contact). It is not yet the engine's step: in a whole
+trial program it rounds differently when a variant runs alone (its world as constants) and
+beside another (padded, as data), which ``mjx.step`` does not (docs/modelling.md,
+"Physics": what is measured and what is open). The dynamic drive's frictional contacts
+would stay with MJX's step in any case.
 """
 
 from __future__ import annotations
