@@ -71,6 +71,31 @@ def test_the_closed_form_is_mjx_step_to_float32_rounding(arena, bumper_colliders
     assert np.median(np.abs(qvel - qvel_mjx).max(1)[moving]) < 1e-6  # most states agree to the last bits
 
 
+def test_the_step_is_the_same_bits_whatever_shares_its_batch():
+    """A sweep holds a program's walls as constants where every trial has the same, as
+    per-trial data where they differ, padded to the program's most walls: the step must
+    round alike in all three (a division by a wall's value shared by the batch is what XLA
+    compiles otherwise: closed_form.deepest_contacts multiplies by the reciprocal)."""
+    from aspjax import numerics
+
+    plain, padded = make_env("corridor"), make_env("corridor", n_walls=41)
+    poses, speeds = _states_near_walls(plain, 1000, seed=2)
+
+    def step(env, fields):
+        def one(pose, wheel_speeds, fields):
+            data = env.reset(pose).data
+            model = env.mjx_model if fields is None else env.mjx_model.replace(**fields)
+            return closed_form.physics_step(model, data.replace(qvel=env.body_velocity(data.qpos, wheel_speeds))).qpos
+        return np.asarray(numerics.jit(jax.vmap(one, (0, 0, None if fields is None else 0)))(poses, speeds, fields))
+
+    def per_trial(env):
+        return {name: jnp.broadcast_to(jnp.asarray(value), (len(poses),) + np.shape(value)) for name, value in env.world.model_fields.items()}
+
+    constants = step(plain, None)
+    for name, got in (("per-trial walls", step(plain, per_trial(plain))), ("padded per-trial walls", step(padded, per_trial(padded)))):
+        assert got.tobytes() == constants.tobytes(), f"{name}: {int((got != constants).any(1).sum())} of {len(poses)} states differ"
+
+
 def test_contact_rows_reproduce_mjx_where_mjx_resolves_them():
     """Deepest pairs and their distances: the same pairs, the same distances to rounding."""
     env = make_env("corridor")

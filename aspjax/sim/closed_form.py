@@ -23,11 +23,11 @@ the solver has a short closed form:
 
 The result is MuJoCo's step to float32 rounding, not bit for bit: the closed forms round
 otherwise than the tree's quaternions and frames (tests/test_closed_form.py bounds the
-difference on states in and out of contact). It is not yet the engine's step: in a whole
-trial program it rounds differently when a variant runs alone (its world as constants) and
-beside another (padded, as data), which ``mjx.step`` does not (docs/modelling.md,
-"Physics": what is measured and what is open). The dynamic drive's frictional contacts
-would stay with MJX's step in any case.
+difference on states in and out of contact), and the same bits whatever shares its batch:
+walls shared by the batch (a program's constants) or per trial, padded or not. It is not
+yet the engine's step: making it so moves every kinematic trial's bits and comes with one
+regeneration of every committed folder (docs/speed.md, "The kinematic drive's step in
+closed form"). The dynamic drive's frictional contacts stay with MJX's step.
 """
 
 from __future__ import annotations
@@ -41,6 +41,7 @@ import numpy as np
 from mujoco.mjx._src import collision_driver, constraint, math, solver
 from mujoco.mjx._src.types import GeomType
 
+from aspjax import numerics
 from aspjax.sim import lean_stages, small_linalg
 
 #: MuJoCo's ``math.closest_segment_point`` guards a zero-length segment with this.
@@ -143,8 +144,11 @@ def deepest_contacts(body: PlanarBody, model, qpos: jax.Array, walls: jax.Array,
     centre = jnp.stack([qpos[0] + cos * local[:, 0] - sin * local[:, 1], qpos[1] + sin * local[:, 0] + cos * local[:, 1]], -1)
     start, segment = walls[:, :2], walls[:, 2:] - walls[:, :2]  # (W, 2)
     rel = centre[:, None, :] - start  # (k, W, 2)
-    along = (rel[..., 0] * segment[:, 0] + rel[..., 1] * segment[:, 1]) / (
-        segment[:, 0] * segment[:, 0] + segment[:, 1] * segment[:, 1] + _SEGMENT_EPSILON)
+    # times the reciprocal, not divided: XLA divides by a wall's value shared by the batch (a
+    # program's constant walls) as this multiplication, and by per-trial walls exactly, so a
+    # plain division rounds a trial by the program it is in (tests/test_closed_form.py)
+    inverse_length_sq = 1.0 / (segment[:, 0] * segment[:, 0] + segment[:, 1] * segment[:, 1] + _SEGMENT_EPSILON)
+    along = (rel[..., 0] * segment[:, 0] + rel[..., 1] * segment[:, 1]) * inverse_length_sq
     closest = start + jnp.clip(along, 0.0, 1.0)[..., None] * segment
     gap = closest - centre[:, None, :]
     norm = jnp.sqrt(gap[..., 0] * gap[..., 0] + gap[..., 1] * gap[..., 1])
@@ -177,7 +181,7 @@ def step(body: PlanarBody, model, data):
     # MJX's make_constraint, row by row: impedance, stiffness and damping from solref/solimp
     k, b, imp = jax.vmap(lambda pos: constraint._kbi(model, jnp.asarray(body.solref, dtype), jnp.asarray(body.solimp, dtype), pos))(dist)
     r = jnp.maximum(body.invweight * (1 - imp) / imp, mujoco.mjMINVAL)
-    aref = -b * (jac @ qvel) - k * imp * pos_aref
+    aref = -b * numerics.matvec(jac, qvel) - k * imp * pos_aref  # a fixed order, whatever the batch (numerics.py)
 
     solved = data.tree_replace({"qfrc_smooth": qfrc_smooth, "qacc_smooth": qacc_smooth, "_impl.M": mass, "_impl.efc_J": jac,
                                 "_impl.efc_D": 1 / r, "_impl.efc_aref": aref})
