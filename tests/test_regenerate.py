@@ -52,7 +52,8 @@ def test_apply_then_check_then_a_moved_row_and_verdict(repo, tmp_path):
     line = next(line for line in lines if line.startswith("[1/1] short:") and "moved" in line)
     assert "trials.csv: 1 of 15 rows differ" in line and "verdicts: 1 of" in line
     change = folder_changes("short", committed, ws / "sweeps" / "short")
-    assert change.moved == ((("summary.md", "AR 1: about 96% fewer collisions than AR 0"), new, old),)
+    withheld = old.split(" (coverage")[0]  # a withheld verdict's quoted coverage is not part of it
+    assert change.moved == ((("summary.md", "AR 1: about 96% fewer collisions than AR 0"), new, withheld),)
     assert set(change.differing_files) == {"trials.csv", "summary.md"}
 
 
@@ -90,3 +91,22 @@ def test_the_manifest_makes_every_committed_folder_in_an_order_that_reads_only_e
     entry = entries[names.index("paradigms")]
     assert paradigms["robot"] == "sweeps/paradigms_robot" and "paradigms_robot" in entry.reads
     assert names.index("rules_calibration") < names.index("rules")
+
+
+def test_a_withheld_verdicts_coverage_is_not_a_moved_verdict(tmp_path):
+    """A verdict withheld for its design quotes its measured coverage; a point of coverage
+    changes the file, not the verdict (a change of the verdict word still counts)."""
+    from aspjax.commands.changes import SUMMARY_CLAIMS
+
+    def folder(name, verdict):
+        path = tmp_path / name
+        path.mkdir()
+        (path / "summary.md").write_text(f"# x\n\n{SUMMARY_CLAIMS}\n\n| claim | we found | verdict | note |\n|---|---|---|---|\n"
+                                         f"| AR 1: fewer collisions | 97% | **{verdict}** | - |\n")
+        return path
+
+    old = folder("old", "too few units (coverage 95 %)")
+    coverage = folder_changes("f", old, folder("coverage", "too few units (coverage 96 %)"))
+    assert coverage.differing_files == ("summary.md",) and coverage.moved == () and coverage.n_verdicts == 1
+    word = folder_changes("f", old, folder("word", "agrees"))
+    assert word.moved == ((("summary.md", "AR 1: fewer collisions"), "too few units", "agrees"),)

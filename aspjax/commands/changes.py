@@ -59,8 +59,14 @@ def rows_that_differ(old: pathlib.Path, new: pathlib.Path, keys: tuple[str, ...]
     return sum(index.get(tuple(r.get(k) for k in key)) != strip(r) for r in b), len(b)
 
 
+#: A verdict withheld for its design quotes the measured coverage ("too few units (coverage
+#: 95 %)"); the coverage has its own line, and a point of it is not a verdict that moved.
+_COVERAGE_NOTE = re.compile(r"\s*\(coverage [\d.]+ %\)")
+
+
 def _summary_verdicts(path: pathlib.Path) -> dict[tuple, str]:
-    """A plain sweep's claims table in summary.md: the paper's words -> the verdict."""
+    """A plain sweep's claims table in summary.md: the paper's words -> the verdict (without
+    the measured coverage a withheld verdict quotes)."""
     lines = path.read_text().splitlines()
     if SUMMARY_CLAIMS not in lines:
         return {}
@@ -76,7 +82,7 @@ def _summary_verdicts(path: pathlib.Path) -> dict[tuple, str]:
         if header is None:
             header = cells
         elif not set(line) <= set("|- "):
-            out[(cells[0],)] = cells[header.index("verdict")].strip("*")
+            out[(cells[0],)] = _COVERAGE_NOTE.sub("", cells[header.index("verdict")].strip("*"))
     return out
 
 
