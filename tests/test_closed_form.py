@@ -7,7 +7,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from aspjax.sim import closed_form, make_env, robot
+from aspjax.sim import closed_form, geometry, make_env, robot
 from aspjax.sim import env as env_module
 from aspjax.sim.arenas import WALL_RADIUS
 
@@ -16,12 +16,6 @@ from aspjax.sim.arenas import WALL_RADIUS
 #: line, where the contact normal is ill-defined in any implementation.
 OVERLAP, CLEARANCE = 0.01, 0.03
 STATES = 600
-
-
-def _segment_distances(point, walls):
-    start, along = walls[:, :2], walls[:, 2:] - walls[:, :2]
-    t = np.clip(((point - start) * along).sum(1) / (along * along).sum(1), 0.0, 1.0)
-    return np.linalg.norm(point - (start + t[:, None] * along), axis=1)
 
 
 def _states_near_walls(env, n: int, seed: int = 0):
@@ -37,7 +31,7 @@ def _states_near_walls(env, n: int, seed: int = 0):
         along = w[2:] - w[:2]
         normal = np.array([-along[1], along[0]]) / np.linalg.norm(along)
         centre = w[:2] + rng.uniform(0, 1) * along + rng.choice([-1.0, 1.0]) * (reach + rng.uniform(-OVERLAP, CLEARANCE)) * normal
-        if (_segment_distances(centre, walls) - reach).min() < -OVERLAP:
+        if (geometry.point_segment_distance(centre[None], walls, xp=np)[0] - reach).min() < -OVERLAP:
             continue
         yaw = rng.uniform(-np.pi, np.pi)
         poses.append([*(centre - robot.BODY_OFFSET_X * np.array([np.cos(yaw), np.sin(yaw)])), yaw])  # the axle, ahead of the body's centre

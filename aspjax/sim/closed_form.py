@@ -38,8 +38,7 @@ import jax
 import jax.numpy as jnp
 import mujoco
 import numpy as np
-from mujoco.mjx._src import collision_driver, constraint, math, solver
-from mujoco.mjx._src.types import GeomType
+from mujoco.mjx._src import constraint, math, solver
 
 from aspjax import numerics
 from aspjax.sim import lean_stages, small_linalg
@@ -69,26 +68,16 @@ def planar_body(mjx_model) -> PlanarBody:
     slides and a hinge, its colliding geoms spheres, the world's capsules first, a limit on
     the contacts); a ValueError names what does not fit."""
     m = mjx_model
-    groups = collision_driver._geom_groups(m)
-    n_walls = lean_stages.world_geoms(m)
-    (key, pairs), = groups.items() if len(groups) == 1 else ((None, ()),)
-    if key is None or n_walls is None or tuple(int(t) for t in key.types) != (int(GeomType.SPHERE), int(GeomType.CAPSULE)):
-        raise ValueError("the closed form needs the world's capsules first and the robot's spheres after, as the only colliding pairs")
-    if any(pair[2] != -1 for pair in pairs) or collision_driver._numeric(m, "max_geom_pairs") > -1:
-        raise ValueError("the closed form needs every sphere-capsule pair tested (no explicit pairs, no max_geom_pairs)")
-    limit = collision_driver._numeric(m, "max_contact_points")  # MJX keeps the deepest `limit` pairs, or all of them
-    max_contacts = len(pairs) if limit < 0 else min(limit, len(pairs))
-    geom_type, bodyid = np.asarray(m.geom_type), np.asarray(m.geom_bodyid)
-    contype, conaffinity = np.asarray(m.geom_contype), np.asarray(m.geom_conaffinity)
-    if m.nbody != 2 or m.nv != 3 or tuple(np.asarray(m.jnt_type)) != (2, 2, 3):
-        raise ValueError("the closed form needs one body on slide x, slide y and hinge yaw")
-    robot = bodyid == 1
-    walls = bodyid == 0
-    colliding = robot & (conaffinity > 0)
-    if (geom_type[colliding] != int(mujoco.mjtGeom.mjGEOM_SPHERE)).any() or (geom_type[walls] != int(mujoco.mjtGeom.mjGEOM_CAPSULE)).any():
-        raise ValueError("the closed form needs spheres on the robot and capsules for the walls")
-    if (contype[robot] != 0).any() or (conaffinity[walls] != 0).any():
-        raise ValueError("the closed form needs the robot's geoms to touch the walls only")
+    group, n_walls = lean_stages.sphere_capsule_group(m), lean_stages.world_geoms(m)
+    if group is None or n_walls is None:
+        raise ValueError("the closed form needs the world's capsules first and the robot's spheres after, every pair tested, as the only colliding pairs")
+    _, pairs, limit = group
+    spheres = tuple(int(i) for i in np.unique(pairs[:, 0]))  # MJX orders a pair sphere first
+    if set(pairs[:, 1].tolist()) != set(range(n_walls)) or len(pairs) != len(spheres) * n_walls:
+        raise ValueError("the closed form needs every colliding sphere against every wall")
+    max_contacts = len(pairs) if limit < 0 else min(limit, len(pairs))  # MJX keeps the deepest `limit` pairs, or all of them
+    if m.nbody != 2 or m.nv != 3 or tuple(np.asarray(m.jnt_type)) != (2, 2, 3) or (np.asarray(m.geom_bodyid)[list(spheres)] != 1).any():
+        raise ValueError("the closed form needs one body on slide x, slide y and hinge yaw, its spheres on it")
     solref, solimp = np.asarray(m.geom_solref), np.asarray(m.geom_solimp)
     if not (np.all(solref == solref[0]) and np.all(solimp == solimp[0])):
         raise ValueError("the closed form needs one solref and solimp for every geom")
@@ -101,7 +90,6 @@ def planar_body(mjx_model) -> PlanarBody:
     ipos, inertia = np.asarray(m.body_ipos)[1], np.asarray(m.body_inertia)[1]
     if ipos[1] != 0.0 or not np.allclose(np.asarray(m.body_iquat)[1], [1, 0, 0, 0]):
         raise ValueError("the closed form needs the centre of mass on the robot's x axis, principal axes aligned")
-    spheres = tuple(int(i) for i in np.flatnonzero(colliding))
     return PlanarBody(mass=float(np.asarray(m.body_mass)[1]), com_x=float(ipos[0]), inertia=float(inertia[2]),
                       invweight=float(np.asarray(m.body_invweight0)[1, 0]), spheres=spheres, solref=solref[0],
                       solimp=solimp[0], max_contacts=max_contacts, timestep=float(m.opt.timestep), n_walls=n_walls)

@@ -71,19 +71,29 @@ def kinematics(m, d):
     return d.replace(geom_xpos=jnp.concatenate([world_pos, pos]), geom_xmat=jnp.concatenate([world_mat, mat]))
 
 
-def lean_group(m):
-    """The one sphere-capsule group of ``m`` (its FunctionKey, geom pairs and contact
-    limit) when the lean stage applies to it, else None."""
+def sphere_capsule_group(m):
+    """``(FunctionKey, geom pairs (n, 3), contact limit)`` of ``m`` when its only colliding
+    pairs are spheres against capsules, every one tested (no explicit pairs, no
+    ``max_geom_pairs``), else None. The limit is -1 when the model sets none."""
     groups = collision_driver._geom_groups(m)
     if len(groups) != 1:
         return None
     (key, pairs), = groups.items()
     pairs = np.array(pairs)
-    limit = collision_driver._numeric(m, "max_contact_points")
     if (tuple(int(t) for t in key.types) != (int(GeomType.SPHERE), int(GeomType.CAPSULE)) or (pairs[:, 2] != -1).any()
-            or collision_driver._numeric(m, "max_geom_pairs") > -1 or not -1 < limit < len(pairs)):
+            or collision_driver._numeric(m, "max_geom_pairs") > -1):
         return None
-    return key, pairs, limit
+    return key, pairs, collision_driver._numeric(m, "max_contact_points")
+
+
+def lean_group(m):
+    """The one sphere-capsule group of ``m`` (its FunctionKey, geom pairs and contact
+    limit) when the lean stage applies to it (:func:`sphere_capsule_group`, with fewer
+    contacts kept than pairs), else None."""
+    group = sphere_capsule_group(m)
+    if group is None or not -1 < group[2] < len(group[1]):
+        return None
+    return group
 
 
 def collision(m, d):
@@ -129,4 +139,4 @@ def lean_stages():
             smooth.kinematics, collision_driver.collision = _MJX_KINEMATICS, _MJX_COLLISION
 
 
-__all__ = ["collision", "kinematics", "lean_group", "lean_stages", "world_geom_frames", "world_geoms"]
+__all__ = ["collision", "kinematics", "lean_group", "lean_stages", "sphere_capsule_group", "world_geom_frames", "world_geoms"]
