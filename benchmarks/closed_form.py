@@ -12,7 +12,8 @@ alternately, in fresh processes: the physics alone, and the whole paper sweep.
   same), warm (a first unmeasured round fills the caches). Prints the medians of the done
   lines' seconds and, for the closed form's folder against the committed ``sweeps/`` copy,
   the rows and verdicts that moved (``aspjax.commands.changes``): what making it the
-  engine's step would move (not yet done: docs/modelling.md, "Physics").
+  engine's step would move (not yet done: docs/speed.md, "The kinematic drive's step in
+  closed form").
 
 The closed form agrees with ``mjx.step`` to float32 rounding per step (tests/test_closed_form.py);
 over a 9,375-step trial those last bits grow, as any change of rounding does, so its trials
