@@ -6,14 +6,13 @@ alternately, in fresh processes: the physics alone, and the whole paper sweep.
 - **step** (always): 450 robots x 200 physics steps, a scan over a vmap over blocks of 45 as
   the engine runs them, each engine in a process of its own per round: XLA's compile time
   and the best of 3 runs, in core-us per env-step (2 cores here).
-- **sweep** (``--sweep``): the ``aspjax-sweep`` command with ``env.physics_step`` as it is, and
-  with the closed form swapped in (``mock.patch``: the engine's code is otherwise the same),
+- **sweep** (``--sweep``): the ``aspjax-sweep`` command as it is (the closed form), and with
+  ``env.physics_step`` (``mjx.step``) swapped in for the kinematic drive's step
+  (``mock.patch``: the engine's code is otherwise the same),
   each with its own compilation cache (their stored traces share a key: the source is the
   same), warm (a first unmeasured round fills the caches). Prints the medians of the done
-  lines' seconds and, for the closed form's folder against the committed ``sweeps/`` copy,
-  the rows and verdicts that moved (``aspjax.commands.changes``): what making it the
-  engine's step would move (not yet done: docs/speed.md, "The kinematic drive's step in
-  closed form").
+  lines' seconds and, for each engine's folder against the committed ``sweeps/`` copy, the
+  rows and verdicts that differ (``aspjax.commands.changes``).
 
 The closed form agrees with ``mjx.step`` to float32 rounding per step (tests/test_closed_form.py);
 over a 9,375-step trial those last bits grow, as any change of rounding does, so its trials
@@ -66,8 +65,8 @@ SWEEP_RUNNER = r"""
 import sys
 from unittest import mock
 from aspjax.sim import closed_form, env as env_module
-if sys.argv.pop(1) == "closed_form":
-    mock.patch.object(env_module, "physics_step", closed_form.physics_step).start()
+if sys.argv.pop(1) == "mjx":  # the kinematic drive's step as mjx.step (lean stages, unrolled Cholesky)
+    mock.patch.object(env_module, "kinematic_physics_step", env_module.physics_step).start()
 from aspjax.commands.sweep import main
 sys.exit(main(sys.argv[1:]))
 """

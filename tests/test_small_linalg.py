@@ -74,7 +74,8 @@ def test_env_step_has_no_lapack_call_and_follows_plain_mjx_step(drive):
     speeds = np.repeat(np.asarray([[4.0, 4.0], [5.0, 3.0], [3.0, 6.0]])[:, None], 300, axis=1)
     inputs = rollout_inputs(env, env.start_poses, speeds)
     assert lapack_calls(rollout(drive, False), *inputs) == 0
-    with mock.patch.object(env_module, "physics_step", mjx.step):  # Env.step with LAPACK's factorisations
+    # Env.step with plain mjx.step, LAPACK's factorisations and all (the kinematic drive's closed form too)
+    with mock.patch.object(env_module, "physics_step", mjx.step), mock.patch.object(env_module, "kinematic_physics_step", mjx.step):
         reference = make_rollout(drive)
         assert lapack_calls(reference, *inputs) >= 6  # 2 factorisations and 4 solves per step at least
         want = drive_robots(env, env.start_poses, speeds, program=reference)[0]  # traced inside the patch too

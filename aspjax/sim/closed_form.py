@@ -24,10 +24,10 @@ the solver has a short closed form:
 The result is MuJoCo's step to float32 rounding, not bit for bit: the closed forms round
 otherwise than the tree's quaternions and frames (tests/test_closed_form.py bounds the
 difference on states in and out of contact), and the same bits whatever shares its batch:
-walls shared by the batch (a program's constants) or per trial, padded or not. It is not
-yet the engine's step: making it so moves every kinematic trial's bits and comes with one
-regeneration of every committed folder (docs/speed.md, "The kinematic drive's step in
-closed form"). The dynamic drive's frictional contacts stay with MJX's step.
+walls shared by the batch (a program's constants) or per trial, padded or not. It is the
+kinematic drive's step (``env.kinematic_physics_step``); the dynamic drive's frictional
+contacts stay with MJX's (``env.physics_step``). docs/modelling.md ("Physics") gives the
+choice and its measured agreement; docs/speed.md its cost.
 """
 
 from __future__ import annotations

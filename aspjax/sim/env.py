@@ -24,7 +24,7 @@ with contextlib.redirect_stdout(io.StringIO()):
     from mujoco import mjx
 
 from aspjax.decoding import InvalidValue, data_field, decode, require, structure_field, to_plain
-from aspjax.sim import drive, geometry, lean_stages, robot, small_linalg
+from aspjax.sim import closed_form, drive, geometry, lean_stages, robot, small_linalg
 from aspjax.sim.arenas import ARENAS, WALL_RADIUS, Arena, get_arena, padded_walls, padded_zones
 from aspjax.sim.model import build_model
 
@@ -112,6 +112,12 @@ def physics_step(model: Any, data: mjx.Data) -> mjx.Data:
     without the work on dropped pairs (lean_stages.py); the same bits as ``mjx.step``."""
     with small_linalg.unrolled_cholesky(), lean_stages.lean_stages():
         return mjx.step(model, data)
+
+
+#: The kinematic drive's physics step: MuJoCo's contact model for this robot in closed form
+#: (closed_form.py), ``mjx.step`` to float32 rounding and a third of its cost; the dynamic
+#: drive's frictional contacts take :func:`physics_step`.
+kinematic_physics_step = closed_form.physics_step
 
 
 def sonar_response(distance: jax.Array, noise_fraction: float = 0.0, key: jax.Array | None = None,
@@ -203,7 +209,8 @@ class Env:
         """One control step: clip to +-max speed, slip noise from ``key``, then physics.
 
         Kinematic drive: each physics step the wheels set the body velocity and the walls'
-        contact constraints remove what would go into them. Dynamic drive: each physics step
+        contact constraints remove what would go into them (:data:`kinematic_physics_step`,
+        MuJoCo's contact model in closed form). Dynamic drive: each physics step
         the wheels' ground friction is applied as a force (drive.traction_force) and MuJoCo
         integrates the body, walls pushing back with friction (docs/modelling.md).
         ``key=None`` turns slip noise off; ``slip`` gives it drawn ahead
@@ -224,9 +231,9 @@ class Env:
         for _ in range(cfg.substeps):
             if cfg.drive == "dynamic":
                 data = data.replace(qfrc_applied=drive.traction_force(data.qpos, data.qvel, speeds, dt, xp=jnp))
+                data = physics_step(model, data)
             else:
-                data = data.replace(qvel=self.body_velocity(data.qpos, speeds))
-            data = physics_step(model, data)
+                data = kinematic_physics_step(model, data.replace(qvel=self.body_velocity(data.qpos, speeds)))
         return State(data=data)
 
     # -- sensors ----------------------------------------------------------------------
@@ -287,4 +294,4 @@ def make_env(world: EnvConfig | str = "corridor", *, n_walls: int | None = None,
                wall_fields=wall_fields)
 
 
-__all__ = ["Env", "EnvConfig", "State", "World", "make_env", "physics_step", "sonar_distances", "sonar_response"]
+__all__ = ["Env", "EnvConfig", "State", "World", "kinematic_physics_step", "make_env", "physics_step", "sonar_distances", "sonar_response"]
