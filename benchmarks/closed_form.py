@@ -64,7 +64,7 @@ print(f"RESULT {compile_s:.3f} {min(times) * 2 / (n * steps) * 1e6:.3f}")
 SWEEP_RUNNER = r"""
 import sys
 from unittest import mock
-from aspjax.sim import closed_form, env as env_module
+from aspjax.sim import env as env_module
 if sys.argv.pop(1) == "mjx":  # the kinematic drive's step as mjx.step (lean stages, unrolled Cholesky)
     mock.patch.object(env_module, "kinematic_physics_step", env_module.physics_step).start()
 from aspjax.commands.sweep import main

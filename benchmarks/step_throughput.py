@@ -66,10 +66,9 @@ def mjx_path(env, poses, steps, devices=1, lapack=False):
         poses, keys = jax.device_put(poses, shard), jax.device_put(keys, shard)
     t0 = time.perf_counter()
     # lapack: Env.step as it was before small_linalg.py, calling plain mjx.step
-    plain = (mock.patch.object(env_module, "physics_step", env_module.mjx.step), mock.patch.object(env_module, "kinematic_physics_step", env_module.mjx.step))
     with contextlib.ExitStack() as stack:
-        for patch in plain if lapack else ():
-            stack.enter_context(patch)
+        for name in ("physics_step", "kinematic_physics_step") if lapack else ():
+            stack.enter_context(mock.patch.object(env_module, name, env_module.mjx.step))
         compiled = numerics.jit(rollout).lower(poses, keys).compile()  # as the engine compiles
     compile_s = time.perf_counter() - t0
 

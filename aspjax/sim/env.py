@@ -115,7 +115,7 @@ def physics_step(model: Any, data: mjx.Data) -> mjx.Data:
 
 
 #: The kinematic drive's physics step: MuJoCo's contact model for this robot in closed form
-#: (closed_form.py), ``mjx.step`` to float32 rounding and a third of its cost; the dynamic
+#: (closed_form.py), ``mjx.step`` to float32 rounding at about a quarter of its cost; the dynamic
 #: drive's frictional contacts take :func:`physics_step`.
 kinematic_physics_step = closed_form.physics_step
 
