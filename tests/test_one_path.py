@@ -298,7 +298,7 @@ def test_compare_reads_the_old_formats_and_names_what_differs(tmp_path, capsys):
 def test_the_readmes_first_screen_says_what_how_and_the_result():
     """What aspjax is, the two set-up commands and the result, in the README's first 60 lines."""
     first = "\n".join((ROOT / "README.md").read_text().splitlines()[:60])
-    assert "pip install --no-compile -e . && .venv/bin/aspjax-sweep configs/paper.yaml" in first
+    assert "pip install -e . && .venv/bin/aspjax-sweep configs/paper.yaml" in first
     ci = (ROOT / ".ci" / "run").read_text().strip().splitlines()[-1]
     assert ci.replace("pip install -q ", "pip install ") in first  # CI runs the README's test command (quietly)
     assert "## Result" in first and "![" in first and "| the paper's claim |" in first
