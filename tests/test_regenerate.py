@@ -110,3 +110,23 @@ def test_a_withheld_verdicts_coverage_is_not_a_moved_verdict(tmp_path):
     assert coverage.differing_files == ("summary.md",) and coverage.moved == () and coverage.n_verdicts == 1
     word = folder_changes("f", old, folder("word", "agrees"))
     assert word.moved == ((("summary.md", "AR 1: fewer collisions"), "too few units", "agrees"),)
+
+
+def test_a_family_of_contrasts_counts_each_metric_verdict_and_each_joint_reading(tmp_path):
+    """contrasts*.csv (aspjax.commands.contrast): a verdict per contrast and metric, and the
+    contrast's joint reading once; a moved interval end that keeps its verdict moves none."""
+    def folder(name, rows):
+        path = tmp_path / name
+        path.mkdir()
+        lines = ["contrast,reads,metric,point,low,high,bound,verdict,joint"] + [",".join(r) for r in rows]
+        (path / "contrasts_x.csv").write_text("\n".join(lines) + "\n")
+        return path
+
+    rows = [["b against a", "", "contact_time_s", "-80", "-97", "10", "20", "not distinguishable", "trade"],
+            ["b against a", "", "explored_area_m2", "-50", "-60", "-40", "20", "worse", "trade"]]
+    old = folder("old", rows)
+    interval = folder_changes("f", old, folder("interval", [rows[0][:4] + ["-98"] + rows[0][5:], rows[1]]))
+    assert interval.differing_files == ("contrasts_x.csv",) and interval.moved == () and interval.n_verdicts == 3
+    moved = folder_changes("f", old, folder("moved", [rows[0][:7] + ["better", "avoids better"], rows[1][:8] + ["avoids better"]]))
+    assert moved.moved == ((("contrasts_x.csv", "b against a", "", "contact and exploration"), "trade", "avoids better"),
+                           (("contrasts_x.csv", "b against a", "", "contact_time_s"), "not distinguishable", "better"))

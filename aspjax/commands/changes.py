@@ -26,6 +26,11 @@ VERDICT_COLUMNS = {"claims.csv": (("variant", "claim"), "verdict"), "effects.csv
                    "robot.csv": (("rule", "paradigm"), "verdict"), "sensitivity.csv": (("changes", "rule", "rate", "paradigm"), "verdict"),
                    "calibration.csv": (("rule", "rate"), "chosen"), "baseline.csv": (("variant",), "chosen")}
 
+#: A family of contrasts (aspjax.commands.contrast, e.g. sweeps/rules/contrasts.csv): each
+#: (contrast, reading, metric)'s verdict and each contrast's joint reading of contact and exploration.
+CONTRAST_TABLES = "contrasts*.csv"
+JOINT = "contact and exploration"
+
 #: The claims table of a plain sweep's summary.md (a study has claims.csv).
 SUMMARY_CLAIMS = "## The paper's claims, point by point"
 FALSE_ALARMS = re.compile(r"All claims: (\d+) of (\d+)")
@@ -96,6 +101,10 @@ def verdicts(folder: pathlib.Path) -> dict[tuple, str]:
             for row in read_rows(path):
                 if column in row:
                     out[(rel, *(row.get(k, "") for k in keys))] = row[column]
+        elif fnmatch.fnmatch(name, CONTRAST_TABLES):
+            for row in read_rows(path):
+                out[(rel, row["contrast"], row.get("reads", ""), row["metric"])] = row["verdict"]
+                out[(rel, row["contrast"], row.get("reads", ""), JOINT)] = row["joint"]
         elif name == "summary.md":
             out.update({(rel, *k): v for k, v in _summary_verdicts(path).items()})
     return out
