@@ -5,9 +5,9 @@
 # 2026-12-25, bytecode then written only as Python goes, and never where
 # PYTHONDONTWRITEBYTECODE is set), then `aspjax-sweep configs/paper.yaml` with every cache
 # empty (HOME and XDG_CACHE_HOME point into the folder: no compilation cache, stored trace,
-# stored numbers or matplotlib font cache). Prints the sweep's done line and the process's seconds; the
-# pip step is timed apart (it is the network's, not the engine's). ROUNDS (default 1)
-# repeats the run with fresh caches in the same environment.
+# stored numbers or matplotlib font cache). Prints the sweep's done line and the process's
+# seconds; the pip step is timed apart (it is the network's, not the engine's). ROUNDS
+# (default 1) repeats the run with fresh caches in the same environment.
 #
 #     [PIP_FLAGS=--no-compile] bash benchmarks/first_run.sh [REV] [ROUNDS]
 set -euo pipefail
