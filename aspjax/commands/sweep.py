@@ -28,6 +28,7 @@ import sys
 import threading
 import time
 
+from aspjax.commands import figure_worker
 from aspjax.commands.common import (RUN_FILE, CliParser, OutputTaken, ProgressBar, add_compile_arguments, available_memory, claim_output,
                                     command_error, from_compile_arguments, held_identity, out_of_memory, peak_memory_gib, usable_cores,
                                     write_run_file)
@@ -151,6 +152,15 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     t_start = time.perf_counter()
     lead = args.process_id in (None, 0)  # process 0 writes the outputs and talks
+    worker = figure_worker.start() if lead and not args.report_only else None  # its imports overlap the run's
+    try:
+        return _main(args, t_start, lead, worker)
+    finally:
+        if worker is not None:
+            worker.close()
+
+
+def _main(args, t_start: float, lead: bool, worker) -> int:
     problem = _flag_problem(args)
     if problem:
         return _error(problem)
@@ -179,6 +189,8 @@ def main(argv: list[str] | None = None) -> int:
     try:  # the variants and their programs, built once for the memory plan and the run
         sharding = processes.trial_sharding(args.devices)  # ValueError: --devices out of range
         planned = planned_programs(config)
+        if worker is not None and len(planned.configs) > 1:
+            worker.close()  # a study's report draws its own figures (aspjax.reports.study)
         needed, available = memory_plan(config, sharding.mesh.size, planned=planned), available_memory()
     except (ValueError, ParamsFileError) as err:
         return _error(err)
@@ -191,7 +203,7 @@ def main(argv: list[str] | None = None) -> int:
     lock_name = ".aspjax-sweep.lock" if jax.process_count() == 1 else f".aspjax-sweep-{jax.process_index()}-of-{jax.process_count()}.lock"
     try:
         with claim_output(out, lock_name, held_identity(out / "resolved.yaml", _fingerprint_of), config.fingerprint(), args.fresh) as lock:
-            return _run_in(out, config, planned, args, lead, sharding, lock, t_start)
+            return _run_in(out, config, planned, args, lead, sharding, lock, t_start, worker)
     except (OutputTaken, FolderBusy) as err:
         return _error(err)
 
@@ -269,7 +281,7 @@ def _simulate(out: pathlib.Path, config, planned, args, quiet: bool, before_comp
         bar.close()
 
 
-def _run_in(out: pathlib.Path, config, planned, args, lead: bool, sharding, lock, t_start: float) -> int:
+def _run_in(out: pathlib.Path, config, planned, args, lead: bool, sharding, lock, t_start: float, worker) -> int:
     """The part of ``main`` that runs while this process holds the output folder."""
     import jax
 
@@ -293,7 +305,7 @@ def _run_in(out: pathlib.Path, config, planned, args, lead: bool, sharding, lock
         ahead.join()
         from aspjax.reports import report
 
-        written = [out / "resolved.yaml"] + report.write_outputs(out, res)
+        written = [out / "resolved.yaml"] + report.write_outputs(out, res, worker=worker)
     if jax.process_count() > 1:
         # every process leaves together once the outputs are written, then shuts the
         # distributed runtime down itself rather than at interpreter exit
@@ -308,7 +320,7 @@ def _run_in(out: pathlib.Path, config, planned, args, lead: bool, sharding, lock
     programs = f"; {len(res.names)} variants in {t.programs} program(s)" if res.is_study else ""
     done = (f"done: {len(res.ids)} trials x {config.duration:g} s in {time.perf_counter() - t_start:.1f} s wall (trace {t.trace_s:.1f} s, "
             f"compile {t.compile_s:.1f} s, simulate {t.compute_s:.1f} s at {t.env_steps_per_s:,.0f} env-steps/s){programs}, "
-            f"peak memory {peak_memory_gib():.2f} GiB")
+            f"peak memory {peak_memory_gib():.2f} GiB" + ("" if worker is None or worker.peak_gib is None else f" (the figures' process {worker.peak_gib:.2f} GiB)"))
     write_run_file(out, numerics.provenance(), done)
     print(f"wrote {out}/: {' '.join(p.name for p in written)} {RUN_FILE}")
     print(done)

@@ -166,16 +166,18 @@ def write_summary_md(path: pathlib.Path, res, rows, name: str | None = None) -> 
     path.write_text("\n".join(lines) + "\n")
 
 
-def sweep_files(res, name: str) -> dict[str, Callable[[pathlib.Path], None]]:
-    """The report of one variant ``res`` (of the run ``name``): file name -> writer. Without
-    traces (a report from trials.csv alone) the figures that draw traces are left out."""
-    rows = tables.group_stats(res)
-    files = {
-        "summary.csv": lambda p: tables.write_summary_csv(p, rows),
-        "summary.md": lambda p: write_summary_md(p, res, rows, name),
+def rate_figures(res, rows) -> dict[str, Callable[[pathlib.Path], None]]:
+    """The figures of variant ``res`` that read its group statistics ``rows`` (by rate)."""
+    return {
         "fig2.png": lambda p: figures.plot_metric_by_rate(p, res, rows, "collisions", "collisions per run (symlog)", "Count of all detected collisions during a complete run (cf. paper Fig. 2)", log=True),
         "explored_area.png": lambda p: figures.plot_metric_by_rate(p, res, rows, "explored_area_m2", "explored area (m²)", "Floor area swept by the robot's body"),
     }
+
+
+def trace_figures(res) -> dict[str, Callable[[pathlib.Path], None]]:
+    """The other figures of variant ``res``: the cells' and those that draw traces (left out
+    without traces, a report from trials.csv alone)."""
+    files = {}
     if crossing(res) is not None and crossing(res)[0] > 1 and {0.0, 1.0} <= set(res.config.rates):
         files["cells.png"] = lambda p: figures.plot_cells(p, res)
     if len(res.traces):
@@ -183,6 +185,17 @@ def sweep_files(res, name: str) -> dict[str, Callable[[pathlib.Path], None]]:
         files["trajectories.png"] = lambda p: figures.plot_trajectories(p, res)
         files.update({file: (lambda p, plot=plot: plot(p, res)) for file, plot in stimulus_figures(res.config.stimulus).items()})
     return files
+
+
+def sweep_files(res, name: str, rows=None) -> dict[str, Callable[[pathlib.Path], None]]:
+    """The report of one variant ``res`` (of the run ``name``): file name -> writer, its
+    group statistics ``rows`` computed here unless given."""
+    rows = tables.group_stats(res) if rows is None else rows
+    files = {
+        "summary.csv": lambda p: tables.write_summary_csv(p, rows),
+        "summary.md": lambda p: write_summary_md(p, res, rows, name),
+    }
+    return {**files, **rate_figures(res, rows), **trace_figures(res)}
 
 
 def prepare(configs) -> None:
@@ -209,22 +222,37 @@ def as_written(res):
     return dataclasses.replace(res, metrics=metrics)
 
 
-def write_outputs(out: pathlib.Path, res, trials_csv: bool = True) -> list[pathlib.Path]:
+def write_outputs(out: pathlib.Path, res, trials_csv: bool = True, worker=None) -> list[pathlib.Path]:
     """Every result file of a run; returns their paths. ``trials.csv`` (unless
     ``trials_csv`` is False: a report rewritten from it); a run of one variant adds its
     report (summary.*, the figures), a study its claims per variant (variants.csv,
     claims.*). Every table reads the metrics as trials.csv holds them. (``resolved.yaml``
-    is written by the CLI when the run starts.)"""
+    is written by the CLI when the run starts.) ``worker``: a started
+    :class:`aspjax.commands.figure_worker.FigureWorker`, which draws a variant's figures
+    meanwhile; what it does not report drawn is drawn here."""
     out.mkdir(parents=True, exist_ok=True)
     every = res  # trials.csv holds every trial, the placebo's fresh ones included
     files = {"trials.csv": lambda p: tables.write_trials_csv(p, every)} if trials_csv else {}
     res = as_written(res).design()
+    elsewhere = []  # the figures the worker draws
     if len(res.names) == 1:
-        files.update(sweep_files(res.variant(0), res.config.name))
+        one = res.variant(0)
+        if worker is not None:
+            elsewhere = list(trace_figures(one))
+            worker.draw_traces(out, one, elsewhere)
+        rows = tables.group_stats(one)
+        if worker is not None:
+            by_rate = list(rate_figures(one, rows))
+            worker.draw_rates(rows, by_rate)
+            elsewhere += by_rate
+        files.update(sweep_files(one, res.config.name, rows))
     if res.is_study:
         files.update(study.study_files(res))
-    paths = []
     for name, write in files.items():
-        write(out / name)
-        paths.append(out / name)
-    return paths
+        if name not in elsewhere:
+            write(out / name)
+    drawn = worker.drawn() if elsewhere else []
+    for name in elsewhere:
+        if name not in drawn:
+            files[name](out / name)
+    return [out / name for name in files]
