@@ -11,6 +11,9 @@ not the phase that would import them. ``--one-step``: the config with one contro
 trial and a record every step (the fixed cost alone). One unmeasured round warms the caches. Prints each
 phase's median over the rounds (seconds of wall, nested phases indented and inside their
 parent) and the median ``done:`` line's wall. A phase's timer adds microseconds per call.
+The figures' process (aspjax/commands/figure_worker.py) starts with ``main``, after the
+imports here, so its imports overlap less of the run than in a plain ``aspjax-sweep``;
+the figures it draws are timed as the wait for its answer.
 """
 
 from __future__ import annotations
@@ -68,7 +71,7 @@ PHASES = __PHASES__
 for path, name in PHASES:
     timed(path, name)
 import aspjax.reports.report as report
-timed("aspjax.reports.report:sweep_files", "  report tables (group statistics)", timed_files)
+timed("aspjax.reports.report:sweep_files", "  report tables", timed_files)
 timed("aspjax.reports.study:study_files", "  report study tables", timed_files)
 import aspjax.commands.sweep as cli
 t = time.perf_counter()
@@ -96,6 +99,9 @@ PHASES = [
     ("aspjax.reports.report:write_outputs", "report (every file)"),
     ("aspjax.reports.tables:write_trials_csv", "  report trials.csv"),
     ("aspjax.reports.report:as_written", "  report metrics as written"),
+    ("aspjax.reports.tables:group_stats", "  report group statistics"),
+    ("aspjax.commands.figure_worker:FigureWorker.draw_traces", "  the traces sent to the figures' process (until it reads them)"),
+    ("aspjax.commands.figure_worker:FigureWorker.drawn", "  waiting for the figures' process"),
     ("aspjax.commands.sweep:write_run_file", "run.txt"),
 ]
 
