@@ -67,3 +67,15 @@ def test_traces_travel_as_references_to_their_files(tmp_path):
     buffer = io.BytesIO()
     figure_worker._Pickler(buffer).dump(mapped[::2])  # not contiguous: sent as values
     np.testing.assert_array_equal(pickle.loads(buffer.getvalue()), values[::2])
+
+
+def test_what_the_worker_prints_does_not_spoil_its_answer():
+    """The answer has the worker's stdout to itself: a print while it draws goes to stderr."""
+    import subprocess
+    import sys
+
+    code = ("import pickle, sys; from aspjax.commands import figure_worker as w; "
+            "w._first_draw = lambda: print('a stray line'); sys.exit(w.main())")
+    proc = subprocess.run([sys.executable, "-c", code], input=b"", capture_output=True, timeout=120)
+    assert pickle.loads(proc.stdout)[0] == []  # no work sent: nothing drawn, and the answer unpickles
+    assert b"a stray line" in proc.stderr

@@ -138,6 +138,9 @@ def _first_draw() -> None:
 def main() -> int:
     """The worker: the imports, the two messages, then the names it wrote and its peak memory."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # an interrupt is the run's to handle: it closes the worker
+    answer = os.fdopen(os.dup(1), "wb")  # the answer's pipe: whatever else prints goes to stderr, not into it
+    os.dup2(2, 1)
+    sys.stdout = sys.stderr
     from aspjax.reports import report
     from aspjax.sweep import results  # noqa: F401 (what the message unpickles into: the configs, and with them JAX)
 
@@ -159,8 +162,8 @@ def main() -> int:
         draw(report.rate_figures(res, rows), out, names)
     except EOFError:  # the run sent no more work (it gave up on the worker, or failed)
         pass
-    sys.stdout.buffer.write(pickle.dumps((drawn, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20)))
-    sys.stdout.flush()
+    answer.write(pickle.dumps((drawn, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20)))
+    answer.flush()
     sys.stderr.flush()
     os._exit(0)  # the answer is out: no interpreter teardown for the run to wait on
 
