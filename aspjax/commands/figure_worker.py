@@ -72,7 +72,6 @@ class FigureWorker:
         path = os.pathsep.join([root] + ([os.environ["PYTHONPATH"]] if os.environ.get("PYTHONPATH") else []))
         self.proc = subprocess.Popen([sys.executable, "-m", "aspjax.commands.figure_worker"], stdin=subprocess.PIPE,
                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=dict(os.environ, PYTHONPATH=path))
-        self.asked: list[str] = []
         self.peak_gib: float | None = None
 
     def _send(self, message) -> None:
@@ -88,12 +87,10 @@ class FigureWorker:
 
     def draw_traces(self, out: pathlib.Path, res, names: list[str]) -> None:
         """Ask for the figures ``names`` of the variant ``res`` that read no group statistics."""
-        self.asked += names
         self._send((pathlib.Path(out), _without_networks(res), names))
 
     def draw_rates(self, rows, names: list[str]) -> None:
         """Ask for the figures ``names`` that read the group statistics ``rows`` too."""
-        self.asked += names
         self._send((rows, names))
 
     def drawn(self) -> list[str]:
@@ -107,7 +104,7 @@ class FigureWorker:
         self.close()
         if names and warnings:
             sys.stderr.write(warnings.decode(errors="replace"))
-        return [n for n in names if n in self.asked]
+        return names
 
     def close(self) -> None:
         if self.proc.poll() is None:
