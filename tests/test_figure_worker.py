@@ -79,3 +79,16 @@ def test_what_the_worker_prints_does_not_spoil_its_answer():
     proc = subprocess.run([sys.executable, "-c", code], input=b"", capture_output=True, timeout=120)
     assert pickle.loads(proc.stdout)[0] == []  # no work sent: nothing drawn, and the answer unpickles
     assert b"a stray line" in proc.stderr
+
+
+def test_the_runs_process_loads_matplotlib_only_to_draw_and_optax_only_to_train():
+    """While the worker draws, the run's own report needs no matplotlib (aspjax/figure.py
+    imports it with the first figure), and a run whose networks are cached no optax: the
+    imports of the reports and the sweep load neither."""
+    import subprocess
+    import sys
+
+    code = ("import sys, aspjax.reports.report, aspjax.reports.figures, aspjax.sweep.driver, aspjax.commands.sweep; "
+            "print(sorted(m for m in ('matplotlib', 'optax') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120).stdout.strip()
+    assert out == "[]", out

@@ -1,11 +1,10 @@
 """Drawing primitives: walls, dead-end zones, the robot's footprint, bumpers and sonar rays
-(to their first hit, at most 0.5 m), from an :class:`aspjax.sim.Arena` and poses."""
+(to their first hit, at most 0.5 m), from an :class:`aspjax.sim.Arena` and poses. matplotlib
+is imported when something is drawn (aspjax/figure.py says why)."""
 
 from __future__ import annotations
 
 import numpy as np
-from matplotlib import patches
-from matplotlib.collections import PatchCollection
 
 from aspjax.sim import robot
 from aspjax.sim.arenas import HALF_SIZE, Arena
@@ -14,6 +13,9 @@ from aspjax.sim.arenas import HALF_SIZE, Arena
 def draw_walls(ax, arena: Arena, color="0.35") -> None:
     """Each capsule wall as a filled stadium (one collection: the curved walls are many
     segments, and a patch each made the trajectory figure take ~1 s)."""
+    from matplotlib import patches
+    from matplotlib.collections import PatchCollection
+
     r = arena.wall_radius
     shapes = []
     for x0, y0, x1, y1 in arena.walls:
@@ -28,6 +30,8 @@ def draw_walls(ax, arena: Arena, color="0.35") -> None:
 def draw_robot(ax, arena: Arena, pose: np.ndarray, label: str | None = None, rays: bool = True) -> None:
     """Footprint, bumpers and (optionally) sonar rays, to their first hit in ``arena``, of
     the robot at ``pose``."""
+    from matplotlib import patches
+
     from aspjax.sim import geometry, sonar_distances  # the closed-form sensors (JAX's and NumPy's): only the robot needs them
 
     body = geometry.to_world(pose, np.array([[robot.BODY_OFFSET_X, 0.0]]), xp=np)[0]
@@ -48,6 +52,8 @@ def draw_robot(ax, arena: Arena, pose: np.ndarray, label: str | None = None, ray
 
 def setup_axes(ax, arena: Arena) -> None:
     """The floor of ``arena`` with its walls and (shaded) dead-end zones, equal aspect."""
+    from matplotlib import patches
+
     for x0, y0, x1, y1 in arena.dead_end_zones:
         ax.add_patch(patches.Rectangle((x0, y0), x1 - x0, y1 - y0, color="gold", alpha=0.18, lw=0))
     draw_walls(ax, arena)

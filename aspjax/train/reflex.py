@@ -8,7 +8,6 @@ import itertools
 import jax
 import jax.numpy as jnp
 import numpy as np
-import optax
 
 from aspjax.decoding import data_field, require
 from aspjax.numerics import jit_small
@@ -62,6 +61,8 @@ def train_touch_networks(config: TrainConfig, seeds) -> Params:
 
 def _train(params: Params, config: TrainConfig) -> Params:
     """``config.steps`` full-batch Adam steps from ``params`` on the reflex data set."""
+    import optax  # here, not with the module: a run whose networks are cached never trains (0.17 s of imports)
+
     x, y = (jnp.asarray(a, jnp.float32) for a in reflex_dataset())
     schedule = optax.cosine_decay_schedule(config.learning_rate, config.steps, alpha=0.01)
     opt = optax.adam(schedule)
