@@ -11,7 +11,9 @@ hold their traces. An ``aspjax-tune`` folder (``learned.csv`` beside ``heldout/`
 :func:`rewrite_tune_folder`): its searches.csv and heldout.md from its held-out trials and
 their distractor measures (heldout/distractors.csv, which the traces gave), the training
 check and rank stability read from training.csv and stability.csv. ``aspjax-sweep CONFIG --report-only`` does the same for
-its folder.
+its folder. The claims' measured coverage is kept in the compilation cache's folder
+(``$JAX_COMPILATION_CACHE_DIR``, else ``~/.cache/aspjax/jax``), as ``aspjax-sweep`` keeps
+it, so a second rewrite reads it back.
 
 ``aspjax-report --coverage FOLDER ...`` rewrites nothing: it prints how often the verdicts'
 99 % intervals cover for each folder's design (units per factor, seeds per cell), measured
@@ -169,6 +171,9 @@ def main(argv: list[str] | None = None) -> int:
             print(f"aspjax-report: error: {err}", file=sys.stderr)
             return 2
         return 0
+    from aspjax import compile_cache
+
+    compile_cache.enable()  # the claims' measured coverage, kept where a sweep keeps it (not bootstrapped again on every rewrite)
     for folder in args.folders:
         t0 = time.perf_counter()
         try:

@@ -175,6 +175,7 @@ def _main(args, t_start: float, lead: bool, worker) -> int:
         print(f"aspjax-sweep: note: {message}", file=sys.stderr)
     out = pathlib.Path(args.out) if args.out else pathlib.Path("sweeps") / config.name
     if args.report_only:
+        from_compile_arguments(args)  # the claims' measured coverage is read from the cache, as a run reads it
         return _report_only(config, out)
     problem = _start_jax(args, config)
     if problem:

@@ -168,8 +168,7 @@ def drawn_units(rng: np.random.Generator, n_resamples: int, k: int, crossed: tup
     rows, cols = crossed
     if rows * cols != k:
         raise ValueError(f"a crossed design of {rows} x {cols} cells has {rows * cols} units, not {k}")
-    r = rng.integers(0, rows, (n_resamples, rows))
-    c = rng.integers(0, cols, (n_resamples, cols))
+    r, c = rng.integers(0, rows, (n_resamples, rows)), rng.integers(0, cols, (n_resamples, cols))  # rows drawn first
     return (r[:, :, None] * cols + c[:, None, :]).reshape(n_resamples, k)
 
 
@@ -199,17 +198,18 @@ def resample_arms(arms: Sequence[Sequence[np.ndarray]], rng: np.random.Generator
         padded = np.full((k, n_max) + extra, np.nan)
         for u, values in enumerate(arm):
             padded[u, :len(values)] = values
-        chosen = sizes[units]  # (B, k)
+        chosen, offsets = sizes[units], units[..., None] * n_max  # (B, k), (B, k, 1): where each chosen unit's seeds start in padded
         ragged = bool((sizes != n_max).any())
         absent = ragged or bool(np.isnan(padded).any())  # one path for the whole batch, whatever its slices hold
-        # in slices of replicates (memory flat in the trials), drawing what one draw of all would
-        step = max(1, SLICE_ELEMENTS // (k * n_max * int(np.prod(extra))))
+        step = max(1, SLICE_ELEMENTS // (k * n_max * int(np.prod(extra))))  # slices of replicates (memory flat in the trials), drawing what one draw of all would
         parts = []
         for lo in range(0, n_resamples, step):
             part = chosen[lo:lo + step]
             pick = rng.random(part.shape + (n_max,))
             pick *= part[..., None]
-            values = padded[units[lo:lo + step, :, None], pick.astype(np.int64)]
+            index = pick.astype(np.int64)
+            index += offsets[lo:lo + step]  # one flat index a value: half the time of indexing by (unit, seed)
+            values = padded.reshape((k * n_max,) + extra)[index]
             if ragged:
                 values[np.arange(n_max) >= part[..., None]] = np.nan
             if extra:
