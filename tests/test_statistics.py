@@ -194,3 +194,18 @@ def test_the_bootstrap_in_slices_draws_and_gives_the_same_bits(statistic, monkey
     for size in (1000, 37):
         monkeypatch.setattr(st, "SLICE_ELEMENTS", size)
         assert all(a.tobytes() == b.tobytes() for a, b in zip(reference, both()))
+
+
+def test_a_rewritten_report_reads_the_measured_coverage_a_run_keeps(root, tmp_path, monkeypatch):
+    """aspjax-report and --report-only keep the claims' measured coverage in the CLIs' cache
+    folder, as a run does: a second rewrite reads it back instead of bootstrapping it again."""
+    from aspjax import compile_cache
+    from aspjax.reports import coverage
+
+    folder = tmp_path / "paper"
+    shutil.copytree(root / "sweeps" / "paper", folder, ignore=shutil.ignore_patterns("traces", "run.txt", "checkpoint*", ".aspjax*"))
+    monkeypatch.setattr(compile_cache, "_ENABLED", {})  # as in a fresh process: no cache switched on yet
+    assert report_main([str(folder)]) == 0
+    monkeypatch.setattr(coverage, "_kept", lambda *args: pytest.fail("the coverage was measured again"))
+    monkeypatch.setattr(compile_cache, "_ENABLED", {})
+    assert sweep_main([str(root / "configs" / "paper.yaml"), "--report-only", "--out", str(folder)]) == 0
