@@ -1,14 +1,19 @@
 """Figures for files, made without pyplot: the library never sets the user's matplotlib
 backend (a notebook keeps its inline plots) and its figures never appear in a notebook or
-pile up in pyplot's registry. Rendered by Agg when saved, as pyplot's Agg backend would. matplotlib is imported by the
-first figure, not with this module: a run whose figures are drawn in another process
-(aspjax/commands/figure_worker.py) never loads it."""
+pile up in pyplot's registry. Rendered by Agg when saved, as pyplot's Agg backend would.
+matplotlib is imported by the first figure, not with this module: a run whose figures are
+drawn in another process (aspjax/commands/figure_worker.py) never loads it."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
 
-def figure(figsize=None, dpi=None):
-    """A figure of its own (``matplotlib.figure.Figure``), with an Agg canvas (``canvas.draw()``, ``buffer_rgba()`` work)."""
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+
+def figure(figsize=None, dpi=None) -> Figure:
+    """A figure of its own, with an Agg canvas (``canvas.draw()``, ``buffer_rgba()`` work)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 

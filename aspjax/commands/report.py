@@ -173,7 +173,10 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     from aspjax import compile_cache
 
-    compile_cache.enable()  # the claims' measured coverage, kept where a sweep keeps it (not bootstrapped again on every rewrite)
+    try:  # the claims' measured coverage, kept where a sweep keeps it (not bootstrapped again on every rewrite)
+        compile_cache.enable()
+    except OSError:  # no writable cache folder: the coverage is measured on every rewrite, as before
+        pass
     for folder in args.folders:
         t0 = time.perf_counter()
         try:
