@@ -222,8 +222,8 @@ def _clear_checkpoints(out: pathlib.Path) -> None:
 class _ReportAhead:
     """:func:`aspjax.reports.report.prepare` of the run's variants in a thread, started when
     XLA compiles a program the run traced anew (a first run: seconds on one core, without
-    Python's lock), joined before the report is written: 3 s of a first run's report (its
-    imports, fonts and measured coverage) done meanwhile (docs/speed.md). Not started on a
+    Python's lock), joined before the report is written: a first run's report imports and
+    measured coverage done meanwhile (docs/speed.md). Not started on a
     warm run, whose programs are read from the caches at once: there the work would only
     share the simulation's cores. Whatever fails there is left to the report, which does
     the same work again and says what went wrong."""

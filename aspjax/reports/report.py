@@ -200,8 +200,8 @@ def sweep_files(res, name: str, rows=None) -> dict[str, Callable[[pathlib.Path],
 
 def prepare(configs) -> None:
     """The work a report of a run of the variants ``configs`` does whatever the run's
-    results, done ahead: this module's imports (SciPy's statistics, matplotlib and its
-    fonts) and the measured coverage of the claims' designs on the reference folder
+    results, done ahead: this module's imports (SciPy's statistics; matplotlib comes with
+    the first figure, aspjax/figure.py) and the measured coverage of the claims' designs on the reference folder
     (:func:`aspjax.reports.coverage.measure_ahead`; a plain sweep has claims in the paper's
     setup only, a study's variants each). The CLI runs it in a thread while XLA compiles the
     run, which leaves a core idle; the report reads what it finds done."""
